@@ -1,0 +1,15 @@
+add_library(granfd_formats
+  src/hdf5.cpp
+  src/trajectory.cpp
+  src/h5md_reader.cpp
+  src/h5md_writer.cpp
+  src/lammps_dump_reader.cpp
+  src/extxyz_reader.cpp
+  src/unwrap.cpp
+  src/import.cpp
+  src/validate.cpp)
+add_library(granfd::formats ALIAS granfd_formats)
+target_include_directories(granfd_formats PUBLIC include PRIVATE src)
+target_include_directories(granfd_formats SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+target_compile_definitions(granfd_formats PRIVATE ${HDF5_DEFINITIONS})
+target_link_libraries(granfd_formats PRIVATE ${HDF5_C_LIBRARIES} granfd_version PUBLIC granfd_warnings)

@@ -1,0 +1,48 @@
+#pragma once
+// The error types of granfd. Every message is one line: where (file, dataset or key), what was
+// wrong, and the value received, e.g.
+//   scene.toml: [restitution] AB = 1.3 is outside [0, 1]
+//   run.h5: /particles/all/position/value is missing
+// `main` maps each type to a process exit code (ExitCode).
+#include <stdexcept>
+#include <string>
+
+namespace granfd {
+
+/// Process exit codes of the `granfd` command line.
+enum class ExitCode : int {
+  ok = 0,
+  bad_usage = 2,    ///< bad command-line option or parameter (InputError)
+  bad_file = 3,     ///< bad or unsupported input file (FormatError)
+  failed_run = 4,   ///< a run or analysis that failed on valid input (StateError)
+};
+
+/// Base of all granfd errors.
+class Error : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+  [[nodiscard]] virtual ExitCode exit_code() const noexcept { return ExitCode::failed_run; }
+};
+
+/// A bad parameter: a scene key, a command-line option, an argument out of range.
+class InputError : public Error {
+ public:
+  using Error::Error;
+  [[nodiscard]] ExitCode exit_code() const noexcept override { return ExitCode::bad_usage; }
+};
+
+/// A bad, truncated or unsupported file, or a dataset in it that breaks the file contract.
+class FormatError : public Error {
+ public:
+  using Error::Error;
+  [[nodiscard]] ExitCode exit_code() const noexcept override { return ExitCode::bad_file; }
+};
+
+/// A run that cannot go on: an inconsistent state reached from valid input.
+class StateError : public Error {
+ public:
+  using Error::Error;
+  [[nodiscard]] ExitCode exit_code() const noexcept override { return ExitCode::failed_run; }
+};
+
+}  // namespace granfd

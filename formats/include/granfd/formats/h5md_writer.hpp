@@ -1,0 +1,82 @@
+#pragma once
+// Writes a trajectory in the granfd file contract (docs/file-format.md): H5MD 1.1, float64,
+// chunked extensible datasets, step/time hard-linked between fields sampled together. Frames are
+// buffered in blocks; each full block is written and the file flushed, so a run killed at any
+// moment leaves a file whose flushed frames all read back.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <memory>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "granfd/formats/fields.hpp"
+#include "granfd/formats/perturbation.hpp"
+
+namespace granfd {
+
+/// One time series under /observables/<name>: `width` values per sample (1 = scalar series).
+struct ObservableSpec {
+  std::string name;
+  std::size_t width = 1;
+};
+
+struct H5mdWriterConfig {
+  std::string author = "granfd";
+  std::size_t n_particles = 0;          ///< N
+  int dimension = 2;                    ///< d
+  std::vector<double> box_edges;        ///< L_a; empty when no axis is periodic
+  std::vector<bool> periodic;           ///< per axis; empty = all periodic
+  std::vector<std::int32_t> species;    ///< s_i ∈ [0, n_species), [N]
+  std::vector<std::string> species_names;  ///< name of each species
+  std::vector<double> mass;             ///< m_i, [N]
+  FieldSet fields = Field::position | Field::image | Field::velocity;  ///< per-frame fields
+  std::size_t block_frames = 0;         ///< frames per write block and chunk; 0 = about 1 MiB
+  std::vector<ObservableSpec> observables;
+  bool drag = false;                    ///< declare the drag markers (tagged set below)
+  std::vector<std::int64_t> drag_tagged;
+  std::vector<double> drag_force;       ///< [d]
+  bool kicks = false;                   ///< declare the kick markers
+  // /parameters/granfd
+  std::string scene_text;
+  std::uint64_t seed = 0;
+  std::string method;
+  std::string thermostat;
+  std::string imported_from;            ///< `granfd import`: the source file, format and creator
+};
+
+class H5mdWriter {
+ public:
+  /// Creates (truncates) `path`. Throws FormatError naming the file when it cannot.
+  H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig config);
+  ~H5mdWriter();  ///< flushes what is buffered; never throws
+  H5mdWriter(H5mdWriter&&) noexcept;
+  H5mdWriter& operator=(H5mdWriter&&) noexcept;
+
+  /// Appends one frame. Spans hold [N][d] values of the fields in config.fields (others empty).
+  void append_frame(std::int64_t step, double time, std::span<const double> position,
+                    std::span<const std::int32_t> image, std::span<const double> velocity);
+  /// Appends one sample of a declared observable.
+  void append_observable(std::size_t observable, std::int64_t step, double time,
+                         std::span<const double> values);
+  /// Records a drag segment switched on (signs γ_i for the tagged particles).
+  void drag_on(std::int64_t step, double time, std::span<const std::int8_t> sign);
+  /// Records the end of the drag segment that is on.
+  void drag_off(std::int64_t step, double time);
+  /// Records a kick (signs γ_i for all N particles).
+  void append_kick(const Kick& kick);
+
+  /// Writes every buffered frame, sample and marker and flushes the file.
+  void flush();
+  /// flush() and close; further calls are errors.
+  void close();
+
+  [[nodiscard]] std::size_t frames_written() const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> m_impl;
+};
+
+}  // namespace granfd

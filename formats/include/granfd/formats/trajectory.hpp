@@ -1,0 +1,112 @@
+#pragma once
+// The one reader interface over every trajectory format granfd reads: H5MD 1.0/1.1 files (ours and
+// foreign), LAMMPS text dumps and extended XYZ. The analysis sees only this.
+#include <cstddef>
+#include <cstdint>
+#include <filesystem>
+#include <map>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granfd/formats/box.hpp"
+#include "granfd/formats/fields.hpp"
+#include "granfd/formats/frame_block.hpp"
+#include "granfd/formats/perturbation.hpp"
+
+namespace granfd {
+
+/// What the stored positions are.
+enum class PositionConvention {
+  wrapped,    ///< inside the box; unwrap with images, or by minimum image between frames
+  unwrapped,  ///< already continuous in time (LAMMPS xu, or `dump_modify unwrap yes`)
+  open,       ///< no periodic axis: nothing to unwrap
+};
+
+/// Everything about a trajectory that is fixed in time, read once at open.
+struct TrajectoryInfo {
+  std::filesystem::path path;
+  std::string format;            ///< "H5MD", "LAMMPS dump", "extended XYZ"
+  std::string format_version;    ///< "1.1" for H5MD, "" otherwise
+  std::string creator;           ///< program that wrote the file, when known
+  std::string creator_version;
+  std::string author;
+  std::string particle_group;    ///< "/particles/all" (H5MD), "" for text formats
+  std::vector<std::string> particle_groups;  ///< all particle groups found (H5MD)
+
+  std::size_t n_particles = 0;   ///< N
+  int dimension = 0;             ///< d (the extent of position/value, see docs/file-format.md)
+  std::size_t n_frames = 0;      ///< T
+  Box box;                       ///< the box of the first frame
+  bool box_varies = false;       ///< edges differ between frames
+
+  std::vector<std::int64_t> step;   ///< [T]
+  std::vector<double> time;         ///< [T]; empty when the file has no time and no dt was given
+  bool time_from_dt = false;        ///< time = step · dt from the command line
+
+  FieldSet fields;                  ///< per-frame fields present in the file
+  PositionConvention positions = PositionConvention::wrapped;
+
+  /// Species: index s of each particle into species_names / species_mass.
+  std::vector<std::int32_t> species;
+  std::vector<std::string> species_names;  ///< the file's labels ("1", "2", "H", or our names)
+  std::vector<double> mass;                ///< m_i per particle; empty when the file has none
+  std::vector<std::int64_t> id;            ///< particle ids; empty when the file has none
+
+  PerturbationMarkers markers;
+  std::string scene_text;            ///< /parameters/granfd/scene (our files)
+  std::optional<std::uint64_t> seed; ///< /parameters/granfd/seed (our files)
+  std::string method;                ///< /parameters/granfd/method (our files)
+
+  std::vector<std::string> warnings;  ///< things the reader guessed or fixed, one line each
+
+  [[nodiscard]] std::size_t n_species() const { return species_names.size(); }
+  [[nodiscard]] bool has_time() const { return !time.empty(); }
+  [[nodiscard]] bool has_mass() const { return !mass.empty(); }
+  /// N_s, the number of particles of species s.
+  [[nodiscard]] std::size_t count(std::int32_t s) const;
+  /// m_s when all particles of species s have one mass; NaN when masses are unknown or differ.
+  [[nodiscard]] double species_mass(std::int32_t s) const;
+};
+
+/// Which file format to read; `automatic` looks at the file's first bytes, never its name.
+enum class FileFormat { automatic, h5md, lammps_dump, extxyz };
+
+/// Options that fill what a file leaves out. All optional.
+struct ReaderOptions {
+  FileFormat format = FileFormat::automatic;
+  std::optional<double> dt;                   ///< time = step · dt when the file has no time
+  std::map<std::string, double> masses;       ///< species label → mass, for files without mass
+  std::map<std::string, std::string> species_map;  ///< file label → species name (merges labels)
+  std::string particle_group;                 ///< H5MD group name; "" = the only / the "all" group
+  std::optional<int> dimension;               ///< text formats: d, instead of guessing 2 from a flat z
+};
+
+/// Streams a trajectory in blocks of frames. Implementations read only the fields asked for.
+class TrajectoryReader {
+ public:
+  virtual ~TrajectoryReader() = default;
+  TrajectoryReader(const TrajectoryReader&) = delete;
+  TrajectoryReader& operator=(const TrajectoryReader&) = delete;
+
+  [[nodiscard]] const TrajectoryInfo& info() const { return m_info; }
+  /// Frames [first, first + count) with the fields asked for (a subset of info().fields).
+  /// Throws InputError for a field the file lacks or a range past the end.
+  [[nodiscard]] FrameBlock read(std::size_t first, std::size_t count, FieldSet fields);
+
+ protected:
+  TrajectoryReader() = default;
+  virtual void read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) = 0;
+  TrajectoryInfo m_info;
+};
+
+/// Opens any supported trajectory, applies the options (dt, masses, species map) and checks the
+/// result (finite values, positive masses). Throws FormatError naming the file on bad input.
+[[nodiscard]] std::unique_ptr<TrajectoryReader> open_trajectory(const std::filesystem::path& path,
+                                                                const ReaderOptions& options = {});
+
+/// "H5MD 1.1", "LAMMPS dump", …
+[[nodiscard]] FileFormat detect_format(const std::filesystem::path& path);
+
+}  // namespace granfd

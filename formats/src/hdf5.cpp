@@ -1,0 +1,361 @@
+#include "hdf5.hpp"
+
+#include <algorithm>
+#include <cstring>
+#include <fstream>
+
+#include "granfd/formats/error.hpp"
+
+namespace granfd::hdf5 {
+
+void Handle::reset() noexcept {
+  if (m_id < 0) return;
+  switch (H5Iget_type(m_id)) {
+    case H5I_FILE: H5Fclose(m_id); break;
+    case H5I_GROUP: H5Gclose(m_id); break;
+    case H5I_DATASET: H5Dclose(m_id); break;
+    case H5I_ATTR: H5Aclose(m_id); break;
+    case H5I_DATASPACE: H5Sclose(m_id); break;
+    case H5I_DATATYPE: H5Tclose(m_id); break;
+    case H5I_GENPROP_LST: H5Pclose(m_id); break;
+    default: H5Idec_ref(m_id); break;
+  }
+  m_id = H5I_INVALID_HID;
+}
+
+void silence_library_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
+
+Handle checked(hid_t id, const std::string& where, const std::string& what) {
+  if (id < 0) throw FormatError(where + ": " + what);
+  return Handle(id);
+}
+
+void checked(herr_t status, const std::string& where, const std::string& what) {
+  if (status < 0) throw FormatError(where + ": " + what);
+}
+
+bool is_hdf5(const std::filesystem::path& path) {
+  silence_library_errors();
+  return H5Fis_hdf5(path.c_str()) > 0;
+}
+
+Handle open_file(const std::filesystem::path& path) {
+  silence_library_errors();
+  std::ifstream probe(path, std::ios::binary);
+  if (!probe) throw FormatError(path.string() + ": cannot open for reading");
+  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  return checked(id, path.string(), "not a readable HDF5 file (truncated or corrupt)");
+}
+
+Handle create_file(const std::filesystem::path& path) {
+  silence_library_errors();
+  Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), path.string(), "cannot create file access list");
+  // File format of HDF5 1.8 or later: compact groups, and readable by every current tool.
+  checked(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), path.string(),
+          "cannot set the file format version");
+  return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), path.string(),
+                 "cannot create the file");
+}
+
+bool exists(hid_t loc, const std::string& path) {
+  std::string prefix = path.starts_with('/') ? "/" : "";
+  std::size_t begin = prefix.size();
+  while (begin <= path.size()) {
+    std::size_t end = path.find('/', begin);
+    if (end == std::string::npos) end = path.size();
+    if (end > begin) {
+      prefix += path.substr(begin, end - begin);
+      if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      if (H5Oexists_by_name(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      prefix += '/';
+    }
+    begin = end + 1;
+  }
+  return true;
+}
+
+static H5O_type_t object_type(hid_t loc, const std::string& path) {
+  if (!exists(loc, path)) return H5O_TYPE_UNKNOWN;
+  H5O_info_t info;
+  if (H5Oget_info_by_name(loc, path.c_str(), &info, H5P_DEFAULT) < 0) return H5O_TYPE_UNKNOWN;
+  return info.type;
+}
+
+bool is_group(hid_t loc, const std::string& path) { return object_type(loc, path) == H5O_TYPE_GROUP; }
+bool is_dataset(hid_t loc, const std::string& path) { return object_type(loc, path) == H5O_TYPE_DATASET; }
+
+Handle open_group(hid_t loc, const std::string& path, const std::string& where) {
+  if (!is_group(loc, path)) throw FormatError(where + ": group " + path + " is missing");
+  return checked(H5Gopen2(loc, path.c_str(), H5P_DEFAULT), where, "cannot open group " + path);
+}
+
+Handle open_dataset(hid_t loc, const std::string& path, const std::string& where) {
+  if (!is_dataset(loc, path)) throw FormatError(where + ": dataset " + path + " is missing");
+  return checked(H5Dopen2(loc, path.c_str(), H5P_DEFAULT), where, "cannot open dataset " + path);
+}
+
+Handle create_group(hid_t loc, const std::string& path, const std::string& where) {
+  Handle lcpl = checked(H5Pcreate(H5P_LINK_CREATE), where, "cannot create a property list");
+  H5Pset_create_intermediate_group(lcpl.id(), 1);
+  return checked(H5Gcreate2(loc, path.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), where,
+                 "cannot create group " + path);
+}
+
+std::vector<std::string> members(hid_t group) {
+  H5G_info_t info;
+  std::vector<std::string> names;
+  if (H5Gget_info(group, &info) < 0) return names;
+  for (hsize_t i = 0; i < info.nlinks; ++i) {
+    const ssize_t size = H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, nullptr, 0, H5P_DEFAULT);
+    if (size < 0) continue;
+    std::string name(static_cast<std::size_t>(size), '\0');
+    H5Lget_name_by_idx(group, ".", H5_INDEX_NAME, H5_ITER_INC, i, name.data(), name.size() + 1, H5P_DEFAULT);
+    names.push_back(name);
+  }
+  return names;
+}
+
+std::string object_name(hid_t obj) {
+  const ssize_t size = H5Iget_name(obj, nullptr, 0);
+  if (size <= 0) return {};
+  std::string name(static_cast<std::size_t>(size), '\0');
+  H5Iget_name(obj, name.data(), name.size() + 1);
+  return name;
+}
+
+bool has_attribute(hid_t loc, const std::string& name) { return H5Aexists(loc, name.c_str()) > 0; }
+
+static Handle open_attribute(hid_t loc, const std::string& name, const std::string& where) {
+  if (!has_attribute(loc, name)) throw FormatError(where + ": attribute " + name + " is missing");
+  return checked(H5Aopen(loc, name.c_str(), H5P_DEFAULT), where, "cannot open attribute " + name);
+}
+
+static std::size_t element_count(hid_t space) {
+  const hssize_t n = H5Sget_simple_extent_npoints(space);
+  return n < 0 ? 0 : static_cast<std::size_t>(n);
+}
+
+std::vector<std::string> read_strings_attribute(hid_t loc, const std::string& name, const std::string& where) {
+  Handle attr = open_attribute(loc, name, where);
+  Handle type = checked(H5Aget_type(attr.id()), where, "cannot read the type of attribute " + name);
+  if (H5Tget_class(type.id()) != H5T_STRING) throw FormatError(where + ": attribute " + name + " is not a string");
+  Handle space = checked(H5Aget_space(attr.id()), where, "cannot read attribute " + name);
+  const std::size_t n = element_count(space.id());
+  std::vector<std::string> out;
+  if (H5Tis_variable_str(type.id()) > 0) {
+    Handle mem = checked(H5Tcopy(H5T_C_S1), where, "string type");
+    H5Tset_size(mem.id(), H5T_VARIABLE);
+    H5Tset_cset(mem.id(), H5Tget_cset(type.id()));
+    std::vector<char*> raw(n, nullptr);
+    checked(H5Aread(attr.id(), mem.id(), raw.data()), where, "cannot read attribute " + name);
+    for (char* s : raw) out.emplace_back(s ? s : "");
+    H5Dvlen_reclaim(mem.id(), space.id(), H5P_DEFAULT, raw.data());
+  } else {
+    const std::size_t size = H5Tget_size(type.id());
+    // Read with one spare byte per string: some writers (LAMMPS) store no terminating NUL.
+    Handle mem = checked(H5Tcopy(H5T_C_S1), where, "string type");
+    H5Tset_size(mem.id(), size + 1);
+    H5Tset_strpad(mem.id(), H5T_STR_NULLTERM);
+    std::vector<char> raw(n * (size + 1), '\0');
+    checked(H5Aread(attr.id(), mem.id(), raw.data()), where, "cannot read attribute " + name);
+    for (std::size_t i = 0; i < n; ++i) {
+      const char* s = raw.data() + i * (size + 1);
+      out.emplace_back(s, strnlen(s, size));
+    }
+  }
+  return out;
+}
+
+std::string read_string_attribute(hid_t loc, const std::string& name, const std::string& where) {
+  auto all = read_strings_attribute(loc, name, where);
+  if (all.empty()) throw FormatError(where + ": attribute " + name + " is empty");
+  return all.front();
+}
+
+template <class T>
+static std::vector<T> read_numeric_attribute(hid_t loc, const std::string& name, hid_t mem, const std::string& where) {
+  Handle attr = open_attribute(loc, name, where);
+  Handle type = checked(H5Aget_type(attr.id()), where, "cannot read the type of attribute " + name);
+  const H5T_class_t cls = H5Tget_class(type.id());
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw FormatError(where + ": attribute " + name + " is not numeric");
+  Handle space = checked(H5Aget_space(attr.id()), where, "cannot read attribute " + name);
+  std::vector<T> out(element_count(space.id()));
+  checked(H5Aread(attr.id(), mem, out.data()), where, "cannot read attribute " + name);
+  return out;
+}
+
+std::vector<std::int64_t> read_int_attribute(hid_t loc, const std::string& name, const std::string& where) {
+  return read_numeric_attribute<std::int64_t>(loc, name, H5T_NATIVE_INT64, where);
+}
+
+std::vector<double> read_double_attribute(hid_t loc, const std::string& name, const std::string& where) {
+  return read_numeric_attribute<double>(loc, name, H5T_NATIVE_DOUBLE, where);
+}
+
+void write_strings_attribute(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+                             const std::string& where) {
+  std::size_t width = 1;
+  for (const auto& v : values) width = std::max(width, v.size() + 1);
+  Handle type = checked(H5Tcopy(H5T_C_S1), where, "string type");
+  H5Tset_size(type.id(), width);
+  H5Tset_strpad(type.id(), H5T_STR_NULLTERM);
+  H5Tset_cset(type.id(), H5T_CSET_UTF8);
+  const hsize_t n = values.size();
+  Handle space = checked(H5Screate_simple(1, &n, nullptr), where, "dataspace");
+  std::vector<char> raw(values.size() * width, '\0');
+  for (std::size_t i = 0; i < values.size(); ++i) std::memcpy(raw.data() + i * width, values[i].data(), values[i].size());
+  Handle attr = checked(H5Acreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), where,
+                        "cannot create attribute " + name);
+  checked(H5Awrite(attr.id(), type.id(), raw.data()), where, "cannot write attribute " + name);
+}
+
+void write_string_attribute(hid_t loc, const std::string& name, const std::string& value, const std::string& where) {
+  // A scalar variable-length UTF-8 string: arbitrary length (scene text), as h5py writes them.
+  Handle type = checked(H5Tcopy(H5T_C_S1), where, "string type");
+  H5Tset_size(type.id(), H5T_VARIABLE);
+  H5Tset_cset(type.id(), H5T_CSET_UTF8);
+  Handle space = checked(H5Screate(H5S_SCALAR), where, "dataspace");
+  Handle attr = checked(H5Acreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), where,
+                        "cannot create attribute " + name);
+  const char* text = value.c_str();
+  checked(H5Awrite(attr.id(), type.id(), &text), where, "cannot write attribute " + name);
+}
+
+void write_int_attribute(hid_t loc, const std::string& name, const std::vector<std::int32_t>& values, bool scalar,
+                         const std::string& where) {
+  const hsize_t n = values.size();
+  Handle space = checked(scalar ? H5Screate(H5S_SCALAR) : H5Screate_simple(1, &n, nullptr), where, "dataspace");
+  Handle attr = checked(H5Acreate2(loc, name.c_str(), H5T_STD_I32LE, space.id(), H5P_DEFAULT, H5P_DEFAULT), where,
+                        "cannot create attribute " + name);
+  checked(H5Awrite(attr.id(), H5T_NATIVE_INT32, values.data()), where, "cannot write attribute " + name);
+}
+
+std::vector<hsize_t> shape(hid_t dataset) {
+  Handle space(H5Dget_space(dataset));
+  if (!space.valid()) return {};
+  const int rank = H5Sget_simple_extent_ndims(space.id());
+  std::vector<hsize_t> dims(static_cast<std::size_t>(std::max(rank, 0)));
+  if (rank > 0) H5Sget_simple_extent_dims(space.id(), dims.data(), nullptr);
+  return dims;
+}
+
+H5T_class_t type_class(hid_t dataset) {
+  Handle type(H5Dget_type(dataset));
+  return type.valid() ? H5Tget_class(type.id()) : H5T_NO_CLASS;
+}
+
+void require_available_filters(hid_t dataset, const std::string& where) {
+  Handle dcpl(H5Dget_create_plist(dataset));
+  if (!dcpl.valid()) return;
+  const int n = H5Pget_nfilters(dcpl.id());
+  for (int i = 0; i < n; ++i) {
+    unsigned flags = 0;
+    std::size_t n_values = 0;
+    char name[256] = {};
+    unsigned config = 0;
+    const H5Z_filter_t filter = H5Pget_filter2(dcpl.id(), static_cast<unsigned>(i), &flags, &n_values, nullptr,
+                                               sizeof name, name, &config);
+    if (filter < 0) continue;
+    if (H5Zfilter_avail(filter) <= 0) {
+      std::string label = name[0] != '\0' ? std::string(name) : std::string("unnamed");
+      if (filter == 32000) label = "lzf";
+      if (filter == 32001) label = "blosc";
+      throw FormatError(where + ": compressed with filter " + std::to_string(filter) + " (" + label +
+                        "), which this HDF5 library cannot decode");
+    }
+  }
+}
+
+void read_slab(hid_t dataset, const std::vector<hsize_t>& start, const std::vector<hsize_t>& count, hid_t mem_type,
+               void* buffer, const std::string& where) {
+  Handle file_space = checked(H5Dget_space(dataset), where, "cannot read the dataspace");
+  if (!start.empty()) {
+    checked(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), where,
+            "cannot select frames");
+  }
+  std::vector<hsize_t> mem_dims = count;
+  Handle mem_space = checked(mem_dims.empty() ? H5Screate(H5S_SCALAR)
+                                              : H5Screate_simple(static_cast<int>(mem_dims.size()), mem_dims.data(), nullptr),
+                             where, "dataspace");
+  checked(H5Dread(dataset, mem_type, mem_space.id(), file_space.id(), H5P_DEFAULT, buffer), where,
+          "cannot read data (file truncated or corrupt?)");
+}
+
+template <>
+hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
+template <>
+hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
+template <>
+hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
+template <>
+hid_t native_type<std::int8_t>() { return H5T_NATIVE_INT8; }
+
+template <class T>
+std::vector<T> read_all(hid_t dataset, const std::string& where) {
+  const auto dims = shape(dataset);
+  std::size_t n = 1;
+  for (auto d : dims) n *= d;
+  std::vector<T> out(n);
+  if (n == 0) return out;
+  const H5T_class_t cls = type_class(dataset);
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw FormatError(where + ": is not numeric");
+  checked(H5Dread(dataset, native_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()), where,
+          "cannot read data (file truncated or corrupt?)");
+  return out;
+}
+template std::vector<double> read_all<double>(hid_t, const std::string&);
+template std::vector<std::int64_t> read_all<std::int64_t>(hid_t, const std::string&);
+template std::vector<std::int32_t> read_all<std::int32_t>(hid_t, const std::string&);
+template std::vector<std::int8_t> read_all<std::int8_t>(hid_t, const std::string&);
+
+Handle create_extensible(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& inner,
+                         hsize_t chunk_rows, const std::string& where) {
+  std::vector<hsize_t> dims{0};
+  std::vector<hsize_t> max_dims{H5S_UNLIMITED};
+  std::vector<hsize_t> chunk{std::max<hsize_t>(chunk_rows, 1)};
+  for (hsize_t d : inner) {
+    dims.push_back(d);
+    max_dims.push_back(d);
+    chunk.push_back(std::max<hsize_t>(d, 1));
+  }
+  Handle space = checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()), where, "dataspace");
+  Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), where, "property list");
+  checked(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), where, "cannot set chunking");
+  Handle lcpl = checked(H5Pcreate(H5P_LINK_CREATE), where, "property list");
+  H5Pset_create_intermediate_group(lcpl.id(), 1);
+  return checked(H5Dcreate2(loc, name.c_str(), type, space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT), where,
+                 "cannot create dataset " + name);
+}
+
+Handle write_fixed(hid_t loc, const std::string& name, hid_t mem_type, hid_t file_type, const std::vector<hsize_t>& dims,
+                   const void* data, const std::string& where) {
+  Handle space = checked(dims.empty() ? H5Screate(H5S_SCALAR)
+                                      : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+                         where, "dataspace");
+  Handle lcpl = checked(H5Pcreate(H5P_LINK_CREATE), where, "property list");
+  H5Pset_create_intermediate_group(lcpl.id(), 1);
+  Handle dset = checked(H5Dcreate2(loc, name.c_str(), file_type, space.id(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT),
+                        where, "cannot create dataset " + name);
+  checked(H5Dwrite(dset.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), where, "cannot write dataset " + name);
+  return dset;
+}
+
+void append_rows(hid_t dataset, hsize_t rows, const std::vector<hsize_t>& inner, hid_t mem_type, const void* data,
+                 const std::string& where) {
+  if (rows == 0) return;
+  auto dims = shape(dataset);
+  const hsize_t old_rows = dims.at(0);
+  dims[0] = old_rows + rows;
+  checked(H5Dset_extent(dataset, dims.data()), where, "cannot extend dataset");
+  Handle file_space = checked(H5Dget_space(dataset), where, "dataspace");
+  std::vector<hsize_t> start(dims.size(), 0);
+  start[0] = old_rows;
+  std::vector<hsize_t> count{rows};
+  count.insert(count.end(), inner.begin(), inner.end());
+  checked(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), where,
+          "cannot select rows");
+  Handle mem_space = checked(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), where, "dataspace");
+  checked(H5Dwrite(dataset, mem_type, mem_space.id(), file_space.id(), H5P_DEFAULT, data), where, "cannot write rows");
+}
+
+}  // namespace granfd::hdf5

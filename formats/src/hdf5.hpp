@@ -1,0 +1,102 @@
+#pragma once
+// A small RAII layer over the HDF5 C API, private to formats/. Every identifier is owned by a
+// move-only Handle; every call that can fail is checked and throws FormatError with the file and
+// object it was about. HDF5's own error printing is switched off: granfd reports in one line.
+#include <hdf5.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace granfd::hdf5 {
+
+class Handle {
+ public:
+  Handle() = default;
+  explicit Handle(hid_t id) : m_id(id) {}
+  ~Handle() { reset(); }
+  Handle(const Handle&) = delete;
+  Handle& operator=(const Handle&) = delete;
+  Handle(Handle&& o) noexcept : m_id(std::exchange(o.m_id, H5I_INVALID_HID)) {}
+  Handle& operator=(Handle&& o) noexcept {
+    if (this != &o) {
+      reset();
+      m_id = std::exchange(o.m_id, H5I_INVALID_HID);
+    }
+    return *this;
+  }
+  [[nodiscard]] hid_t id() const { return m_id; }
+  [[nodiscard]] bool valid() const { return m_id >= 0; }
+  void reset() noexcept;
+
+ private:
+  hid_t m_id = H5I_INVALID_HID;
+};
+
+/// Switches off HDF5's automatic error stack printing (idempotent).
+void silence_library_errors();
+
+/// Throws FormatError("<where>: <what>") when id < 0, else returns the owning handle.
+Handle checked(hid_t id, const std::string& where, const std::string& what);
+void checked(herr_t status, const std::string& where, const std::string& what);
+
+[[nodiscard]] bool is_hdf5(const std::filesystem::path& path);
+Handle open_file(const std::filesystem::path& path);  ///< read-only
+Handle create_file(const std::filesystem::path& path);
+
+/// True when every component of the relative or absolute `path` below `loc` exists.
+[[nodiscard]] bool exists(hid_t loc, const std::string& path);
+[[nodiscard]] bool is_group(hid_t loc, const std::string& path);
+[[nodiscard]] bool is_dataset(hid_t loc, const std::string& path);
+Handle open_group(hid_t loc, const std::string& path, const std::string& where);
+Handle open_dataset(hid_t loc, const std::string& path, const std::string& where);
+Handle create_group(hid_t loc, const std::string& path, const std::string& where);
+/// Names of the direct members of a group.
+[[nodiscard]] std::vector<std::string> members(hid_t group);
+/// Full path of an object, as HDF5 names it.
+[[nodiscard]] std::string object_name(hid_t obj);
+
+[[nodiscard]] bool has_attribute(hid_t loc, const std::string& name);
+/// A scalar or one-element string attribute, fixed- or variable-length, with or without NUL.
+[[nodiscard]] std::string read_string_attribute(hid_t loc, const std::string& name, const std::string& where);
+[[nodiscard]] std::vector<std::string> read_strings_attribute(hid_t loc, const std::string& name,
+                                                              const std::string& where);
+[[nodiscard]] std::vector<std::int64_t> read_int_attribute(hid_t loc, const std::string& name,
+                                                           const std::string& where);
+[[nodiscard]] std::vector<double> read_double_attribute(hid_t loc, const std::string& name,
+                                                        const std::string& where);
+void write_string_attribute(hid_t loc, const std::string& name, const std::string& value, const std::string& where);
+void write_strings_attribute(hid_t loc, const std::string& name, const std::vector<std::string>& values,
+                             const std::string& where);
+void write_int_attribute(hid_t loc, const std::string& name, const std::vector<std::int32_t>& values,
+                         bool scalar, const std::string& where);
+
+/// Dimensions of a dataset; {} for a scalar.
+[[nodiscard]] std::vector<hsize_t> shape(hid_t dataset);
+[[nodiscard]] H5T_class_t type_class(hid_t dataset);
+/// Refuses a dataset whose filters libhdf5 cannot decode (lzf, blosc, …), naming the filter.
+void require_available_filters(hid_t dataset, const std::string& where);
+
+/// Reads a hyperslab [start, start+count) of a dataset into `buffer`, converted to `mem_type`.
+void read_slab(hid_t dataset, const std::vector<hsize_t>& start, const std::vector<hsize_t>& count,
+               hid_t mem_type, void* buffer, const std::string& where);
+/// Reads a whole dataset converted to T (double, int64, int32 or int8).
+template <class T>
+[[nodiscard]] std::vector<T> read_all(hid_t dataset, const std::string& where);
+
+template <class T>
+[[nodiscard]] hid_t native_type();
+
+/// Creates an extensible chunked dataset of `type` with shape [0][inner…], chunk [chunk_rows][inner…].
+Handle create_extensible(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& inner,
+                         hsize_t chunk_rows, const std::string& where);
+/// Creates a fixed dataset with the given shape and writes `data`.
+Handle write_fixed(hid_t loc, const std::string& name, hid_t mem_type, hid_t file_type,
+                   const std::vector<hsize_t>& dims, const void* data, const std::string& where);
+/// Appends `rows` rows of `mem_type` to an extensible dataset of row shape `inner`.
+void append_rows(hid_t dataset, hsize_t rows, const std::vector<hsize_t>& inner, hid_t mem_type,
+                 const void* data, const std::string& where);
+
+}  // namespace granfd::hdf5

@@ -1,0 +1,117 @@
+#include "granfd/formats/import.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granfd/formats/error.hpp"
+#include "granfd/formats/h5md_writer.hpp"
+#include "granfd/formats/unwrap.hpp"
+
+namespace granfd {
+
+ImportSummary import_trajectory(const std::filesystem::path& input, const std::filesystem::path& output,
+                                const ReaderOptions& options) {
+  if (std::filesystem::exists(output) && std::filesystem::equivalent(input, output))
+    throw InputError("-o " + output.string() + " is the input file");
+  auto reader = open_trajectory(input, options);
+  const TrajectoryInfo& info = reader->info();
+  const std::string where = input.string();
+  if (!info.has_time()) throw FormatError(where + ": has no time; give --dt (time = step · dt)");
+  if (!info.has_mass()) throw FormatError(where + ": has no masses; give --mass LABEL=M for each species (" +
+                                          [&] { std::string s; for (const auto& n : info.species_names) s += (s.empty() ? "" : ", ") + n; return s; }() + ")");
+  if (info.box_varies) throw FormatError(where + ": the box changes in time; the granfd contract needs a fixed box");
+
+  H5mdWriterConfig config;
+  config.author = info.author.empty() ? "granfd import" : info.author;
+  config.n_particles = info.n_particles;
+  config.dimension = info.dimension;
+  config.box_edges = info.box.edges;
+  config.periodic = info.box.periodic;
+  config.species = info.species;
+  config.species_names = info.species_names;
+  config.mass = info.mass;
+  const bool periodic = info.box.any_periodic();
+  FieldSet fields;
+  if (info.fields.contains(Field::position)) fields |= periodic ? (Field::position | Field::image) : FieldSet(Field::position);
+  if (info.fields.contains(Field::velocity)) fields |= Field::velocity;
+  config.fields = fields;
+  config.method = "import";
+  config.imported_from = info.format + (info.format_version.empty() ? "" : " " + info.format_version) + " file " + where +
+                         (info.creator.empty() ? "" : ", written by " + info.creator +
+                                                          (info.creator_version.empty() ? "" : " " + info.creator_version));
+  config.scene_text = info.scene_text;
+  config.seed = info.seed.value_or(0);
+  config.drag = info.markers.has_drag;
+  config.drag_tagged = info.markers.drag.tagged;
+  config.drag_force = info.markers.drag.force;
+  config.kicks = info.markers.has_kicks;
+  H5mdWriter writer(output, config);
+
+  ImportSummary summary;
+  summary.warnings = info.warnings;
+  summary.n_particles = info.n_particles;
+  const std::size_t stride = info.n_particles * static_cast<std::size_t>(info.dimension);
+  const std::size_t block = std::max<std::size_t>(1, (std::size_t{1} << 22U) / std::max<std::size_t>(stride, 1));
+  // Images are kept when the file has them; otherwise they are made by unwrapping (from the
+  // unwrapped positions, or by minimum image), so that position + L·image is what the analysis
+  // of the input would have used.
+  std::optional<Unwrapper> unwrapper;
+  FieldSet read_fields = info.fields;
+  if (fields.contains(Field::position) && periodic) {
+    unwrapper.emplace(info, UnwrapMode::automatic);
+    read_fields |= unwrapper->required_fields();
+  }
+  const auto d = static_cast<std::size_t>(info.dimension);
+  std::vector<double> wrapped(stride);
+  std::vector<std::int32_t> image(stride);
+  for (std::size_t first = 0; first < info.n_frames; first += block) {
+    const std::size_t count = std::min(block, info.n_frames - first);
+    FrameBlock b = reader->read(first, count, read_fields);
+    std::span<const double> unwrapped;
+    if (unwrapper) unwrapped = unwrapper->unwrap(b);
+    for (std::size_t t = 0; t < count; ++t) {
+      std::span<const double> position, velocity;
+      std::span<const std::int32_t> images;
+      if (fields.contains(Field::position)) {
+        position = b.position_of(t);
+        if (periodic) {
+          const double* L = b.box_edges.data() + t * d;
+          const double* u = unwrapped.data() + t * stride;
+          for (std::size_t k = 0; k < stride; ++k) {
+            const std::size_t a = k % d;
+            if (!info.box.periodic[a]) {
+              wrapped[k] = u[k];
+              image[k] = 0;
+            } else if (info.positions == PositionConvention::wrapped && b.fields.contains(Field::image)) {
+              wrapped[k] = b.position[t * stride + k];
+              image[k] = b.image[t * stride + k];
+            } else if (info.positions == PositionConvention::unwrapped && b.fields.contains(Field::image)) {
+              image[k] = b.image[t * stride + k];
+              wrapped[k] = u[k] - L[a] * image[k];
+            } else {
+              const double n = std::floor(u[k] / L[a]);
+              image[k] = static_cast<std::int32_t>(n);
+              wrapped[k] = u[k] - L[a] * n;
+            }
+          }
+          position = wrapped;
+          images = image;
+        }
+      }
+      if (fields.contains(Field::velocity)) velocity = b.velocity_of(t);
+      writer.append_frame(b.step[t], b.time[t], position, images, velocity);
+    }
+  }
+  for (const auto& seg : info.markers.drag.segments) {
+    writer.drag_on(seg.step_on, seg.time_on, seg.sign);
+    if (seg.step_off >= 0) writer.drag_off(seg.step_off, seg.time_off);
+  }
+  for (const auto& kick : info.markers.kick.kicks) writer.append_kick(kick);
+  writer.close();
+  if (unwrapper)
+    for (auto& w : unwrapper->warnings()) summary.warnings.push_back(w);
+  summary.n_frames = info.n_frames;
+  return summary;
+}
+
+}  // namespace granfd

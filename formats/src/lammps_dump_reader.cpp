@@ -1,0 +1,339 @@
+// LAMMPS text dumps (`dump custom` / `dump atom`): any column order, any row order, wrapped,
+// unwrapped or scaled positions, optional image flags, a z column in 2-D, one frame after another.
+// A first pass records where each frame starts; frames are then parsed on demand, so memory is
+// bounded by the block read.
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numeric>
+#include <optional>
+#include <tuple>
+
+#include "granfd/formats/error.hpp"
+#include "readers.hpp"
+#include "text_parsing.hpp"
+
+namespace granfd::detail {
+
+namespace {
+
+struct DumpFrame {
+  std::streamoff atoms_offset = 0;  // first atom line
+  std::size_t atoms_line = 0;       // its line number (1-based), for messages
+  std::int64_t timestep = 0;
+  std::size_t n_atoms = 0;
+  double lo[3] = {0, 0, 0};
+  double hi[3] = {0, 0, 0};
+  bool periodic[3] = {false, false, false};
+  std::string columns;
+  std::optional<double> time;
+};
+
+// Where each quantity sits in an ATOMS line; -1 when absent.
+struct Columns {
+  int id = -1, type = -1, element = -1, mass = -1;
+  int position[3] = {-1, -1, -1};
+  int image[3] = {-1, -1, -1};
+  int velocity[3] = {-1, -1, -1};
+  bool scaled = false, unwrapped = false;
+  std::size_t count = 0;
+};
+
+Columns parse_columns(const std::string& header, const std::string& where) {
+  std::vector<std::string_view> words;
+  split_words(header, words);
+  Columns c;
+  c.count = words.size();
+  std::map<std::string, int> at;
+  for (std::size_t k = 0; k < words.size(); ++k) at[std::string(words[k])] = static_cast<int>(k);
+  auto find = [&](const char* name) { auto it = at.find(name); return it == at.end() ? -1 : it->second; };
+  c.id = find("id");
+  c.type = find("type");
+  c.element = find("element");
+  c.mass = find("mass");
+  const char* axes[3] = {"x", "y", "z"};
+  // Prefer what needs no reconstruction: unwrapped, then wrapped, then scaled.
+  for (const auto& [suffix, scaled, unwrapped] :
+       {std::tuple{"u", false, true}, std::tuple{"", false, false}, std::tuple{"su", true, true}, std::tuple{"s", true, false}}) {
+    if (find((std::string("x") + suffix).c_str()) < 0) continue;
+    for (int a = 0; a < 3; ++a) c.position[a] = find((std::string(axes[a]) + suffix).c_str());
+    c.scaled = scaled;
+    c.unwrapped = unwrapped;
+    break;
+  }
+  for (int a = 0; a < 3; ++a) {
+    c.image[a] = find((std::string("i") + axes[a]).c_str());
+    c.velocity[a] = find((std::string("v") + axes[a]).c_str());
+  }
+  if (c.position[0] < 0 && c.velocity[0] < 0)
+    throw FormatError(where + ": ATOMS columns '" + header + "' hold neither positions (x, xu, xs, xsu) nor velocities");
+  return c;
+}
+
+class LammpsDumpReader final : public TrajectoryReader {
+ public:
+  LammpsDumpReader(const std::filesystem::path& path, const ReaderOptions& options);
+
+ private:
+  void scan();
+  void read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) override;
+  std::size_t row_of(std::int64_t id, const std::string& where) const;
+
+  std::string m_where;
+  std::ifstream m_in;
+  std::vector<DumpFrame> m_frames;
+  std::vector<std::int64_t> m_sorted_ids;
+  std::vector<std::size_t> m_dense_row;  // id → row when ids are dense
+  std::int64_t m_min_id = 0;
+};
+
+LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const ReaderOptions& options)
+    : m_where(path.string()), m_in(path, std::ios::binary) {
+  m_info.path = path;
+  m_info.format = "LAMMPS dump";
+  m_info.creator = "LAMMPS";
+  if (!m_in) throw FormatError(m_where + ": cannot open for reading");
+  scan();
+  const DumpFrame& f0 = m_frames.front();
+  const Columns c0 = parse_columns(f0.columns, m_where);
+
+  // Particle identity and per-particle data from the first frame.
+  m_in.clear();
+  m_in.seekg(f0.atoms_offset);
+  std::string line;
+  std::vector<std::string_view> words;
+  std::vector<std::int64_t> ids(f0.n_atoms);
+  std::vector<std::string> labels(f0.n_atoms, "all");
+  std::vector<double> masses(c0.mass >= 0 ? f0.n_atoms : 0);
+  std::vector<double> z(f0.n_atoms, 0.0);
+  for (std::size_t k = 0; k < f0.n_atoms; ++k) {
+    std::getline(m_in, line);
+    const std::string where = m_where + ":" + std::to_string(f0.atoms_line + k);
+    split_words(line, words);
+    if (words.size() != c0.count)
+      throw FormatError(where + ": " + std::to_string(words.size()) + " columns, the ATOMS header names " + std::to_string(c0.count));
+    ids[k] = c0.id >= 0 ? parse_int(words[static_cast<std::size_t>(c0.id)], where) : static_cast<std::int64_t>(k + 1);
+    if (c0.type >= 0) labels[k] = std::string(words[static_cast<std::size_t>(c0.type)]);
+    else if (c0.element >= 0) labels[k] = std::string(words[static_cast<std::size_t>(c0.element)]);
+    if (c0.mass >= 0) masses[k] = parse_double(words[static_cast<std::size_t>(c0.mass)], where);
+    const int zc = c0.position[2] >= 0 ? c0.position[2] : -1;
+    if (zc >= 0) z[k] = parse_double(words[static_cast<std::size_t>(zc)], where);
+  }
+  if (c0.id < 0) m_info.warnings.push_back(m_where + ": no id column; rows are taken in the same order in every frame");
+  std::vector<std::size_t> order(ids.size());
+  std::iota(order.begin(), order.end(), 0);
+  std::sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return ids[a] < ids[b]; });
+  m_sorted_ids.resize(ids.size());
+  for (std::size_t r = 0; r < order.size(); ++r) m_sorted_ids[r] = ids[order[r]];
+  for (std::size_t r = 1; r < m_sorted_ids.size(); ++r)
+    if (m_sorted_ids[r] == m_sorted_ids[r - 1])
+      throw FormatError(m_where + ": atom id " + std::to_string(m_sorted_ids[r]) + " appears twice in the first frame");
+  m_min_id = m_sorted_ids.front();
+  const auto span = static_cast<std::size_t>(m_sorted_ids.back() - m_min_id + 1);
+  if (span <= 4 * m_sorted_ids.size() + 16) {
+    m_dense_row.assign(span, SIZE_MAX);
+    for (std::size_t r = 0; r < m_sorted_ids.size(); ++r) m_dense_row[static_cast<std::size_t>(m_sorted_ids[r] - m_min_id)] = r;
+  }
+  std::vector<std::string> sorted_labels(ids.size());
+  std::vector<double> sorted_masses(masses.size());
+  for (std::size_t r = 0; r < order.size(); ++r) {
+    sorted_labels[r] = labels[order[r]];
+    if (!masses.empty()) sorted_masses[r] = masses[order[r]];
+  }
+  m_info.id = m_sorted_ids;
+  m_info.mass = sorted_masses;
+  assign_species(m_info, sorted_labels);
+
+  int d = 3;
+  if (options.dimension) d = *options.dimension;
+  else if (c0.position[2] < 0 || third_axis_is_flat(z)) d = 2;
+  if (d < 1 || d > 3) throw InputError("--dimension " + std::to_string(d) + " is outside [1, 3]");
+  m_info.dimension = d;
+  m_info.n_particles = f0.n_atoms;
+  m_info.n_frames = m_frames.size();
+  m_info.box.dimension = d;
+  for (int a = 0; a < d; ++a) {
+    m_info.box.edges.push_back(f0.hi[a] - f0.lo[a]);
+    m_info.box.periodic.push_back(f0.periodic[a]);
+  }
+  bool all_time = true;
+  for (const auto& f : m_frames) {
+    m_info.step.push_back(f.timestep);
+    all_time = all_time && f.time.has_value();
+    for (int a = 0; a < d; ++a)
+      if (f.hi[a] - f.lo[a] != m_info.box.edges[static_cast<std::size_t>(a)]) m_info.box_varies = true;
+  }
+  if (all_time)
+    for (const auto& f : m_frames) m_info.time.push_back(*f.time);
+
+  // Fields present in every frame.
+  bool position = true, image = true, velocity = true, unwrapped = true, wrapped = true;
+  for (const auto& f : m_frames) {
+    if (f.columns == f0.columns && &f != &f0) continue;
+    const Columns c = parse_columns(f.columns, m_where);
+    for (int a = 0; a < d; ++a) {
+      position = position && c.position[a] >= 0;
+      image = image && c.image[a] >= 0;
+      velocity = velocity && c.velocity[a] >= 0;
+    }
+    unwrapped = unwrapped && c.unwrapped;
+    wrapped = wrapped && !c.unwrapped;
+  }
+  if (position) m_info.fields |= Field::position;
+  if (position && image) m_info.fields |= Field::image;
+  if (velocity) m_info.fields |= Field::velocity;
+  if (position && !unwrapped && !wrapped)
+    throw FormatError(m_where + ": frames mix wrapped and unwrapped position columns");
+  m_info.positions = !m_info.box.any_periodic() ? PositionConvention::open
+                     : unwrapped               ? PositionConvention::unwrapped
+                                               : PositionConvention::wrapped;
+  apply_options(m_info, options);
+}
+
+void LammpsDumpReader::scan() {
+  std::string line;
+  std::size_t line_number = 0;
+  auto next = [&](const char* expecting) -> std::string& {
+    if (!std::getline(m_in, line))
+      throw FormatError(m_where + ":" + std::to_string(line_number) + ": file ends where " + expecting + " was expected");
+    ++line_number;
+    return line;
+  };
+  std::vector<std::string_view> words;
+  DumpFrame frame;
+  bool in_frame = false;
+  while (true) {
+    const std::streamoff here = m_in.tellg();
+    if (!std::getline(m_in, line)) break;
+    ++line_number;
+    if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
+    const std::string where = m_where + ":" + std::to_string(line_number);
+    if (line.rfind("ITEM:", 0) != 0) throw FormatError(where + ": expected an ITEM: line, got '" + line.substr(0, 40) + "'");
+    (void)here;
+    if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
+      if (in_frame) throw FormatError(where + ": frame at timestep " + std::to_string(frame.timestep) + " has no ATOMS section");
+      frame = DumpFrame{};
+      in_frame = true;
+      frame.timestep = parse_int(next("a timestep"), m_where + ":" + std::to_string(line_number));
+    } else if (line.rfind("ITEM: TIME", 0) == 0) {
+      frame.time = parse_double(next("a time"), m_where + ":" + std::to_string(line_number));
+    } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
+      const auto n = parse_int(next("an atom count"), m_where + ":" + std::to_string(line_number));
+      if (n <= 0) throw FormatError(m_where + ":" + std::to_string(line_number) + ": number of atoms " + std::to_string(n));
+      frame.n_atoms = static_cast<std::size_t>(n);
+    } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
+      split_words(std::string_view(line).substr(16), words);
+      bool triclinic = false;
+      std::vector<std::string> flags;
+      for (auto w : words) {
+        if (w == "xy" || w == "xz" || w == "yz") triclinic = true;
+        else flags.emplace_back(w);
+      }
+      for (int a = 0; a < 3; ++a) {
+        const std::string& bounds = next("box bounds");
+        const std::string w = m_where + ":" + std::to_string(line_number);
+        split_words(bounds, words);
+        if (words.size() < 2) throw FormatError(w + ": box bounds line '" + bounds + "' needs lo and hi");
+        frame.lo[a] = parse_double(words[0], w);
+        frame.hi[a] = parse_double(words[1], w);
+        if (triclinic && words.size() > 2 && parse_double(words[2], w) != 0.0)
+          throw FormatError(w + ": triclinic box (tilt " + std::string(words[2]) + "); only orthorhombic boxes are supported");
+        if (!(frame.hi[a] > frame.lo[a])) throw FormatError(w + ": box bounds " + bounds + " have hi ≤ lo");
+        frame.periodic[a] = a < static_cast<int>(flags.size()) ? flags[static_cast<std::size_t>(a)] == "pp" : true;
+      }
+    } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
+      if (!in_frame || frame.n_atoms == 0) throw FormatError(where + ": ATOMS before TIMESTEP and NUMBER OF ATOMS");
+      frame.columns = line.substr(11);
+      frame.atoms_offset = m_in.tellg();
+      frame.atoms_line = line_number + 1;
+      for (std::size_t k = 0; k < frame.n_atoms; ++k) {
+        if (!std::getline(m_in, line) || line.rfind("ITEM:", 0) == 0)
+          throw FormatError(m_where + ": frame " + std::to_string(m_frames.size()) + " (timestep " +
+                            std::to_string(frame.timestep) + ") is cut after " + std::to_string(k) + " of " +
+                            std::to_string(frame.n_atoms) + " atoms");
+        ++line_number;
+      }
+      if (!m_frames.empty() && frame.n_atoms != m_frames.front().n_atoms)
+        throw FormatError(m_where + ": frame " + std::to_string(m_frames.size()) + " (timestep " + std::to_string(frame.timestep) +
+                          ") has " + std::to_string(frame.n_atoms) + " atoms, the first frame " +
+                          std::to_string(m_frames.front().n_atoms) + "; a fixed set of particles is required");
+      m_frames.push_back(frame);
+      in_frame = false;
+    } else {
+      // Unknown ITEM (e.g. UNITS): its one value line is skipped.
+      next("a value");
+    }
+  }
+  if (in_frame) throw FormatError(m_where + ": last frame (timestep " + std::to_string(frame.timestep) + ") is cut before its ATOMS");
+  if (m_frames.empty()) throw FormatError(m_where + ": no frame found");
+}
+
+std::size_t LammpsDumpReader::row_of(std::int64_t id, const std::string& where) const {
+  if (!m_dense_row.empty()) {
+    const auto k = id - m_min_id;
+    if (k >= 0 && static_cast<std::size_t>(k) < m_dense_row.size() && m_dense_row[static_cast<std::size_t>(k)] != SIZE_MAX)
+      return m_dense_row[static_cast<std::size_t>(k)];
+  } else {
+    auto it = std::lower_bound(m_sorted_ids.begin(), m_sorted_ids.end(), id);
+    if (it != m_sorted_ids.end() && *it == id) return static_cast<std::size_t>(it - m_sorted_ids.begin());
+  }
+  throw FormatError(where + ": atom id " + std::to_string(id) + " is not in the first frame");
+}
+
+void LammpsDumpReader::read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) {
+  const std::size_t N = m_info.n_particles;
+  const auto d = static_cast<std::size_t>(m_info.dimension);
+  const std::size_t stride = N * d;
+  if (fields.contains(Field::position)) out.position.assign(count * stride, 0.0);
+  if (fields.contains(Field::image)) out.image.assign(count * stride, 0);
+  if (fields.contains(Field::velocity)) out.velocity.assign(count * stride, 0.0);
+  out.box_edges.resize(count * d);
+  std::string line;
+  std::vector<std::string_view> words;
+  std::vector<char> seen(N);
+  for (std::size_t t = 0; t < count; ++t) {
+    const DumpFrame& f = m_frames[first + t];
+    const Columns c = parse_columns(f.columns, m_where);
+    for (std::size_t a = 0; a < d; ++a) out.box_edges[t * d + a] = f.hi[a] - f.lo[a];
+    m_in.clear();
+    m_in.seekg(f.atoms_offset);
+    std::fill(seen.begin(), seen.end(), 0);
+    for (std::size_t k = 0; k < f.n_atoms; ++k) {
+      std::getline(m_in, line);
+      const std::string where = m_where + ":" + std::to_string(f.atoms_line + k);
+      split_words(line, words);
+      if (words.size() != c.count)
+        throw FormatError(where + ": " + std::to_string(words.size()) + " columns, the ATOMS header names " + std::to_string(c.count));
+      const std::size_t row = c.id >= 0 ? row_of(parse_int(words[static_cast<std::size_t>(c.id)], where), where) : k;
+      if (seen[row]) throw FormatError(where + ": atom id " + std::to_string(m_sorted_ids[row]) + " appears twice in one frame");
+      seen[row] = 1;
+      const std::size_t at = t * stride + row * d;
+      for (std::size_t a = 0; a < d; ++a) {
+        if (fields.contains(Field::position)) {
+          double x = parse_double(words[static_cast<std::size_t>(c.position[a])], where);
+          if (c.scaled) x = f.lo[a] + x * (f.hi[a] - f.lo[a]);
+          out.position[at + a] = x;
+        }
+        if (fields.contains(Field::image))
+          out.image[at + a] = static_cast<std::int32_t>(parse_int(words[static_cast<std::size_t>(c.image[a])], where));
+        if (fields.contains(Field::velocity))
+          out.velocity[at + a] = parse_double(words[static_cast<std::size_t>(c.velocity[a])], where);
+      }
+    }
+  }
+}
+
+}  // namespace
+
+bool third_axis_is_flat(const std::vector<double>& z) {
+  if (z.empty()) return true;
+  const auto [lo, hi] = std::minmax_element(z.begin(), z.end());
+  return *lo == *hi;
+}
+
+std::unique_ptr<TrajectoryReader> open_lammps_dump(const std::filesystem::path& path, const ReaderOptions& options) {
+  return std::make_unique<LammpsDumpReader>(path, options);
+}
+
+}  // namespace granfd::detail

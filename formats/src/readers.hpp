@@ -1,0 +1,24 @@
+#pragma once
+// The concrete readers behind open_trajectory(), private to formats/.
+#include <filesystem>
+#include <memory>
+
+#include "granfd/formats/trajectory.hpp"
+
+namespace granfd::detail {
+
+std::unique_ptr<TrajectoryReader> open_h5md(const std::filesystem::path& path, const ReaderOptions& options);
+std::unique_ptr<TrajectoryReader> open_lammps_dump(const std::filesystem::path& path, const ReaderOptions& options);
+std::unique_ptr<TrajectoryReader> open_extxyz(const std::filesystem::path& path, const ReaderOptions& options);
+
+/// Labels → species indices in order of first appearance of the sorted distinct labels.
+void assign_species(TrajectoryInfo& info, const std::vector<std::string>& labels_per_particle);
+
+/// Fills what the file leaves out from the options (time from dt, masses, species map) and
+/// checks the result. Every reader calls it last in its constructor.
+void apply_options(TrajectoryInfo& info, const ReaderOptions& options);
+
+/// d = 2 when a 3-column file holds a flat third coordinate (LAMMPS and ASE write z for 2-D).
+[[nodiscard]] bool third_axis_is_flat(const std::vector<double>& z);
+
+}  // namespace granfd::detail

@@ -1,0 +1,212 @@
+#include "granfd/formats/trajectory.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+#include <set>
+
+#include "granfd/formats/error.hpp"
+#include "hdf5.hpp"
+#include "readers.hpp"
+
+namespace granfd {
+
+std::string FieldSet::names() const {
+  std::string out;
+  auto add = [&](Field f, const char* name) {
+    if (!contains(f)) return;
+    if (!out.empty()) out += ", ";
+    out += name;
+  };
+  add(Field::position, "position");
+  add(Field::image, "image");
+  add(Field::velocity, "velocity");
+  return out.empty() ? "none" : out;
+}
+
+std::size_t TrajectoryInfo::count(std::int32_t s) const {
+  return static_cast<std::size_t>(std::count(species.begin(), species.end(), s));
+}
+
+double TrajectoryInfo::species_mass(std::int32_t s) const {
+  double m = std::nan("");
+  for (std::size_t i = 0; i < species.size() && !mass.empty(); ++i) {
+    if (species[i] != s) continue;
+    if (std::isnan(m)) m = mass[i];
+    else if (mass[i] != m) return std::nan("");
+  }
+  return m;
+}
+
+namespace {
+
+void require_finite(const std::vector<double>& values, const FrameBlock& b, const TrajectoryInfo& info, const char* field) {
+  for (std::size_t k = 0; k < values.size(); ++k) {
+    if (std::isfinite(values[k])) continue;
+    const std::size_t stride = b.frame_stride();
+    const std::size_t frame = b.first_frame + k / stride;
+    const std::size_t particle = (k % stride) / static_cast<std::size_t>(b.dimension);
+    throw FormatError(info.path.string() + ": " + field + " of particle " + std::to_string(particle) + " at frame " +
+                      std::to_string(frame) + " is " + std::to_string(values[k]));
+  }
+}
+
+}  // namespace
+
+FrameBlock TrajectoryReader::read(std::size_t first, std::size_t count, FieldSet fields) {
+  const auto missing = fields & FieldSet(Field::position | Field::image | Field::velocity);
+  for (Field f : {Field::position, Field::image, Field::velocity}) {
+    if (missing.contains(f) && !m_info.fields.contains(f))
+      throw InputError(m_info.path.string() + ": has no " + FieldSet(f).names() + " (fields present: " +
+                       m_info.fields.names() + ")");
+  }
+  if (first > m_info.n_frames || count > m_info.n_frames - first)
+    throw InputError(m_info.path.string() + ": frames [" + std::to_string(first) + ", " + std::to_string(first + count) +
+                     ") are past the end (" + std::to_string(m_info.n_frames) + " frames)");
+  FrameBlock b;
+  b.first_frame = first;
+  b.n_frames = count;
+  b.n_particles = m_info.n_particles;
+  b.dimension = m_info.dimension;
+  b.fields = fields;
+  b.step.assign(m_info.step.begin() + static_cast<std::ptrdiff_t>(first),
+                m_info.step.begin() + static_cast<std::ptrdiff_t>(first + count));
+  if (m_info.has_time())
+    b.time.assign(m_info.time.begin() + static_cast<std::ptrdiff_t>(first),
+                  m_info.time.begin() + static_cast<std::ptrdiff_t>(first + count));
+  if (count > 0) read_frames(first, count, fields, b);
+  if (fields.contains(Field::position)) require_finite(b.position, b, m_info, "position");
+  if (fields.contains(Field::velocity)) require_finite(b.velocity, b, m_info, "velocity");
+  return b;
+}
+
+namespace detail {
+
+void assign_species(TrajectoryInfo& info, const std::vector<std::string>& labels) {
+  // Numeric labels sort numerically ("2" before "10"), others lexically.
+  auto numeric = [](const std::string& s) {
+    return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || c == '-'; });
+  };
+  std::vector<std::string> distinct(labels.begin(), labels.end());
+  std::sort(distinct.begin(), distinct.end(), [&](const std::string& a, const std::string& b) {
+    if (numeric(a) && numeric(b)) return std::stoll(a) < std::stoll(b);
+    return a < b;
+  });
+  distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  info.species_names = distinct;
+  info.species.resize(labels.size());
+  for (std::size_t i = 0; i < labels.size(); ++i)
+    info.species[i] = static_cast<std::int32_t>(std::lower_bound(distinct.begin(), distinct.end(), labels[i],
+                                                                 [&](const std::string& a, const std::string& b) {
+                                                                   if (numeric(a) && numeric(b)) return std::stoll(a) < std::stoll(b);
+                                                                   return a < b;
+                                                                 }) -
+                                                distinct.begin());
+}
+
+}  // namespace detail
+
+namespace detail {
+
+void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
+  const std::string where = info.path.string();
+  if (options.dt) {
+    if (!(*options.dt > 0.0) || !std::isfinite(*options.dt))
+      throw InputError("--dt " + std::to_string(*options.dt) + " is not positive");
+    if (info.has_time()) {
+      info.warnings.push_back(where + ": the file has time; --dt is not used");
+    } else {
+      info.time.resize(info.step.size());
+      for (std::size_t t = 0; t < info.step.size(); ++t) info.time[t] = static_cast<double>(info.step[t]) * *options.dt;
+      info.time_from_dt = true;
+    }
+  }
+  if (!options.species_map.empty()) {
+    std::vector<std::string> labels(info.species.size());
+    for (const auto& [from, to] : options.species_map) {
+      if (std::find(info.species_names.begin(), info.species_names.end(), from) == info.species_names.end())
+        throw InputError("--species-map: " + where + " has no species '" + from + "'");
+    }
+    for (std::size_t i = 0; i < labels.size(); ++i) {
+      const auto& label = info.species_names[static_cast<std::size_t>(info.species[i])];
+      auto it = options.species_map.find(label);
+      labels[i] = it == options.species_map.end() ? label : it->second;
+    }
+    detail::assign_species(info, labels);
+  }
+  if (!options.masses.empty()) {
+    if (info.has_mass()) info.warnings.push_back(where + ": the file has masses; --mass overrides them");
+    for (const auto& [label, m] : options.masses) {
+      if (std::find(info.species_names.begin(), info.species_names.end(), label) == info.species_names.end())
+        throw InputError("--mass: " + where + " has no species '" + label + "'");
+      if (!(m > 0.0) || !std::isfinite(m)) throw InputError("--mass " + label + "=" + std::to_string(m) + " is not positive");
+    }
+    std::vector<double> mass(info.n_particles, std::nan(""));
+    for (std::size_t i = 0; i < info.n_particles; ++i) {
+      const auto& label = info.species_names[static_cast<std::size_t>(info.species[i])];
+      auto it = options.masses.find(label);
+      if (it != options.masses.end()) mass[i] = it->second;
+      else if (info.has_mass()) mass[i] = info.mass[i];
+      else throw InputError("--mass: no mass given for species '" + label + "' of " + where);
+    }
+    info.mass = std::move(mass);
+  }
+  for (std::size_t i = 0; i < info.mass.size(); ++i)
+    if (!(info.mass[i] > 0.0) || !std::isfinite(info.mass[i]))
+      throw FormatError(where + ": mass of particle " + std::to_string(i) + " is " + std::to_string(info.mass[i]) +
+                        " (must be positive)");
+  for (std::size_t t = 1; t < info.step.size(); ++t)
+    if (info.step[t] <= info.step[t - 1])
+      throw FormatError(where + ": step does not increase at frame " + std::to_string(t) + " (" +
+                        std::to_string(info.step[t - 1]) + " then " + std::to_string(info.step[t]) + ")");
+  for (double t : info.time)
+    if (!std::isfinite(t)) throw FormatError(where + ": time holds " + std::to_string(t));
+}
+
+}  // namespace detail
+
+FileFormat detect_format(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw FormatError(path.string() + ": cannot open for reading");
+  char head[8] = {};
+  in.read(head, sizeof head);
+  const auto got = in.gcount();
+  if (got == 0) throw FormatError(path.string() + ": is empty");
+  static constexpr char hdf5_signature[8] = {'\x89', 'H', 'D', 'F', '\r', '\n', '\x1a', '\n'};
+  if (got == 8 && std::equal(head, head + 8, hdf5_signature)) return FileFormat::h5md;
+  in.clear();
+  in.seekg(0);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto start = line.find_first_not_of(" \t\r");
+    if (start == std::string::npos) continue;
+    if (line.compare(start, 5, "ITEM:") == 0) return FileFormat::lammps_dump;
+    const auto end = line.find_last_not_of(" \t\r");
+    const std::string first = line.substr(start, end - start + 1);
+    // (extended) XYZ: the first line is the atom count.
+    if (std::all_of(first.begin(), first.end(), [](char c) { return c >= '0' && c <= '9'; })) return FileFormat::extxyz;
+    break;
+  }
+  // HDF5 files may also start at a user-block offset (512, 1024, …).
+  if (hdf5::is_hdf5(path)) return FileFormat::h5md;
+  throw FormatError(path.string() + ": not a recognised trajectory (H5MD, LAMMPS dump or extended XYZ)");
+}
+
+std::unique_ptr<TrajectoryReader> open_trajectory(const std::filesystem::path& path, const ReaderOptions& options) {
+  if (!std::filesystem::exists(path)) throw FormatError(path.string() + ": no such file");
+  if (std::filesystem::is_directory(path)) throw FormatError(path.string() + ": is a directory");
+  const FileFormat format = options.format == FileFormat::automatic ? detect_format(path) : options.format;
+  std::unique_ptr<TrajectoryReader> reader;
+  switch (format) {
+    case FileFormat::h5md:
+      if (!hdf5::is_hdf5(path)) throw FormatError(path.string() + ": not an HDF5 file");
+      reader = detail::open_h5md(path, options);
+      break;
+    case FileFormat::lammps_dump: reader = detail::open_lammps_dump(path, options); break;
+    case FileFormat::extxyz: reader = detail::open_extxyz(path, options); break;
+    case FileFormat::automatic: break;
+  }
+  return reader;
+}
+
+}  // namespace granfd

@@ -1,0 +1,7 @@
+add_executable(granfd
+  main.cpp
+  reader_options.cpp
+  cmd_info.cpp
+  cmd_validate.cpp
+  cmd_import.cpp)
+target_link_libraries(granfd PRIVATE granfd::formats granfd_version CLI11::CLI11 granfd_warnings)

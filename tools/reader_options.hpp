@@ -1,0 +1,26 @@
+#pragma once
+// The options every subcommand that reads a trajectory shares: --format, --dt, --mass,
+// --species-map, --group, --dimension.
+#include <CLI/CLI.hpp>
+
+#include <string>
+#include <vector>
+
+#include "granfd/formats/trajectory.hpp"
+
+namespace granfd::cli {
+
+struct ReaderFlags {
+  std::string format = "auto";
+  double dt = 0.0;
+  std::vector<std::string> masses;
+  std::string species_map;
+  std::string group;
+  int dimension = 0;
+};
+
+void add_reader_flags(CLI::App& command, ReaderFlags& flags);
+/// Parses the flags into ReaderOptions; InputError naming the option on a bad value.
+[[nodiscard]] ReaderOptions to_reader_options(const ReaderFlags& flags);
+
+}  // namespace granfd::cli
