@@ -1,1 +1,21 @@
+include(GoogleTest)
+find_package(GTest REQUIRED)
 
+add_library(granfd_test_support STATIC formats/synthetic.cpp)
+target_link_libraries(granfd_test_support PUBLIC granfd::formats GTest::gtest granfd_warnings ${HDF5_C_LIBRARIES})
+target_include_directories(granfd_test_support SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+
+set(GRANFD_SAMPLES ${CMAKE_SOURCE_DIR}/../shared/samples)
+
+function(granfd_test name label)
+  add_executable(${name} ${ARGN})
+  target_link_libraries(${name} PRIVATE granfd_test_support GTest::gtest_main granfd_warnings)
+  target_compile_definitions(${name} PRIVATE GRANFD_SAMPLES="${GRANFD_SAMPLES}"
+                             GRANFD_BINARY="$<TARGET_FILE:granfd>" GRANFD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  gtest_discover_tests(${name} PROPERTIES LABELS ${label} DISCOVERY_TIMEOUT 60)
+endfunction()
+
+granfd_test(test_formats unit
+  formats/test_kill.cpp
+  formats/test_h5md_roundtrip.cpp
+  formats/test_samples.cpp)

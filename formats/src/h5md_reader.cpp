@@ -164,15 +164,23 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
                       ", expected [frames][particles][dimension]");
   m_frames_in_value = lead->shape[0];
   std::size_t frames = lead->step.size();
-  if (frames != m_frames_in_value) {
-    // granfd writes values before step, so a run killed mid-block leaves values without step:
-    // those frames were never flushed as complete and are not counted.
-    const bool interrupted_granfd_write = m_info.creator == "granfd" && frames < m_frames_in_value;
-    if (!interrupted_granfd_write)
-      throw FormatError(m_where + ": " + lead->path + "/value has " + std::to_string(m_frames_in_value) +
-                        " frames but step has " + std::to_string(frames));
-    m_info.warnings.push_back(m_where + ": " + std::to_string(m_frames_in_value - frames) +
-                              " frames without step (an interrupted write) are ignored");
+  if (m_info.creator == "granfd") {
+    // A granfd run killed in the middle of writing a block may leave some of the block's
+    // datasets extended and others not (HDF5 orders metadata writes within a dataset, not
+    // across datasets). The frames complete in every dataset are the common prefix.
+    std::size_t complete = std::min(frames, m_frames_in_value);
+    if (!lead->time.empty()) complete = std::min(complete, lead->time.size());
+    for (const Element* e : {&position, &image, &velocity})
+      if (e->value.valid() && !e->shape.empty()) complete = std::min(complete, std::min<std::size_t>(e->shape[0], e->step.size()));
+    if (complete < std::max(frames, m_frames_in_value))
+      m_info.warnings.push_back(m_where + ": " + std::to_string(std::max(frames, m_frames_in_value) - complete) +
+                                " frames of an interrupted write are incomplete and not read");
+    frames = complete;
+    lead->step.resize(frames);
+    if (!lead->time.empty()) lead->time.resize(frames);
+  } else if (frames != m_frames_in_value) {
+    throw FormatError(m_where + ": " + lead->path + "/value has " + std::to_string(m_frames_in_value) +
+                      " frames but step has " + std::to_string(frames));
   }
   if (!lead->time.empty() && lead->time.size() != frames)
     throw FormatError(m_where + ": " + lead->path + "/time has " + std::to_string(lead->time.size()) +

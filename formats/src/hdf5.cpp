@@ -43,7 +43,10 @@ Handle open_file(const std::filesystem::path& path) {
   silence_library_errors();
   std::ifstream probe(path, std::ios::binary);
   if (!probe) throw FormatError(path.string() + ": cannot open for reading");
-  const hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  // A granfd run that was killed leaves its single-writer flag set in the superblock; such a file
+  // opens in single-writer/multiple-reader read mode (or after `h5clear -s`).
+  if (id < 0) id = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
   return checked(id, path.string(), "not a readable HDF5 file (truncated or corrupt)");
 }
 
@@ -156,6 +159,7 @@ std::vector<std::string> read_strings_attribute(hid_t loc, const std::string& na
     Handle mem = checked(H5Tcopy(H5T_C_S1), where, "string type");
     H5Tset_size(mem.id(), size + 1);
     H5Tset_strpad(mem.id(), H5T_STR_NULLTERM);
+    H5Tset_cset(mem.id(), H5Tget_cset(type.id()));
     std::vector<char> raw(n * (size + 1), '\0');
     checked(H5Aread(attr.id(), mem.id(), raw.data()), where, "cannot read attribute " + name);
     for (std::size_t i = 0; i < n; ++i) {

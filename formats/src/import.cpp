@@ -89,9 +89,9 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
               image[k] = b.image[t * stride + k];
               wrapped[k] = u[k] - L[a] * image[k];
             } else {
-              const double n = std::floor(u[k] / L[a]);
-              image[k] = static_cast<std::int32_t>(n);
-              wrapped[k] = u[k] - L[a] * n;
+              const Folded folded = fold_into_box(u[k], L[a]);
+              image[k] = folded.image;
+              wrapped[k] = folded.x;
             }
           }
           position = wrapped;

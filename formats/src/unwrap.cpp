@@ -6,6 +6,20 @@
 
 namespace granfd {
 
+Folded fold_into_box(double u, double L) {
+  double n = std::floor(u / L);
+  double x = u - L * n;
+  if (x >= L) {
+    x -= L;
+    n += 1.0;
+  } else if (x < 0.0) {
+    x += L;
+    n -= 1.0;
+  }
+  if (x >= L) x = std::nextafter(L, 0.0);
+  return {x, static_cast<std::int32_t>(n)};
+}
+
 UnwrapMode parse_unwrap_mode(const std::string& text) {
   if (text == "auto") return UnwrapMode::automatic;
   if (text == "images") return UnwrapMode::images;

@@ -5,6 +5,7 @@
 //                   displacement between frames exceeds L/4 (it is then ambiguous at L/2)
 //   none:           positions are used as stored (already unwrapped, or an open box)
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string>
 #include <vector>
@@ -14,6 +15,14 @@
 #include "granfd/formats/trajectory.hpp"
 
 namespace granfd {
+
+/// A coordinate folded into [0, L) with its image count n: u = x + L n exactly up to rounding,
+/// and x < L guaranteed (u − L·floor(u/L) can round up to L).
+struct Folded {
+  double x;
+  std::int32_t image;
+};
+[[nodiscard]] Folded fold_into_box(double u, double L);
 
 enum class UnwrapMode { automatic, images, minimum_image, none };
 
