@@ -18,4 +18,6 @@ endfunction()
 granfd_test(test_formats unit
   formats/test_kill.cpp
   formats/test_h5md_roundtrip.cpp
-  formats/test_samples.cpp)
+  formats/test_samples.cpp
+  formats/test_bad_input.cpp
+  formats/test_text_importers.cpp)

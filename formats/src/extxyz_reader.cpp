@@ -132,7 +132,7 @@ void ExtxyzReader::scan() {
         for (int j = 0; j < 3; ++j)
           if (i != j && h[3 * i + j] != 0.0)
             throw FormatError(cwhere + ": Lattice is triclinic (element " + std::to_string(3 * i + j) + " = " +
-                              std::to_string(h[3 * i + j]) + "); only orthorhombic boxes are supported");
+                              number_text(h[3 * i + j]) + "); only orthorhombic boxes are supported");
       for (int a = 0; a < 3; ++a) {
         f.edges[a] = h[4 * a];
         f.periodic[a] = true;

@@ -318,14 +318,14 @@ void H5mdReader::read_box(hid_t file, const std::string& group) {
         for (std::size_t j = 0; j < D; ++j)
           if (i != j && row[i * D + j] != 0.0)
             throw FormatError(edges_where + " is triclinic (off-diagonal element [" + std::to_string(i) + "][" +
-                              std::to_string(j) + "] = " + std::to_string(row[i * D + j]) +
+                              std::to_string(j) + "] = " + number_text(row[i * D + j]) +
                               "); only orthorhombic boxes are supported");
     }
     for (int a = 0; a < d; ++a) {
       const auto ua = static_cast<std::size_t>(a);
       const double l = matrix ? row[ua * D + ua] : row[ua];
       if (m_info.box.periodic[ua] && (!std::isfinite(l) || l <= 0.0))
-        throw FormatError(edges_where + " has edge " + std::to_string(l) + " on periodic axis " + std::to_string(a));
+        throw FormatError(edges_where + " has edge " + number_text(l) + " on periodic axis " + std::to_string(a));
       edges[r * static_cast<std::size_t>(d) + ua] = l;
     }
   }

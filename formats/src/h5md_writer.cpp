@@ -70,14 +70,14 @@ static void validate_config(const H5mdWriterConfig& c, const std::string& where)
                      std::to_string(c.dimension));
   for (std::size_t a = 0; a < c.box_edges.size(); ++a)
     if ((c.periodic.empty() || c.periodic[a]) && (!(c.box_edges[a] > 0.0) || !std::isfinite(c.box_edges[a])))
-      throw InputError(where + ": box edge " + std::to_string(c.box_edges[a]) + " is not positive");
+      throw InputError(where + ": box edge " + number_text(c.box_edges[a]) + " is not positive");
   if (c.species.size() != c.n_particles || c.mass.size() != c.n_particles)
     throw InputError(where + ": species and mass need one entry per particle");
   for (auto s : c.species)
     if (s < 0 || static_cast<std::size_t>(s) >= c.species_names.size())
       throw InputError(where + ": species index " + std::to_string(s) + " has no name");
   for (double m : c.mass)
-    if (!(m > 0.0) || !std::isfinite(m)) throw InputError(where + ": mass " + std::to_string(m) + " is not positive");
+    if (!(m > 0.0) || !std::isfinite(m)) throw InputError(where + ": mass " + number_text(m) + " is not positive");
   if (c.fields.empty()) throw InputError(where + ": no per-frame field to write");
   if (c.fields.contains(Field::image) && !c.fields.contains(Field::position))
     throw InputError(where + ": image without position");

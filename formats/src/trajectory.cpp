@@ -47,7 +47,7 @@ void require_finite(const std::vector<double>& values, const FrameBlock& b, cons
     const std::size_t frame = b.first_frame + k / stride;
     const std::size_t particle = (k % stride) / static_cast<std::size_t>(b.dimension);
     throw FormatError(info.path.string() + ": " + field + " of particle " + std::to_string(particle) + " at frame " +
-                      std::to_string(frame) + " is " + std::to_string(values[k]));
+                      std::to_string(frame) + " is " + number_text(values[k]));
   }
 }
 
@@ -112,7 +112,7 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
   const std::string where = info.path.string();
   if (options.dt) {
     if (!(*options.dt > 0.0) || !std::isfinite(*options.dt))
-      throw InputError("--dt " + std::to_string(*options.dt) + " is not positive");
+      throw InputError("--dt " + number_text(*options.dt) + " is not positive");
     if (info.has_time()) {
       info.warnings.push_back(where + ": the file has time; --dt is not used");
     } else {
@@ -139,7 +139,7 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
     for (const auto& [label, m] : options.masses) {
       if (std::find(info.species_names.begin(), info.species_names.end(), label) == info.species_names.end())
         throw InputError("--mass: " + where + " has no species '" + label + "'");
-      if (!(m > 0.0) || !std::isfinite(m)) throw InputError("--mass " + label + "=" + std::to_string(m) + " is not positive");
+      if (!(m > 0.0) || !std::isfinite(m)) throw InputError("--mass " + label + "=" + number_text(m) + " is not positive");
     }
     std::vector<double> mass(info.n_particles, std::nan(""));
     for (std::size_t i = 0; i < info.n_particles; ++i) {
@@ -153,14 +153,14 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
   }
   for (std::size_t i = 0; i < info.mass.size(); ++i)
     if (!(info.mass[i] > 0.0) || !std::isfinite(info.mass[i]))
-      throw FormatError(where + ": mass of particle " + std::to_string(i) + " is " + std::to_string(info.mass[i]) +
+      throw FormatError(where + ": mass of particle " + std::to_string(i) + " is " + number_text(info.mass[i]) +
                         " (must be positive)");
   for (std::size_t t = 1; t < info.step.size(); ++t)
     if (info.step[t] <= info.step[t - 1])
       throw FormatError(where + ": step does not increase at frame " + std::to_string(t) + " (" +
                         std::to_string(info.step[t - 1]) + " then " + std::to_string(info.step[t]) + ")");
   for (double t : info.time)
-    if (!std::isfinite(t)) throw FormatError(where + ": time holds " + std::to_string(t));
+    if (!std::isfinite(t)) throw FormatError(where + ": time holds " + number_text(t));
 }
 
 }  // namespace detail

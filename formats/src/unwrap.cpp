@@ -108,7 +108,7 @@ std::span<const double> Unwrapper::unwrap(const FrameBlock& block) {
 std::vector<std::string> Unwrapper::warnings() const {
   if (m_large_steps == 0) return {};
   return {m_path + ": minimum-image unwrapping: " + std::to_string(m_large_steps) +
-          " displacements between frames exceed L/4 (largest " + std::to_string(m_largest_fraction) + " L at frame " +
+          " displacements between frames exceed L/4 (largest " + number_text(m_largest_fraction) + " L at frame " +
           std::to_string(m_largest_frame) + "); frames may be too far apart to unwrap without images"};
 }
 

@@ -4,6 +4,7 @@
 //   scene.toml: [restitution] AB = 1.3 is outside [0, 1]
 //   run.h5: /particles/all/position/value is missing
 // `main` maps each type to a process exit code (ExitCode).
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -44,5 +45,12 @@ class StateError : public Error {
   using Error::Error;
   [[nodiscard]] ExitCode exit_code() const noexcept override { return ExitCode::failed_run; }
 };
+
+/// A number as a message shows it: shortest round-trip-ish form (%.10g), "nan", "inf".
+[[nodiscard]] inline std::string number_text(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.10g", x);
+  return buffer;
+}
 
 }  // namespace granfd
