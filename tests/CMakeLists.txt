@@ -21,3 +21,8 @@ granfd_test(test_formats unit
   formats/test_samples.cpp
   formats/test_bad_input.cpp
   formats/test_text_importers.cpp)
+
+granfd_test(test_cli cli
+  cli/run.cpp
+  cli/test_cli_formats.cpp)
+add_dependencies(test_cli granfd)

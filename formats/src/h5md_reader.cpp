@@ -56,6 +56,7 @@ class H5mdReader final : public TrajectoryReader {
 
  private:
   void read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) override;
+  [[nodiscard]] std::size_t preferred_block_frames() const override;
   Element open_element(hid_t file, const std::string& path, bool required_value);
   void read_box(hid_t file, const std::string& group);
   void read_fixed_particle_data(hid_t file, const std::string& group);
@@ -78,7 +79,9 @@ Element H5mdReader::open_element(hid_t file, const std::string& path, bool requi
     return e;
   }
   hdf5::Handle dapl = hdf5::checked(H5Pcreate(H5P_DATASET_ACCESS), where, "property list");
-  H5Pset_chunk_cache(dapl.id(), 12421, 32U << 20U, 1.0);
+  // No chunk cache: blocks of whole chunks (preferred_block_frames) are then read straight into
+  // the caller's buffer instead of through the cache and a copy.
+  H5Pset_chunk_cache(dapl.id(), 0, 0, 1.0);
   e.value = hdf5::checked(H5Dopen2(file, (path + "/value").c_str(), dapl.id()), where, "cannot open value");
   hdf5::require_available_filters(e.value.id(), m_where + ": " + path + "/value");
   e.shape = hdf5::shape(e.value.id());
@@ -227,7 +230,7 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   if (m_info.fields.contains(Field::image) && !m_info.fields.contains(Field::position))
     m_info.fields = m_info.fields & FieldSet(Field::velocity);
   if (!m_info.box.any_periodic()) m_info.positions = PositionConvention::open;
-  else detect_unwrapped_positions();
+  else if (m_info.creator != "granfd") detect_unwrapped_positions();  // our writer refuses unwrapped positions
   read_markers(f);
 
   if (hdf5::is_group(f, "/parameters/granfd")) {
@@ -501,6 +504,18 @@ void H5mdReader::read_markers(hid_t file) {
       m.kick.kicks.push_back(std::move(kk));
     }
   }
+}
+
+std::size_t H5mdReader::preferred_block_frames() const {
+  const std::size_t base = TrajectoryReader::preferred_block_frames();
+  const hdf5::Handle& lead = m_position.valid() ? m_position : m_velocity;
+  hdf5::Handle dcpl(H5Dget_create_plist(lead.id()));
+  if (!dcpl.valid() || H5Pget_layout(dcpl.id()) != H5D_CHUNKED) return base;
+  std::vector<hsize_t> chunk(3);
+  if (H5Pget_chunk(dcpl.id(), 3, chunk.data()) != 3 || chunk[0] == 0) return base;
+  // Whole chunks only: a block that splits a chunk makes HDF5 read that chunk twice.
+  const auto rows = static_cast<std::size_t>(chunk[0]);
+  return rows * std::max<std::size_t>(1, (base + rows / 2) / rows);
 }
 
 void H5mdReader::read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) {

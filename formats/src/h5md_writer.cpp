@@ -21,7 +21,7 @@ struct Series {
   std::size_t row_size = 1;
 };
 
-constexpr std::size_t target_chunk_bytes = 1U << 20U;
+constexpr std::size_t target_chunk_bytes = 4U << 20U;
 
 std::string host_name() {
   char buffer[256] = {};
@@ -238,6 +238,24 @@ H5mdWriter::~H5mdWriter() {
 H5mdWriter::H5mdWriter(H5mdWriter&&) noexcept = default;
 H5mdWriter& H5mdWriter::operator=(H5mdWriter&&) noexcept = default;
 
+// Index of the first coordinate outside [0, L_a) on a periodic axis (NaN included), or size().
+// Written as a branch-free OR over the frame so that it vectorises; the search runs only on failure.
+static std::size_t first_outside_box(std::span<const double> x, const H5mdWriterConfig& c) {
+  const auto d = static_cast<std::size_t>(c.dimension);
+  bool outside = false;
+  for (std::size_t a = 0; a < d; ++a) {
+    if (!c.periodic.empty() && !c.periodic[a]) continue;
+    const double L = c.box_edges[a];
+    for (std::size_t k = a; k < x.size(); k += d) outside |= (x[k] < 0.0) | !(x[k] < L);
+  }
+  if (!outside) return x.size();
+  for (std::size_t k = 0; k < x.size(); ++k) {
+    const std::size_t a = k % d;
+    if ((c.periodic.empty() || c.periodic[a]) && !(x[k] >= 0.0 && x[k] < c.box_edges[a])) return k;
+  }
+  return x.size();
+}
+
 static void require_span(std::size_t got, std::size_t want, const char* name, const std::string& where) {
   if (got != want)
     throw InputError(where + ": " + name + " frame has " + std::to_string(got) + " values, expected " + std::to_string(want));
@@ -253,6 +271,14 @@ void H5mdWriter::append_frame(std::int64_t step, double time, std::span<const do
   w.time_buf[row] = time;
   if (f.contains(Field::position)) {
     require_span(position.size(), w.stride, "position", w.where);
+    // The contract stores wrapped positions, so a reader never has to guess (the LAMMPS
+    // `unwrap yes` trap); a position outside [0, L) is a bug in the caller.
+    if (const std::size_t k = first_outside_box(position, w.config); k != position.size()) {
+      const auto d = static_cast<std::size_t>(w.config.dimension);
+      throw StateError(w.where + ": position " + number_text(position[k]) + " of particle " + std::to_string(k / d) +
+                       " at step " + std::to_string(step) + " is outside the box [0, " +
+                       number_text(w.config.box_edges[k % d]) + ")");
+    }
     std::copy(position.begin(), position.end(), w.position_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
   }
   if (f.contains(Field::image)) {

@@ -52,9 +52,8 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
   summary.n_particles = info.n_particles;
   const std::size_t stride = info.n_particles * static_cast<std::size_t>(info.dimension);
   const std::size_t block = std::max<std::size_t>(1, (std::size_t{1} << 22U) / std::max<std::size_t>(stride, 1));
-  // Images are kept when the file has them; otherwise they are made by unwrapping (from the
-  // unwrapped positions, or by minimum image), so that position + L·image is what the analysis
-  // of the input would have used.
+  // Positions are unwrapped as the analysis of the input would (images, or minimum image), then
+  // folded into [0, L) with their image counts, so position + L·image is that unwrapped path.
   std::optional<Unwrapper> unwrapper;
   FieldSet read_fields = info.fields;
   if (fields.contains(Field::position) && periodic) {
@@ -82,16 +81,12 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
             if (!info.box.periodic[a]) {
               wrapped[k] = u[k];
               image[k] = 0;
-            } else if (info.positions == PositionConvention::wrapped && b.fields.contains(Field::image)) {
-              wrapped[k] = b.position[t * stride + k];
-              image[k] = b.image[t * stride + k];
-            } else if (info.positions == PositionConvention::unwrapped && b.fields.contains(Field::image)) {
-              image[k] = b.image[t * stride + k];
-              wrapped[k] = u[k] - L[a] * image[k];
             } else {
+              // Folded afresh from the unwrapped position: LAMMPS' own wrapped coordinates may lie
+              // slightly outside the box between re-neighbourings, which the contract forbids.
               const Folded folded = fold_into_box(u[k], L[a]);
-              image[k] = folded.image;
               wrapped[k] = folded.x;
+              image[k] = folded.image;
             }
           }
           position = wrapped;

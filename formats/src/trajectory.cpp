@@ -1,6 +1,7 @@
 #include "granfd/formats/trajectory.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <fstream>
 #include <set>
@@ -40,7 +41,18 @@ double TrajectoryInfo::species_mass(std::int32_t s) const {
 
 namespace {
 
+// NaN and ±inf are the doubles whose exponent bits are all set. The 64-bit compare vectorises
+// only with AVX2, hence a clone for it (dispatched at load time) beside the portable one; this
+// pass runs over every value read and costs as much as the read itself when scalar.
+__attribute__((target_clones("avx2", "default"))) bool any_non_finite(const double* values, std::size_t n) {
+  constexpr std::uint64_t exponent = 0x7ff0000000000000ULL;
+  std::uint64_t bad = 0;
+  for (std::size_t k = 0; k < n; ++k) bad |= static_cast<std::uint64_t>((std::bit_cast<std::uint64_t>(values[k]) & exponent) == exponent);
+  return bad != 0;
+}
+
 void require_finite(const std::vector<double>& values, const FrameBlock& b, const TrajectoryInfo& info, const char* field) {
+  if (!any_non_finite(values.data(), values.size())) return;
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (std::isfinite(values[k])) continue;
     const std::size_t stride = b.frame_stride();
@@ -53,7 +65,12 @@ void require_finite(const std::vector<double>& values, const FrameBlock& b, cons
 
 }  // namespace
 
-FrameBlock TrajectoryReader::read(std::size_t first, std::size_t count, FieldSet fields) {
+std::size_t TrajectoryReader::preferred_block_frames() const {
+  const std::size_t stride = std::max<std::size_t>(1, m_info.n_particles * static_cast<std::size_t>(m_info.dimension));
+  return std::max<std::size_t>(1, (std::size_t{1} << 19U) / stride);  // about 4 MiB of doubles per field
+}
+
+FrameBlock TrajectoryReader::read(std::size_t first, std::size_t count, FieldSet fields, FrameBlock recycled) {
   const auto missing = fields & FieldSet(Field::position | Field::image | Field::velocity);
   for (Field f : {Field::position, Field::image, Field::velocity}) {
     if (missing.contains(f) && !m_info.fields.contains(f))
@@ -63,7 +80,7 @@ FrameBlock TrajectoryReader::read(std::size_t first, std::size_t count, FieldSet
   if (first > m_info.n_frames || count > m_info.n_frames - first)
     throw InputError(m_info.path.string() + ": frames [" + std::to_string(first) + ", " + std::to_string(first + count) +
                      ") are past the end (" + std::to_string(m_info.n_frames) + " frames)");
-  FrameBlock b;
+  FrameBlock b = std::move(recycled);
   b.first_frame = first;
   b.n_frames = count;
   b.n_particles = m_info.n_particles;
@@ -71,9 +88,15 @@ FrameBlock TrajectoryReader::read(std::size_t first, std::size_t count, FieldSet
   b.fields = fields;
   b.step.assign(m_info.step.begin() + static_cast<std::ptrdiff_t>(first),
                 m_info.step.begin() + static_cast<std::ptrdiff_t>(first + count));
+  b.time.clear();
   if (m_info.has_time())
     b.time.assign(m_info.time.begin() + static_cast<std::ptrdiff_t>(first),
                   m_info.time.begin() + static_cast<std::ptrdiff_t>(first + count));
+  // Fields not asked for are emptied (capacity kept), so a block never carries stale data.
+  if (!fields.contains(Field::position)) b.position.clear();
+  if (!fields.contains(Field::image)) b.image.clear();
+  if (!fields.contains(Field::velocity)) b.velocity.clear();
+  b.box_edges.clear();
   if (count > 0) read_frames(first, count, fields, b);
   if (fields.contains(Field::position)) require_finite(b.position, b, m_info, "position");
   if (fields.contains(Field::velocity)) require_finite(b.velocity, b, m_info, "velocity");

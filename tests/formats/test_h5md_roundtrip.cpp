@@ -157,24 +157,42 @@ TEST(H5md, PerturbationMarkersRoundTrip) {
   H5Fclose(f);
 }
 
+TEST(H5md, WriterRefusesPositionsOutsideTheBox) {
+  const test::Synthetic s;
+  H5mdWriter writer(test::temp_path("outside.h5"), s.config());
+  std::vector<double> x(s.n_particles * 2, 1.0), v(s.n_particles * 2, 0.0);
+  std::vector<std::int32_t> n(s.n_particles * 2, 0);
+  x[5] = 10.0;  // = L: outside [0, L)
+  EXPECT_THROW(writer.append_frame(0, 0.0, x, n, v), StateError);
+}
+
 TEST(H5md, AlreadyUnwrappedPositionsWithImagesAreNotUnwrappedTwice) {
   // What LAMMPS writes with `dump_modify unwrap yes`: unwrapped positions and the true images.
+  // Made from a granfd file by rewriting its positions and creator with the bare C API.
   const test::Synthetic s;
   const auto path = test::temp_path("unwrap_yes.h5");
+  s.write(path);
+  std::vector<double> u(s.n_frames * s.n_particles * 2);
+  for (std::size_t t = 0; t < s.n_frames; ++t)
+    for (std::size_t i = 0; i < s.n_particles; ++i)
+      for (int a = 0; a < 2; ++a) u[(t * s.n_particles + i) * 2 + a] = s.unwrapped(t, i, a);
   {
-    H5mdWriter writer(path, s.config());
-    std::vector<double> u(s.n_particles * 2), v(s.n_particles * 2, 0.0);
-    std::vector<std::int32_t> n(s.n_particles * 2);
-    for (std::size_t t = 0; t < s.n_frames; ++t) {
-      for (std::size_t i = 0; i < s.n_particles; ++i)
-        for (int a = 0; a < 2; ++a) {
-          u[i * 2 + a] = s.unwrapped(t, i, a);
-          n[i * 2 + a] = static_cast<std::int32_t>(std::floor(u[i * 2 + a] / s.box));
-        }
-      writer.append_frame(static_cast<std::int64_t>(t), 1.0 * t, u, n, v);
-    }
+    hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+    ASSERT_GE(f, 0);
+    hid_t ds = H5Dopen2(f, "/particles/all/position/value", H5P_DEFAULT);
+    ASSERT_GE(H5Dwrite(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, u.data()), 0);
+    H5Dclose(ds);
+    hid_t creator = H5Gopen2(f, "/h5md/creator", H5P_DEFAULT);
+    H5Adelete(creator, "name");
+    hid_t type = H5Tcopy(H5T_C_S1);
+    H5Tset_size(type, 6);
+    hid_t space = H5Screate(H5S_SCALAR);
+    hid_t attr = H5Acreate2(creator, "name", type, space, H5P_DEFAULT, H5P_DEFAULT);
+    H5Awrite(attr, type, "lammps");
+    H5Aclose(attr), H5Sclose(space), H5Tclose(type), H5Gclose(creator), H5Fclose(f);
   }
   auto reader = open_trajectory(path);
+  EXPECT_EQ(reader->info().creator, "lammps");
   EXPECT_EQ(reader->info().positions, PositionConvention::unwrapped);
   ASSERT_EQ(reader->info().warnings.size(), 1U);
   EXPECT_NE(reader->info().warnings[0].find("already unwrapped"), std::string::npos);
@@ -183,6 +201,10 @@ TEST(H5md, AlreadyUnwrappedPositionsWithImagesAreNotUnwrappedTwice) {
   const auto block = reader->read(0, s.n_frames, unwrapper.required_fields());
   const auto x = unwrapper.unwrap(block);
   EXPECT_DOUBLE_EQ(x.back(), s.unwrapped(s.n_frames - 1, s.n_particles - 1, 1));
+  // The same file, wrapped again, is detected as wrapped.
+  auto wrapped_path = test::temp_path("wrapped.h5");
+  s.write(wrapped_path);
+  EXPECT_EQ(open_trajectory(wrapped_path)->info().positions, PositionConvention::wrapped);
 }
 
 }  // namespace granfd

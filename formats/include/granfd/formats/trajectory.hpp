@@ -92,8 +92,12 @@ class TrajectoryReader {
 
   [[nodiscard]] const TrajectoryInfo& info() const { return m_info; }
   /// Frames [first, first + count) with the fields asked for (a subset of info().fields).
-  /// Throws InputError for a field the file lacks or a range past the end.
-  [[nodiscard]] FrameBlock read(std::size_t first, std::size_t count, FieldSet fields);
+  /// Throws InputError for a field the file lacks or a range past the end. Pass the previous
+  /// block back as `recycled` to reuse its storage: a streaming loop then allocates nothing,
+  ///   block = reader.read(first, n, fields, std::move(block));
+  [[nodiscard]] FrameBlock read(std::size_t first, std::size_t count, FieldSet fields, FrameBlock recycled = {});
+  /// A block length (frames) that matches the file's storage, for streaming loops.
+  [[nodiscard]] virtual std::size_t preferred_block_frames() const;
 
  protected:
   TrajectoryReader() = default;

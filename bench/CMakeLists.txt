@@ -1,0 +1,4 @@
+# Benchmarks: never part of ctest. Run from build/bin, e.g. `build/bin/bench_h5md`.
+add_executable(bench_h5md bench_h5md.cpp)
+target_link_libraries(bench_h5md PRIVATE granfd::formats benchmark::benchmark ${HDF5_C_LIBRARIES} granfd_warnings)
+target_include_directories(bench_h5md SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
