@@ -26,3 +26,6 @@ granfd_test(test_cli cli
   cli/run.cpp
   cli/test_cli_formats.cpp)
 add_dependencies(test_cli granfd)
+
+add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
+set_tests_properties(dependency_rule PROPERTIES LABELS unit)
