@@ -20,6 +20,7 @@ find_package(CLI11 CONFIG REQUIRED)
 find_package(GTest REQUIRED)
 
 add_subdirectory(formats)
+add_subdirectory(simulate)
 add_subdirectory(tools)
 
 enable_testing()

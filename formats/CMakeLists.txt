@@ -7,7 +7,8 @@ add_library(granfd_formats
   src/extxyz_reader.cpp
   src/unwrap.cpp
   src/import.cpp
-  src/validate.cpp)
+  src/validate.cpp
+  src/estimate.cpp)
 add_library(granfd::formats ALIAS granfd_formats)
 target_include_directories(granfd_formats PUBLIC include PRIVATE src)
 target_include_directories(granfd_formats SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

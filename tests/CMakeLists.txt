@@ -29,3 +29,12 @@ add_dependencies(test_cli granfd)
 
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(dependency_rule PROPERTIES LABELS unit)
+
+granfd_test(test_simulate unit
+  simulate/test_collision.cpp
+  simulate/test_scene.cpp)
+target_link_libraries(test_simulate PRIVATE granfd::simulate)
+
+granfd_test(test_simulate_validation validation
+  simulate/test_dsmc_validation.cpp)
+target_link_libraries(test_simulate_validation PRIVATE granfd::simulate)

@@ -3,5 +3,6 @@ add_executable(granfd
   reader_options.cpp
   cmd_info.cpp
   cmd_validate.cpp
-  cmd_import.cpp)
-target_link_libraries(granfd PRIVATE granfd::formats granfd_version CLI11::CLI11 granfd_warnings)
+  cmd_import.cpp
+  cmd_simulate.cpp)
+target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd_version CLI11::CLI11 granfd_warnings)

@@ -8,5 +8,6 @@ namespace granfd::cli {
 void add_info_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_import_command(CLI::App& app);
+void add_simulate_command(CLI::App& app);
 
 }  // namespace granfd::cli

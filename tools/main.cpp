@@ -15,6 +15,7 @@ int main(int argc, char** argv) {
   granfd::cli::add_info_command(app);
   granfd::cli::add_validate_command(app);
   granfd::cli::add_import_command(app);
+  granfd::cli::add_simulate_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

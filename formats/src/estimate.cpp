@@ -1,0 +1,67 @@
+#include "granfd/formats/estimate.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <vector>
+
+namespace granfd {
+
+BlockingResult blocking_mean(std::span<const double> samples) {
+  BlockingResult r;
+  const std::size_t n = samples.size();
+  if (n == 0) {
+    r.mean = {std::nan(""), std::nan("")};
+    return r;
+  }
+  double sum = 0.0;
+  for (double x : samples) sum += x;
+  r.mean.value = sum / static_cast<double>(n);
+  if (n < 2) {
+    r.mean.error = std::nan("");
+    return r;
+  }
+  std::vector<double> level(samples.begin(), samples.end());
+  std::vector<double> se;  // standard error of the mean at each blocking level
+  std::vector<std::size_t> counts;
+  while (level.size() >= 2) {
+    double m = 0.0, m2 = 0.0;
+    for (double x : level) m += x;
+    m /= static_cast<double>(level.size());
+    for (double x : level) m2 += (x - m) * (x - m);
+    const double var = m2 / static_cast<double>(level.size() - 1);
+    se.push_back(std::sqrt(var / static_cast<double>(level.size())));
+    counts.push_back(level.size());
+    std::vector<double> next(level.size() / 2);
+    for (std::size_t k = 0; k < next.size(); ++k) next[k] = 0.5 * (level[2 * k] + level[2 * k + 1]);
+    level.swap(next);
+  }
+  const double se0 = se[0];
+  std::size_t chosen = se.size() - 1;
+  r.plateau = false;
+  for (std::size_t k = 0; k < se.size(); ++k) {
+    const double B = std::ldexp(1.0, static_cast<int>(k));
+    const double ratio = se0 > 0.0 ? se[k] / se0 : 1.0;
+    if (B * B * B > 2.0 * static_cast<double>(n) * ratio * ratio * ratio * ratio) {
+      chosen = k;
+      r.plateau = counts[k] >= 4;
+      break;
+    }
+  }
+  r.mean.error = se[chosen];
+  r.block_size = std::size_t{1} << chosen;
+  r.blocks = counts[chosen];
+  return r;
+}
+
+std::string format_estimate(const Estimate& e) {
+  char buffer[64];
+  if (!std::isfinite(e.error) || e.error <= 0.0) {
+    std::snprintf(buffer, sizeof buffer, "%.6g ± %s", e.value, std::isfinite(e.error) ? "0" : "?");
+    return buffer;
+  }
+  const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(e.error))));
+  std::snprintf(buffer, sizeof buffer, "%.*f ± %.*f", decimals, e.value, decimals, e.error);
+  return buffer;
+}
+
+}  // namespace granfd

@@ -1,0 +1,54 @@
+#pragma once
+// Free flight under the driving between collisions, integrated exactly over a time step h for
+// every particle (Ornstein–Uhlenbeck process of (x, v) jointly; Gillespie, Am. J. Phys. 64, 225
+// (1996)). Per axis, with a = ζ/m (white noise) or γ/m (heat bath), noise intensity q
+// (white noise: q = ξ0²; heat bath: q = 2γT_b/m²), stationary variance s² = q/(2a), and a
+// constant force per unit mass f (the drag):
+//   v' = v∞ + (v − v∞) e^{−ah} + ξ_v,          v∞ = f/a
+//   x' = x + v∞ h + (v − v∞)(1 − e^{−ah})/a + ξ_x
+//   ⟨ξ_v²⟩ = s²(1 − e^{−2ah}),  ⟨ξ_x²⟩ = (s²/a²)(2ah − 3 + 4e^{−ah} − e^{−2ah}),  ⟨ξ_x ξ_v⟩ = (s²/a)(1 − e^{−ah})²
+// and the a → 0 limits (pure random kicks: ⟨ξ_v²⟩ = qh, ⟨ξ_x²⟩ = qh³/3, ⟨ξ_xξ_v⟩ = qh²/2).
+// Uncoupled particles (the thermometer) fly ballistically, with the drag if they are tagged.
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "granfd/simulate/particle_state.hpp"
+#include "granfd/simulate/random.hpp"
+#include "granfd/simulate/scene.hpp"
+
+namespace granfd {
+
+class Driving {
+ public:
+  Driving(const Scene& scene, const ParticleState& state);
+
+  /// Advances every particle over h; returns the kinetic energy the driving added (may be < 0).
+  double free_flight(ParticleState& state, double h, RandomStream& noise);
+  /// Removes the centre-of-mass velocity if the scene asks for it; returns the energy removed.
+  double remove_com_velocity(ParticleState& state) const;
+
+  /// Switches the drag on: force γ_i ξ e_x on each tagged particle.
+  void drag_on(std::span<const std::size_t> tagged, std::span<const std::int8_t> sign, double amplitude);
+  void drag_off();
+
+ private:
+  struct Coefficients {  // per species, for the current h
+    bool coupled = false;
+    double a = 0.0, decay = 1.0, drift = 0.0;  // a, e^{−ah}, (1 − e^{−ah})/a
+    double sv = 0.0, cx = 0.0, sx = 0.0;       // Cholesky of the noise: ξ_v = sv N1, ξ_x = cx N1 + sx N2
+  };
+  void prepare(double h);
+
+  ThermostatSpec m_spec;
+  int m_dimension;
+  std::vector<SpeciesSpec> m_species;
+  std::vector<Coefficients> m_coefficients;
+  double m_prepared_h = -1.0;
+  std::vector<double> m_mass;     ///< m_i
+  std::vector<double> m_force_x;  ///< f_i = F_x,i / m_i, per particle (0 when not dragged)
+  bool m_drag = false;
+};
+
+}  // namespace granfd

@@ -1,0 +1,95 @@
+#pragma once
+// A scene: everything that fixes a run, read from one TOML file (README "Scenes"). Every key is
+// validated; unknown keys are errors naming the file, key, value and allowed range.
+// Reduced units: σ = 1 (the diameter of species 1 by convention), m_1 = 1, k_B = 1.
+#include <cstdint>
+#include <filesystem>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace granfd {
+
+enum class Method { dsmc_homogeneous, dsmc_cells, edmd };
+enum class ThermostatKind {
+  none,         ///< no driving (free cooling)
+  white_noise,  ///< the paper's m dv/dt = F + m R − ζ v, ⟨R_a(t) R_b(t')⟩ = ξ0² δ_ab δ(t − t')
+  heat_bath,    ///< m dv = −γ v dt + sqrt(2 γ T_b) dW: equilibrium at T_b without collisions
+};
+
+struct SpeciesSpec {
+  std::string name;
+  std::size_t count = 0;  ///< N_s
+  double mass = 1.0;      ///< m_s
+  double diameter = 1.0;  ///< σ_s; 0 makes the species point-like (no collisions), for validation
+  bool coupled = true;    ///< driven by the thermostat (false: the thermometer case)
+};
+
+struct ThermostatSpec {
+  ThermostatKind kind = ThermostatKind::white_noise;
+  double xi0_squared = 1.0;  ///< ξ0², white noise
+  double zeta = 0.0;         ///< ζ, white noise (0: pure random kicks)
+  double temperature = 1.0;  ///< T_b, heat bath
+  double gamma = 1.0;        ///< γ, heat bath
+  bool remove_com_velocity = false;  ///< subtract the centre-of-mass velocity after each step
+};
+
+struct DragSpec {
+  bool enabled = false;
+  double amplitude = 0.0;          ///< ξ: force ξ e_x · γ_i on each tagged particle
+  std::vector<std::size_t> tagged; ///< tagged particles per species (count), in species order
+  double segment = 0.0;            ///< duration of one segment (fresh signs each); 0 = one segment
+};
+
+struct KickSpec {
+  bool enabled = false;
+  double amplitude = 0.0;  ///< ξ: v_y,i += γ_i ξ cos(k_x x_i) / m_i
+  int mode = 1;            ///< n_k, k_x = 2π n_k / L_x
+  double interval = 0.0;   ///< time between kicks; the first at t = interval / 2 of production
+};
+
+struct Measurements {
+  bool temperature = false;
+  bool msd = false;
+  bool mobility = false;
+  bool response = false;
+};
+
+struct Scene {
+  std::filesystem::path source;  ///< file it came from ("" for text)
+  std::string text;              ///< the TOML text, stored in the output file
+  Method method = Method::dsmc_homogeneous;
+  int dimension = 2;
+  std::vector<SpeciesSpec> species;
+  std::vector<std::vector<double>> alpha;  ///< α_rs, symmetric, in [0, 1]
+  double box = 0.0;                        ///< L (square / cubic box), derived from φ or n if given so
+  ThermostatSpec thermostat;
+  double dt = 0.01;               ///< time step (DSMC) or thermostat kick interval (MD)
+  double equilibration = 0.0;     ///< time run before production starts (nothing written)
+  double production = 1.0;        ///< time written
+  double output_interval = 0.1;   ///< time between frames
+  double observables_interval = 0.1;  ///< time between /observables samples
+  double initial_temperature = 1.0;
+  double cell_size = 0.0;         ///< dsmc-cells: cell side (0 = automatic, half the mean free path)
+  Measurements measurements;
+  DragSpec drag;
+  KickSpec kick;
+  std::uint64_t seed = 1;
+  std::size_t realizations = 1;
+
+  [[nodiscard]] std::size_t n_particles() const;
+  [[nodiscard]] double volume() const;
+  /// n = N / V
+  [[nodiscard]] double number_density() const;
+  /// φ = Σ_s N_s v_d(σ_s/2) / V
+  [[nodiscard]] double packing_fraction() const;
+  [[nodiscard]] const char* method_name() const;
+  [[nodiscard]] std::string thermostat_description() const;
+};
+
+/// Reads and validates a scene file. Throws InputError "file: [table] key = value …".
+[[nodiscard]] Scene load_scene(const std::filesystem::path& path);
+/// Same, from text; `name` appears in messages.
+[[nodiscard]] Scene parse_scene(const std::string& text, const std::string& name);
+
+}  // namespace granfd

@@ -1,0 +1,127 @@
+#include "granfd/simulate/driving.hpp"
+
+#include <cmath>
+
+namespace granfd {
+
+Driving::Driving(const Scene& scene, const ParticleState& state)
+    : m_spec(scene.thermostat), m_dimension(scene.dimension), m_species(scene.species),
+      m_coefficients(scene.species.size()), m_mass(state.mass), m_force_x(state.n, 0.0) {}
+
+void Driving::prepare(double h) {
+  if (h == m_prepared_h) return;
+  m_prepared_h = h;
+  for (std::size_t s = 0; s < m_species.size(); ++s) {
+    Coefficients& c = m_coefficients[s];
+    const double m = m_species[s].mass;
+    c = Coefficients{};
+    c.coupled = m_species[s].coupled && m_spec.kind != ThermostatKind::none;
+    if (!c.coupled) {
+      c.drift = h;
+      continue;
+    }
+    double q = 0.0;
+    if (m_spec.kind == ThermostatKind::white_noise) {
+      q = m_spec.xi0_squared;
+      c.a = m_spec.zeta / m;
+    } else {
+      q = 2.0 * m_spec.gamma * m_spec.temperature / (m * m);
+      c.a = m_spec.gamma / m;
+    }
+    double var_v = 0.0, var_x = 0.0, cov = 0.0;
+    const double y = c.a * h;
+    if (y == 0.0) {
+      c.decay = 1.0;
+      c.drift = h;
+      var_v = q * h;
+      var_x = q * h * h * h / 3.0;
+      cov = 0.5 * q * h * h;
+    } else {
+      const double s2 = q / (2.0 * c.a);
+      c.decay = std::exp(-y);
+      const double one_minus = -std::expm1(-y);
+      c.drift = one_minus / c.a;
+      var_v = s2 * -std::expm1(-2.0 * y);
+      cov = s2 / c.a * one_minus * one_minus;
+      // 2y − 3 + 4e^{−y} − e^{−2y} cancels to O(y³): use its series for small y.
+      const double bracket = y < 1e-2 ? y * y * y * (2.0 / 3.0 - y * (0.5 - y * (7.0 / 30.0 - y / 12.0)))
+                                      : 2.0 * y - 3.0 + 4.0 * std::exp(-y) - std::exp(-2.0 * y);
+      var_x = s2 / (c.a * c.a) * bracket;
+    }
+    c.sv = std::sqrt(var_v);
+    c.cx = c.sv > 0.0 ? cov / c.sv : 0.0;
+    c.sx = std::sqrt(std::max(0.0, var_x - c.cx * c.cx));
+  }
+}
+
+double Driving::free_flight(ParticleState& state, double h, RandomStream& noise) {
+  prepare(h);
+  const auto d = static_cast<std::size_t>(m_dimension);
+  double injected = 0.0;
+  for (std::size_t s = 0; s < m_coefficients.size(); ++s) {
+    const Coefficients& c = m_coefficients[s];
+    const std::size_t begin = state.species_begin[s], end = state.species_begin[s + 1];
+    double e_before = 0.0, e_after = 0.0;
+    for (std::size_t i = begin; i < end; ++i) {
+      double* v = state.velocity.data() + i * d;
+      double* x = state.position.data() + i * d;
+      for (std::size_t a = 0; a < d; ++a) {
+        const double f = a == 0 && m_drag ? m_force_x[i] : 0.0;
+        e_before += v[a] * v[a];
+        if (c.coupled) {
+          const double n1 = noise.normal(), n2 = noise.normal();
+          double mean_v, dx;
+          if (c.a == 0.0) {
+            mean_v = v[a] + f * h;
+            dx = v[a] * h + 0.5 * f * h * h;
+          } else {
+            const double v_inf = f / c.a;
+            mean_v = v_inf + (v[a] - v_inf) * c.decay;
+            dx = v_inf * h + (v[a] - v_inf) * c.drift;
+          }
+          v[a] = mean_v + c.sv * n1;
+          x[a] += dx + c.cx * n1 + c.sx * n2;
+        } else {
+          x[a] += v[a] * h + 0.5 * f * h * h;
+          v[a] += f * h;
+        }
+        e_after += v[a] * v[a];
+      }
+      state.wrap(i);
+    }
+    injected += 0.5 * m_species[s].mass * (e_after - e_before);
+  }
+  return injected;
+}
+
+double Driving::remove_com_velocity(ParticleState& state) const {
+  if (!m_spec.remove_com_velocity) return 0.0;
+  const auto d = static_cast<std::size_t>(m_dimension);
+  double momentum[3] = {0, 0, 0};
+  double total_mass = 0.0, before = 0.0, after = 0.0;
+  for (std::size_t i = 0; i < state.n; ++i) {
+    total_mass += state.mass[i];
+    for (std::size_t a = 0; a < d; ++a) momentum[a] += state.mass[i] * state.velocity[i * d + a];
+  }
+  for (std::size_t i = 0; i < state.n; ++i)
+    for (std::size_t a = 0; a < d; ++a) {
+      double& v = state.velocity[i * d + a];
+      before += state.mass[i] * v * v;
+      v -= momentum[a] / total_mass;
+      after += state.mass[i] * v * v;
+    }
+  return 0.5 * (after - before);
+}
+
+void Driving::drag_on(std::span<const std::size_t> tagged, std::span<const std::int8_t> sign, double amplitude) {
+  std::fill(m_force_x.begin(), m_force_x.end(), 0.0);
+  for (std::size_t k = 0; k < tagged.size(); ++k) m_force_x[tagged[k]] = sign[k] * amplitude / m_mass[tagged[k]];
+  m_drag = true;
+}
+
+void Driving::drag_off() {
+  std::fill(m_force_x.begin(), m_force_x.end(), 0.0);
+  m_drag = false;
+}
+
+}  // namespace granfd

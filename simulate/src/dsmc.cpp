@@ -1,0 +1,211 @@
+#include "dsmc.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <sstream>
+
+#include "granfd/formats/error.hpp"
+#include "granfd/simulate/collision.hpp"
+#include "granfd/simulate/driving.hpp"
+
+namespace granfd {
+
+namespace {
+constexpr std::int64_t adaptation_period = 50;  // steps between majorant adaptations
+constexpr double majorant_margin = 1.5;         // g_max = margin · largest g seen
+}  // namespace
+
+Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, bool cells)
+    : Integrator(std::move(state), nullptr),
+      m_dt(scene.dt),
+      m_species(scene.species.size()),
+      m_pairs(m_species * (m_species + 1) / 2),
+      m_cells(cells),
+      m_noise(scene.seed, StreamPurpose::thermostat, realization),
+      m_random(scene.seed, StreamPurpose::collisions, realization) {
+  m_driving = std::make_unique<Driving>(scene, m_state);
+  const int d = scene.dimension;
+  const double beta = d == 2 ? 2.0 : std::numbers::pi;
+  m_alpha.resize(m_pairs);
+  m_cross_section.resize(m_pairs);
+  m_g_max.resize(m_pairs);
+  m_g_seen.assign(m_pairs, 0.0);
+  double collision_density = 0.0;  // Σ_rs n_r n_s β σ^{d−1}, for the mean free path
+  for (std::size_t r = 0; r < m_species; ++r)
+    for (std::size_t s = r; s < m_species; ++s) {
+      const std::size_t p = pair_index(r, s, m_species);
+      const double sigma = 0.5 * (scene.species[r].diameter + scene.species[s].diameter);
+      m_alpha[p] = scene.alpha[r][s];
+      m_cross_section[p] = beta * std::pow(sigma, d - 1);
+      // Start from a generous majorant: 5 standard deviations of the relative speed at T0.
+      const double spread = std::sqrt(scene.initial_temperature * (1.0 / scene.species[r].mass + 1.0 / scene.species[s].mass));
+      m_g_max[p] = 5.0 * spread;
+      const double nr = static_cast<double>(scene.species[r].count) / scene.volume();
+      const double ns = static_cast<double>(scene.species[s].count) / scene.volume();
+      collision_density += (r == s ? 1.0 : 2.0) * nr * ns * m_cross_section[p];
+    }
+  const double n = scene.number_density();
+  // Mean free path of the mixture at equal temperatures: λ = n / (√2 Σ n_r n_s β σ_rs^{d−1}).
+  m_mean_free_path = collision_density > 0.0 ? n / (std::sqrt(2.0) * collision_density) : INFINITY;
+  if (m_cells) {
+    const double target = scene.cell_size > 0.0 ? scene.cell_size : m_mean_free_path;
+    m_cells_per_axis = std::max<std::size_t>(1, static_cast<std::size_t>(std::ceil(scene.box / target)));
+    if (m_cells_per_axis > 4096) m_cells_per_axis = 4096;
+    m_n_cells = 1;
+    for (int a = 0; a < d; ++a) m_n_cells *= m_cells_per_axis;
+  }
+  m_cell_side = scene.box / static_cast<double>(m_cells_per_axis);
+  m_cell_volume = std::pow(m_cell_side, d);
+  m_remainder.assign(m_n_cells * m_pairs, 0.0);
+  m_order.resize(m_state.n);
+  m_key.resize(m_state.n);
+  m_start.assign(m_n_cells * m_species + 1, 0);
+  if (!m_cells) {
+    for (std::size_t i = 0; i < m_state.n; ++i) m_order[i] = static_cast<std::uint32_t>(i);
+    for (std::size_t s = 0; s <= m_species; ++s) m_start[s] = static_cast<std::uint32_t>(m_state.species_begin[s]);
+  }
+  m_counters.collisions.assign(m_pairs, 0);
+}
+
+std::string Dsmc::describe() const {
+  std::ostringstream o;
+  o << (m_cells ? "DSMC with cells" : "homogeneous DSMC") << ", mean free path " << number_text(m_mean_free_path);
+  if (m_cells) {
+    o << ", " << m_n_cells << " cells of side " << number_text(m_cell_side) << " ("
+      << number_text(m_cell_side / m_mean_free_path) << " mean free paths"
+      << (m_cell_side > m_mean_free_path ? "; larger than the mean free path: refine [box] cell_size" : "") << ")";
+  }
+  o << ", majorant exceeded by " << m_counters.majorant_exceeded << " of " << m_counters.candidates << " candidates";
+  return o.str();
+}
+
+void Dsmc::sort_into_cells() {
+  // Counting sort of the particles by (cell, species): two passes over N, no allocation.
+  const auto d = static_cast<std::size_t>(m_state.dimension);
+  const double inverse = 1.0 / m_cell_side;
+  std::fill(m_start.begin(), m_start.end(), 0);
+  for (std::size_t i = 0; i < m_state.n; ++i) {
+    std::size_t cell = 0;
+    for (std::size_t a = d; a-- > 0;) {
+      auto c = static_cast<std::size_t>(m_state.position[i * d + a] * inverse);
+      if (c >= m_cells_per_axis) c = m_cells_per_axis - 1;
+      cell = cell * m_cells_per_axis + c;
+    }
+    const auto key = static_cast<std::uint32_t>(cell * m_species + static_cast<std::size_t>(m_state.species[i]));
+    m_key[i] = key;
+    ++m_start[key + 1];
+  }
+  for (std::size_t k = 1; k < m_start.size(); ++k) m_start[k] += m_start[k - 1];
+  m_cursor.assign(m_start.begin(), m_start.end() - 1);
+  for (std::size_t i = 0; i < m_state.n; ++i) m_order[m_cursor[m_key[i]]++] = static_cast<std::uint32_t>(i);
+}
+
+void Dsmc::collide_in_cell(std::size_t cell) {
+  const auto d = static_cast<std::size_t>(m_state.dimension);
+  double* velocity = m_state.velocity.data();
+  const double* mass = m_state.mass.data();
+  for (std::size_t r = 0; r < m_species; ++r) {
+    const std::uint32_t* list_r = m_order.data() + m_start[cell * m_species + r];
+    const std::size_t n_r = m_start[cell * m_species + r + 1] - m_start[cell * m_species + r];
+    if (n_r == 0) continue;
+    for (std::size_t s = r; s < m_species; ++s) {
+      const std::size_t p = pair_index(r, s, m_species);
+      if (m_cross_section[p] == 0.0) continue;
+      const std::uint32_t* list_s = m_order.data() + m_start[cell * m_species + s];
+      const std::size_t n_s = m_start[cell * m_species + s + 1] - m_start[cell * m_species + s];
+      const double pairs = r == s ? 0.5 * static_cast<double>(n_r) * static_cast<double>(n_r - 1)
+                                  : static_cast<double>(n_r) * static_cast<double>(n_s);
+      if (pairs <= 0.0) continue;
+      double& remainder = m_remainder[cell * m_pairs + p];
+      const double expected = pairs * m_cross_section[p] * m_g_max[p] * m_dt / m_cell_volume + remainder;
+      const auto candidates = static_cast<std::uint64_t>(expected);
+      remainder = expected - static_cast<double>(candidates);
+      m_counters.candidates += candidates;
+      double g_max = m_g_max[p];
+      double g_seen = m_g_seen[p];
+      const double alpha = m_alpha[p];
+      for (std::uint64_t k = 0; k < candidates; ++k) {
+        std::size_t a_index = m_random.below(n_r);
+        std::size_t b_index;
+        if (r == s) {
+          b_index = m_random.below(n_r - 1);
+          if (b_index >= a_index) ++b_index;
+        } else {
+          b_index = m_random.below(n_s);
+        }
+        const std::size_t i = list_r[a_index], j = list_s[b_index];
+        double* vi = velocity + i * d;
+        double* vj = velocity + j * d;
+        double g[3], g2 = 0.0;
+        for (std::size_t a = 0; a < d; ++a) {
+          g[a] = vi[a] - vj[a];
+          g2 += g[a] * g[a];
+        }
+        const double g_norm = std::sqrt(g2);
+        g_seen = std::max(g_seen, g_norm);
+        if (g_norm > g_max) {
+          ++m_counters.majorant_exceeded;
+          g_max = majorant_margin * g_norm;
+        } else if (m_random.uniform() * g_max >= g_norm) {
+          continue;
+        }
+        if (g_norm == 0.0) continue;
+        // σ̂ from the kernel Θ(σ̂·ĝ)(σ̂·ĝ): at angle θ from ĝ with sin θ uniform in [−1, 1] (d = 2),
+        // cos θ = √u (d = 3).
+        double sigma_hat[3];
+        const double inverse_g = 1.0 / g_norm;
+        if (d == 2) {
+          const double sine = 2.0 * m_random.uniform() - 1.0;
+          const double cosine = std::sqrt(1.0 - sine * sine);
+          const double gx = g[0] * inverse_g, gy = g[1] * inverse_g;
+          sigma_hat[0] = cosine * gx - sine * gy;
+          sigma_hat[1] = cosine * gy + sine * gx;
+        } else {
+          const double gx = g[0] * inverse_g, gy = g[1] * inverse_g, gz = g[2] * inverse_g;
+          const double cosine = std::sqrt(m_random.uniform());
+          const double sine = std::sqrt(1.0 - cosine * cosine);
+          const double phi = 2.0 * std::numbers::pi * m_random.uniform();
+          // An orthonormal pair (e1, e2) perpendicular to ĝ.
+          double e1[3];
+          if (std::abs(gx) < 0.9) e1[0] = 0.0, e1[1] = gz, e1[2] = -gy;
+          else e1[0] = -gz, e1[1] = 0.0, e1[2] = gx;
+          const double norm = 1.0 / std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+          for (double& e : e1) e *= norm;
+          const double e2[3] = {gy * e1[2] - gz * e1[1], gz * e1[0] - gx * e1[2], gx * e1[1] - gy * e1[0]};
+          const double c = std::cos(phi), sn = std::sin(phi);
+          const double gh[3] = {gx, gy, gz};
+          for (int a = 0; a < 3; ++a) sigma_hat[a] = cosine * gh[a] + sine * (c * e1[a] + sn * e2[a]);
+        }
+        m_counters.energy_dissipated += collide({vi, d}, {vj, d}, mass[i], mass[j], alpha, {sigma_hat, d});
+        ++m_counters.collisions[p];
+      }
+      m_g_max[p] = g_max;
+      m_g_seen[p] = g_seen;
+    }
+  }
+}
+
+void Dsmc::adapt_majorants() {
+  for (std::size_t p = 0; p < m_pairs; ++p) {
+    if (m_g_seen[p] > 0.0) m_g_max[p] = majorant_margin * m_g_seen[p];
+    m_g_seen[p] = 0.0;
+  }
+}
+
+void Dsmc::advance(std::int64_t steps) {
+  for (std::int64_t k = 0; k < steps; ++k) {
+    m_counters.energy_injected += m_driving->free_flight(m_state, m_dt, m_noise);
+    if (m_cells) sort_into_cells();
+    for (std::size_t c = 0; c < m_n_cells; ++c) collide_in_cell(c);
+    m_counters.energy_injected += m_driving->remove_com_velocity(m_state);
+    ++m_state.step;
+    m_state.time = static_cast<double>(m_state.step) * m_dt;
+    if (++m_steps_since_adaptation == adaptation_period) {
+      adapt_majorants();
+      m_steps_since_adaptation = 0;
+    }
+  }
+}
+
+}  // namespace granfd

@@ -1,0 +1,55 @@
+#pragma once
+// Direct Simulation Monte Carlo of the Enskog–Boltzmann equation (Bird 1994), no-time-counter
+// scheme per species pair: each step, in each cell of volume V_c, for each pair (r, s),
+//   candidates = N_r N_s (or N_r(N_r − 1)/2) · β_d σ_rs^{d−1} g_max dt / V_c   (β_2 = 2, β_3 = π),
+// fractional parts carried to the next step; a candidate (i, j) drawn uniformly collides with
+// probability |v_ij| / g_max, with σ̂ drawn from the kernel Θ(σ̂·v_ij)(σ̂·v_ij). g_max, the
+// majorant, adapts to the largest relative speed seen; candidates above it are counted
+// (EngineCounters::majorant_exceeded) and reported.
+//   homogeneous: one cell, the whole box (any pair may collide); positions are streamed
+//                passively for MSD and staggered observables.
+//   cells:       a periodic grid of cells no larger than the mean free path; collisions within
+//                each cell.
+#include <cstdint>
+#include <vector>
+
+#include "granfd/simulate/integrator.hpp"
+#include "granfd/simulate/random.hpp"
+
+namespace granfd {
+
+class Dsmc final : public Integrator {
+ public:
+  Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, bool cells);
+  void advance(std::int64_t steps) override;
+  [[nodiscard]] std::string describe() const override;
+
+ private:
+  void sort_into_cells();
+  void collide_in_cell(std::size_t cell);
+  void adapt_majorants();
+
+  double m_dt;
+  std::size_t m_species;
+  std::size_t m_pairs;
+  std::vector<double> m_alpha;         // per pair
+  std::vector<double> m_cross_section; // β_d σ_rs^{d−1}, per pair
+  std::vector<double> m_g_max;         // per pair
+  std::vector<double> m_g_seen;        // largest g among candidates since the last adaptation
+  std::vector<double> m_remainder;     // per cell and pair
+  bool m_cells;
+  std::size_t m_cells_per_axis = 1;
+  std::size_t m_n_cells = 1;
+  double m_cell_side;
+  double m_cell_volume;
+  double m_mean_free_path;
+  std::vector<std::uint32_t> m_order;  // particles sorted by (cell, species)
+  std::vector<std::uint32_t> m_start;  // [cell · S + s] → first index into m_order; size n_cells·S + 1
+  std::vector<std::uint32_t> m_key;    // scratch: (cell, species) key per particle
+  std::vector<std::uint32_t> m_cursor; // scratch: insertion point per key
+  RandomStream m_noise;
+  RandomStream m_random;
+  std::int64_t m_steps_since_adaptation = 0;
+};
+
+}  // namespace granfd

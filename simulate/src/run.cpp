@@ -1,0 +1,198 @@
+#include "granfd/simulate/run.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "granfd/formats/error.hpp"
+#include "granfd/formats/h5md_writer.hpp"
+#include "granfd/simulate/driving.hpp"
+#include "granfd/simulate/integrator.hpp"
+#include "granfd/simulate/random.hpp"
+
+namespace granfd {
+
+FieldSet fields_needed(const Measurements& m) {
+  FieldSet f;
+  if (m.temperature) f |= Field::velocity;
+  if (m.msd || m.mobility) f |= Field::position | Field::image;
+  if (m.response) f |= Field::position | Field::velocity;
+  return f.empty() ? FieldSet(Field::velocity) : f;
+}
+
+namespace {
+
+std::int64_t steps_of(double duration, double dt) { return static_cast<std::int64_t>(std::llround(duration / dt)); }
+
+// ±1 signs with Σγ = 0 (one extra +1 or −1, at random, for an odd count), in random order.
+std::vector<std::int8_t> balanced_signs(std::size_t n, RandomStream& rng) {
+  std::vector<std::int8_t> sign(n);
+  for (std::size_t k = 0; k < n; ++k) sign[k] = k < n / 2 ? std::int8_t{1} : std::int8_t{-1};
+  if (n % 2 == 1) sign[n - 1] = static_cast<std::int8_t>(rng.sign());
+  for (std::size_t k = n; k > 1; --k) std::swap(sign[k - 1], sign[rng.below(k)]);
+  return sign;
+}
+
+}  // namespace
+
+RunSummary run_realization(const Scene& scene, std::size_t realization, const std::filesystem::path& output,
+                           const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  auto engine = make_integrator(scene, initial_state(scene, realization), realization);
+  ParticleState& state = engine->state();
+  const std::size_t S = scene.species.size();
+  const std::size_t P = S * (S + 1) / 2;
+  const auto d = static_cast<std::size_t>(scene.dimension);
+
+  const std::int64_t equilibration = steps_of(scene.equilibration, scene.dt);
+  const std::int64_t production = steps_of(scene.production, scene.dt);
+  const double total = static_cast<double>(equilibration + production);
+  auto report = [&](std::int64_t done) {
+    if (progress) progress(total > 0 ? static_cast<double>(done) / total : 1.0);
+  };
+  const std::int64_t chunk = std::max<std::int64_t>(1, (equilibration + production) / 200);
+  for (std::int64_t done = 0; done < equilibration;) {
+    const std::int64_t n = std::min(chunk, equilibration - done);
+    engine->advance(n);
+    done += n;
+    report(done);
+  }
+
+  H5mdWriterConfig config;
+  config.n_particles = state.n;
+  config.dimension = scene.dimension;
+  config.box_edges.assign(d, scene.box);
+  config.species = state.species;
+  for (const auto& sp : scene.species) config.species_names.push_back(sp.name);
+  config.mass = state.mass;
+  config.fields = fields_needed(scene.measurements);
+  config.observables = {{"kinetic_energy", S}, {"temperature", S}, {"collisions", P}, {"energy_balance", 2}};
+  config.scene_text = scene.text;
+  config.seed = scene.seed;
+  config.method = scene.method_name();
+  config.thermostat = scene.thermostat_description();
+  config.author = "granfd simulate";
+
+  // Drag: the tagged particles are fixed for the run, chosen at random in each species.
+  RandomStream drag_rng(scene.seed, StreamPurpose::drag_signs, realization);
+  std::vector<std::size_t> tagged;
+  if (scene.drag.enabled) {
+    for (std::size_t s = 0; s < S; ++s) {
+      std::vector<std::size_t> members;
+      for (std::size_t i = state.species_begin[s]; i < state.species_begin[s + 1]; ++i) members.push_back(i);
+      for (std::size_t k = 0; k < scene.drag.tagged[s]; ++k) {
+        std::swap(members[k], members[k + drag_rng.below(members.size() - k)]);
+        tagged.push_back(members[k]);
+      }
+    }
+    std::sort(tagged.begin(), tagged.end());
+    config.drag = true;
+    config.drag_force.assign(d, 0.0);
+    config.drag_force[0] = scene.drag.amplitude;
+    for (auto i : tagged) config.drag_tagged.push_back(static_cast<std::int64_t>(i));
+  }
+  config.kicks = scene.kick.enabled;
+  H5mdWriter writer(output, config);
+
+  const std::int64_t output_every = steps_of(scene.output_interval, scene.dt);
+  const std::int64_t observables_every = steps_of(scene.observables_interval, scene.dt);
+  const std::int64_t segment = scene.drag.enabled && scene.drag.segment > 0.0 ? steps_of(scene.drag.segment, scene.dt) : production + 1;
+  const std::int64_t kick_every = scene.kick.enabled ? steps_of(scene.kick.interval, scene.dt) : 0;
+  RandomStream kick_rng(scene.seed, StreamPurpose::kick_signs, realization);
+
+  const std::int64_t origin = state.step;  // production steps and times are counted from here
+  const EngineCounters at_start = engine->counters();
+  std::vector<std::vector<double>> temperatures(S);
+  std::vector<double> kinetic(S), temperature(S), counts(P), balance(2);
+  RunSummary summary;
+  summary.output = output;
+  summary.realization = realization;
+  summary.fields = config.fields;
+  for (std::int64_t c = 0;; ) {
+    const double t = static_cast<double>(c) * scene.dt;
+    if (scene.drag.enabled && c % segment == 0 && c < production) {
+      std::vector<std::int8_t> signs;
+      for (std::size_t s = 0, k = 0; s < S; ++s) {
+        auto part = balanced_signs(scene.drag.tagged[s], drag_rng);
+        signs.insert(signs.end(), part.begin(), part.end());
+        k += part.size();
+      }
+      // balanced_signs works per species, in the species order of `tagged` (sorted by row, and
+      // rows are grouped by species), so signs line up with tagged.
+      engine->driving().drag_on(tagged, signs, scene.drag.amplitude);
+      writer.drag_on(c, t, signs);
+    }
+    if (kick_every > 0 && c >= kick_every / 2 && (c - kick_every / 2) % kick_every == 0 && c < production) {
+      Kick kick{c, t, scene.kick.amplitude, scene.kick.mode, std::vector<std::int8_t>(state.n)};
+      const double k_x = 2.0 * std::numbers::pi * scene.kick.mode / scene.box;
+      for (std::size_t i = 0; i < state.n; ++i) {
+        kick.sign[i] = static_cast<std::int8_t>(kick_rng.sign());
+        state.velocity[i * d + 1] += kick.sign[i] * scene.kick.amplitude * std::cos(k_x * state.position[i * d]) / state.mass[i];
+      }
+      engine->velocities_changed();
+      writer.append_kick(kick);
+    }
+    if (c % output_every == 0) {
+      writer.append_frame(c, t, state.position, state.image, state.velocity);
+      ++summary.frames;
+    }
+    if (c % observables_every == 0) {
+      const EngineCounters& now = engine->counters();
+      for (std::size_t s = 0; s < S; ++s) {
+        kinetic[s] = state.kinetic_energy(s);
+        temperature[s] = state.temperature(s);
+        temperatures[s].push_back(temperature[s]);
+      }
+      for (std::size_t p = 0; p < P; ++p) counts[p] = static_cast<double>(now.collisions[p] - at_start.collisions[p]);
+      balance[0] = now.energy_injected - at_start.energy_injected;
+      balance[1] = now.energy_dissipated - at_start.energy_dissipated;
+      writer.append_observable(0, c, t, kinetic);
+      writer.append_observable(1, c, t, temperature);
+      writer.append_observable(2, c, t, counts);
+      writer.append_observable(3, c, t, balance);
+    }
+    if (c == production) break;
+    auto next_multiple = [&](std::int64_t every, std::int64_t offset) {
+      if (every <= 0) return production;
+      if (c < offset) return offset;
+      return offset + ((c - offset) / every + 1) * every;
+    };
+    std::int64_t next = production;
+    next = std::min(next, next_multiple(output_every, 0));
+    next = std::min(next, next_multiple(observables_every, 0));
+    if (scene.drag.enabled) next = std::min(next, next_multiple(segment, 0));
+    if (kick_every > 0) next = std::min(next, next_multiple(kick_every, kick_every / 2));
+    engine->advance(next - c);
+    c = next;
+    report(equilibration + c);
+    if (state.step != origin + c) throw StateError("engine advanced to step " + std::to_string(state.step) + ", expected " + std::to_string(origin + c));
+  }
+  if (scene.drag.enabled) writer.drag_off(production, static_cast<double>(production) * scene.dt);
+  writer.close();
+
+  const auto& end = engine->counters();
+  summary.engine = engine->describe();
+  summary.pair_collisions.resize(P);
+  for (std::size_t p = 0; p < P; ++p) {
+    summary.pair_collisions[p] = end.collisions[p] - at_start.collisions[p];
+    summary.collisions += summary.pair_collisions[p];
+  }
+  std::uint64_t all_collisions = 0;
+  for (auto n : end.collisions) all_collisions += n;
+  summary.energy_injected = end.energy_injected - at_start.energy_injected;
+  summary.energy_dissipated = end.energy_dissipated - at_start.energy_dissipated;
+  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  summary.collisions_per_second = summary.wall_seconds > 0 ? static_cast<double>(all_collisions) / summary.wall_seconds : 0.0;
+  for (std::size_t s = 0; s < S; ++s) {
+    SpeciesSummary sp;
+    sp.name = scene.species[s].name;
+    sp.count = scene.species[s].count;
+    sp.mass = scene.species[s].mass;
+    sp.temperature = blocking_mean(temperatures[s]).mean;
+    summary.species.push_back(sp);
+  }
+  return summary;
+}
+
+}  // namespace granfd

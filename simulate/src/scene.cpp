@@ -1,0 +1,348 @@
+#include "granfd/simulate/scene.hpp"
+
+#include <toml.hpp>
+
+#include <cmath>
+#include <fstream>
+#include <map>
+#include <numbers>
+#include <set>
+#include <sstream>
+
+#include "granfd/formats/error.hpp"
+
+namespace granfd {
+
+namespace {
+
+// A TOML table with the file name and its dotted path, for messages; remembers the keys read so
+// that the unknown ones can be refused.
+class Table {
+ public:
+  Table(const toml::value& v, std::string file, std::string path) : m_v(v), m_file(std::move(file)), m_path(std::move(path)) {
+    if (!v.is_table()) throw InputError(m_file + ": " + where() + " is not a table");
+  }
+  [[nodiscard]] std::string where() const { return m_path.empty() ? "top level" : "[" + m_path + "]"; }
+  [[nodiscard]] std::string key_name(const std::string& key) const { return m_path.empty() ? key : "[" + m_path + "] " + key; }
+  [[nodiscard]] bool has(const std::string& key) const { return m_v.as_table().count(key) > 0; }
+  [[nodiscard]] InputError error(const std::string& key, const std::string& what) const {
+    return InputError(m_file + ": " + key_name(key) + " " + what);
+  }
+  const toml::value& get(const std::string& key) {
+    m_seen.insert(key);
+    return m_v.as_table().at(key);
+  }
+  double number(const std::string& key, std::optional<double> fallback, double lo, double hi, bool open_lo = false) {
+    if (!has(key)) {
+      if (!fallback) throw error(key, "is missing");
+      return *fallback;
+    }
+    const auto& v = get(key);
+    double x = 0.0;
+    if (v.is_floating()) x = v.as_floating();
+    else if (v.is_integer()) x = static_cast<double>(v.as_integer());
+    else throw error(key, "= " + toml::format(v) + " is not a number");
+    const bool below = open_lo ? !(x > lo) : !(x >= lo);
+    if (below || !(x <= hi) || !std::isfinite(x))
+      throw error(key, "= " + number_text(x) + " is outside " + (open_lo ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + "]");
+    return x;
+  }
+  std::int64_t integer(const std::string& key, std::optional<std::int64_t> fallback, std::int64_t lo, std::int64_t hi) {
+    if (!has(key)) {
+      if (!fallback) throw error(key, "is missing");
+      return *fallback;
+    }
+    const auto& v = get(key);
+    if (!v.is_integer()) throw error(key, "= " + toml::format(v) + " is not an integer");
+    const auto x = v.as_integer();
+    if (x < lo || x > hi) throw error(key, "= " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return x;
+  }
+  std::string string(const std::string& key, std::optional<std::string> fallback, const std::vector<std::string>& allowed = {}) {
+    if (!has(key)) {
+      if (!fallback) throw error(key, "is missing");
+      return *fallback;
+    }
+    const auto& v = get(key);
+    if (!v.is_string()) throw error(key, "= " + toml::format(v) + " is not a string");
+    std::string s = v.as_string();
+    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
+      throw error(key, "= \"" + s + "\" is not one of " + list);
+    }
+    return s;
+  }
+  bool boolean(const std::string& key, bool fallback) {
+    if (!has(key)) return fallback;
+    const auto& v = get(key);
+    if (!v.is_boolean()) throw error(key, "= " + toml::format(v) + " is not true or false");
+    return v.as_boolean();
+  }
+  std::optional<Table> table(const std::string& key) {
+    if (!has(key)) return std::nullopt;
+    return Table(get(key), m_file, m_path.empty() ? key : m_path + "." + key);
+  }
+  void refuse_unknown() const {
+    for (const auto& [key, value] : m_v.as_table())
+      if (!m_seen.count(key)) throw InputError(m_file + ": " + key_name(key) + " is not a known key");
+  }
+  [[nodiscard]] const std::string& file() const { return m_file; }
+
+ private:
+  const toml::value& m_v;
+  std::string m_file, m_path;
+  std::set<std::string> m_seen;
+};
+
+double ball_volume(int d, double radius) {
+  return d == 2 ? std::numbers::pi * radius * radius : 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
+}
+
+// A duration that must be a whole number of time steps.
+void require_multiple_of_dt(const Table& t, const std::string& key, double value, double dt) {
+  const double steps = value / dt;
+  if (std::abs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps))
+    throw t.error(key, "= " + number_text(value) + " is not a multiple of dt = " + number_text(dt));
+}
+
+}  // namespace
+
+std::size_t Scene::n_particles() const {
+  std::size_t n = 0;
+  for (const auto& s : species) n += s.count;
+  return n;
+}
+double Scene::volume() const { return std::pow(box, dimension); }
+double Scene::number_density() const { return static_cast<double>(n_particles()) / volume(); }
+double Scene::packing_fraction() const {
+  double v = 0.0;
+  for (const auto& s : species) v += static_cast<double>(s.count) * ball_volume(dimension, 0.5 * s.diameter);
+  return v / volume();
+}
+const char* Scene::method_name() const {
+  switch (method) {
+    case Method::dsmc_homogeneous: return "dsmc-homogeneous";
+    case Method::dsmc_cells: return "dsmc-cells";
+    case Method::edmd: return "edmd";
+  }
+  return "";
+}
+std::string Scene::thermostat_description() const {
+  const auto& t = thermostat;
+  std::string com = t.remove_com_velocity ? ", centre-of-mass velocity removed" : "";
+  switch (t.kind) {
+    case ThermostatKind::none: return "none";
+    case ThermostatKind::white_noise:
+      return "white noise, xi0^2 = " + number_text(t.xi0_squared) + ", zeta = " + number_text(t.zeta) + com;
+    case ThermostatKind::heat_bath:
+      return "heat bath, T_b = " + number_text(t.temperature) + ", gamma = " + number_text(t.gamma) + com;
+  }
+  return "";
+}
+
+Scene parse_scene(const std::string& text, const std::string& name) {
+  toml::value root;
+  try {
+    std::istringstream in(text);
+    root = toml::parse(in, name);
+  } catch (const toml::syntax_error& e) {
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    throw InputError(name + ": TOML syntax error: " + what.substr(0, 300));
+  }
+  Scene s;
+  s.text = text;
+  Table top(root, name, "");
+  const auto method = top.string("method", std::nullopt, {"dsmc-homogeneous", "dsmc-cells", "edmd"});
+  s.method = method == "dsmc-homogeneous" ? Method::dsmc_homogeneous : method == "dsmc-cells" ? Method::dsmc_cells : Method::edmd;
+  s.dimension = static_cast<int>(top.integer("dimension", 2, 2, s.method == Method::edmd ? 2 : 3));
+  s.seed = static_cast<std::uint64_t>(top.integer("seed", std::nullopt, 0, INT64_MAX));
+  s.realizations = static_cast<std::size_t>(top.integer("realizations", 1, 1, 1000000));
+  s.initial_temperature = top.number("initial_temperature", 1.0, 0.0, 1e12, true);
+
+  // Species
+  if (!top.has("species")) throw InputError(name + ": [[species]] is missing");
+  const auto& list = top.get("species");
+  if (!list.is_array() || list.as_array().empty()) throw InputError(name + ": species must be an array of tables [[species]]");
+  std::set<std::string> names;
+  for (std::size_t k = 0; k < list.as_array().size(); ++k) {
+    Table t(list.as_array()[k], name, "species." + std::to_string(k + 1));
+    SpeciesSpec sp;
+    sp.name = t.string("name", std::nullopt);
+    if (sp.name.empty() || sp.name.find_first_of(" -=,") != std::string::npos)
+      throw t.error("name", "= \"" + sp.name + "\" must be non-empty without spaces, '-', '=' or ','");
+    if (!names.insert(sp.name).second) throw t.error("name", "= \"" + sp.name + "\" is used twice");
+    sp.count = static_cast<std::size_t>(t.integer("count", std::nullopt, 1, 100000000));
+    sp.mass = t.number("mass", std::nullopt, 0.0, 1e12, true);
+    sp.diameter = t.number("diameter", 1.0, 0.0, 1e6);
+    sp.coupled = t.boolean("coupled", true);
+    t.refuse_unknown();
+    s.species.push_back(sp);
+  }
+  const std::size_t S = s.species.size();
+
+  // Restitution: "A-B" keys, or "AB" when that concatenation is unambiguous; `all` fills the rest.
+  s.alpha.assign(S, std::vector<double>(S, -1.0));
+  if (auto r = top.table("restitution")) {
+    std::optional<double> all;
+    if (r->has("all")) all = r->number("all", std::nullopt, 0.0, 1.0);
+    std::map<std::string, std::pair<std::size_t, std::size_t>> keys;
+    for (std::size_t a = 0; a < S; ++a)
+      for (std::size_t b = 0; b < S; ++b) {
+        keys[s.species[a].name + "-" + s.species[b].name] = {a, b};
+        keys.emplace(s.species[a].name + s.species[b].name, std::pair{a, b});
+      }
+    for (const auto& [key, pair] : keys) {
+      if (!r->has(key)) continue;
+      const double value = r->number(key, std::nullopt, 0.0, 1.0);
+      const auto [a, b] = pair;
+      if (s.alpha[a][b] >= 0.0 && s.alpha[a][b] != value)
+        throw r->error(key, "= " + number_text(value) + " contradicts the value already given for this pair");
+      s.alpha[a][b] = s.alpha[b][a] = value;
+    }
+    for (std::size_t a = 0; a < S; ++a)
+      for (std::size_t b = a; b < S; ++b)
+        if (s.alpha[a][b] < 0.0) {
+          if (!all) throw r->error(s.species[a].name + "-" + s.species[b].name, "is missing (or give all = α)");
+          s.alpha[a][b] = s.alpha[b][a] = *all;
+        }
+    r->refuse_unknown();
+  } else {
+    throw InputError(name + ": [restitution] is missing");
+  }
+
+  // Box
+  auto box = top.table("box");
+  if (!box) throw InputError(name + ": [box] is missing");
+  const int given = static_cast<int>(box->has("side")) + static_cast<int>(box->has("packing_fraction")) +
+                    static_cast<int>(box->has("number_density"));
+  if (given != 1) throw InputError(name + ": [box] needs exactly one of side, packing_fraction, number_density");
+  const double N = static_cast<double>(s.n_particles());
+  if (box->has("side")) {
+    s.box = box->number("side", std::nullopt, 0.0, 1e9, true);
+  } else if (box->has("number_density")) {
+    const double n = box->number("number_density", std::nullopt, 0.0, 1e6, true);
+    s.box = std::pow(N / n, 1.0 / s.dimension);
+  } else {
+    const double phi_max = s.method == Method::edmd ? 0.5 : 0.9;
+    const double phi = box->number("packing_fraction", std::nullopt, 0.0, phi_max, true);
+    double particle_volume = 0.0;
+    for (const auto& sp : s.species) particle_volume += static_cast<double>(sp.count) * ball_volume(s.dimension, 0.5 * sp.diameter);
+    if (particle_volume == 0.0) throw box->error("packing_fraction", "needs species with non-zero diameter");
+    s.box = std::pow(particle_volume / phi, 1.0 / s.dimension);
+  }
+  s.cell_size = box->number("cell_size", 0.0, 0.0, s.box);
+  box->refuse_unknown();
+  if (s.method == Method::edmd && s.packing_fraction() > 0.5)
+    throw InputError(name + ": [box] packing fraction " + number_text(s.packing_fraction()) + " is above 0.5 for edmd");
+
+  // Thermostat
+  auto th = top.table("thermostat");
+  if (!th) throw InputError(name + ": [thermostat] is missing");
+  const auto kind = th->string("kind", std::nullopt, {"white-noise", "heat-bath", "none"});
+  s.thermostat.kind = kind == "white-noise" ? ThermostatKind::white_noise : kind == "heat-bath" ? ThermostatKind::heat_bath : ThermostatKind::none;
+  if (s.thermostat.kind == ThermostatKind::white_noise) {
+    s.thermostat.xi0_squared = th->number("xi0_squared", std::nullopt, 0.0, 1e12, true);
+    s.thermostat.zeta = th->number("zeta", 0.0, 0.0, 1e12);
+  } else if (s.thermostat.kind == ThermostatKind::heat_bath) {
+    s.thermostat.temperature = th->number("temperature", std::nullopt, 0.0, 1e12, true);
+    s.thermostat.gamma = th->number("gamma", std::nullopt, 0.0, 1e12, true);
+  }
+  // Pure white noise makes the total momentum random-walk; removing it is the default there.
+  const bool pure_noise = s.thermostat.kind == ThermostatKind::white_noise && s.thermostat.zeta == 0.0;
+  s.thermostat.remove_com_velocity = th->boolean("remove_com_velocity", pure_noise);
+  th->refuse_unknown();
+
+  // Time
+  auto time = top.table("time");
+  if (!time) throw InputError(name + ": [time] is missing");
+  s.dt = time->number("dt", std::nullopt, 0.0, 1e6, true);
+  s.equilibration = time->number("equilibration", 0.0, 0.0, 1e12);
+  s.production = time->number("production", std::nullopt, 0.0, 1e12, true);
+  require_multiple_of_dt(*time, "equilibration", s.equilibration, s.dt);
+  require_multiple_of_dt(*time, "production", s.production, s.dt);
+  time->refuse_unknown();
+
+  // Output
+  if (auto out = top.table("output")) {
+    s.output_interval = out->number("interval", s.dt, s.dt, s.production);
+    s.observables_interval = out->number("observables_interval", s.output_interval, s.dt, s.production);
+    require_multiple_of_dt(*out, "interval", s.output_interval, s.dt);
+    require_multiple_of_dt(*out, "observables_interval", s.observables_interval, s.dt);
+    out->refuse_unknown();
+  } else {
+    s.output_interval = s.observables_interval = std::max(s.dt, s.production / 1000.0);
+    s.output_interval = s.observables_interval = s.dt * std::round(s.output_interval / s.dt);
+  }
+
+  // Measurements
+  if (top.has("measurements")) {
+    const auto& m = top.get("measurements");
+    if (!m.is_array()) throw InputError(name + ": measurements must be an array of strings");
+    for (const auto& item : m.as_array()) {
+      const std::string w = item.is_string() ? std::string(item.as_string()) : toml::format(item);
+      if (w == "temperature") s.measurements.temperature = true;
+      else if (w == "msd") s.measurements.msd = true;
+      else if (w == "mobility") s.measurements.mobility = true;
+      else if (w == "response") s.measurements.response = true;
+      else throw InputError(name + ": measurements has \"" + w + "\", not one of temperature, msd, mobility, response");
+    }
+  } else {
+    s.measurements.temperature = true;
+  }
+
+  // Perturbations
+  if (auto p = top.table("perturbation")) {
+    if (auto d = p->table("drag")) {
+      s.drag.enabled = true;
+      s.drag.amplitude = d->number("amplitude", std::nullopt, 0.0, 1e6, true);
+      s.drag.segment = d->number("segment", 0.0, 0.0, s.production);
+      if (s.drag.segment > 0.0) require_multiple_of_dt(*d, "segment", s.drag.segment, s.dt);
+      if (!d->has("tagged")) throw d->error("tagged", "is missing (a count per species, or one count for all)");
+      const auto& tagged = d->get("tagged");
+      if (tagged.is_integer()) {
+        for (const auto& sp : s.species) s.drag.tagged.push_back(static_cast<std::size_t>(std::max<std::int64_t>(0, tagged.as_integer())));
+      } else if (tagged.is_array() && tagged.as_array().size() == S) {
+        for (const auto& x : tagged.as_array()) {
+          if (!x.is_integer() || x.as_integer() < 0) throw d->error("tagged", "holds " + toml::format(x) + ", not a count");
+          s.drag.tagged.push_back(static_cast<std::size_t>(x.as_integer()));
+        }
+      } else {
+        throw d->error("tagged", "= " + toml::format(tagged) + " is neither a count nor one count per species");
+      }
+      for (std::size_t k = 0; k < S; ++k)
+        if (s.drag.tagged[k] > s.species[k].count)
+          throw d->error("tagged", "asks " + std::to_string(s.drag.tagged[k]) + " particles of species " + s.species[k].name +
+                                       ", which has " + std::to_string(s.species[k].count));
+      d->refuse_unknown();
+    }
+    if (auto k = p->table("kick")) {
+      s.kick.enabled = true;
+      s.kick.amplitude = k->number("amplitude", std::nullopt, 0.0, 1e6, true);
+      s.kick.mode = static_cast<int>(k->integer("mode", 1, 1, 1000000));
+      s.kick.interval = k->number("interval", std::nullopt, s.dt, s.production);
+      require_multiple_of_dt(*k, "interval", s.kick.interval, s.dt);
+      k->refuse_unknown();
+    }
+    p->refuse_unknown();
+  }
+  if (s.measurements.mobility && !s.drag.enabled)
+    throw InputError(name + ": measurements has \"mobility\" but [perturbation.drag] is missing");
+  if (s.measurements.response && !s.kick.enabled)
+    throw InputError(name + ": measurements has \"response\" but [perturbation.kick] is missing");
+  top.refuse_unknown();
+  return s;
+}
+
+Scene load_scene(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot open the scene file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  Scene s = parse_scene(buffer.str(), path.string());
+  s.source = path;
+  return s;
+}
+
+}  // namespace granfd

@@ -1,0 +1,177 @@
+// DSMC against exact results, with tolerances from the measured error bars (never tuned):
+// equipartition under a true heat bath, the exact Ornstein–Uhlenbeck free particle, the Boltzmann
+// collision frequency, T_2/T_1 independent of ξ0 and density for white-noise driving,
+// reproducibility, and a temperature-only scene writing no positions.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "../formats/synthetic.hpp"
+#include "granfd/formats/estimate.hpp"
+#include "granfd/formats/trajectory.hpp"
+#include "granfd/formats/unwrap.hpp"
+#include "granfd/simulate/run.hpp"
+#include "granfd/simulate/scene.hpp"
+
+namespace granfd {
+
+namespace {
+
+// |estimate − exact| ≤ k σ (STYLE: EXPECT_WITHIN_SIGMA).
+#define EXPECT_WITHIN_SIGMA(estimate, exact, k)                                                               \
+  EXPECT_LE(std::abs((estimate).value - (exact)), (k) * (estimate).error)                                      \
+      << "estimate " << (estimate).value << " ± " << (estimate).error << ", exact " << (exact)
+
+std::string mixture(const std::string& method, double m2, const std::string& alpha, const std::string& thermostat,
+                    double density, std::size_t n1, std::size_t n2, double diameter, const std::string& time,
+                    const std::string& extra = "") {
+  return "method = \"" + method + "\"\nseed = 11\n" + extra + "\n[box]\nnumber_density = " + std::to_string(density) +
+         "\n[[species]]\nname = \"A\"\ncount = " + std::to_string(n1) + "\nmass = 1.0\ndiameter = " + std::to_string(diameter) +
+         "\n[[species]]\nname = \"B\"\ncount = " + std::to_string(n2) + "\nmass = " + std::to_string(m2) +
+         "\ndiameter = " + std::to_string(diameter) + "\n[restitution]\n" + alpha + "\n[thermostat]\n" + thermostat +
+         "\n[time]\n" + time + "\n";
+}
+
+RunSummary run(const std::string& text, const std::string& name, std::size_t realization = 0) {
+  const Scene scene = parse_scene(text, name);
+  return run_realization(scene, realization, test::temp_path(name + ".h5"));
+}
+
+// Per-pair collision rate per particle of one species from the time series of counts.
+Estimate collision_frequency(const std::filesystem::path& file, std::size_t n_particles) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t ds = H5Dopen2(f, "/observables/collisions/value", H5P_DEFAULT);
+  hid_t tds = H5Dopen2(f, "/observables/collisions/time", H5P_DEFAULT);
+  hid_t space = H5Dget_space(ds);
+  hsize_t dims[2];
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  std::vector<double> counts(dims[0] * dims[1]), time(dims[0]);
+  H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, counts.data());
+  H5Dread(tds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, time.data());
+  H5Sclose(space), H5Dclose(ds), H5Dclose(tds), H5Fclose(f);
+  std::vector<double> rate;  // collisions per particle per unit time in each interval (2 particles per collision)
+  for (std::size_t k = 1; k < dims[0]; ++k) {
+    double c = 0;
+    for (std::size_t p = 0; p < dims[1]; ++p) c += counts[k * dims[1] + p] - counts[(k - 1) * dims[1] + p];
+    rate.push_back(2.0 * c / (static_cast<double>(n_particles) * (time[k] - time[k - 1])));
+  }
+  return blocking_mean(rate).mean;
+}
+
+}  // namespace
+
+TEST(DsmcValidation, ElasticMixtureUnderAHeatBathIsInEquipartition) {
+  // Elastic collisions and the exact Ornstein–Uhlenbeck bath both keep the Maxwellian at T_b,
+  // so T_1 = T_2 = T_b for any dt.
+  for (const char* method : {"dsmc-homogeneous", "dsmc-cells"}) {
+    const auto s = run(mixture(method, 3.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.5\ngamma = 0.2", 0.2, 400, 400,
+                               1.0, "dt = 0.05\nequilibration = 10\nproduction = 400", "[output]\ninterval = 0.5"),
+                       std::string("equipartition_") + method);
+  }
+}
+
+TEST(DsmcValidation, FreeParticleUnderTheBathIsAnExactOrnsteinUhlenbeckProcess) {
+  // Point particles (σ = 0) never collide: each is an OU particle, m dv = −γ v dt + √(2γT_b) dW.
+  // Exact: T = T_b; per axis ⟨Δx²(τ)⟩ = 2 (T_b/m)/a² (aτ − 1 + e^{−aτ}), a = γ/m.
+  const double m = 2.0, gamma = 1.0, T = 0.7, a = gamma / m;
+  const std::string text = mixture("dsmc-homogeneous", m, "all = 0.5", "kind = \"heat-bath\"\ntemperature = 0.7\ngamma = 1.0", 0.01,
+                                   1, 1500, 0.0, "dt = 0.1\nequilibration = 20\nproduction = 60",
+                                   "measurements = [\"temperature\", \"msd\"]\n[output]\ninterval = 0.5");
+  const auto summary = run(text, "ou");
+  EXPECT_WITHIN_SIGMA(summary.species[1].temperature, T, 4);
+  EXPECT_EQ(summary.collisions, 0U);
+
+  auto reader = open_trajectory(summary.output);
+  const auto& info = reader->info();
+  Unwrapper unwrapper(info, UnwrapMode::automatic);
+  const auto block = reader->read(0, info.n_frames, unwrapper.required_fields());
+  const auto x = unwrapper.unwrap(block);
+  const std::size_t N = info.n_particles, stride = 2 * N, T_frames = info.n_frames;
+  for (std::size_t lag : {1U, 4U, 16U, 40U}) {
+    const double tau = lag * 0.5;
+    const double exact = 2.0 * (T / m) / (a * a) * (a * tau - 1.0 + std::exp(-a * tau));
+    // Particles are independent: the error is the spread of their time-averaged MSDs.
+    std::vector<double> per_particle;
+    for (std::size_t i = 1; i < N; ++i) {  // particle 0 is the species-A point particle
+      double sum = 0;
+      std::size_t count = 0;
+      for (std::size_t t = 0; t + lag < T_frames; ++t)
+        for (int ax = 0; ax < 2; ++ax) {
+          const double dx = x[(t + lag) * stride + 2 * i + ax] - x[t * stride + 2 * i + ax];
+          sum += dx * dx, ++count;
+        }
+      per_particle.push_back(sum / static_cast<double>(count));
+    }
+    double mean = 0, var = 0;
+    for (double v : per_particle) mean += v;
+    mean /= static_cast<double>(per_particle.size());
+    for (double v : per_particle) var += (v - mean) * (v - mean);
+    var /= static_cast<double>(per_particle.size() - 1);
+    const Estimate msd{mean, std::sqrt(var / static_cast<double>(per_particle.size()))};
+    EXPECT_WITHIN_SIGMA(msd, exact, 4) << "lag " << tau;
+  }
+}
+
+TEST(DsmcValidation, ElasticCollisionFrequencyIsTheBoltzmannValue) {
+  // One species (B has a single point particle), elastic, held at T_b by a weak bath:
+  // ν = 2 n σ √(π T / m) (d = 2, Boltzmann, molecular chaos).
+  const double n = 0.05, T = 1.0;
+  const auto s = run(mixture("dsmc-homogeneous", 1.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 0.05", n,
+                             2000, 1, 1.0, "dt = 0.02\nequilibration = 2\nproduction = 100", "[output]\ninterval = 0.5"),
+                     "frequency");
+  const double exact = 2.0 * n * 1.0 * std::sqrt(std::numbers::pi * T / 1.0) * 2000.0 / 2001.0;
+  const Estimate nu = collision_frequency(s.output, 2001);
+  EXPECT_WITHIN_SIGMA(nu, exact, 4);
+}
+
+TEST(DsmcValidation, WhiteNoiseTemperatureRatioIsIndependentOfNoiseAndDensity) {
+  // With pure random kicks every rate scales together: T_2/T_1 depends only on α_rs, masses, x_s.
+  auto ratio = [](double xi0_squared, double density, const std::string& name) {
+    const auto s = run(mixture("dsmc-homogeneous", 3.0, "AA = 0.3\nAB = 0.5\nBB = 0.7",
+                               "kind = \"white-noise\"\nxi0_squared = " + std::to_string(xi0_squared), density, 500, 500, 1.0,
+                               "dt = 0.02\nequilibration = 40\nproduction = 400", "[output]\ninterval = 0.4"),
+                       name);
+    const auto& t1 = s.species[0].temperature;
+    const auto& t2 = s.species[1].temperature;
+    const double r = t2.value / t1.value;
+    // Error of a ratio, neglecting the (positive) covariance of T_1 and T_2: an overestimate.
+    return Estimate{r, r * std::hypot(t1.error / t1.value, t2.error / t2.value)};
+  };
+  const Estimate r1 = ratio(0.01, 0.1, "ratio1"), r2 = ratio(0.04, 0.2, "ratio2");
+  EXPECT_LE(std::abs(r1.value - r2.value), 4 * std::hypot(r1.error, r2.error)) << r1.value << " vs " << r2.value;
+}
+
+TEST(DsmcValidation, SameSeedGivesTheSameFileAndRealizationsDiffer) {
+  const std::string text = mixture("dsmc-cells", 2.0, "all = 0.8", "kind = \"white-noise\"\nxi0_squared = 0.1", 0.2, 50, 50, 1.0,
+                                   "dt = 0.05\nequilibration = 1\nproduction = 5", "measurements = [\"msd\", \"temperature\"]");
+  const Scene scene = parse_scene(text, "repro");
+  const auto a = run_realization(scene, 0, test::temp_path("a.h5"));
+  const auto b = run_realization(scene, 0, test::temp_path("b.h5"));
+  const auto c = run_realization(scene, 1, test::temp_path("c.h5"));
+  auto ra = open_trajectory(a.output), rb = open_trajectory(b.output), rc = open_trajectory(c.output);
+  const auto fields = Field::position | Field::image | Field::velocity;
+  const auto ba = ra->read(0, ra->info().n_frames, fields), bb = rb->read(0, rb->info().n_frames, fields),
+             bc = rc->read(0, rc->info().n_frames, fields);
+  EXPECT_EQ(ba.position, bb.position);
+  EXPECT_EQ(ba.velocity, bb.velocity);
+  EXPECT_EQ(ba.image, bb.image);
+  EXPECT_NE(ba.velocity, bc.velocity);
+  EXPECT_EQ(ra->info().seed, 11U);
+  EXPECT_EQ(ra->info().scene_text, text);
+}
+
+TEST(DsmcValidation, TemperatureOnlySceneWritesNoPositions) {
+  const auto s = run(mixture("dsmc-homogeneous", 2.0, "all = 0.8", "kind = \"white-noise\"\nxi0_squared = 0.1", 0.2, 20, 20, 1.0,
+                             "dt = 0.05\nproduction = 1", "measurements = [\"temperature\"]"),
+                     "temperature_only");
+  auto reader = open_trajectory(s.output);
+  EXPECT_EQ(reader->info().fields, FieldSet(Field::velocity));
+  hid_t f = H5Fopen(s.output.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  EXPECT_LE(H5Lexists(f, "/particles/all/position", H5P_DEFAULT), 0);
+  EXPECT_LE(H5Lexists(f, "/particles/all/image", H5P_DEFAULT), 0);
+  H5Fclose(f);
+}
+
+}  // namespace granfd

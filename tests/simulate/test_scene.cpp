@@ -1,0 +1,90 @@
+// Scenes: every key validated, unknown keys refused, messages name the file, key and value.
+#include <gtest/gtest.h>
+
+#include "granfd/formats/error.hpp"
+#include "granfd/simulate/run.hpp"
+#include "granfd/simulate/scene.hpp"
+
+namespace granfd {
+
+namespace {
+const std::string base = R"(
+method = "dsmc-homogeneous"
+seed = 3
+[box]
+number_density = 0.1
+[[species]]
+name = "A"
+count = 10
+mass = 1.0
+[[species]]
+name = "B"
+count = 5
+mass = 2.0
+[restitution]
+AA = 0.9
+AB = 0.8
+BB = 0.7
+[thermostat]
+kind = "white-noise"
+xi0_squared = 1.0
+[time]
+dt = 0.01
+production = 1.0
+)";
+
+std::string error_of(const std::string& text) {
+  try {
+    (void)parse_scene(text, "s.toml");
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+std::string replace(std::string text, const std::string& from, const std::string& to) {
+  const auto at = text.find(from);
+  EXPECT_NE(at, std::string::npos) << from;
+  return text.replace(at, from.size(), to);
+}
+}  // namespace
+
+TEST(Scene, ParsesAValidScene) {
+  const Scene s = parse_scene(base, "s.toml");
+  EXPECT_EQ(s.n_particles(), 15U);
+  EXPECT_DOUBLE_EQ(s.number_density(), 0.1);
+  EXPECT_DOUBLE_EQ(s.alpha[0][1], 0.8);
+  EXPECT_DOUBLE_EQ(s.alpha[1][0], 0.8);
+  EXPECT_TRUE(s.thermostat.remove_com_velocity);  // default for ζ = 0
+  EXPECT_TRUE(s.measurements.temperature);
+  EXPECT_EQ(fields_needed(s.measurements), FieldSet(Field::velocity));
+}
+
+TEST(Scene, RefusesBadValuesNamingFileKeyAndValue) {
+  EXPECT_EQ(error_of(replace(base, "AB = 0.8", "AB = 1.3")), "s.toml: [restitution] AB = 1.3 is outside [0, 1]");
+  EXPECT_EQ(error_of(replace(base, "mass = 2.0", "mass = -2.0")), "s.toml: [species.2] mass = -2 is outside (0, 1e+12]");
+  EXPECT_EQ(error_of(replace(base, "mass = 2.0", "mass = 0")), "s.toml: [species.2] mass = 0 is outside (0, 1e+12]");
+  EXPECT_EQ(error_of(replace(base, "dt = 0.01", "dt = 0.01\nfoo = 1")), "s.toml: [time] foo is not a known key");
+  EXPECT_EQ(error_of(replace(base, "seed = 3", "seed = 3\nsed = 4")), "s.toml: sed is not a known key");
+  EXPECT_EQ(error_of(replace(base, "BB = 0.7\n", "")), "s.toml: [restitution] B-B is missing (or give all = α)");
+  EXPECT_NE(error_of(replace(base, "\"white-noise\"", "\"hot\"")).find("kind = \"hot\" is not one of white-noise, heat-bath, none"), std::string::npos);
+  EXPECT_NE(error_of(replace(base, "production = 1.0", "production = 1.005")).find("not a multiple of dt"), std::string::npos);
+  EXPECT_NE(error_of(replace(base, "number_density = 0.1", "side = 10\nnumber_density = 0.1")).find("exactly one of"), std::string::npos);
+  EXPECT_NE(error_of(base + "measurements = [\"mobility\"]\n").find("not a known key"), std::string::npos);
+  EXPECT_NE(error_of("seed = 1\nmethod = \"dsmc-homogeneous\"\nmeasurements = [\"mobility\"]\n" + base.substr(base.find("[box]"))).find("[perturbation.drag] is missing"),
+            std::string::npos);
+  EXPECT_NE(error_of("x = [").find("TOML syntax error"), std::string::npos);
+}
+
+TEST(Scene, FieldsFollowTheMeasurements) {
+  Measurements m;
+  m.temperature = true;
+  EXPECT_EQ(fields_needed(m), FieldSet(Field::velocity));  // no positions for temperature only
+  m = {};
+  m.msd = true;
+  EXPECT_EQ(fields_needed(m), Field::position | Field::image);
+  m.response = true;
+  EXPECT_EQ(fields_needed(m), Field::position | Field::image | Field::velocity);
+}
+
+}  // namespace granfd
