@@ -69,6 +69,7 @@ TEST(DsmcValidation, ElasticMixtureUnderAHeatBathIsInEquipartition) {
     const auto s = run(mixture(method, 3.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.5\ngamma = 0.2", 0.2, 400, 400,
                                1.0, "dt = 0.05\nequilibration = 10\nproduction = 400", "[output]\ninterval = 0.5"),
                        std::string("equipartition_") + method);
+    for (const auto& sp : s.species) EXPECT_WITHIN_SIGMA(sp.temperature, 1.5, 4) << method << " " << sp.name;
   }
 }
 
