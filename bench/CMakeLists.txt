@@ -2,3 +2,7 @@
 add_executable(bench_h5md bench_h5md.cpp)
 target_link_libraries(bench_h5md PRIVATE granfd::formats benchmark::benchmark ${HDF5_C_LIBRARIES} granfd_warnings)
 target_include_directories(bench_h5md SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
+
+add_executable(bench_dsmc bench_dsmc.cpp)
+target_link_libraries(bench_dsmc PRIVATE granfd::simulate benchmark::benchmark granfd_warnings)
+target_include_directories(bench_dsmc PRIVATE ${CMAKE_SOURCE_DIR}/simulate/src)

@@ -54,40 +54,84 @@ void Driving::prepare(double h) {
   }
 }
 
+namespace {
+
+// One coordinate back into [0, L): a step moves far less than L, so one test each way.
+inline void wrap(double& x, std::int32_t& n, double L) {
+  if (x >= L) {
+    x -= L, ++n;
+    if (x >= L) x = std::fmod(x, L), n += static_cast<std::int32_t>(std::floor((x + L) / L)) - 1;  // never in practice
+  } else if (x < 0.0) {
+    x += L, --n;
+    if (x < 0.0 || x >= L) {  // a huge step, or −tiny + L rounding up to L
+      const double k = std::floor(x / L);
+      x -= k * L, n += static_cast<std::int32_t>(k);
+      if (x >= L) x = 0.0, ++n;
+    }
+  }
+}
+
+}  // namespace
+
 double Driving::free_flight(ParticleState& state, double h, RandomStream& noise) {
   prepare(h);
   const auto d = static_cast<std::size_t>(m_dimension);
+  const double L = state.box;
   double injected = 0.0;
   for (std::size_t s = 0; s < m_coefficients.size(); ++s) {
     const Coefficients& c = m_coefficients[s];
-    const std::size_t begin = state.species_begin[s], end = state.species_begin[s + 1];
+    const std::size_t begin = state.species_begin[s] * d, end = state.species_begin[s + 1] * d;
+    double* v = state.velocity.data();
+    double* x = state.position.data();
+    std::int32_t* image = state.image.data();
     double e_before = 0.0, e_after = 0.0;
-    for (std::size_t i = begin; i < end; ++i) {
-      double* v = state.velocity.data() + i * d;
-      double* x = state.position.data() + i * d;
-      for (std::size_t a = 0; a < d; ++a) {
-        const double f = a == 0 && m_drag ? m_force_x[i] : 0.0;
-        e_before += v[a] * v[a];
-        if (c.coupled) {
-          const double n1 = noise.normal(), n2 = noise.normal();
-          double mean_v, dx;
-          if (c.a == 0.0) {
-            mean_v = v[a] + f * h;
-            dx = v[a] * h + 0.5 * f * h * h;
-          } else {
-            const double v_inf = f / c.a;
-            mean_v = v_inf + (v[a] - v_inf) * c.decay;
-            dx = v_inf * h + (v[a] - v_inf) * c.drift;
-          }
-          v[a] = mean_v + c.sv * n1;
-          x[a] += dx + c.cx * n1 + c.sx * n2;
-        } else {
-          x[a] += v[a] * h + 0.5 * f * h * h;
-          v[a] += f * h;
-        }
-        e_after += v[a] * v[a];
+    // The drag acts along x (axis 0) only: f = F_x,i / m_i for component k = i·d.
+    auto force = [&](std::size_t k) { return m_drag && k % d == 0 ? m_force_x[k / d] : 0.0; };
+    if (c.coupled) {
+      m_normals.resize(2 * (end - begin));
+      noise.fill_normals(m_normals);
+    }
+    const double* normals = m_normals.data() - 2 * begin;  // normals[2k], normals[2k + 1] for component k
+    if (c.coupled && c.a == 0.0 && !m_drag) {
+      // Pure random kicks, the common case: the tight loop.
+      for (std::size_t k = begin; k < end; ++k) {
+        const double n1 = normals[2 * k], n2 = normals[2 * k + 1];
+        const double v0 = v[k];
+        const double v1 = v0 + c.sv * n1;
+        x[k] += v0 * h + c.cx * n1 + c.sx * n2;
+        v[k] = v1;
+        e_before += v0 * v0, e_after += v1 * v1;
+        wrap(x[k], image[k], L);
       }
-      state.wrap(i);
+    } else if (c.coupled) {
+      for (std::size_t k = begin; k < end; ++k) {
+        const double f = force(k);
+        const double n1 = normals[2 * k], n2 = normals[2 * k + 1];
+        const double v0 = v[k];
+        double mean_v, dx;
+        if (c.a == 0.0) {
+          mean_v = v0 + f * h;
+          dx = v0 * h + 0.5 * f * h * h;
+        } else {
+          const double v_inf = f / c.a;
+          mean_v = v_inf + (v0 - v_inf) * c.decay;
+          dx = v_inf * h + (v0 - v_inf) * c.drift;
+        }
+        const double v1 = mean_v + c.sv * n1;
+        x[k] += dx + c.cx * n1 + c.sx * n2;
+        v[k] = v1;
+        e_before += v0 * v0, e_after += v1 * v1;
+        wrap(x[k], image[k], L);
+      }
+    } else {
+      for (std::size_t k = begin; k < end; ++k) {
+        const double f = force(k);
+        const double v0 = v[k];
+        x[k] += v0 * h + 0.5 * f * h * h;
+        v[k] = v0 + f * h;
+        e_before += v0 * v0, e_after += v[k] * v[k];
+        wrap(x[k], image[k], L);
+      }
     }
     injected += 0.5 * m_species[s].mass * (e_after - e_before);
   }

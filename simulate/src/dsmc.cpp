@@ -193,11 +193,15 @@ void Dsmc::adapt_majorants() {
   }
 }
 
+void Dsmc::collision_phase() {
+  if (m_cells) sort_into_cells();
+  for (std::size_t c = 0; c < m_n_cells; ++c) collide_in_cell(c);
+}
+
 void Dsmc::advance(std::int64_t steps) {
   for (std::int64_t k = 0; k < steps; ++k) {
     m_counters.energy_injected += m_driving->free_flight(m_state, m_dt, m_noise);
-    if (m_cells) sort_into_cells();
-    for (std::size_t c = 0; c < m_n_cells; ++c) collide_in_cell(c);
+    collision_phase();
     m_counters.energy_injected += m_driving->remove_com_velocity(m_state);
     ++m_state.step;
     m_state.time = static_cast<double>(m_state.step) * m_dt;

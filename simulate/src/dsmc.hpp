@@ -23,6 +23,8 @@ class Dsmc final : public Integrator {
   Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, bool cells);
   void advance(std::int64_t steps) override;
   [[nodiscard]] std::string describe() const override;
+  /// The collision phase of one step alone (benchmarks).
+  void collision_phase();
 
  private:
   void sort_into_cells();

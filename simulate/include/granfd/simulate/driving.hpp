@@ -49,6 +49,7 @@ class Driving {
   std::vector<double> m_mass;     ///< m_i
   std::vector<double> m_force_x;  ///< f_i = F_x,i / m_i, per particle (0 when not dragged)
   bool m_drag = false;
+  std::vector<double> m_normals;  ///< scratch: the normals of one species block, drawn in a batch
 };
 
 }  // namespace granfd

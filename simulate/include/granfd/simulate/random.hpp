@@ -7,8 +7,20 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 
 namespace granfd {
+
+namespace detail {
+/// Ziggurat tables (random.cpp), built at load time.
+struct ZigguratTables {
+  std::array<std::uint32_t, 128> kn{};
+  std::array<double, 128> wn{};
+  std::array<double, 128> fn{};
+  ZigguratTables();
+};
+extern const ZigguratTables ziggurat;
+}  // namespace detail
 
 /// What a stream is used for; each purpose has its own stream.
 enum class StreamPurpose : std::uint64_t {
@@ -43,11 +55,26 @@ class RandomStream {
   }
   /// +1 or −1 with equal probability.
   int sign() { return (bits() >> 63U) != 0 ? 1 : -1; }
-  /// Standard normal N(0, 1).
-  double normal();
+  /// Fills `out` with standard normals, drawn from four interleaved sub-streams (seeded from this
+  /// one) so that the draws do not wait on each other: several times the rate of normal() in a
+  /// loop. Deterministic: the same stream state gives the same numbers.
+  void fill_normals(std::span<double> out);
+
+  /// Standard normal N(0, 1). The fast path (98.8 % of draws) is inline: one 64-bit draw, the
+  /// layer index from other bits than the value (Doornik 2005: the original reuses them).
+  double normal() {
+    const std::uint64_t u = bits();
+    const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(u));
+    const auto iz = static_cast<std::uint32_t>(u >> 32U) & 127U;
+    const auto magnitude = static_cast<std::uint32_t>(hz < 0 ? -static_cast<std::int64_t>(hz) : hz);
+    if (magnitude < detail::ziggurat.kn[iz]) return static_cast<double>(hz) * detail::ziggurat.wn[iz];
+    return normal_tail_or_wedge(hz, iz);
+  }
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::array<std::array<std::uint64_t, 4>, 4> m_lanes{};  // fill_normals' sub-streams, [state word][lane]
+  bool m_lanes_seeded = false;
   double normal_tail_or_wedge(std::int32_t hz, std::uint32_t iz);
   std::array<std::uint64_t, 4> m_s{};
 };

@@ -1,0 +1,72 @@
+// DSMC throughput: accepted collisions per second in the collision phase, and ns per
+// particle-step of the free flight (thermostat + streaming), N = 5000, all α = 0.9, m2 = 3 m1.
+//   bench_dsmc --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include "dsmc.hpp"
+#include "granfd/simulate/driving.hpp"
+#include "granfd/simulate/integrator.hpp"
+#include "granfd/simulate/scene.hpp"
+#include "peak_memory.hpp"
+
+namespace {
+
+granfd::Scene scene(const std::string& method, const std::string& thermostat) {
+  return granfd::parse_scene("method = \"" + method + "\"\nseed = 5\n[box]\nnumber_density = 0.2\n"
+                             "[[species]]\nname = \"A\"\ncount = 2500\nmass = 1.0\n"
+                             "[[species]]\nname = \"B\"\ncount = 2500\nmass = 3.0\n"
+                             "[restitution]\nall = 0.9\n[thermostat]\n" + thermostat +
+                                 "\n[time]\ndt = 0.05\nproduction = 1\n",
+                             "bench");
+}
+
+const std::string white_noise = "kind = \"white-noise\"\nxi0_squared = 0.1";
+const std::string heat_bath = "kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 0.5";
+
+// The collision phase in the steady state: the driving runs between phases (untimed), so the
+// gas neither cools nor heats; the counter is accepted collisions per second of collision phase.
+void collision_phase(benchmark::State& state, const std::string& method) {
+  const auto s = scene(method, white_noise);
+  granfd::Dsmc engine(s, granfd::initial_state(s, 0), 0, method == "dsmc-cells");
+  engine.advance(2000);  // to the steady state
+  granfd::RandomStream noise(9, granfd::StreamPurpose::thermostat, 0);
+  std::uint64_t before = 0;
+  for (auto n : engine.counters().collisions) before += n;
+  for (auto _ : state) {
+    state.PauseTiming();
+    engine.driving().free_flight(engine.state(), s.dt, noise);
+    state.ResumeTiming();
+    engine.collision_phase();
+  }
+  std::uint64_t after = 0;
+  for (auto n : engine.counters().collisions) after += n;
+  state.counters["collisions/s"] = benchmark::Counter(static_cast<double>(after - before), benchmark::Counter::kIsRate);
+  state.counters["collisions/step"] = static_cast<double>(after - before) / static_cast<double>(state.iterations());
+  state.counters["peak_MiB"] = granfd::bench::peak_rss_mib();
+}
+
+void BM_CollisionPhaseHomogeneous(benchmark::State& state) { collision_phase(state, "dsmc-homogeneous"); }
+void BM_CollisionPhaseCells(benchmark::State& state) { collision_phase(state, "dsmc-cells"); }
+
+void free_flight(benchmark::State& state, const std::string& thermostat) {
+  const auto s = scene("dsmc-homogeneous", thermostat);
+  auto st = granfd::initial_state(s, 0);
+  granfd::Driving driving(s, st);
+  granfd::RandomStream noise(1, granfd::StreamPurpose::thermostat, 0);
+  for (auto _ : state) benchmark::DoNotOptimize(driving.free_flight(st, s.dt, noise));
+  state.counters["ns/particle-step"] = benchmark::Counter(static_cast<double>(st.n) * static_cast<double>(state.iterations()),
+                                                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns/particle-step"] = state.counters["ns/particle-step"];
+}
+
+void BM_FreeFlightWhiteNoise(benchmark::State& state) { free_flight(state, white_noise); }
+void BM_FreeFlightHeatBath(benchmark::State& state) { free_flight(state, heat_bath); }
+
+}  // namespace
+
+BENCHMARK(BM_CollisionPhaseHomogeneous);
+BENCHMARK(BM_CollisionPhaseCells);
+BENCHMARK(BM_FreeFlightWhiteNoise);
+BENCHMARK(BM_FreeFlightHeatBath);
+
+BENCHMARK_MAIN();
