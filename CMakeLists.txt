@@ -21,6 +21,7 @@ find_package(GTest REQUIRED)
 
 add_subdirectory(formats)
 add_subdirectory(simulate)
+add_subdirectory(analyze)
 add_subdirectory(tools)
 
 enable_testing()

@@ -8,7 +8,8 @@ add_library(granfd_formats
   src/unwrap.cpp
   src/import.cpp
   src/validate.cpp
-  src/estimate.cpp)
+  src/estimate.cpp
+  src/results_writer.cpp)
 add_library(granfd::formats ALIAS granfd_formats)
 target_include_directories(granfd_formats PUBLIC include PRIVATE src)
 target_include_directories(granfd_formats SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

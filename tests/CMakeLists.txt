@@ -38,3 +38,11 @@ target_link_libraries(test_simulate PRIVATE granfd::simulate)
 granfd_test(test_simulate_validation validation
   simulate/test_dsmc_validation.cpp)
 target_link_libraries(test_simulate_validation PRIVATE granfd::simulate)
+
+granfd_test(test_analyze unit
+  analyze/test_correlator.cpp)
+target_link_libraries(test_analyze PRIVATE granfd::analyze)
+
+granfd_test(test_analyze_validation validation
+  analyze/test_analysis_validation.cpp)
+target_link_libraries(test_analyze_validation PRIVATE granfd::analyze granfd::simulate)

@@ -4,5 +4,6 @@ add_executable(granfd
   cmd_info.cpp
   cmd_validate.cpp
   cmd_import.cpp
-  cmd_simulate.cpp)
-target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd_version CLI11::CLI11 granfd_warnings)
+  cmd_simulate.cpp
+  cmd_analyze.cpp)
+target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd::analyze granfd_version CLI11::CLI11 granfd_warnings)

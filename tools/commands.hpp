@@ -9,5 +9,6 @@ void add_info_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_import_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
+void add_analyze_commands(CLI::App& app);
 
 }  // namespace granfd::cli

@@ -55,7 +55,11 @@ class H5mdReader final : public TrajectoryReader {
   H5mdReader(const std::filesystem::path& path, const ReaderOptions& options);
 
  private:
-  void read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) override;
+  void read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) override {
+    read_frames(first, count, fields, 0, m_info.n_particles, out);
+  }
+  void read_frames(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
+                   std::size_t n_particles, FrameBlock& out) override;
   [[nodiscard]] std::size_t preferred_block_frames() const override;
   Element open_element(hid_t file, const std::string& path, bool required_value);
   void read_box(hid_t file, const std::string& group);
@@ -518,10 +522,11 @@ std::size_t H5mdReader::preferred_block_frames() const {
   return rows * std::max<std::size_t>(1, (base + rows / 2) / rows);
 }
 
-void H5mdReader::read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) {
-  const hsize_t N = m_info.n_particles;
+void H5mdReader::read_frames(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
+                             std::size_t n_particles, FrameBlock& out) {
+  const hsize_t N = n_particles;
   const auto d = static_cast<hsize_t>(m_info.dimension);
-  const std::vector<hsize_t> start{first, 0, 0};
+  const std::vector<hsize_t> start{first, first_particle, 0};
   const std::vector<hsize_t> extent{count, N, d};
   const std::size_t values = count * N * d;
   if (fields.contains(Field::position)) {

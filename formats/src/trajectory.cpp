@@ -71,6 +71,35 @@ std::size_t TrajectoryReader::preferred_block_frames() const {
 }
 
 FrameBlock TrajectoryReader::read(std::size_t first, std::size_t count, FieldSet fields, FrameBlock recycled) {
+  return read_particles(first, count, fields, 0, m_info.n_particles, std::move(recycled));
+}
+
+void TrajectoryReader::read_frames(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
+                                   std::size_t n_particles, FrameBlock& out) {
+  FrameBlock all;
+  all.n_particles = m_info.n_particles;
+  all.dimension = m_info.dimension;
+  read_frames(first, count, fields, all);
+  const auto d = static_cast<std::size_t>(m_info.dimension);
+  const std::size_t full = m_info.n_particles * d, part = n_particles * d;
+  auto slice = [&](const auto& from, auto& to) {
+    to.resize(count * part);
+    for (std::size_t t = 0; t < count; ++t)
+      std::copy(from.begin() + static_cast<std::ptrdiff_t>(t * full + first_particle * d),
+                from.begin() + static_cast<std::ptrdiff_t>(t * full + first_particle * d + part),
+                to.begin() + static_cast<std::ptrdiff_t>(t * part));
+  };
+  if (fields.contains(Field::position)) slice(all.position, out.position);
+  if (fields.contains(Field::image)) slice(all.image, out.image);
+  if (fields.contains(Field::velocity)) slice(all.velocity, out.velocity);
+  out.box_edges = std::move(all.box_edges);
+}
+
+FrameBlock TrajectoryReader::read_particles(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
+                                            std::size_t n_particles, FrameBlock recycled) {
+  if (first_particle > m_info.n_particles || n_particles > m_info.n_particles - first_particle)
+    throw InputError(m_info.path.string() + ": particles [" + std::to_string(first_particle) + ", " +
+                     std::to_string(first_particle + n_particles) + ") are past N = " + std::to_string(m_info.n_particles));
   const auto missing = fields & FieldSet(Field::position | Field::image | Field::velocity);
   for (Field f : {Field::position, Field::image, Field::velocity}) {
     if (missing.contains(f) && !m_info.fields.contains(f))
@@ -83,7 +112,7 @@ FrameBlock TrajectoryReader::read(std::size_t first, std::size_t count, FieldSet
   FrameBlock b = std::move(recycled);
   b.first_frame = first;
   b.n_frames = count;
-  b.n_particles = m_info.n_particles;
+  b.n_particles = n_particles;
   b.dimension = m_info.dimension;
   b.fields = fields;
   b.step.assign(m_info.step.begin() + static_cast<std::ptrdiff_t>(first),
@@ -97,7 +126,10 @@ FrameBlock TrajectoryReader::read(std::size_t first, std::size_t count, FieldSet
   if (!fields.contains(Field::image)) b.image.clear();
   if (!fields.contains(Field::velocity)) b.velocity.clear();
   b.box_edges.clear();
-  if (count > 0) read_frames(first, count, fields, b);
+  if (count > 0) {
+    if (first_particle == 0 && n_particles == m_info.n_particles) read_frames(first, count, fields, b);
+    else read_frames(first, count, fields, first_particle, n_particles, b);
+  }
   if (fields.contains(Field::position)) require_finite(b.position, b, m_info, "position");
   if (fields.contains(Field::velocity)) require_finite(b.velocity, b, m_info, "velocity");
   return b;

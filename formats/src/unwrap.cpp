@@ -52,10 +52,14 @@ FieldSet Unwrapper::required_fields() const {
 }
 
 std::span<const double> Unwrapper::unwrap(const FrameBlock& block) {
-  if (block.first_frame != m_next_frame)
+  // Only minimum-image unwrapping carries state from frame to frame.
+  if (m_mode == UnwrapMode::minimum_image && m_have_previous && block.first_frame != m_next_frame)
     throw StateError(m_path + ": frames must be unwrapped in order (got frame " + std::to_string(block.first_frame) +
                      ", expected " + std::to_string(m_next_frame) + ")");
-  m_next_frame += block.n_frames;
+  if (m_mode == UnwrapMode::minimum_image && !m_have_previous && block.first_frame != 0)
+    throw StateError(m_path + ": minimum-image unwrapping must start at frame 0");
+  m_next_frame = block.first_frame + block.n_frames;
+  m_stride = block.frame_stride();
   const std::size_t n = block.n_frames * m_stride;
   if (m_mode == UnwrapMode::none) return {block.position.data(), n};
   m_out.resize(n);

@@ -96,12 +96,19 @@ class TrajectoryReader {
   /// block back as `recycled` to reuse its storage: a streaming loop then allocates nothing,
   ///   block = reader.read(first, n, fields, std::move(block));
   [[nodiscard]] FrameBlock read(std::size_t first, std::size_t count, FieldSet fields, FrameBlock recycled = {});
+  /// The same for particles [first_particle, first_particle + n_particles) only: what a batch of
+  /// per-particle time series needs, without reading the other particles (H5MD: a hyperslab).
+  [[nodiscard]] FrameBlock read_particles(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
+                                          std::size_t n_particles, FrameBlock recycled = {});
   /// A block length (frames) that matches the file's storage, for streaming loops.
   [[nodiscard]] virtual std::size_t preferred_block_frames() const;
 
  protected:
   TrajectoryReader() = default;
   virtual void read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) = 0;
+  /// Particle-range read; the default reads all particles and keeps the range.
+  virtual void read_frames(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
+                           std::size_t n_particles, FrameBlock& out);
   TrajectoryInfo m_info;
 };
 

@@ -42,8 +42,9 @@ class Unwrapper {
   [[nodiscard]] FieldSet required_fields() const;
   [[nodiscard]] UnwrapMode mode() const { return m_mode; }
 
-  /// Unwrapped positions of the block, [frame][particle][axis]. Blocks must come in order,
-  /// starting at frame 0 (minimum-image unwrapping carries state from the previous block).
+  /// Unwrapped positions of the block, [frame][particle][axis]. With minimum-image unwrapping
+  /// blocks must come in order from frame 0, and hold the same particles (it carries state from
+  /// the previous block); with images any block, of any particle range, may come.
   /// The view stays valid until the next call.
   [[nodiscard]] std::span<const double> unwrap(const FrameBlock& block);
 

@@ -1,0 +1,17 @@
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(FFTW3 REQUIRED IMPORTED_TARGET fftw3)
+find_package(Threads REQUIRED)
+
+add_library(granfd_analyze
+  src/correlator.cpp
+  src/ensemble.cpp
+  src/series_correlation.cpp
+  src/fit.cpp
+  src/temperature.cpp
+  src/msd.cpp
+  src/mobility.cpp
+  src/response.cpp
+  src/report.cpp)
+add_library(granfd::analyze ALIAS granfd_analyze)
+target_include_directories(granfd_analyze PUBLIC include PRIVATE src)
+target_link_libraries(granfd_analyze PUBLIC granfd::formats granfd_warnings PRIVATE PkgConfig::FFTW3 Threads::Threads)

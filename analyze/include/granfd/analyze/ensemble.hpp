@@ -1,0 +1,89 @@
+#pragma once
+// The input of every analysis: one trajectory, or several files forming an ensemble of
+// independent realizations (never concatenated), with the options every analysis shares.
+#include <cstddef>
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granfd/formats/estimate.hpp"
+#include "granfd/formats/trajectory.hpp"
+#include "granfd/formats/unwrap.hpp"
+
+namespace granfd {
+
+struct AnalysisOptions {
+  ReaderOptions reader;
+  UnwrapMode unwrap = UnwrapMode::automatic;
+  std::optional<double> window_begin, window_end;  ///< time window of the steady part (origins and lags)
+  std::optional<double> max_lag;                   ///< longest lag τ of MSD, χ, R, C
+  std::optional<double> fit_begin, fit_end;        ///< lag window of the D and μ fits (default: automatic)
+  bool direct = false;                             ///< MSD and C by the direct O(T·τ_max) sum, not FFT
+  std::size_t threads = 1;
+  std::size_t blocks = 8;                          ///< time blocks, for error bars from a single file
+  std::size_t memory_budget = std::size_t{256} << 20U;  ///< bytes of per-particle time series held at once
+};
+
+/// A curve f(τ) with its standard error and the number of samples behind each point.
+struct Curve {
+  std::vector<double> lag_time;
+  std::vector<double> value;
+  std::vector<double> error;
+  std::vector<std::size_t> count;
+};
+
+class Ensemble {
+ public:
+  Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOptions options);
+
+  [[nodiscard]] std::size_t size() const { return m_readers.size(); }
+  [[nodiscard]] TrajectoryReader& reader(std::size_t k) { return *m_readers[k]; }
+  [[nodiscard]] const TrajectoryInfo& info(std::size_t k) const { return m_readers[k]->info(); }
+  [[nodiscard]] const AnalysisOptions& options() const { return m_options; }
+
+  [[nodiscard]] int dimension() const { return m_dimension; }
+  [[nodiscard]] std::size_t n_species() const { return m_names.size(); }
+  [[nodiscard]] const std::string& species_name(std::size_t s) const { return m_names[s]; }
+  [[nodiscard]] std::size_t count(std::size_t s) const { return m_counts[s]; }   ///< N_s (per file)
+  [[nodiscard]] double fraction(std::size_t s) const;                            ///< x_s = N_s/N
+  [[nodiscard]] double mass(std::size_t s) const { return m_masses[s]; }       ///< m_s, NaN when unknown
+  /// Frames [first, last) of file k inside the time window.
+  [[nodiscard]] std::pair<std::size_t, std::size_t> frames(std::size_t k) const { return m_frames[k]; }
+  /// The frame spacing Δt when it is uniform in every file (same Δt), else nullopt.
+  [[nodiscard]] std::optional<double> frame_spacing() const { return m_spacing; }
+  /// Throws InputError naming the file when a field or the time is missing for `what`.
+  void require(FieldSet fields, const std::string& what) const;
+  void require_masses(const std::string& what) const;
+  [[nodiscard]] std::vector<std::string>& notes() { return m_notes; }
+
+ private:
+  AnalysisOptions m_options;
+  std::vector<std::unique_ptr<TrajectoryReader>> m_readers;
+  std::vector<std::string> m_names;
+  std::vector<std::size_t> m_counts;
+  std::vector<double> m_masses;
+  std::vector<std::pair<std::size_t, std::size_t>> m_frames;
+  std::optional<double> m_spacing;
+  int m_dimension = 0;
+  std::vector<std::string> m_notes;
+};
+
+/// Mean ± standard error over independent samples of a curve (each a vector over lags, possibly
+/// of different lengths), each point weighted by its sample's count.
+class CurveSamples {
+ public:
+  void add(const std::vector<double>& value, const std::vector<double>& weight);
+  [[nodiscard]] Curve result(double lag_step) const;
+  [[nodiscard]] std::size_t samples() const { return m_values.size(); }
+  [[nodiscard]] const std::vector<std::vector<double>>& values() const { return m_values; }
+
+ private:
+  std::vector<std::vector<double>> m_values, m_weights;
+};
+
+/// Mean ± standard error of independent scalar samples (NaN error for fewer than 2).
+[[nodiscard]] Estimate sample_mean(const std::vector<double>& samples);
+
+}  // namespace granfd

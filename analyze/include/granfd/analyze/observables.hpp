@@ -1,0 +1,73 @@
+#pragma once
+// The paper's observables, each from an Ensemble, each with its error bar. Species s, x_s = N_s/N,
+// d dimensions; conventions (README "Analysis"):
+//   T_s = ⟨m_s |v − V|²⟩ / d with V the centre-of-mass velocity of the frame (peculiar velocities),
+//         corrected for the d degrees of freedom V removes (unbiased for any N)
+//   B_s(τ) = (1/(d N_s)) Σ_{i∈s} ⟨|r_i(t+τ) − r_i(t)|²⟩ over all origins t (FFT: S1 − 2 S2)
+//   D_s from B_s ≈ 2 D_s τ at long τ: the standard convention ⟨|Δr|²⟩ = 2dDτ (the paper's D is half)
+//   χ_s(τ) = (1/ξ) ⟨γ_i (x_i(t'+τ) − x_i(t'))⟩ over tagged i ∈ s and switch-on times t'; χ_s ≈ μ_s τ
+//   R_s(τ) = (1/(ξ N_s)) Σ_{i∈s} ⟨γ_i ẏ_i(t_k+τ) cos(k x_i(t_k+τ))⟩ over kicks t_k; R_s(0) = 1/(2 m_s)
+//   C_s(τ) = (1/N_s) Σ_{i∈s} ⟨ẏ_i(t+τ) ẏ_i(t) cos(k [x_i(t+τ) − x_i(t)])⟩ over origins; C_s(0) = T_s/m_s
+// Errors: over realizations (files; kicks or drag segments with fresh signs) where there are
+// several, else over time blocks (Ensemble options: blocks) or by blocking (temperature).
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granfd/analyze/ensemble.hpp"
+#include "granfd/formats/estimate.hpp"
+
+namespace granfd {
+
+struct TemperatureResult {
+  std::vector<Estimate> species;  ///< T_s
+  Estimate global;                ///< T = Σ x_s T_s
+  std::string method;
+};
+[[nodiscard]] TemperatureResult compute_temperature(Ensemble& ensemble);
+
+struct DiffusionResult {
+  std::vector<Curve> msd;          ///< B_s(τ)
+  Curve global_msd;                ///< B = Σ x_s B_s
+  std::vector<Estimate> diffusion; ///< D_s (standard convention)
+  Estimate global_diffusion;       ///< D = Σ x_s D_s
+  double fit_begin = 0, fit_end = 0;
+  std::string method;
+};
+[[nodiscard]] DiffusionResult compute_msd(Ensemble& ensemble);
+
+struct MobilityResult {
+  std::vector<Curve> chi;          ///< χ_s(τ)
+  Curve global_chi;                ///< χ = Σ x_s χ_s
+  std::vector<Estimate> mobility;  ///< μ_s
+  Estimate global_mobility;        ///< μ = Σ x_s μ_s
+  double fit_begin = 0, fit_end = 0;
+  std::size_t segments = 0;
+  std::string method;
+};
+[[nodiscard]] MobilityResult compute_mobility(Ensemble& ensemble);
+
+struct ResponseResult {
+  std::vector<Curve> response;     ///< R_s(τ)
+  std::vector<Curve> correlation;  ///< C_s(τ)
+  Curve global_response, global_correlation;
+  std::vector<Estimate> rc_temperature;  ///< T from R_s = C_s / (2T), fitted where C_s > C_s(0)/10
+  Estimate global_rc_temperature;
+  Estimate global_rc_curvature;    ///< b/a of R = aC + bC² times C(0): 0 for a straight line
+  std::size_t kicks = 0;
+  int mode = 1;                    ///< n_k
+  std::string method;
+};
+[[nodiscard]] ResponseResult compute_response(Ensemble& ensemble);
+
+/// Slope and intercept of y = a + b x by least squares over the points with x in [x0, x1].
+struct LineFit {
+  double intercept = 0, slope = 0;
+  std::size_t points = 0;
+};
+[[nodiscard]] LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, double x0, double x1);
+/// The automatic fit window of a curve growing like τ^1 at long times: from the first lag where
+/// the local exponent d ln f / d ln τ stays below 1.1, to the last lag.
+[[nodiscard]] std::pair<double, double> diffusive_window(const Curve& curve);
+
+}  // namespace granfd

@@ -1,0 +1,52 @@
+#pragma once
+// Everything `granfd analyze` computes from an ensemble: the observables the input allows (or
+// those asked for), the per-species FD checks and the global quantities of the paper.
+//   Einstein temperature T_E,s = D_s / μ_s (standard convention; = 2D/μ in the paper's)
+//   R–C temperature: R_s = C_s / (2T), fitted;  ratios T_E,s / T_s and T_RC,s / T_s
+//   global: T = Σ x_s T_s, D = Σ x_s D_s, μ = Σ x_s μ_s, measured D/μ, and the paper's Eq. (global)
+//   prediction D/μ = Σ x_s D_s / Σ x_s D_s/T_s (= (x1D1 + x2D2)T1T2 / (x1D1T2 + x2D2T1) for two
+//   species), the global R–C temperature and the curvature of the global R(C).
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "granfd/analyze/observables.hpp"
+
+namespace granfd {
+
+struct ObservableSet {
+  bool temperature = false, msd = false, mobility = false, response = false;
+};
+
+struct SpeciesReport {
+  std::string name;
+  std::size_t count = 0;
+  double mass = 0;
+  double fraction = 0;
+  std::optional<Estimate> temperature, diffusion, mobility, einstein_temperature, einstein_ratio, rc_temperature, rc_ratio;
+};
+
+struct GlobalReport {
+  std::optional<Estimate> temperature, diffusion, mobility, einstein_temperature, einstein_prediction, rc_temperature,
+      rc_curvature;
+};
+
+struct AnalysisReport {
+  std::vector<SpeciesReport> species;
+  GlobalReport global;
+  std::optional<TemperatureResult> temperature;
+  std::optional<DiffusionResult> msd;
+  std::optional<MobilityResult> mobility;
+  std::optional<ResponseResult> response;
+  std::vector<std::string> notes;  ///< methods, and what was skipped and why
+};
+
+/// Computes the observables of `wanted`; with `strict` false, those the input cannot give are
+/// skipped with a note instead of an error.
+[[nodiscard]] AnalysisReport analyze(Ensemble& ensemble, ObservableSet wanted, bool strict);
+
+/// f(x) with its error by linear propagation of independent errors on x (numerical derivatives).
+[[nodiscard]] Estimate propagate(const std::vector<Estimate>& x, const std::function<double(const std::vector<double>&)>& f);
+
+}  // namespace granfd

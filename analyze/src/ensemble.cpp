@@ -1,0 +1,134 @@
+#include "granfd/analyze/ensemble.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "granfd/formats/error.hpp"
+
+namespace granfd {
+
+Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOptions options) : m_options(std::move(options)) {
+  if (files.empty()) throw InputError("no input file");
+  for (const auto& f : files) m_readers.push_back(open_trajectory(f, m_options.reader));
+  const TrajectoryInfo& first = m_readers.front()->info();
+  m_dimension = first.dimension;
+  m_names = first.species_names;
+  for (std::size_t s = 0; s < m_names.size(); ++s) {
+    m_counts.push_back(first.count(static_cast<std::int32_t>(s)));
+    m_masses.push_back(first.species_mass(static_cast<std::int32_t>(s)));
+  }
+  for (const auto& r : m_readers) {
+    const auto& info = r->info();
+    const std::string where = info.path.string();
+    for (const auto& w : info.warnings) m_notes.push_back("warning: " + w);
+    if (info.dimension != m_dimension || info.species_names != m_names)
+      throw FormatError(where + ": its dimension or species differ from " + first.path.string() + "'s; not one ensemble");
+    for (std::size_t s = 0; s < m_names.size(); ++s) {
+      const auto si = static_cast<std::int32_t>(s);
+      if (info.count(si) != m_counts[s])
+        throw FormatError(where + ": species " + m_names[s] + " has " + std::to_string(info.count(si)) + " particles, " +
+                          first.path.string() + " " + std::to_string(m_counts[s]));
+      const double m = info.species_mass(si);
+      if (!(std::isnan(m) && std::isnan(m_masses[s])) && m != m_masses[s])
+        throw FormatError(where + ": species " + m_names[s] + " has mass " + number_text(m) + ", " + first.path.string() + " " +
+                          number_text(m_masses[s]));
+    }
+    if (!info.has_time()) throw FormatError(where + ": has no time; give --dt (time = step · dt)");
+    // Window
+    std::size_t a = 0, b = info.n_frames;
+    if (m_options.window_begin)
+      a = static_cast<std::size_t>(std::lower_bound(info.time.begin(), info.time.end(), *m_options.window_begin) - info.time.begin());
+    if (m_options.window_end)
+      b = static_cast<std::size_t>(std::upper_bound(info.time.begin(), info.time.end(), *m_options.window_end) - info.time.begin());
+    if (b <= a + 1) throw InputError("--window: " + where + " has fewer than 2 frames in the window");
+    m_frames.emplace_back(a, b);
+  }
+  // Uniform spacing (relative tolerance 1e-9), the same in every file.
+  std::optional<double> spacing;
+  bool uniform = true;
+  for (std::size_t k = 0; k < m_readers.size() && uniform; ++k) {
+    const auto& t = info(k).time;
+    const auto [a, b] = m_frames[k];
+    const double h = t[a + 1] - t[a];
+    for (std::size_t i = a + 1; i < b; ++i)
+      if (std::abs(t[i] - t[i - 1] - h) > 1e-9 * std::abs(h)) uniform = false;
+    if (spacing && std::abs(*spacing - h) > 1e-9 * h) uniform = false;
+    spacing = h;
+  }
+  if (uniform) m_spacing = spacing;
+}
+
+double Ensemble::fraction(std::size_t s) const {
+  std::size_t n = 0;
+  for (auto c : m_counts) n += c;
+  return static_cast<double>(m_counts[s]) / static_cast<double>(n);
+}
+
+void Ensemble::require(FieldSet fields, const std::string& what) const {
+  for (const auto& r : m_readers) {
+    const auto& info = r->info();
+    for (Field f : {Field::position, Field::velocity}) {
+      if (fields.contains(f) && !info.fields.contains(f))
+        throw InputError(info.path.string() + ": " + what + " needs " + FieldSet(f).names() + ", which the file lacks (fields: " +
+                         info.fields.names() + ")");
+    }
+  }
+}
+
+void Ensemble::require_masses(const std::string& what) const {
+  for (std::size_t s = 0; s < m_masses.size(); ++s)
+    if (std::isnan(m_masses[s]))
+      throw InputError(info(0).path.string() + ": " + what + " needs the mass of species " + m_names[s] + "; give --mass " +
+                       m_names[s] + "=M");
+}
+
+void CurveSamples::add(const std::vector<double>& value, const std::vector<double>& weight) {
+  m_values.push_back(value);
+  m_weights.push_back(weight);
+}
+
+Curve CurveSamples::result(double lag_step) const {
+  std::size_t length = 0;
+  for (const auto& v : m_values) length = std::max(length, v.size());
+  Curve c;
+  for (std::size_t m = 0; m < length; ++m) {
+    double w = 0, wx = 0, w2 = 0;
+    std::size_t k_count = 0;
+    for (std::size_t k = 0; k < m_values.size(); ++k) {
+      if (m >= m_values[k].size() || m_weights[k][m] <= 0) continue;
+      w += m_weights[k][m], wx += m_weights[k][m] * m_values[k][m], w2 += m_weights[k][m] * m_weights[k][m];
+      ++k_count;
+    }
+    if (k_count == 0) break;
+    const double mean = wx / w;
+    double spread = 0;
+    for (std::size_t k = 0; k < m_values.size(); ++k) {
+      if (m >= m_values[k].size() || m_weights[k][m] <= 0) continue;
+      spread += m_weights[k][m] * m_weights[k][m] * (m_values[k][m] - mean) * (m_values[k][m] - mean);
+    }
+    // Weighted standard error of the mean of independent samples.
+    const double se = k_count > 1 ? std::sqrt(spread / (w * w) * static_cast<double>(k_count) / static_cast<double>(k_count - 1))
+                                  : std::nan("");
+    c.lag_time.push_back(static_cast<double>(m) * lag_step);
+    c.value.push_back(mean);
+    c.error.push_back(se);
+    c.count.push_back(k_count);
+  }
+  return c;
+}
+
+Estimate sample_mean(const std::vector<double>& samples) {
+  Estimate e{std::nan(""), std::nan("")};
+  if (samples.empty()) return e;
+  double m = 0;
+  for (double x : samples) m += x;
+  m /= static_cast<double>(samples.size());
+  e.value = m;
+  if (samples.size() < 2) return e;
+  double v = 0;
+  for (double x : samples) v += (x - m) * (x - m);
+  e.error = std::sqrt(v / static_cast<double>(samples.size() - 1) / static_cast<double>(samples.size()));
+  return e;
+}
+
+}  // namespace granfd

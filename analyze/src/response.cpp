@@ -1,0 +1,160 @@
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "granfd/analyze/observables.hpp"
+#include "granfd/formats/error.hpp"
+#include "series_correlation.hpp"
+
+namespace granfd {
+
+namespace {
+
+// T from R = C/(2T) by least squares through the origin over the lags where C > C(0)/10.
+double rc_temperature(const std::vector<double>& R, const std::vector<double>& C) {
+  double rc = 0, cc = 0;
+  const std::size_t n = std::min(R.size(), C.size());
+  for (std::size_t m = 0; m < n; ++m) {
+    if (!(C[m] > 0.1 * C[0])) break;
+    rc += R[m] * C[m], cc += C[m] * C[m];
+  }
+  return rc > 0 ? cc / (2.0 * rc) : std::nan("");
+}
+
+// b/a · C(0) of R = aC + bC² over the same lags: how far R(C) is from a straight line.
+double rc_curvature(const std::vector<double>& R, const std::vector<double>& C) {
+  double s11 = 0, s12 = 0, s22 = 0, r1 = 0, r2 = 0;
+  const std::size_t n = std::min(R.size(), C.size());
+  for (std::size_t m = 0; m < n; ++m) {
+    if (!(C[m] > 0.1 * C[0])) break;
+    const double c = C[m], c2 = c * c;
+    s11 += c2, s12 += c2 * c, s22 += c2 * c2, r1 += R[m] * c, r2 += R[m] * c2;
+  }
+  const double det = s11 * s22 - s12 * s12;
+  if (det == 0) return std::nan("");
+  const double a = (r1 * s22 - r2 * s12) / det, b = (s11 * r2 - s12 * r1) / det;
+  return b / a * C[0];
+}
+
+std::vector<double> mean_of(const std::vector<std::vector<double>>& samples, std::size_t skip = SIZE_MAX) {
+  std::size_t n = SIZE_MAX;
+  for (const auto& s : samples) n = std::min(n, s.size());
+  std::vector<double> m(n == SIZE_MAX ? 0 : n, 0.0);
+  double count = 0;
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    if (k == skip) continue;
+    for (std::size_t i = 0; i < m.size(); ++i) m[i] += samples[k][i];
+    count += 1;
+  }
+  for (double& x : m) x /= count;
+  return m;
+}
+
+// A statistic of (mean R, mean C) with its jackknife error over the R samples (kicks) and the C
+// samples (blocks or files), added in quadrature: the two sets are independent.
+template <class F>
+Estimate jackknife(const std::vector<std::vector<double>>& R, const std::vector<std::vector<double>>& C, F statistic) {
+  const auto Rm = mean_of(R), Cm = mean_of(C);
+  Estimate e{statistic(Rm, Cm), 0.0};
+  for (const auto* set : {&R, &C}) {
+    const std::size_t n = set->size();
+    if (n < 2) {
+      e.error = std::nan("");
+      return e;
+    }
+    std::vector<double> leave(n);
+    for (std::size_t k = 0; k < n; ++k) leave[k] = set == &R ? statistic(mean_of(R, k), Cm) : statistic(Rm, mean_of(C, k));
+    double mean = 0;
+    for (double x : leave) mean += x;
+    mean /= static_cast<double>(n);
+    double var = 0;
+    for (double x : leave) var += (x - mean) * (x - mean);
+    e.error = std::hypot(e.error, std::sqrt(var * static_cast<double>(n - 1) / static_cast<double>(n)));
+  }
+  return e;
+}
+
+}  // namespace
+
+ResponseResult compute_response(Ensemble& ens) {
+  ens.require(Field::position | Field::velocity, "the response and correlation");
+  if (ens.dimension() < 2) throw InputError(ens.info(0).path.string() + ": R and C need d ≥ 2 (a kick along y, a wave along x)");
+  const std::size_t S = ens.n_species();
+  const auto d = static_cast<std::size_t>(ens.dimension());
+  const auto spacing = ens.frame_spacing();
+  if (!spacing) throw InputError(ens.info(0).path.string() + ": frame times are not uniform; R and C need uniform sampling");
+  const auto& options = ens.options();
+  ResponseResult r;
+  std::vector<std::vector<std::vector<double>>> R_samples(S + 1);  // [s or global][kick][m]
+  const double L = ens.info(0).box.edges.empty() ? 0.0 : ens.info(0).box.edges[0];
+  int mode = 0;
+  for (std::size_t k = 0; k < ens.size(); ++k) {
+    auto& reader = ens.reader(k);
+    const auto& info = reader.info();
+    if (!info.markers.has_kicks || info.markers.kick.kicks.empty())
+      throw InputError(info.path.string() + ": the response needs kick markers (/observables/perturbation/kick), which the file lacks");
+    const auto& kicks = info.markers.kick.kicks;
+    const auto [a, b] = ens.frames(k);
+    for (std::size_t j = 0; j < kicks.size(); ++j) {
+      const Kick& kick = kicks[j];
+      if (mode == 0) mode = kick.mode;
+      if (kick.mode != mode) throw FormatError(info.path.string() + ": kicks with different modes n_k (" + std::to_string(mode) + ", " + std::to_string(kick.mode) + ")");
+      const auto origin = static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kick.step) - info.step.begin());
+      if (origin >= b || origin < a || info.step[origin] != kick.step) continue;  // no frame at the kick
+      std::size_t end = b;
+      if (j + 1 < kicks.size())
+        end = std::min(end, static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kicks[j + 1].step) - info.step.begin()));
+      if (options.max_lag) end = std::min(end, origin + static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
+      const double k_x = 2.0 * std::numbers::pi * kick.mode / info.box.edges[static_cast<std::size_t>(info.markers.kick.wave_axis)];
+      const auto block = reader.read(origin, end - origin, Field::position | Field::velocity);
+      std::vector<std::vector<double>> curve(S + 1, std::vector<double>(end - origin, 0.0));
+      for (std::size_t t = 0; t < block.n_frames; ++t) {
+        const double* x = block.position.data() + t * block.frame_stride();
+        const double* v = block.velocity.data() + t * block.frame_stride();
+        for (std::size_t i = 0; i < info.n_particles; ++i) {
+          const auto s = static_cast<std::size_t>(info.species[i]);
+          const double term = kick.sign[i] * v[i * d + static_cast<std::size_t>(info.markers.kick.kick_axis)] *
+                              std::cos(k_x * x[i * d + static_cast<std::size_t>(info.markers.kick.wave_axis)]);
+          curve[s][t] += term / (kick.amplitude * static_cast<double>(ens.count(s)));
+        }
+      }
+      for (std::size_t s = 0; s < S; ++s)
+        for (std::size_t t = 0; t < curve[S].size(); ++t) curve[S][t] += ens.fraction(s) * curve[s][t];
+      for (std::size_t s = 0; s <= S; ++s) R_samples[s].push_back(std::move(curve[s]));
+      ++r.kicks;
+    }
+  }
+  if (r.kicks == 0) throw InputError(ens.info(0).path.string() + ": no kick has a frame at its time inside the window");
+  r.mode = mode;
+  const double k_x = 2.0 * std::numbers::pi * mode / L;
+  const auto corr = detail::correlate_series(ens, detail::SeriesKind::transverse, k_x);
+  std::vector<std::vector<std::vector<double>>> C_samples(S + 1);
+  for (const auto& sample : corr.samples) {
+    std::vector<double> g(sample.weight.size(), 0.0);
+    for (std::size_t s = 0; s < S; ++s) {
+      C_samples[s].push_back(sample.per_species[s]);
+      for (std::size_t m = 0; m < g.size(); ++m) g[m] += ens.fraction(s) * sample.per_species[s][m];
+    }
+    C_samples[S].push_back(g);
+  }
+  for (std::size_t s = 0; s <= S; ++s) {
+    CurveSamples Rs, Cs;
+    for (const auto& v : R_samples[s]) Rs.add(v, std::vector<double>(v.size(), 1.0));
+    for (std::size_t k = 0; k < C_samples[s].size(); ++k) Cs.add(C_samples[s][k], corr.samples[k].weight);
+    const Estimate T = jackknife(R_samples[s], C_samples[s], rc_temperature);
+    if (s < S) {
+      r.response.push_back(Rs.result(*spacing));
+      r.correlation.push_back(Cs.result(corr.lag_step));
+      r.rc_temperature.push_back(T);
+    } else {
+      r.global_response = Rs.result(*spacing);
+      r.global_correlation = Cs.result(corr.lag_step);
+      r.global_rc_temperature = T;
+      r.global_rc_curvature = jackknife(R_samples[s], C_samples[s], rc_curvature);
+    }
+  }
+  r.method = "R over " + std::to_string(r.kicks) + " kicks (fresh signs each), C " + corr.method + ", n_k = " + std::to_string(mode);
+  return r;
+}
+
+}  // namespace granfd

@@ -1,0 +1,190 @@
+#include "series_correlation.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <thread>
+
+#include "granfd/analyze/correlator.hpp"
+#include "granfd/formats/error.hpp"
+
+namespace granfd::detail {
+
+namespace {
+
+struct Sample {
+  std::size_t file, first, last;  // frames [first, last)
+};
+
+// Per thread: the running sums of one sample.
+struct Partial {
+  std::vector<FftCorrelator> correlators;    // per species (FFT mode)
+  std::vector<std::vector<double>> squares;  // [s][t]: Σ u(t)² (displacement, FFT mode)
+  std::vector<std::vector<double>> direct;   // [s][m]: Σ_t of the lag-m product (direct mode)
+};
+
+}  // namespace
+
+CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_number) {
+  const auto& options = ens.options();
+  const std::size_t S = ens.n_species();
+  const auto d = static_cast<std::size_t>(ens.dimension());
+  const auto spacing = ens.frame_spacing();
+  CorrelationSamples out;
+  if (!spacing) throw InputError(ens.info(0).path.string() + ": frame times are not uniform; time correlations need uniform sampling (use --window to pick a uniform part)");
+  out.lag_step = *spacing;
+  const bool fft = !options.direct;
+
+  std::vector<Sample> samples;
+  if (ens.size() > 1) {
+    for (std::size_t k = 0; k < ens.size(); ++k) samples.push_back({k, ens.frames(k).first, ens.frames(k).second});
+  } else {
+    const auto [a, b] = ens.frames(0);
+    const std::size_t K = std::max<std::size_t>(1, std::min(options.blocks, (b - a) / 2));
+    for (std::size_t j = 0; j < K; ++j) samples.push_back({0, a + (b - a) * j / K, a + (b - a) * (j + 1) / K});
+  }
+  const std::size_t components = kind == SeriesKind::displacement ? d : 2;
+  const FieldSet fields = kind == SeriesKind::displacement ? FieldSet(Field::position)
+                                                           : (Field::position | Field::velocity);
+  const std::size_t threads = std::max<std::size_t>(1, options.threads);
+
+  for (const Sample& sample : samples) {
+    auto& reader = ens.reader(sample.file);
+    const auto& info = reader.info();
+    const std::size_t T = sample.last - sample.first;
+    std::size_t L = T / 2;
+    if (options.max_lag) L = std::min(T - 1, static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)));
+    L = std::max<std::size_t>(L, 1);
+    Unwrapper unwrapper(info, options.unwrap);
+    const FieldSet read_fields = kind == SeriesKind::displacement ? unwrapper.required_fields() : fields;
+    const bool from_start = kind == SeriesKind::displacement && unwrapper.mode() == UnwrapMode::minimum_image;
+    const std::size_t budget_particles =
+        std::max<std::size_t>(1, options.memory_budget / (sizeof(double) * T * components));
+    const std::size_t N = info.n_particles;
+
+    std::vector<Partial> partials(threads);
+    for (auto& p : partials) {
+      if (fft) {
+        for (std::size_t s = 0; s < S; ++s)
+          p.correlators.emplace_back(T, kind == SeriesKind::displacement ? FftCorrelator::Kind::real : FftCorrelator::Kind::complex);
+        if (kind == SeriesKind::displacement) p.squares.assign(S, std::vector<double>(T, 0.0));
+      } else {
+        p.direct.assign(S, std::vector<double>(L + 1, 0.0));
+      }
+    }
+    std::vector<double> series;
+    for (std::size_t p0 = 0; p0 < N; p0 += budget_particles) {
+      const std::size_t np = std::min(budget_particles, N - p0);
+      if (from_start && p0 > 0) unwrapper = Unwrapper(info, options.unwrap);
+      series.assign(np * components * T, 0.0);  // [particle][component][t]
+      FrameBlock block;
+      const std::size_t chunk = reader.preferred_block_frames();
+      for (std::size_t first = from_start ? 0 : sample.first; first < sample.last; first += chunk) {
+        const std::size_t count = std::min(chunk, sample.last - first);
+        block = reader.read_particles(first, count, read_fields, p0, np, std::move(block));
+        std::span<const double> x = kind == SeriesKind::displacement ? unwrapper.unwrap(block) : std::span<const double>(block.position);
+        for (std::size_t t = 0; t < count; ++t) {
+          const std::size_t frame = first + t;
+          if (frame < sample.first) continue;
+          const std::size_t tt = frame - sample.first;
+          const double* xf = x.data() + t * np * d;
+          if (kind == SeriesKind::displacement) {
+            for (std::size_t i = 0; i < np; ++i)
+              for (std::size_t a = 0; a < d; ++a) series[(i * d + a) * T + tt] = xf[i * d + a];
+          } else {
+            const double* vf = block.velocity.data() + t * np * d;
+            for (std::size_t i = 0; i < np; ++i) {
+              const double phase = wave_number * xf[i * d];
+              const double vy = vf[i * d + 1];
+              series[(i * 2) * T + tt] = vy * std::cos(phase);
+              series[(i * 2 + 1) * T + tt] = vy * std::sin(phase);
+            }
+          }
+        }
+      }
+      if (kind == SeriesKind::displacement)  // relative to each particle's own origin: no precision lost
+        for (std::size_t c = 0; c < np * d; ++c) {
+          const double origin = series[c * T];
+          for (std::size_t t = 0; t < T; ++t) series[c * T + t] -= origin;
+        }
+      auto work = [&](std::size_t thread) {
+        Partial& p = partials[thread];
+        for (std::size_t i = thread; i < np; i += threads) {
+          const auto s = static_cast<std::size_t>(info.species[p0 + i]);
+          const double* base = series.data() + i * components * T;
+          if (kind == SeriesKind::displacement) {
+            for (std::size_t a = 0; a < d; ++a) {
+              const double* u = base + a * T;
+              if (fft) {
+                p.correlators[s].add({u, T});
+                for (std::size_t t = 0; t < T; ++t) p.squares[s][t] += u[t] * u[t];
+              } else {
+                for (std::size_t m = 1; m <= L; ++m) {
+                  double acc = 0;
+                  for (std::size_t t = 0; t + m < T; ++t) acc += (u[t + m] - u[t]) * (u[t + m] - u[t]);
+                  p.direct[s][m] += acc;
+                }
+              }
+            }
+          } else {
+            const double* re = base;
+            const double* im = base + T;
+            if (fft) {
+              p.correlators[s].add({re, T}, {im, T});
+            } else {
+              for (std::size_t m = 0; m <= L; ++m) {
+                double acc = 0;
+                for (std::size_t t = 0; t + m < T; ++t) acc += re[t] * re[t + m] + im[t] * im[t + m];
+                p.direct[s][m] += acc;
+              }
+            }
+          }
+        }
+      };
+      if (threads == 1) {
+        work(0);
+      } else {
+        std::vector<std::thread> pool;
+        for (std::size_t th = 0; th < threads; ++th) pool.emplace_back(work, th);
+        for (auto& th : pool) th.join();
+      }
+    }
+    // Reduce the threads and normalise: per particle (and axis), per origin.
+    SampleCorrelation result;
+    result.per_species.assign(S, std::vector<double>(L + 1, 0.0));
+    for (std::size_t m = 0; m <= L; ++m) result.weight.push_back(static_cast<double>(T - m));
+    for (std::size_t s = 0; s < S; ++s) {
+      const double norm = static_cast<double>(ens.count(s)) * (kind == SeriesKind::displacement ? static_cast<double>(d) : 1.0);
+      std::vector<double> total(L + 1, 0.0);
+      if (fft) {
+        for (std::size_t th = 1; th < threads; ++th) partials[0].correlators[s].merge(partials[th].correlators[s]);
+        const std::vector<double> A = partials[0].correlators[s].sums();
+        if (kind == SeriesKind::displacement) {
+          std::vector<double> D(T, 0.0);
+          for (const auto& p : partials)
+            for (std::size_t t = 0; t < T; ++t) D[t] += p.squares[s][t];
+          // S1(m) = (1/(T−m)) Σ_{t<T−m} [D(t) + D(t+m)], by the recursion Q_m = Q_{m−1} − D(m−1) − D(T−m).
+          double Q = 0;
+          for (double x : D) Q += 2.0 * x;
+          for (std::size_t m = 0; m <= L; ++m) {
+            if (m > 0) Q -= D[m - 1] + D[T - m];
+            total[m] = Q - 2.0 * A[m];
+          }
+          total[0] = 0.0;  // exactly, rather than a rounding residue of Q − 2A(0)
+        } else {
+          for (std::size_t m = 0; m <= L; ++m) total[m] = A[m];
+        }
+      } else {
+        for (const auto& p : partials)
+          for (std::size_t m = 0; m <= L; ++m) total[m] += p.direct[s][m];
+      }
+      for (std::size_t m = 0; m <= L; ++m) result.per_species[s][m] = total[m] / (static_cast<double>(T - m) * norm);
+    }
+    out.samples.push_back(std::move(result));
+  }
+  out.method = std::string(fft ? "FFT" : "direct") + ", " +
+               (ens.size() > 1 ? std::to_string(ens.size()) + " realizations (files)"
+                               : std::to_string(samples.size()) + " time blocks of one file");
+  return out;
+}
+
+}  // namespace granfd::detail

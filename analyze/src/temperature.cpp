@@ -1,0 +1,104 @@
+#include <cmath>
+
+#include "granfd/analyze/observables.hpp"
+
+namespace granfd {
+
+namespace {
+
+// Subtracting the frame's centre-of-mass velocity V removes d degrees of freedom shared by all
+// species: for Gaussian velocities E[(1/dN_s) Σ_{i∈s} m_i |v_i − V|²] = Σ_r A_sr T_r with
+//   A_sr = δ_sr (1 − 2 m_s/M) + m_s N_r m_r / M²,  M = Σ_r N_r m_r,
+// so T = A⁻¹ · (the raw estimates): unbiased for any N (the raw ones are low by about 1/N).
+std::vector<double> inverse_bias(const Ensemble& ens) {
+  const std::size_t S = ens.n_species();
+  double M = 0;
+  for (std::size_t r = 0; r < S; ++r) M += static_cast<double>(ens.count(r)) * ens.mass(r);
+  std::vector<double> A(S * S), inverse(S * S, 0.0);
+  for (std::size_t s = 0; s < S; ++s) {
+    for (std::size_t r = 0; r < S; ++r)
+      A[s * S + r] = (s == r ? 1.0 - 2.0 * ens.mass(s) / M : 0.0) + ens.mass(s) * static_cast<double>(ens.count(r)) * ens.mass(r) / (M * M);
+    inverse[s * S + s] = 1.0;
+  }
+  // Gauss–Jordan with partial pivoting (S is small).
+  for (std::size_t c = 0; c < S; ++c) {
+    std::size_t pivot = c;
+    for (std::size_t r = c + 1; r < S; ++r)
+      if (std::abs(A[r * S + c]) > std::abs(A[pivot * S + c])) pivot = r;
+    for (std::size_t k = 0; k < S; ++k) std::swap(A[c * S + k], A[pivot * S + k]), std::swap(inverse[c * S + k], inverse[pivot * S + k]);
+    const double p = A[c * S + c];
+    for (std::size_t k = 0; k < S; ++k) A[c * S + k] /= p, inverse[c * S + k] /= p;
+    for (std::size_t r = 0; r < S; ++r) {
+      if (r == c) continue;
+      const double f = A[r * S + c];
+      for (std::size_t k = 0; k < S; ++k) A[r * S + k] -= f * A[c * S + k], inverse[r * S + k] -= f * inverse[c * S + k];
+    }
+  }
+  return inverse;
+}
+
+}  // namespace
+
+TemperatureResult compute_temperature(Ensemble& ens) {
+  ens.require(Field::velocity, "the temperature");
+  ens.require_masses("the temperature");
+  const std::size_t S = ens.n_species();
+  const auto d = static_cast<std::size_t>(ens.dimension());
+  std::vector<std::vector<double>> file_means(S + 1);
+  TemperatureResult result;
+  std::vector<BlockingResult> last(S + 1);
+  const std::vector<double> unbias = inverse_bias(ens);
+  std::vector<double> raw(S);
+  for (std::size_t k = 0; k < ens.size(); ++k) {
+    auto& reader = ens.reader(k);
+    const auto& info = reader.info();
+    const auto [a, b] = ens.frames(k);
+    std::vector<std::vector<double>> series(S + 1);
+    FrameBlock block;
+    const std::size_t chunk = reader.preferred_block_frames();
+    for (std::size_t first = a; first < b; first += chunk) {
+      block = reader.read(first, std::min(chunk, b - first), Field::velocity, std::move(block));
+      for (std::size_t t = 0; t < block.n_frames; ++t) {
+        const double* v = block.velocity.data() + t * block.frame_stride();
+        double momentum[3] = {0, 0, 0}, total_mass = 0;
+        for (std::size_t i = 0; i < info.n_particles; ++i) {
+          total_mass += info.mass[i];
+          for (std::size_t ax = 0; ax < d; ++ax) momentum[ax] += info.mass[i] * v[i * d + ax];
+        }
+        std::vector<double> sum(S, 0.0);
+        for (std::size_t i = 0; i < info.n_particles; ++i) {
+          double v2 = 0;
+          for (std::size_t ax = 0; ax < d; ++ax) {
+            const double u = v[i * d + ax] - momentum[ax] / total_mass;
+            v2 += u * u;
+          }
+          sum[static_cast<std::size_t>(info.species[i])] += info.mass[i] * v2;
+        }
+        double global = 0;
+        for (std::size_t s = 0; s < S; ++s) raw[s] = sum[s] / (static_cast<double>(d) * static_cast<double>(ens.count(s)));
+        for (std::size_t s = 0; s < S; ++s) {
+          double T = 0;
+          for (std::size_t r = 0; r < S; ++r) T += unbias[s * S + r] * raw[r];
+          series[s].push_back(T);
+          global += ens.fraction(s) * T;
+        }
+        series[S].push_back(global);
+      }
+    }
+    for (std::size_t s = 0; s <= S; ++s) {
+      last[s] = blocking_mean(series[s]);
+      file_means[s].push_back(last[s].mean.value);
+    }
+  }
+  for (std::size_t s = 0; s <= S; ++s) {
+    const Estimate e = ens.size() > 1 ? sample_mean(file_means[s]) : last[s].mean;
+    if (s < S) result.species.push_back(e);
+    else result.global = e;
+  }
+  result.method = ens.size() > 1 ? "mean over " + std::to_string(ens.size()) + " realizations (files)"
+                                 : "time average, blocking error (block of " + std::to_string(last[0].block_size) + " frames" +
+                                       (last[0].plateau ? ")" : "; no plateau reached, the error is a lower bound)");
+  return result;
+}
+
+}  // namespace granfd

@@ -1,0 +1,168 @@
+// The analyzers against exact results, tolerances from their own error bars:
+//  - free Ornstein–Uhlenbeck particles (point particles under a heat bath, written by the
+//    simulator, whose exactness is tested in test_dsmc_validation): T, B(τ), χ(τ), R(τ), C(τ)
+//    in closed form;
+//  - the MSD of the LAMMPS sample run read from its unwrapped text dump and from its H5MD file
+//    (wrapped + images), equal to the text dump's precision;
+//  - error bars that cover the exact answer at the stated rate over many seeds;
+//  - bad input: one-line errors.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+
+#include "../formats/synthetic.hpp"
+#include "granfd/analyze/report.hpp"
+#include "granfd/formats/error.hpp"
+#include "granfd/simulate/run.hpp"
+#include "granfd/simulate/scene.hpp"
+
+namespace granfd {
+
+namespace {
+
+constexpr double m = 2.0, gamma_ = 1.0, T = 0.7, a = gamma_ / m;
+constexpr int mode = 2;
+
+std::string ou_scene(std::uint64_t seed, std::size_t n, const std::string& extra, const std::string& time) {
+  return "method = \"dsmc-homogeneous\"\nseed = " + std::to_string(seed) + "\n" + extra +
+         "\n[box]\nside = 20.0\n[[species]]\nname = \"P\"\ncount = " + std::to_string(n) +
+         "\nmass = 2.0\ndiameter = 0.0\n[restitution]\nall = 1.0\n[thermostat]\nkind = \"heat-bath\"\ntemperature = 0.7\ngamma = 1.0\n"
+         "[time]\n" + time + "\n";
+}
+
+std::filesystem::path run(const std::string& text, const std::string& name) {
+  const auto path = test::temp_path(name + ".h5");
+  (void)run_realization(parse_scene(text, name), 0, path);
+  return path;
+}
+
+double exact_msd(double tau) { return 2.0 * (T / m) / (a * a) * (a * tau - 1.0 + std::exp(-a * tau)); }
+
+// |curve(τ) − exact(τ)| ≤ 4σ at every lag with a finite error.
+template <class F>
+void expect_curve(const Curve& c, F exact, const char* what, std::size_t stride = 1) {
+  std::size_t checked = 0;
+  for (std::size_t k = 0; k < c.value.size(); k += stride) {
+    if (!std::isfinite(c.error[k]) || c.error[k] == 0) continue;
+    EXPECT_LE(std::abs(c.value[k] - exact(c.lag_time[k])), 4 * c.error[k])
+        << what << " at τ = " << c.lag_time[k] << ": " << c.value[k] << " ± " << c.error[k] << " vs " << exact(c.lag_time[k]);
+    ++checked;
+  }
+  EXPECT_GT(checked, 3U) << what;
+}
+
+}  // namespace
+
+TEST(AnalysisValidation, OrnsteinUhlenbeckMsdAndTemperature) {
+  const auto path = run(ou_scene(1, 400, "measurements = [\"msd\", \"temperature\"]\n[output]\ninterval = 0.5",
+                                 "dt = 0.1\nequilibration = 20\nproduction = 400"),
+                        "ou_msd");
+  AnalysisOptions o;
+  Ensemble e({path}, o);
+  const auto report = analyze(e, {true, true, false, false}, true);
+  EXPECT_LE(std::abs(report.temperature->species[0].value - T), 4 * report.temperature->species[0].error);
+  expect_curve(report.msd->msd[0], exact_msd, "B(τ)");
+  // D: B ≈ 2(T/m)/a (τ − 1/a) at long τ, so D = T/(m a) = T/γ.
+  const Estimate D = report.msd->diffusion[0];
+  EXPECT_LE(std::abs(D.value - T / gamma_), 4 * D.error) << D.value << " ± " << D.error;
+}
+
+TEST(AnalysisValidation, OrnsteinUhlenbeckMobilityAndEinsteinTemperature) {
+  // χ(τ) = (1/γ)(τ − (1 − e^{−aτ})/a) = B(τ)/(2T): the FD relation holds exactly in equilibrium.
+  const auto path = run(ou_scene(2, 400, "measurements = [\"mobility\"]\n[output]\ninterval = 0.5\n[perturbation.drag]\namplitude = 0.05\n"
+                                         "tagged = 400\nsegment = 20.0",
+                                 "dt = 0.1\nequilibration = 20\nproduction = 2000"),
+                        "ou_chi");
+  AnalysisOptions o;
+  Ensemble e({path}, o);
+  const auto r = compute_mobility(e);
+  EXPECT_EQ(r.segments, 100U);
+  expect_curve(r.chi[0], [](double tau) { return (tau - (1.0 - std::exp(-a * tau)) / a) / gamma_; }, "χ(τ)");
+  EXPECT_LE(std::abs(r.mobility[0].value - 1.0 / gamma_), 4 * r.mobility[0].error) << r.mobility[0].value << " ± " << r.mobility[0].error;
+}
+
+TEST(AnalysisValidation, OrnsteinUhlenbeckResponseAndCorrelation) {
+  // Kick Δv_y = γ_i ξ cos(k x)/m; with Gaussian displacements ⟨cos kΔx⟩ = e^{−k² B/2}:
+  //   R(τ) = e^{−aτ} e^{−k² B(τ)/2} / (2m),   C(τ) = (T/m) e^{−aτ} e^{−k² B(τ)/2} = 2T R(τ).
+  const auto path = run(ou_scene(3, 1000, "measurements = [\"response\"]\n[output]\ninterval = 0.2\n[perturbation.kick]\namplitude = 0.02\n"
+                                          "mode = 2\ninterval = 8.0",
+                                  "dt = 0.1\nequilibration = 20\nproduction = 800"),
+                        "ou_rc");
+  AnalysisOptions o;
+  o.max_lag = 6.0;
+  Ensemble e({path}, o);
+  const auto r = compute_response(e);
+  EXPECT_EQ(r.kicks, 100U);
+  const double k = 2.0 * std::numbers::pi * mode / 20.0;
+  auto shape = [k](double tau) { return std::exp(-a * tau) * std::exp(-0.5 * k * k * exact_msd(tau)); };
+  expect_curve(r.response[0], [&](double tau) { return shape(tau) / (2 * m); }, "R(τ)");
+  expect_curve(r.correlation[0], [&](double tau) { return T / m * shape(tau); }, "C(τ)");
+  // R(0) = 1/(2m), C(0) = T/m
+  EXPECT_LE(std::abs(r.response[0].value[0] - 1.0 / (2 * m)), 4 * r.response[0].error[0]);
+  EXPECT_LE(std::abs(r.correlation[0].value[0] - T / m), 4 * r.correlation[0].error[0]);
+  EXPECT_LE(std::abs(r.rc_temperature[0].value - T), 4 * r.rc_temperature[0].error)
+      << r.rc_temperature[0].value << " ± " << r.rc_temperature[0].error;
+}
+
+TEST(AnalysisValidation, ErrorBarsCoverTheExactAnswerAtTheStatedRate) {
+  // 60 independent runs: T within 2σ in 95.4 % of them; binomial spread √(60·0.954·0.046) = 1.6,
+  // so at least 57.2 − 3·1.6 = 52 must cover it.
+  int covered = 0;
+  const int runs = 60;
+  for (int seed = 0; seed < runs; ++seed) {
+    const auto path = run(ou_scene(100 + seed, 20, "measurements = [\"temperature\"]\n[output]\ninterval = 0.5",
+                                   "dt = 0.1\nequilibration = 10\nproduction = 200"),
+                          "coverage");
+    AnalysisOptions o;
+    Ensemble e({path}, o);
+    const auto t = compute_temperature(e);
+    if (std::abs(t.species[0].value - T) <= 2 * t.species[0].error) ++covered;
+  }
+  EXPECT_GE(covered, 52) << covered << " of " << runs;
+}
+
+TEST(AnalysisValidation, LammpsTextDumpAndH5mdGiveTheSameMsd) {
+  const std::filesystem::path samples = GRANFD_SAMPLES;
+  AnalysisOptions text_options;
+  text_options.reader.dt = 0.001;
+  text_options.blocks = 1;
+  AnalysisOptions h5_options;
+  h5_options.blocks = 1;
+  Ensemble text({samples / "lammps/dump.unwrapped.lammpstrj"}, text_options);
+  Ensemble h5({samples / "lammps-h5md/lammps2d_h5md.h5"}, h5_options);
+  const auto a = compute_msd(text), b = compute_msd(h5);
+  // Each printed coordinate is off by at most half a unit of its 6th digit; |x| < 100 here, so a
+  // displacement by 2·5e-4 at most, and B by 2√B·δ + δ².
+  const double delta = 2 * 5e-4;
+  for (std::size_t s = 0; s < 2; ++s)
+    for (std::size_t m2 = 1; m2 < a.msd[s].value.size(); ++m2) {
+      const double B = b.msd[s].value[m2];
+      EXPECT_NEAR(a.msd[s].value[m2], B, 2 * std::sqrt(B) * delta + delta * delta) << "species " << s << " lag " << m2;
+    }
+}
+
+TEST(AnalysisValidation, BadInputIsOneLine) {
+  const auto path = run(ou_scene(5, 10, "measurements = [\"msd\"]", "dt = 0.1\nproduction = 2"), "no_velocity");
+  AnalysisOptions o;
+  Ensemble e({path}, o);
+  try {
+    (void)compute_temperature(e);
+    FAIL();
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("needs velocity"), std::string::npos) << err.what();
+  }
+  try {
+    (void)compute_mobility(e);
+    FAIL();
+  } catch (const InputError& err) {
+    EXPECT_NE(std::string(err.what()).find("needs drag markers"), std::string::npos) << err.what();
+  }
+  // analyze without --observables skips what it cannot do, and says why.
+  const auto report = analyze(e, {true, true, true, true}, false);
+  EXPECT_TRUE(report.msd.has_value());
+  EXPECT_FALSE(report.temperature.has_value());
+  EXPECT_GE(report.notes.size(), 3U);
+}
+
+}  // namespace granfd
