@@ -6,3 +6,6 @@ target_include_directories(bench_h5md SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 add_executable(bench_dsmc bench_dsmc.cpp)
 target_link_libraries(bench_dsmc PRIVATE granfd::simulate benchmark::benchmark granfd_warnings)
 target_include_directories(bench_dsmc PRIVATE ${CMAKE_SOURCE_DIR}/simulate/src)
+
+add_executable(bench_msd bench_msd.cpp)
+target_link_libraries(bench_msd PRIVATE granfd::analyze benchmark::benchmark granfd_warnings)

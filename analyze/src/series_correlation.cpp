@@ -82,21 +82,28 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
         const std::size_t count = std::min(chunk, sample.last - first);
         block = reader.read_particles(first, count, read_fields, p0, np, std::move(block));
         std::span<const double> x = kind == SeriesKind::displacement ? unwrapper.unwrap(block) : std::span<const double>(block.position);
-        for (std::size_t t = 0; t < count; ++t) {
-          const std::size_t frame = first + t;
-          if (frame < sample.first) continue;
-          const std::size_t tt = frame - sample.first;
-          const double* xf = x.data() + t * np * d;
-          if (kind == SeriesKind::displacement) {
-            for (std::size_t i = 0; i < np; ++i)
-              for (std::size_t a = 0; a < d; ++a) series[(i * d + a) * T + tt] = xf[i * d + a];
-          } else {
-            const double* vf = block.velocity.data() + t * np * d;
-            for (std::size_t i = 0; i < np; ++i) {
-              const double phase = wave_number * xf[i * d];
-              const double vy = vf[i * d + 1];
-              series[(i * 2) * T + tt] = vy * std::cos(phase);
-              series[(i * 2 + 1) * T + tt] = vy * std::sin(phase);
+        const std::size_t skip = sample.first > first ? sample.first - first : 0;  // frames before the sample
+        if (skip >= count) continue;
+        const std::size_t t0 = first + skip - sample.first;
+        const std::size_t stride = np * d;
+        if (kind == SeriesKind::displacement) {
+          // Block transpose, series outer and frames inner: contiguous writes, and the block's
+          // few rows stay in cache for the strided reads.
+          for (std::size_t c = 0; c < stride; ++c) {
+            double* out_series = series.data() + c * T + t0;
+            const double* in = x.data() + skip * stride + c;
+            for (std::size_t t = 0; t + skip < count; ++t) out_series[t] = in[t * stride];
+          }
+        } else {
+          for (std::size_t i = 0; i < np; ++i) {
+            double* re = series.data() + (i * 2) * T + t0;
+            double* im = series.data() + (i * 2 + 1) * T + t0;
+            for (std::size_t t = 0; t + skip < count; ++t) {
+              const std::size_t row = (t + skip) * stride;
+              const double phase = wave_number * x[row + i * d];
+              const double vy = block.velocity[row + i * d + 1];
+              re[t] = vy * std::cos(phase);
+              im[t] = vy * std::sin(phase);
             }
           }
         }

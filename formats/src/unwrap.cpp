@@ -70,9 +70,9 @@ std::span<const double> Unwrapper::unwrap(const FrameBlock& block) {
       const double* x = block.position.data() + t * m_stride;
       const std::int32_t* img = block.image.data() + t * m_stride;
       double* u = m_out.data() + t * m_stride;
-      for (std::size_t k = 0; k < m_stride; ++k) {
-        const std::size_t a = k % d;
-        u[k] = m_periodic[a] ? x[k] + L[a] * img[k] : x[k];
+      for (std::size_t a = 0; a < d; ++a) {
+        const double La = m_periodic[a] ? L[a] : 0.0;
+        for (std::size_t k = a; k < m_stride; k += d) u[k] = x[k] + La * img[k];
       }
     }
     return m_out;

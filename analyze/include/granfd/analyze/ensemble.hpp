@@ -23,7 +23,7 @@ struct AnalysisOptions {
   bool direct = false;                             ///< MSD and C by the direct O(T·τ_max) sum, not FFT
   std::size_t threads = 1;
   std::size_t blocks = 8;                          ///< time blocks, for error bars from a single file
-  std::size_t memory_budget = std::size_t{256} << 20U;  ///< bytes of per-particle time series held at once
+  std::size_t memory_budget = std::size_t{192} << 20U;  ///< bytes of per-particle time series held at once
 };
 
 /// A curve f(τ) with its standard error and the number of samples behind each point.
