@@ -24,7 +24,8 @@ granfd_test(test_formats unit
 
 granfd_test(test_cli cli
   cli/run.cpp
-  cli/test_cli_formats.cpp)
+  cli/test_cli_formats.cpp
+  cli/test_cli_simulate_analyze.cpp)
 add_dependencies(test_cli granfd)
 
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})

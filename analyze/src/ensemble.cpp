@@ -40,7 +40,8 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
       a = static_cast<std::size_t>(std::lower_bound(info.time.begin(), info.time.end(), *m_options.window_begin) - info.time.begin());
     if (m_options.window_end)
       b = static_cast<std::size_t>(std::upper_bound(info.time.begin(), info.time.end(), *m_options.window_end) - info.time.begin());
-    if (b <= a + 1) throw InputError("--window: " + where + " has fewer than 2 frames in the window");
+    if (b <= a + 1)
+      throw InputError(where + ": has fewer than 2 frames" + (m_options.window_begin || m_options.window_end ? " in the --window" : ""));
     m_frames.emplace_back(a, b);
   }
   // Uniform spacing (relative tolerance 1e-9), the same in every file.

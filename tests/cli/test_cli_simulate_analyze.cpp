@@ -1,0 +1,119 @@
+// granfd simulate and analyze end to end from the command line.
+#include <gtest/gtest.h>
+
+#include <hdf5.h>
+
+#include <fstream>
+#include <sstream>
+
+#include "../formats/synthetic.hpp"
+#include "granfd/formats/trajectory.hpp"
+#include "run.hpp"
+
+namespace granfd {
+
+namespace {
+const std::string scene = R"(method = "dsmc-cells"
+seed = 4
+measurements = ["temperature", "msd", "mobility", "response"]
+[box]
+number_density = 0.2
+[[species]]
+name = "A"
+count = 150
+mass = 1.0
+[[species]]
+name = "B"
+count = 50
+mass = 4.0
+[restitution]
+all = 0.8
+[thermostat]
+kind = "white-noise"
+xi0_squared = 0.1
+[time]
+dt = 0.05
+equilibration = 10
+production = 100
+[output]
+interval = 0.25
+[perturbation.drag]
+amplitude = 0.02
+tagged = [40, 20]
+segment = 10.0
+[perturbation.kick]
+amplitude = 0.05
+mode = 1
+interval = 5.0
+)";
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+}  // namespace
+
+TEST(Cli, SimulateThenAnalyze) {
+  const auto scene_path = test::temp_path("scene.toml");
+  std::ofstream(scene_path) << scene;
+  const auto out = test::temp_path("run.h5");
+  const auto sim = test::granfd("simulate " + scene_path.string() + " -o " + out.string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_NE(sim.out.find("401 frames (position, image, velocity)"), std::string::npos) << sim.out;
+  EXPECT_EQ(test::granfd("validate " + out.string()).exit_code, 0);
+  const auto json = test::temp_path("r.json"), results = test::temp_path("r.h5");
+  const auto an = test::granfd("analyze " + out.string() + " --json " + json.string() + " -o " + results.string());
+  ASSERT_EQ(an.exit_code, 0) << an.err;
+  EXPECT_NE(an.out.find("Eq. (global) prediction"), std::string::npos) << an.out;
+  const std::string j = slurp(json);
+  for (const char* key : {"\"species\"", "\"einstein_temperature\"", "\"rc_temperature\"", "\"series\"", "\"msd_A\"", "\"chi_B\"",
+                          "\"response_global\"", "\"correlation_A\"", "\"einstein_prediction\""})
+    EXPECT_NE(j.find(key), std::string::npos) << key;
+  hid_t f = H5Fopen(results.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  for (const char* path : {"/observables/analysis/msd_A/value", "/observables/analysis/chi_B/error", "/observables/analysis/response_A/count",
+                           "/observables/analysis/scalars/temperature_A", "/observables/analysis/scalars/einstein_prediction_global"})
+    EXPECT_GT(H5Lexists(f, path, H5P_DEFAULT), 0) << path;
+  H5Fclose(f);
+}
+
+TEST(Cli, SingleAnalyzersAndTheirErrors) {
+  const auto scene_path = test::temp_path("scene.toml");
+  std::ofstream(scene_path) << scene;
+  const auto out = test::temp_path("run.h5");
+  ASSERT_EQ(test::granfd("simulate -q " + scene_path.string() + " -o " + out.string()).exit_code, 0);
+  for (const char* sub : {"temperature", "msd", "mobility", "response", "fdr"}) {
+    const auto r = test::granfd(std::string(sub) + " " + out.string());
+    EXPECT_EQ(r.exit_code, 0) << sub << r.err;
+  }
+  // mobility on a file without drag markers: one line, exit 2
+  const auto lammps = test::granfd("mobility " + std::string(GRANFD_SAMPLES) + "/lammps/dump.unwrapped.lammpstrj --dt 0.001");
+  EXPECT_EQ(lammps.exit_code, 2);
+  EXPECT_NE(lammps.err.find("needs drag markers"), std::string::npos) << lammps.err;
+  const auto no_v = test::granfd("temperature " + std::string(GRANFD_SAMPLES) + "/pyh5md/walk_1d.h5");
+  EXPECT_EQ(no_v.exit_code, 2);
+  EXPECT_NE(no_v.err.find("needs velocity"), std::string::npos) << no_v.err;
+  const auto bad_scene = test::temp_path("bad.toml");
+  std::ofstream(bad_scene) << "method = \"dsmc-homogeneous\"\nseed = 1\n[box]\nside = 1\n[[species]]\nname = \"A\"\ncount = 1\nmass = -1\n";
+  const auto bad = test::granfd("simulate " + bad_scene.string() + " -o /tmp/x.h5");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("[species.1] mass = -1 is outside"), std::string::npos) << bad.err;
+  // A foreign file: the MSD of the LAMMPS run, straight from its text dump.
+  const auto msd = test::granfd("msd " + std::string(GRANFD_SAMPLES) + "/lammps/dump.unwrapped.lammpstrj --dt 0.001 --blocks 2");
+  EXPECT_EQ(msd.exit_code, 0) << msd.err;
+}
+
+TEST(Cli, EnsembleOfRealizations) {
+  const auto scene_path = test::temp_path("scene.toml");
+  std::ofstream(scene_path) << "realizations = 3\n" + scene;  // a top-level key: before the first table
+  const auto out = test::temp_path("ens.h5");
+  const auto sim = test::granfd("simulate -q " + scene_path.string() + " -o " + out.string());
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  const std::string pattern = (out.parent_path() / (out.stem().string() + ".r*.h5")).string();
+  const auto an = test::granfd("analyze '" + pattern + "'");
+  ASSERT_EQ(an.exit_code, 0) << an.err;
+  EXPECT_NE(an.out.find("3 realizations (files)"), std::string::npos) << an.out;
+}
+
+}  // namespace granfd
