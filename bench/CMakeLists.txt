@@ -9,3 +9,7 @@ target_include_directories(bench_dsmc PRIVATE ${CMAKE_SOURCE_DIR}/simulate/src)
 
 add_executable(bench_msd bench_msd.cpp)
 target_link_libraries(bench_msd PRIVATE granfd::analyze benchmark::benchmark granfd_warnings)
+
+add_executable(bench_edmd bench_edmd.cpp)
+target_link_libraries(bench_edmd PRIVATE granfd::simulate benchmark::benchmark granfd_warnings)
+target_include_directories(bench_edmd PRIVATE ${CMAKE_SOURCE_DIR}/simulate/src)

@@ -6,6 +6,7 @@ add_library(granfd_simulate
   src/particle_state.cpp
   src/driving.cpp
   src/dsmc.cpp
+  src/edmd.cpp
   src/integrator.cpp
   src/run.cpp)
 add_library(granfd::simulate ALIAS granfd_simulate)

@@ -47,3 +47,7 @@ target_link_libraries(test_analyze PRIVATE granfd::analyze)
 granfd_test(test_analyze_validation validation
   analyze/test_analysis_validation.cpp)
 target_link_libraries(test_analyze_validation PRIVATE granfd::analyze granfd::simulate)
+
+granfd_test(test_edmd_validation validation
+  simulate/test_edmd_validation.cpp)
+target_link_libraries(test_edmd_validation PRIVATE granfd::simulate)

@@ -138,6 +138,36 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& noise)
   return injected;
 }
 
+double Driving::kick(ParticleState& state, std::size_t i, double h, RandomStream& noise) {
+  prepare(h);
+  const auto d = static_cast<std::size_t>(m_dimension);
+  const Coefficients& c = m_coefficients[static_cast<std::size_t>(state.species[i])];
+  double* v = state.velocity.data() + i * d;
+  double before = 0, after = 0;
+  for (std::size_t a = 0; a < d; ++a) {
+    const double f = a == 0 && m_drag ? m_force_x[i] : 0.0;
+    before += v[a] * v[a];
+    if (!c.coupled) {
+      v[a] += f * h;
+    } else if (c.a == 0.0) {
+      v[a] += f * h + c.sv * noise.normal();
+    } else {
+      const double v_inf = f / c.a;
+      v[a] = v_inf + (v[a] - v_inf) * c.decay + c.sv * noise.normal();
+    }
+    after += v[a] * v[a];
+  }
+  return 0.5 * state.mass[i] * (after - before);
+}
+
+bool Driving::idle() const {
+  if (m_drag) return false;
+  if (m_spec.kind == ThermostatKind::none) return true;
+  for (const auto& s : m_species)
+    if (s.coupled) return false;
+  return true;
+}
+
 double Driving::remove_com_velocity(ParticleState& state) const {
   if (!m_spec.remove_com_velocity) return 0.0;
   const auto d = static_cast<std::size_t>(m_dimension);

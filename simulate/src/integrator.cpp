@@ -3,11 +3,14 @@
 #include <cmath>
 
 #include "dsmc.hpp"
+#include "edmd.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/driving.hpp"
 #include "granfd/simulate/random.hpp"
 
 namespace granfd {
+
+Integrator::~Integrator() = default;
 
 Integrator::Integrator(ParticleState state, std::unique_ptr<Driving> driving)
     : m_state(std::move(state)), m_driving(std::move(driving)) {}
@@ -50,9 +53,9 @@ std::unique_ptr<Integrator> make_integrator(const Scene& scene, ParticleState in
   switch (scene.method) {
     case Method::dsmc_homogeneous: return std::make_unique<Dsmc>(scene, std::move(initial), realization, false);
     case Method::dsmc_cells: return std::make_unique<Dsmc>(scene, std::move(initial), realization, true);
-    case Method::edmd: break;
+    case Method::edmd: return std::make_unique<Edmd>(scene, std::move(initial), realization);
   }
-  throw InputError(scene.source.string() + ": method = \"" + scene.method_name() + "\" is not implemented yet");
+  throw InputError(scene.source.string() + ": unknown method");
 }
 
 }  // namespace granfd

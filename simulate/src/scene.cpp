@@ -327,6 +327,16 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     }
     p->refuse_unknown();
   }
+  if (auto md = top.table("edmd")) {
+    if (s.method != Method::edmd) throw InputError(name + ": [edmd] is given but method is \"" + s.method_name() + "\"");
+    s.edmd.tc = md->number("tc", 0.0, 0.0, 1e6);
+    s.edmd.max_collision_rate = md->number("max_collision_rate", 0.0, 0.0, 1e18);
+    s.edmd.check_interval = md->number("check_interval", 0.0, 0.0, 1e12);
+    md->refuse_unknown();
+  }
+  if (s.method == Method::edmd)
+    for (const auto& sp : s.species)
+      if (!(sp.diameter > 0.0)) throw InputError(name + ": species " + sp.name + " has diameter 0, which edmd cannot simulate");
   if (s.measurements.mobility && !s.drag.enabled)
     throw InputError(name + ": measurements has \"mobility\" but [perturbation.drag] is missing");
   if (s.measurements.response && !s.kick.enabled)

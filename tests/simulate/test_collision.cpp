@@ -44,7 +44,9 @@ TEST(Collision, ConservesMomentumAndLosesTheKineticTheoryEnergy) {
     EXPECT_NEAR(loss, 0.5 * (1 - alpha * alpha) * m_red * gn * gn, 1e-13 * (1 + e_before));
     EXPECT_NEAR(e_before - e_after, loss, 1e-12 * (1 + e_before));
     EXPECT_NEAR(gn_after, -alpha * gn, 1e-12 * (1 + gn));
-    if (alpha == 1.0) EXPECT_NEAR(e_after, e_before, 1e-12 * e_before);
+    if (alpha == 1.0) {
+      EXPECT_NEAR(e_after, e_before, 1e-12 * e_before);
+    }
   }
 }
 

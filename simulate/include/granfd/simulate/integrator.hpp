@@ -31,7 +31,7 @@ struct EngineCounters {
 
 class Integrator {
  public:
-  virtual ~Integrator() = default;
+  virtual ~Integrator();
   /// Advances the state by `steps` steps of the scene's dt.
   virtual void advance(std::int64_t steps) = 0;
   /// Tells the engine that velocities were changed from outside (a kick).

@@ -51,7 +51,8 @@ class RandomStream {
   double uniform() { return static_cast<double>(bits() >> 11U) * 0x1.0p-53; }
   /// Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; bias below 2⁻³² for n < 2³²).
   std::uint64_t below(std::uint64_t n) {
-    return static_cast<std::uint64_t>((static_cast<unsigned __int128>(bits()) * n) >> 64U);
+    __extension__ using u128 = unsigned __int128;  // GCC and Clang; the high half of a 64×64 product
+    return static_cast<std::uint64_t>((static_cast<u128>(bits()) * n) >> 64U);
   }
   /// +1 or −1 with equal probability.
   int sign() { return (bits() >> 63U) != 0 ? 1 : -1; }

@@ -48,6 +48,13 @@ struct KickSpec {
   double interval = 0.0;   ///< time between kicks; the first at t = interval / 2 of production
 };
 
+/// Event-driven MD options ([edmd]).
+struct EdmdSpec {
+  double tc = 0.0;                  ///< TC model (Luding & McNamara 1998): α = 1 for a particle within t_c of its last collision; 0 = off
+  double max_collision_rate = 0.0;  ///< collisions per particle per unit time above which the run stops (inelastic collapse); 0 = automatic
+  double check_interval = 0.0;      ///< time between full overlap checks; 0 = at every output frame
+};
+
 struct Measurements {
   bool temperature = false;
   bool msd = false;
@@ -74,6 +81,7 @@ struct Scene {
   Measurements measurements;
   DragSpec drag;
   KickSpec kick;
+  EdmdSpec edmd;
   std::uint64_t seed = 1;
   std::size_t realizations = 1;
 

@@ -1,0 +1,42 @@
+// Event-driven MD throughput: N disks at φ = 0.1, all α = 0.9, m2 = 3 m1, white-noise thermostat
+// with a kick interval near the mean free time. Counters: collisions/s, kicks/s, events per
+// collision, peak memory. Arguments: N.
+//   bench_edmd --benchmark_counters_tabular=true
+#include <benchmark/benchmark.h>
+
+#include "edmd.hpp"
+#include "granfd/simulate/integrator.hpp"
+#include "granfd/simulate/scene.hpp"
+#include "peak_memory.hpp"
+
+namespace {
+
+void BM_Edmd(benchmark::State& state) {
+  const auto N = static_cast<std::size_t>(state.range(0));
+  const auto scene = granfd::parse_scene(
+      "method = \"edmd\"\nseed = 3\n[box]\npacking_fraction = 0.1\n[[species]]\nname = \"A\"\ncount = " + std::to_string(N / 2) +
+          "\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = " + std::to_string(N - N / 2) +
+          "\nmass = 3.0\n[restitution]\nall = 0.9\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.1\n"
+          "[time]\ndt = 1.0\nproduction = 1\n[edmd]\ncheck_interval = 1e9\n",
+      "bench");
+  granfd::Edmd engine(scene, granfd::initial_state(scene, 0), 0);
+  engine.advance(20);  // towards the steady state
+  std::uint64_t c0 = 0;
+  for (auto c : engine.counters().collisions) c0 += c;
+  const auto e0 = engine.events(), k0 = engine.kicks();
+  for (auto _ : state) engine.advance(1);
+  std::uint64_t c1 = 0;
+  for (auto c : engine.counters().collisions) c1 += c;
+  const auto collisions = static_cast<double>(c1 - c0);
+  state.counters["collisions/s"] = benchmark::Counter(collisions, benchmark::Counter::kIsRate);
+  state.counters["kicks/s"] = benchmark::Counter(static_cast<double>(engine.kicks() - k0), benchmark::Counter::kIsRate);
+  state.counters["events/collision"] = static_cast<double>(engine.events() - e0) / collisions;
+  state.counters["collisions/particle/step"] = collisions / static_cast<double>(N) / static_cast<double>(state.iterations());
+  state.counters["peak_MiB"] = granfd::bench::peak_rss_mib();
+}
+
+}  // namespace
+
+BENCHMARK(BM_Edmd)->Arg(5000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+
+BENCHMARK_MAIN();

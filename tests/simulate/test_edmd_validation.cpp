@@ -1,0 +1,151 @@
+// Event-driven MD against exact and literature results, tolerances from the error bars.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <cmath>
+#include <iostream>
+#include <numbers>
+
+#include "../../simulate/src/edmd.hpp"
+#include "../formats/synthetic.hpp"
+#include "granfd/formats/error.hpp"
+#include "granfd/formats/estimate.hpp"
+#include "granfd/formats/trajectory.hpp"
+#include "granfd/simulate/run.hpp"
+#include "granfd/simulate/scene.hpp"
+
+namespace granfd {
+
+namespace {
+
+std::string md_scene(double phi, std::size_t n1, std::size_t n2, double m2, const std::string& alpha, const std::string& thermostat,
+                     const std::string& time, const std::string& extra = "") {
+  return "method = \"edmd\"\nseed = 17\n" + extra + "\n[box]\npacking_fraction = " + std::to_string(phi) +
+         "\n[[species]]\nname = \"A\"\ncount = " + std::to_string(n1) + "\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = " +
+         std::to_string(n2) + "\nmass = " + std::to_string(m2) + "\n[restitution]\n" + alpha + "\n[thermostat]\n" + thermostat +
+         "\n[time]\n" + time + "\n";
+}
+
+Estimate collision_frequency(const std::filesystem::path& file, std::size_t n_particles) {
+  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t ds = H5Dopen2(f, "/observables/collisions/value", H5P_DEFAULT);
+  hid_t tds = H5Dopen2(f, "/observables/collisions/time", H5P_DEFAULT);
+  hid_t space = H5Dget_space(ds);
+  hsize_t dims[2];
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  std::vector<double> counts(dims[0] * dims[1]), time(dims[0]);
+  H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, counts.data());
+  H5Dread(tds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, time.data());
+  H5Sclose(space), H5Dclose(ds), H5Dclose(tds), H5Fclose(f);
+  std::vector<double> rate;
+  for (std::size_t k = 1; k < dims[0]; ++k) {
+    double c = 0;
+    for (std::size_t p = 0; p < dims[1]; ++p) c += counts[k * dims[1] + p] - counts[(k - 1) * dims[1] + p];
+    rate.push_back(2.0 * c / (static_cast<double>(n_particles) * (time[k] - time[k - 1])));
+  }
+  return blocking_mean(rate).mean;
+}
+
+}  // namespace
+
+TEST(EdmdValidation, ElasticCollisionFrequencyIsEnskogWithHendersonContactValue) {
+  // Elastic disks held at T_b by a weak bath (kicks keep the canonical distribution): the exact
+  // ν = 2nσχ√(πT/m) with the contact value χ; Henderson's χ = (1 − 7φ/16)/(1 − φ)² is within
+  // 10⁻³ of it at φ = 0.1 (Henderson, Mol. Phys. 30, 971 (1975)). One disk of B (σ = 1 as A).
+  const double phi = 0.1;
+  const std::string text = md_scene(phi, 1999, 1, 1.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 0.1",
+                                    "dt = 0.2\nequilibration = 20\nproduction = 200", "[output]\ninterval = 1.0");
+  const Scene scene = parse_scene(text, "enskog");
+  const auto s = run_realization(scene, 0, test::temp_path("enskog.h5"));
+  const double n = scene.number_density();
+  const double chi = (1 - 7 * phi / 16) / ((1 - phi) * (1 - phi));
+  const double exact = 2 * n * chi * std::sqrt(std::numbers::pi);
+  const Estimate nu = collision_frequency(s.output, 2000);
+  EXPECT_LE(std::abs(nu.value - exact), 4 * nu.error) << nu.value << " ± " << nu.error << " vs " << exact;
+  std::cout << "collision frequency " << nu.value << " ± " << nu.error << ", Enskog–Henderson " << exact << '\n';
+  for (const auto& sp : s.species) {
+    if (sp.count > 1) {
+      EXPECT_LE(std::abs(sp.temperature.value - 1.0), 4 * sp.temperature.error) << sp.name;
+    }
+  }
+}
+
+TEST(EdmdValidation, ElasticMixtureUnderAHeatBathIsInEquipartition) {
+  const auto s = run_realization(parse_scene(md_scene(0.2, 600, 600, 4.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 2.0\ngamma = 0.5",
+                                                      "dt = 0.1\nequilibration = 10\nproduction = 200", "[output]\ninterval = 0.5"),
+                                             "md_equipartition"),
+                                 0, test::temp_path("md_equipartition.h5"));
+  for (const auto& sp : s.species)
+    EXPECT_LE(std::abs(sp.temperature.value - 2.0), 4 * sp.temperature.error) << sp.name << " " << sp.temperature.value << " ± " << sp.temperature.error;
+}
+
+TEST(EdmdValidation, DiluteMixtureTemperatureRatioEqualsHomogeneousDsmc) {
+  // At φ = 0.01 molecular chaos holds and MD must give the Boltzmann (DSMC) ratio T_B/T_A.
+  const std::string white = "kind = \"white-noise\"\nxi0_squared = 1.0";
+  const auto md = run_realization(parse_scene(md_scene(0.01, 1000, 1000, 3.0, "AA = 0.7\nAB = 0.8\nBB = 0.9", white,
+                                                       "dt = 0.5\nequilibration = 200\nproduction = 800", "[output]\ninterval = 5.0"),
+                                              "md_dilute"),
+                                  0, test::temp_path("md_dilute.h5"));
+  const std::string dsmc_text = "method = \"dsmc-homogeneous\"\nseed = 5\n[output]\ninterval = 0.5\n[box]\nnumber_density = 0.1\n"
+                                "[[species]]\nname = \"A\"\ncount = 2000\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = 2000\nmass = 3.0\n"
+                                "[restitution]\nAA = 0.7\nAB = 0.8\nBB = 0.9\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.01\n"
+                                "[time]\ndt = 0.05\nequilibration = 100\nproduction = 500\n";
+  const auto dsmc = run_realization(parse_scene(dsmc_text, "dsmc_dilute"), 0, test::temp_path("dsmc_dilute.h5"));
+  auto ratio = [](const RunSummary& s) {
+    const auto& a = s.species[0].temperature;
+    const auto& b = s.species[1].temperature;
+    const double r = b.value / a.value;
+    return Estimate{r, r * std::hypot(a.error / a.value, b.error / b.value)};
+  };
+  const Estimate r_md = ratio(md), r_dsmc = ratio(dsmc);
+  std::cout << "T_B/T_A: MD " << r_md.value << " ± " << r_md.error << ", DSMC " << r_dsmc.value << " ± " << r_dsmc.error << '\n';
+  EXPECT_LE(std::abs(r_md.value - r_dsmc.value), 4 * std::hypot(r_md.error, r_dsmc.error))
+      << "MD " << r_md.value << " ± " << r_md.error << ", DSMC " << r_dsmc.value << " ± " << r_dsmc.error;
+}
+
+TEST(EdmdValidation, SameSeedSameTrajectoryAndNoOverlaps) {
+  const std::string text = md_scene(0.3, 200, 200, 2.0, "all = 0.8", "kind = \"white-noise\"\nxi0_squared = 0.5",
+                                    "dt = 0.05\nequilibration = 2\nproduction = 10", "measurements = [\"msd\", \"temperature\"]");
+  const Scene scene = parse_scene(text, "md_repro");
+  const auto a = run_realization(scene, 0, test::temp_path("a.h5"));
+  const auto b = run_realization(scene, 0, test::temp_path("b.h5"));
+  auto ra = open_trajectory(a.output), rb = open_trajectory(b.output);
+  const auto fields = Field::position | Field::image | Field::velocity;
+  const auto ba = ra->read(0, ra->info().n_frames, fields), bb = rb->read(0, rb->info().n_frames, fields);
+  EXPECT_EQ(ba.position, bb.position);
+  EXPECT_EQ(ba.velocity, bb.velocity);
+  EXPECT_GT(a.collisions, 1000U);
+  // Every frame free of overlaps (the engine checks at each output too).
+  const double L = scene.box;
+  for (std::size_t t = 0; t < ba.n_frames; t += 10) {
+    const auto x = ba.position_of(t);
+    for (std::size_t i = 0; i < 400; ++i)
+      for (std::size_t j = i + 1; j < 400; ++j) {
+        double dx = x[2 * j] - x[2 * i], dy = x[2 * j + 1] - x[2 * i + 1];
+        dx -= L * std::nearbyint(dx / L), dy -= L * std::nearbyint(dy / L);
+        ASSERT_GE(dx * dx + dy * dy, 1.0 - 1e-9) << "frame " << t << " pair " << i << ", " << j;
+      }
+  }
+}
+
+TEST(EdmdValidation, StronglyInelasticDenseRunEnds) {
+  // α = 0.3, φ = 0.3: must end, either normally or with a one-line collapse message.
+  const std::string text = md_scene(0.3, 250, 250, 1.0, "all = 0.3", "kind = \"white-noise\"\nxi0_squared = 0.1",
+                                    "dt = 0.05\nequilibration = 0\nproduction = 20");
+  try {
+    const auto s = run_realization(parse_scene(text, "collapse"), 0, test::temp_path("collapse.h5"));
+    EXPECT_GT(s.collisions, 0U);
+  } catch (const StateError& e) {
+    EXPECT_NE(std::string(e.what()).find("inelastic collapse"), std::string::npos) << e.what();
+  }
+  // The TC model always runs through.
+  const auto s = run_realization(parse_scene(text + "[edmd]\ntc = 1e-4\n", "tc"), 0, test::temp_path("tc.h5"));
+  EXPECT_GT(s.collisions, 0U);
+}
+
+TEST(EdmdValidation, OverlappingPlacementIsRefused) {
+  EXPECT_THROW((void)parse_scene(md_scene(0.6, 10, 10, 1.0, "all = 1", "kind = \"none\"", "dt = 0.1\nproduction = 1"), "dense"),
+               InputError);
+}
+
+}  // namespace granfd
