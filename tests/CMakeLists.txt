@@ -1,7 +1,7 @@
 include(GoogleTest)
 find_package(GTest REQUIRED)
 
-add_library(granfd_test_support STATIC formats/synthetic.cpp)
+add_library(granfd_test_support STATIC formats/synthetic.cpp simulate/observables.cpp)
 target_link_libraries(granfd_test_support PUBLIC granfd::formats GTest::gtest granfd_warnings ${HDF5_C_LIBRARIES})
 target_include_directories(granfd_test_support SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 

@@ -22,6 +22,17 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, dou
   return f;
 }
 
+Estimate slope_over_samples(const CurveSamples& samples, double lag_step, double begin, double end, double factor) {
+  std::vector<double> slopes;
+  for (const auto& v : samples.values()) {
+    std::vector<double> lag(v.size());
+    for (std::size_t m = 0; m < v.size(); ++m) lag[m] = static_cast<double>(m) * lag_step;
+    const LineFit f = fit_line(lag, v, begin, end);
+    if (f.points >= 2) slopes.push_back(factor * f.slope);
+  }
+  return sample_mean(slopes);
+}
+
 std::pair<double, double> diffusive_window(const Curve& c) {
   const std::size_t n = c.value.size();
   if (n < 4) return {c.lag_time.empty() ? 0.0 : c.lag_time.front(), c.lag_time.empty() ? 0.0 : c.lag_time.back()};

@@ -99,16 +99,7 @@ MobilityResult compute_mobility(Ensemble& ens) {
   const auto window = diffusive_window(r.global_chi);
   r.fit_begin = options.fit_begin.value_or(window.first);
   r.fit_end = options.fit_end.value_or(window.second);
-  auto mobility = [&](const CurveSamples& samples) {
-    std::vector<double> mu;
-    for (const auto& v : samples.values()) {
-      std::vector<double> lag(v.size());
-      for (std::size_t m = 0; m < v.size(); ++m) lag[m] = static_cast<double>(m) * *spacing;
-      const LineFit f = fit_line(lag, v, r.fit_begin, r.fit_end);
-      if (f.points >= 2) mu.push_back(f.slope);
-    }
-    return sample_mean(mu);
-  };
+  auto mobility = [&](const CurveSamples& samples) { return slope_over_samples(samples, *spacing, r.fit_begin, r.fit_end, 1.0); };
   for (std::size_t s = 0; s < S; ++s) r.mobility.push_back(per_species[s].samples() ? mobility(per_species[s]) : Estimate{std::nan(""), std::nan("")});
   r.global_mobility = mobility(global);
   r.method = "over " + std::to_string(r.segments) + " drag segments (fresh signs each)";

@@ -29,16 +29,7 @@ DiffusionResult compute_msd(Ensemble& ens) {
   r.fit_end = options.fit_end.value_or(window.second);
   // D per sample from the slope of its own curve over the window (B ≈ 2Dτ), then mean ± error
   // over the independent samples.
-  auto diffusion = [&](const CurveSamples& samples) {
-    std::vector<double> d;
-    for (const auto& v : samples.values()) {
-      std::vector<double> lag(v.size());
-      for (std::size_t m = 0; m < v.size(); ++m) lag[m] = static_cast<double>(m) * corr.lag_step;
-      const LineFit f = fit_line(lag, v, r.fit_begin, r.fit_end);
-      if (f.points >= 2) d.push_back(0.5 * f.slope);
-    }
-    return sample_mean(d);
-  };
+  auto diffusion = [&](const CurveSamples& samples) { return slope_over_samples(samples, corr.lag_step, r.fit_begin, r.fit_end, 0.5); };
   for (std::size_t s = 0; s < S; ++s) r.diffusion.push_back(diffusion(per_species[s]));
   r.global_diffusion = diffusion(global);
   return r;

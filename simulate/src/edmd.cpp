@@ -31,7 +31,8 @@ void place_without_overlap(ParticleState& st, const std::vector<double>& diamete
   const double side = L / static_cast<double>(n_c);
   std::vector<std::vector<std::size_t>> cells(n_c * n_c);
   auto cell_of = [&](double x, double y) {
-    return std::min(n_c - 1, static_cast<std::size_t>(y / side)) * n_c + std::min(n_c - 1, static_cast<std::size_t>(x / side));
+    return std::min(n_c - 1, static_cast<std::size_t>(y / side)) * n_c +
+           std::min(n_c - 1, static_cast<std::size_t>(x / side));
   };
   auto fits = [&](std::size_t i, double x, double y) {
     const auto cx = static_cast<std::int64_t>(std::min(n_c - 1, static_cast<std::size_t>(x / side)));
@@ -39,11 +40,13 @@ void place_without_overlap(ParticleState& st, const std::vector<double>& diamete
     for (std::int64_t dy = -1; dy <= 1; ++dy)
       for (std::int64_t dx = -1; dx <= 1; ++dx) {
         const auto n = static_cast<std::int64_t>(n_c);
-        const std::size_t c = static_cast<std::size_t>(((cy + dy) % n + n) % n) * n_c + static_cast<std::size_t>(((cx + dx) % n + n) % n);
+        const std::size_t c =
+            static_cast<std::size_t>(((cy + dy) % n + n) % n) * n_c + static_cast<std::size_t>(((cx + dx) % n + n) % n);
         for (std::size_t j : cells[c]) {
           double rx = st.position[2 * j] - x, ry = st.position[2 * j + 1] - y;
           rx -= L * std::nearbyint(rx / L), ry -= L * std::nearbyint(ry / L);
-          const double s = 0.5 * (diameter[static_cast<std::size_t>(st.species[i])] + diameter[static_cast<std::size_t>(st.species[j])]);
+          const double s = 0.5 * (diameter[static_cast<std::size_t>(st.species[i])] +
+                                  diameter[static_cast<std::size_t>(st.species[j])]);
           if (rx * rx + ry * ry < s * s) return false;
         }
       }
@@ -67,7 +70,9 @@ void place_without_overlap(ParticleState& st, const std::vector<double>& diamete
   const auto rows = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(st.n) * 2.0 / std::sqrt(3.0))));
   const auto cols = (st.n + rows - 1) / rows;
   const double ax = L / static_cast<double>(cols), ay = L / static_cast<double>(rows);
-  if (std::min(ax, ay) < largest) throw InputError("edmd: cannot place " + std::to_string(st.n) + " disks without overlap in a box of side " + number_text(L));
+  if (std::min(ax, ay) < largest)
+    throw InputError("edmd: cannot place " + std::to_string(st.n) + " disks without overlap in a box of side " +
+                     number_text(L));
   std::vector<std::size_t> site(rows * cols);
   for (std::size_t k = 0; k < site.size(); ++k) site[k] = k;
   for (std::size_t k = site.size(); k > 1; --k) std::swap(site[k - 1], site[rng.below(k)]);
@@ -101,7 +106,8 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   // The automatic collapse bound: 10⁶ times the Enskog collision frequency at the initial
   // temperature (2nσχ√(πT/m) with the Henderson contact value).
   double m_mean = 0, sigma_mean = 0;
-  for (std::size_t i = 0; i < N; ++i) m_mean += m_state.mass[i], sigma_mean += m_diameter[static_cast<std::size_t>(m_state.species[i])];
+  for (std::size_t i = 0; i < N; ++i)
+    m_mean += m_state.mass[i], sigma_mean += m_diameter[static_cast<std::size_t>(m_state.species[i])];
   m_mean /= static_cast<double>(N), sigma_mean /= static_cast<double>(N);
   const double phi = scene.packing_fraction(), n = scene.number_density();
   const double chi = (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi));
@@ -113,12 +119,14 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   build_cells();
   const auto overlap = find_overlap(1e-12);
   if (overlap.first < N)
-    throw StateError("edmd: particles " + std::to_string(overlap.first) + " and " + std::to_string(overlap.second) + " overlap in the initial state");
+    throw StateError("edmd: particles " + std::to_string(overlap.first) + " and " + std::to_string(overlap.second) +
+                     " overlap in the initial state");
   rebuild();
 }
 
 double Edmd::sigma(std::size_t i, std::size_t j) const {
-  return 0.5 * (m_diameter[static_cast<std::size_t>(m_state.species[i])] + m_diameter[static_cast<std::size_t>(m_state.species[j])]);
+  return 0.5 * (m_diameter[static_cast<std::size_t>(m_state.species[i])] +
+                m_diameter[static_cast<std::size_t>(m_state.species[j])]);
 }
 
 void Edmd::build_cells() {
@@ -129,7 +137,8 @@ void Edmd::build_cells() {
   const double n = static_cast<double>(m_state.n) / (m_state.box * m_state.box);
   const double side = std::max(largest, 1.0 / std::sqrt(n));
   m_cells_per_axis = static_cast<std::size_t>(m_state.box / side);
-  if (m_cells_per_axis < 3) throw InputError("edmd: the box side " + number_text(m_state.box) + " is below three diameters");
+  if (m_cells_per_axis < 3)
+    throw InputError("edmd: the box side " + number_text(m_state.box) + " is below three diameters");
   m_cell_side = m_state.box / static_cast<double>(m_cells_per_axis);
   m_head.assign(m_cells_per_axis * m_cells_per_axis, -1);
   m_next.assign(m_state.n, -1);
@@ -151,8 +160,10 @@ void Edmd::insert(std::size_t i, std::size_t cell) {
 }
 
 void Edmd::remove(std::size_t i) {
-  if (m_prev[i] >= 0) m_next[static_cast<std::size_t>(m_prev[i])] = m_next[i];
-  else m_head[m_cell[i]] = m_next[i];
+  if (m_prev[i] >= 0)
+    m_next[static_cast<std::size_t>(m_prev[i])] = m_next[i];
+  else
+    m_head[m_cell[i]] = m_next[i];
   if (m_next[i] >= 0) m_prev[static_cast<std::size_t>(m_next[i])] = m_prev[i];
 }
 
@@ -168,6 +179,24 @@ void Edmd::push(const Event& e) {
   std::push_heap(m_heap.begin(), m_heap.end(), std::greater<>{});
 }
 
+template <class F>
+void Edmd::for_each_neighbour(std::size_t i, double xi, double yi, F&& visit) const {
+  const double L = m_state.box;
+  const std::size_t n_c = m_cells_per_axis;
+  const std::size_t cx = m_cell[i] % n_c, cy = m_cell[i] / n_c;
+  for (std::size_t dy = 0; dy < 3; ++dy)
+    for (std::size_t dx = 0; dx < 3; ++dx) {
+      const std::size_t c = ((cy + n_c + dy - 1) % n_c) * n_c + (cx + n_c + dx - 1) % n_c;
+      for (std::int64_t jj = m_head[c]; jj >= 0; jj = m_next[static_cast<std::size_t>(jj)]) {
+        const auto j = static_cast<std::size_t>(jj);
+        if (j == i) continue;
+        const double rx = m_state.position[2 * j] + m_state.velocity[2 * j] * (m_now - m_local_time[j]) - xi;
+        const double ry = m_state.position[2 * j + 1] + m_state.velocity[2 * j + 1] * (m_now - m_local_time[j]) - yi;
+        visit(j, nearest(rx, L), nearest(ry, L));
+      }
+    }
+}
+
 double Edmd::next_kick_of(std::size_t i) const {
   if (!m_driven) return INFINITY;
   const std::size_t N = m_state.n;
@@ -179,49 +208,41 @@ void Edmd::predict(std::size_t i) {
   // An event after the next kick of i (or of its partner) is stale before it happens: the kick
   // re-predicts. Not pushing it keeps the heap small (thermostat kicks outnumber collisions).
   const double horizon_i = next_kick_of(i);
-  const double L = m_state.box;
   const double* vi = m_state.velocity.data() + 2 * i;
   // Position of i now (it may be behind: positions are advanced lazily).
   const double xi = m_state.position[2 * i] + vi[0] * (m_now - m_local_time[i]);
   const double yi = m_state.position[2 * i + 1] + vi[1] * (m_now - m_local_time[i]);
+  for_each_neighbour(i, xi, yi, [&](std::size_t j, double rx, double ry) {
+    const double* vj = m_state.velocity.data() + 2 * j;
+    const double ux = vj[0] - vi[0], uy = vj[1] - vi[1];
+    const double b = rx * ux + ry * uy;  // r·v, < 0 when approaching
+    if (b >= 0) return;
+    const double s = sigma(i, j);
+    const double r2 = rx * rx + ry * ry, u2 = ux * ux + uy * uy;
+    const double gap = r2 - s * s;
+    double t;
+    if (gap <= 0) {
+      t = 0;  // overlapping by round-off and approaching: collide now
+    } else {
+      const double disc = b * b - u2 * gap;
+      if (disc <= 0) return;
+      t = gap / (-b + std::sqrt(disc));  // the stable root of u²t² + 2bt + gap = 0
+    }
+    if (m_now + t > std::min(horizon_i, next_kick_of(j))) return;
+    push({m_now + t, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), m_count[i], m_count[j]});
+  });
   const std::size_t n_c = m_cells_per_axis;
   const std::size_t cx = m_cell[i] % n_c, cy = m_cell[i] / n_c;
-  for (std::size_t dy = 0; dy < 3; ++dy)
-    for (std::size_t dx = 0; dx < 3; ++dx) {
-      const std::size_t c = ((cy + n_c + dy - 1) % n_c) * n_c + (cx + n_c + dx - 1) % n_c;
-      for (std::int64_t jj = m_head[c]; jj >= 0; jj = m_next[static_cast<std::size_t>(jj)]) {
-        const auto j = static_cast<std::size_t>(jj);
-        if (j == i) continue;
-        const double* vj = m_state.velocity.data() + 2 * j;
-        double rx = m_state.position[2 * j] + vj[0] * (m_now - m_local_time[j]) - xi;
-        double ry = m_state.position[2 * j + 1] + vj[1] * (m_now - m_local_time[j]) - yi;
-        rx = nearest(rx, L), ry = nearest(ry, L);
-        const double ux = vj[0] - vi[0], uy = vj[1] - vi[1];
-        const double b = rx * ux + ry * uy;  // r·v, < 0 when approaching
-        if (b >= 0) continue;
-        const double s = sigma(i, j);
-        const double r2 = rx * rx + ry * ry, u2 = ux * ux + uy * uy;
-        const double gap = r2 - s * s;
-        double t;
-        if (gap <= 0) {
-          t = 0;  // overlapping by round-off and approaching: collide now
-        } else {
-          const double disc = b * b - u2 * gap;
-          if (disc <= 0) continue;
-          t = gap / (-b + std::sqrt(disc));  // the stable root of u²t² + 2bt + gap = 0
-        }
-        if (m_now + t > std::min(horizon_i, next_kick_of(j))) continue;
-        push({m_now + t, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), m_count[i], m_count[j]});
-      }
-    }
   // Cell crossing: the first axis whose cell wall is reached.
   double t_cross = INFINITY;
   for (int a = 0; a < 2; ++a) {
     const double x = a == 0 ? xi : yi;
     const double v = vi[a];
     const std::size_t c = a == 0 ? cx : cy;
-    if (v > 0) t_cross = std::min(t_cross, (m_cell_side * static_cast<double>(c + 1) - x) / v);
-    else if (v < 0) t_cross = std::min(t_cross, (m_cell_side * static_cast<double>(c) - x) / v);
+    if (v > 0)
+      t_cross = std::min(t_cross, (m_cell_side * static_cast<double>(c + 1) - x) / v);
+    else if (v < 0)
+      t_cross = std::min(t_cross, (m_cell_side * static_cast<double>(c) - x) / v);
   }
   if (std::isfinite(t_cross) && m_now + t_cross <= horizon_i)
     push({m_now + std::max(0.0, t_cross), static_cast<std::uint32_t>(i), crossing, m_count[i], 0});
@@ -258,8 +279,9 @@ void Edmd::execute_collision(const Event& e) {
       const double span = absolute - m_mark[p];
       if (m_tc == 0 && span < static_cast<double>(collapse_window) / m_max_rate) {
         std::ostringstream o;
-        o << "edmd: inelastic collapse: particle " << p << " (last with " << (p == i ? j : i) << ") collided " << collapse_window
-          << " times in " << number_text(span) << " time units at t = " << number_text(m_origin + absolute)
+        o << "edmd: inelastic collapse: particle " << p << " (last with " << (p == i ? j : i) << ") collided "
+          << collapse_window << " times in " << number_text(span)
+          << " time units at t = " << number_text(m_origin + absolute)
           << "; set [edmd] tc > 0 for the TC model, or raise max_collision_rate";
         throw StateError(o.str());
       }
@@ -280,10 +302,12 @@ void Edmd::execute_crossing(const Event& e) {
   const double* v = m_state.velocity.data() + 2 * i;
   double* x = m_state.position.data() + 2 * i;
   // Which wall: the axis whose wall is nearest in time.
-  const double tx = v[0] > 0 ? (m_cell_side * static_cast<double>(cx + 1) - x[0]) / v[0]
-                 : v[0] < 0 ? (m_cell_side * static_cast<double>(cx) - x[0]) / v[0] : INFINITY;
-  const double ty = v[1] > 0 ? (m_cell_side * static_cast<double>(cy + 1) - x[1]) / v[1]
-                 : v[1] < 0 ? (m_cell_side * static_cast<double>(cy) - x[1]) / v[1] : INFINITY;
+  const double tx = v[0] > 0   ? (m_cell_side * static_cast<double>(cx + 1) - x[0]) / v[0]
+                    : v[0] < 0 ? (m_cell_side * static_cast<double>(cx) - x[0]) / v[0]
+                               : INFINITY;
+  const double ty = v[1] > 0   ? (m_cell_side * static_cast<double>(cy + 1) - x[1]) / v[1]
+                    : v[1] < 0 ? (m_cell_side * static_cast<double>(cy) - x[1]) / v[1]
+                               : INFINITY;
   const int axis = std::abs(tx) <= std::abs(ty) ? 0 : 1;
   std::size_t& c = axis == 0 ? cx : cy;
   const double L = m_state.box;
@@ -318,8 +342,10 @@ void Edmd::synchronise(double t) {
     for (std::size_t a = 0; a < 2; ++a) {
       double& x = m_state.position[2 * i + a];
       // Within the cell up to round-off; fold exactly into [0, L) for the output.
-      if (x >= L) x -= L, ++m_state.image[2 * i + a];
-      else if (x < 0) x += L, --m_state.image[2 * i + a];
+      if (x >= L)
+        x -= L, ++m_state.image[2 * i + a];
+      else if (x < 0)
+        x += L, --m_state.image[2 * i + a];
       if (x >= L) x = std::nextafter(L, 0.0);
     }
   }
@@ -358,8 +384,10 @@ void Edmd::advance(std::int64_t steps) {
     const Event e = m_heap.front();
     std::pop_heap(m_heap.begin(), m_heap.end(), std::greater<>{});
     m_heap.pop_back();
-    if (e.j == crossing) execute_crossing(e);
-    else execute_collision(e);
+    if (e.j == crossing)
+      execute_crossing(e);
+    else
+      execute_collision(e);
     if (m_heap.size() > 64 * m_state.n + 1024) rebuild();
   }
   m_now = target;
@@ -389,25 +417,15 @@ void Edmd::advance(std::int64_t steps) {
 void Edmd::velocities_changed() { rebuild(); }
 
 std::pair<std::size_t, std::size_t> Edmd::find_overlap(double tolerance) const {
-  const double L = m_state.box;
-  const std::size_t n_c = m_cells_per_axis;
   for (std::size_t i = 0; i < m_state.n; ++i) {
     const double xi = m_state.position[2 * i] + m_state.velocity[2 * i] * (m_now - m_local_time[i]);
     const double yi = m_state.position[2 * i + 1] + m_state.velocity[2 * i + 1] * (m_now - m_local_time[i]);
-    const std::size_t cx = m_cell[i] % n_c, cy = m_cell[i] / n_c;
-    for (std::size_t dy = 0; dy < 3; ++dy)
-      for (std::size_t dx = 0; dx < 3; ++dx) {
-        const std::size_t c = ((cy + n_c + dy - 1) % n_c) * n_c + (cx + n_c + dx - 1) % n_c;
-        for (std::int64_t jj = m_head[c]; jj >= 0; jj = m_next[static_cast<std::size_t>(jj)]) {
-          const auto j = static_cast<std::size_t>(jj);
-          if (j <= i) continue;
-          double rx = m_state.position[2 * j] + m_state.velocity[2 * j] * (m_now - m_local_time[j]) - xi;
-          double ry = m_state.position[2 * j + 1] + m_state.velocity[2 * j + 1] * (m_now - m_local_time[j]) - yi;
-          rx -= L * std::nearbyint(rx / L), ry -= L * std::nearbyint(ry / L);
-          const double s = sigma(i, j) * (1.0 - tolerance);
-          if (rx * rx + ry * ry < s * s) return {i, j};
-        }
-      }
+    std::size_t found = m_state.n;
+    for_each_neighbour(i, xi, yi, [&](std::size_t j, double rx, double ry) {
+      const double s = sigma(i, j) * (1.0 - tolerance);
+      if (j > i && rx * rx + ry * ry < s * s && found == m_state.n) found = j;
+    });
+    if (found < m_state.n) return {i, found};
   }
   return {m_state.n, m_state.n};
 }
@@ -416,10 +434,10 @@ std::string Edmd::describe() const {
   std::uint64_t collisions = 0;
   for (auto c : m_counters.collisions) collisions += c;
   std::ostringstream o;
-  o << "event-driven MD, " << m_cells_per_axis << "x" << m_cells_per_axis << " cells of side " << number_text(m_cell_side) << ", "
-    << m_events << " events (" << m_kicks << " thermostat kicks), "
-    << (collisions ? number_text(static_cast<double>(m_events) / static_cast<double>(collisions)) : std::string("-")) << " events per collision"
-    << (m_tc > 0 ? ", TC model t_c = " + number_text(m_tc) : std::string());
+  o << "event-driven MD, " << m_cells_per_axis << "x" << m_cells_per_axis << " cells of side "
+    << number_text(m_cell_side) << ", " << m_events << " events (" << m_kicks << " thermostat kicks), "
+    << (collisions ? number_text(static_cast<double>(m_events) / static_cast<double>(collisions)) : std::string("-"))
+    << " events per collision" << (m_tc > 0 ? ", TC model t_c = " + number_text(m_tc) : std::string());
   return o.str();
 }
 

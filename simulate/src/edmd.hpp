@@ -56,7 +56,11 @@ class Edmd final : public Integrator {
   void synchronise(double t);
   void rebase();
   [[nodiscard]] double sigma(std::size_t i, std::size_t j) const;
-  [[nodiscard]] double next_kick_of(std::size_t i) const;  ///< time of particle i's next thermostat kick
+  [[nodiscard]] double next_kick_of(std::size_t i) const;
+  /// visit(j, r_x, r_y) for every j ≠ i in the 3 × 3 cells around i, with r = r_j(now) − (xi, yi)
+  /// by the nearest image.
+  template <class F>
+  void for_each_neighbour(std::size_t i, double xi, double yi, F&& visit) const;  ///< time of particle i's next thermostat kick
 
   double m_dt;
   double m_now = 0.0;        // time since the origin

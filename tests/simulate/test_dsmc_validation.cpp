@@ -9,6 +9,7 @@
 #include <numbers>
 
 #include "../formats/synthetic.hpp"
+#include "observables.hpp"
 #include "granfd/formats/estimate.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"
@@ -40,25 +41,6 @@ RunSummary run(const std::string& text, const std::string& name, std::size_t rea
 }
 
 // Per-pair collision rate per particle of one species from the time series of counts.
-Estimate collision_frequency(const std::filesystem::path& file, std::size_t n_particles) {
-  hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-  hid_t ds = H5Dopen2(f, "/observables/collisions/value", H5P_DEFAULT);
-  hid_t tds = H5Dopen2(f, "/observables/collisions/time", H5P_DEFAULT);
-  hid_t space = H5Dget_space(ds);
-  hsize_t dims[2];
-  H5Sget_simple_extent_dims(space, dims, nullptr);
-  std::vector<double> counts(dims[0] * dims[1]), time(dims[0]);
-  H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, counts.data());
-  H5Dread(tds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, time.data());
-  H5Sclose(space), H5Dclose(ds), H5Dclose(tds), H5Fclose(f);
-  std::vector<double> rate;  // collisions per particle per unit time in each interval (2 particles per collision)
-  for (std::size_t k = 1; k < dims[0]; ++k) {
-    double c = 0;
-    for (std::size_t p = 0; p < dims[1]; ++p) c += counts[k * dims[1] + p] - counts[(k - 1) * dims[1] + p];
-    rate.push_back(2.0 * c / (static_cast<double>(n_particles) * (time[k] - time[k - 1])));
-  }
-  return blocking_mean(rate).mean;
-}
 
 }  // namespace
 
@@ -91,7 +73,7 @@ TEST(DsmcValidation, FreeParticleUnderTheBathIsAnExactOrnsteinUhlenbeckProcess) 
   const auto x = unwrapper.unwrap(block);
   const std::size_t N = info.n_particles, stride = 2 * N, T_frames = info.n_frames;
   for (std::size_t lag : {1U, 4U, 16U, 40U}) {
-    const double tau = lag * 0.5;
+    const double tau = static_cast<double>(lag) * 0.5;
     const double exact = 2.0 * (T / m) / (a * a) * (a * tau - 1.0 + std::exp(-a * tau));
     // Particles are independent: the error is the spread of their time-averaged MSDs.
     std::vector<double> per_particle;
@@ -123,7 +105,7 @@ TEST(DsmcValidation, ElasticCollisionFrequencyIsTheBoltzmannValue) {
                              2000, 1, 1.0, "dt = 0.02\nequilibration = 2\nproduction = 100", "[output]\ninterval = 0.5"),
                      "frequency");
   const double exact = 2.0 * n * 1.0 * std::sqrt(std::numbers::pi * T / 1.0) * 2000.0 / 2001.0;
-  const Estimate nu = collision_frequency(s.output, 2001);
+  const Estimate nu = test::collision_frequency(s.output, 2001);
   EXPECT_WITHIN_SIGMA(nu, exact, 4);
 }
 

@@ -66,6 +66,9 @@ struct LineFit {
   std::size_t points = 0;
 };
 [[nodiscard]] LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, double x0, double x1);
+/// factor × the slope of each sample curve over lags in [begin, end], then mean ± standard
+/// error over the samples (which are independent: files, blocks, segments).
+[[nodiscard]] Estimate slope_over_samples(const CurveSamples& samples, double lag_step, double begin, double end, double factor);
 /// The automatic fit window of a curve growing like τ^1 at long times: from the first lag where
 /// the local exponent d ln f / d ln τ stays below 1.1, to the last lag.
 [[nodiscard]] std::pair<double, double> diffusive_window(const Curve& curve);

@@ -1,0 +1,13 @@
+#pragma once
+// Reading a run's /observables back in tests.
+#include <filesystem>
+
+#include "granfd/formats/estimate.hpp"
+
+namespace granfd::test {
+
+/// Collisions per particle per unit time (2 particles per collision) from /observables/collisions,
+/// interval by interval, with its blocking error.
+Estimate collision_frequency(const std::filesystem::path& file, std::size_t n_particles);
+
+}  // namespace granfd::test
