@@ -13,7 +13,7 @@ namespace granfd {
 
 namespace {
 constexpr std::int64_t adaptation_period = 50;  // steps between majorant adaptations
-constexpr double majorant_margin = 1.5;         // g_max = margin · largest g seen
+constexpr double majorant_margin = 1.2;         // g_max = margin · largest g seen (exceedances are counted)
 }  // namespace
 
 Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, bool cells)
@@ -123,7 +123,7 @@ void Dsmc::collide_in_cell(std::size_t cell) {
       remainder = expected - static_cast<double>(candidates);
       m_counters.candidates += candidates;
       double g_max = m_g_max[p];
-      double g_seen = m_g_seen[p];
+      double g2_seen = m_g_seen[p] * m_g_seen[p];
       const double alpha = m_alpha[p];
       for (std::uint64_t k = 0; k < candidates; ++k) {
         std::size_t a_index = m_random.below(n_r);
@@ -142,15 +142,17 @@ void Dsmc::collide_in_cell(std::size_t cell) {
           g[a] = vi[a] - vj[a];
           g2 += g[a] * g[a];
         }
-        const double g_norm = std::sqrt(g2);
-        g_seen = std::max(g_seen, g_norm);
-        if (g_norm > g_max) {
+        // Squared comparisons: the square root only for the accepted candidates.
+        g2_seen = std::max(g2_seen, g2);
+        if (g2 > g_max * g_max) {
           ++m_counters.majorant_exceeded;
-          g_max = majorant_margin * g_norm;
-        } else if (m_random.uniform() * g_max >= g_norm) {
-          continue;
+          g_max = majorant_margin * std::sqrt(g2);
+        } else {
+          const double u = m_random.uniform() * g_max;
+          if (u * u >= g2) continue;
         }
-        if (g_norm == 0.0) continue;
+        if (g2 == 0.0) continue;
+        const double g_norm = std::sqrt(g2);
         // σ̂ from the kernel Θ(σ̂·ĝ)(σ̂·ĝ): at angle θ from ĝ with sin θ uniform in [−1, 1] (d = 2),
         // cos θ = √u (d = 3).
         double sigma_hat[3];
@@ -181,7 +183,7 @@ void Dsmc::collide_in_cell(std::size_t cell) {
         ++m_counters.collisions[p];
       }
       m_g_max[p] = g_max;
-      m_g_seen[p] = g_seen;
+      m_g_seen[p] = std::sqrt(g2_seen);
     }
   }
 }
