@@ -83,7 +83,7 @@ std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens)
     if (r.response) add("response_" + n, r.response->response[s]), add("correlation_" + n, r.response->correlation[s]);
   }
   if (r.msd) add("msd_global", r.msd->global_msd);
-  if (r.mobility) add("chi_global", r.mobility->global_chi);
+  if (r.mobility && !r.mobility->global_chi.value.empty()) add("chi_global", r.mobility->global_chi);
   if (r.response) add("response_global", r.response->global_response), add("correlation_global", r.response->global_correlation);
   return out;
 }

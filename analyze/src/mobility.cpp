@@ -100,8 +100,14 @@ MobilityResult compute_mobility(Ensemble& ens) {
   r.fit_begin = options.fit_begin.value_or(window.first);
   r.fit_end = options.fit_end.value_or(window.second);
   auto mobility = [&](const CurveSamples& samples) { return slope_over_samples(samples, *spacing, r.fit_begin, r.fit_end, 1.0); };
-  for (std::size_t s = 0; s < S; ++s) r.mobility.push_back(per_species[s].samples() ? mobility(per_species[s]) : Estimate{std::nan(""), std::nan("")});
-  r.global_mobility = mobility(global);
+  bool every_species_tagged = true;
+  for (std::size_t s = 0; s < S; ++s) {
+    r.mobility.push_back(per_species[s].samples() ? mobility(per_species[s]) : Estimate{std::nan(""), std::nan("")});
+    every_species_tagged = every_species_tagged && per_species[s].samples() > 0;
+  }
+  // χ = Σ x_s χ_s needs every species dragged; otherwise there is no global mobility.
+  r.global_mobility = every_species_tagged ? mobility(global) : Estimate{std::nan(""), std::nan("")};
+  if (!every_species_tagged) r.global_chi = Curve{};
   r.method = "over " + std::to_string(r.segments) + " drag segments (fresh signs each)";
   return r;
 }

@@ -57,8 +57,9 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   if (r.mobility) {
     r.notes.push_back("mobility: " + r.mobility->method + ", μ from χ(τ) ≈ μτ over τ in [" + number_text(r.mobility->fit_begin) + ", " +
                       number_text(r.mobility->fit_end) + "]");
-    for (std::size_t s = 0; s < S; ++s) r.species[s].mobility = r.mobility->mobility[s];
-    r.global.mobility = r.mobility->global_mobility;
+    for (std::size_t s = 0; s < S; ++s)
+      if (std::isfinite(r.mobility->mobility[s].value)) r.species[s].mobility = r.mobility->mobility[s];
+    if (std::isfinite(r.mobility->global_mobility.value)) r.global.mobility = r.mobility->global_mobility;
   }
   if (r.response) {
     r.notes.push_back("response: " + r.response->method);

@@ -22,6 +22,55 @@ struct Partial {
   std::vector<std::vector<double>> direct;   // [s][m]: Σ_t of the lag-m product (direct mode)
 };
 
+// The series of particles [p0, p0 + np) over the sample's frames, [particle][component][t]:
+// displacements from each particle's first position (so no precision is lost far from the
+// origin), or v_y cos(kx), v_y sin(kx).
+void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind, double wave_number, Unwrapper& unwrapper,
+                 bool from_start, std::size_t p0, std::size_t np, std::vector<double>& series) {
+  const auto d = static_cast<std::size_t>(reader.info().dimension);
+  const std::size_t T = sample.last - sample.first;
+  const std::size_t components = kind == SeriesKind::displacement ? d : 2;
+  const FieldSet read_fields = kind == SeriesKind::displacement ? unwrapper.required_fields() : (Field::position | Field::velocity);
+  series.assign(np * components * T, 0.0);  // [particle][component][t]
+  FrameBlock block;
+  const std::size_t chunk = reader.preferred_block_frames();
+  for (std::size_t first = from_start ? 0 : sample.first; first < sample.last; first += chunk) {
+    const std::size_t count = std::min(chunk, sample.last - first);
+    block = reader.read_particles(first, count, read_fields, p0, np, std::move(block));
+    std::span<const double> x = kind == SeriesKind::displacement ? unwrapper.unwrap(block) : std::span<const double>(block.position);
+    const std::size_t skip = sample.first > first ? sample.first - first : 0;  // frames before the sample
+    if (skip >= count) continue;
+    const std::size_t t0 = first + skip - sample.first;
+    const std::size_t stride = np * d;
+    if (kind == SeriesKind::displacement) {
+      // Block transpose, series outer and frames inner: contiguous writes, and the block's
+      // few rows stay in cache for the strided reads.
+      for (std::size_t c = 0; c < stride; ++c) {
+        double* out_series = series.data() + c * T + t0;
+        const double* in = x.data() + skip * stride + c;
+        for (std::size_t t = 0; t + skip < count; ++t) out_series[t] = in[t * stride];
+      }
+    } else {
+      for (std::size_t i = 0; i < np; ++i) {
+        double* re = series.data() + (i * 2) * T + t0;
+        double* im = series.data() + (i * 2 + 1) * T + t0;
+        for (std::size_t t = 0; t + skip < count; ++t) {
+          const std::size_t row = (t + skip) * stride;
+          const double phase = wave_number * x[row + i * d];
+          const double vy = block.velocity[row + i * d + 1];
+          re[t] = vy * std::cos(phase);
+          im[t] = vy * std::sin(phase);
+        }
+      }
+    }
+  }
+  if (kind == SeriesKind::displacement)  // relative to each particle's own origin: no precision lost
+    for (std::size_t c = 0; c < np * d; ++c) {
+      const double origin = series[c * T];
+      for (std::size_t t = 0; t < T; ++t) series[c * T + t] -= origin;
+    }
+}
+
 }  // namespace
 
 CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_number) {
@@ -30,9 +79,15 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
   const auto d = static_cast<std::size_t>(ens.dimension());
   const auto spacing = ens.frame_spacing();
   CorrelationSamples out;
-  if (!spacing) throw InputError(ens.info(0).path.string() + ": frame times are not uniform; time correlations need uniform sampling (use --window to pick a uniform part)");
-  out.lag_step = *spacing;
-  const bool fft = !options.direct;
+  const bool fft = !options.direct && spacing.has_value();
+  // Non-uniform frame times: a direct pair loop, lags binned by the smallest frame spacing.
+  double bin = spacing.value_or(INFINITY);
+  if (!spacing)
+    for (std::size_t k = 0; k < ens.size(); ++k) {
+      const auto& t = ens.info(k).time;
+      for (std::size_t f = ens.frames(k).first + 1; f < ens.frames(k).second; ++f) bin = std::min(bin, t[f] - t[f - 1]);
+    }
+  out.lag_step = bin;
 
   std::vector<Sample> samples;
   if (ens.size() > 1) {
@@ -43,19 +98,26 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     for (std::size_t j = 0; j < K; ++j) samples.push_back({0, a + (b - a) * j / K, a + (b - a) * (j + 1) / K});
   }
   const std::size_t components = kind == SeriesKind::displacement ? d : 2;
-  const FieldSet fields = kind == SeriesKind::displacement ? FieldSet(Field::position)
-                                                           : (Field::position | Field::velocity);
   const std::size_t threads = std::max<std::size_t>(1, options.threads);
 
   for (const Sample& sample : samples) {
     auto& reader = ens.reader(sample.file);
     const auto& info = reader.info();
     const std::size_t T = sample.last - sample.first;
-    std::size_t L = T / 2;
-    if (options.max_lag) L = std::min(T - 1, static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)));
+    const auto& times = info.time;
+    const double span = times[sample.last - 1] - times[sample.first];
+    std::size_t L = static_cast<std::size_t>(std::floor(0.5 * span / bin + 1e-9));
+    if (options.max_lag) L = static_cast<std::size_t>(std::floor(*options.max_lag / bin + 1e-9));
+    if (spacing) L = std::min(L, T - 1);
     L = std::max<std::size_t>(L, 1);
+    std::vector<double> pairs(L + 1, 0.0);  // frame pairs per lag bin (non-uniform times)
+    if (!spacing)
+      for (std::size_t f1 = sample.first; f1 < sample.last; ++f1)
+        for (std::size_t f2 = f1; f2 < sample.last; ++f2) {
+          const auto m = static_cast<std::size_t>(std::llround((times[f2] - times[f1]) / bin));
+          if (m <= L) pairs[m] += 1;
+        }
     Unwrapper unwrapper(info, options.unwrap);
-    const FieldSet read_fields = kind == SeriesKind::displacement ? unwrapper.required_fields() : fields;
     const bool from_start = kind == SeriesKind::displacement && unwrapper.mode() == UnwrapMode::minimum_image;
     const std::size_t budget_particles =
         std::max<std::size_t>(1, options.memory_budget / (sizeof(double) * T * components));
@@ -75,44 +137,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     for (std::size_t p0 = 0; p0 < N; p0 += budget_particles) {
       const std::size_t np = std::min(budget_particles, N - p0);
       if (from_start && p0 > 0) unwrapper = Unwrapper(info, options.unwrap);
-      series.assign(np * components * T, 0.0);  // [particle][component][t]
-      FrameBlock block;
-      const std::size_t chunk = reader.preferred_block_frames();
-      for (std::size_t first = from_start ? 0 : sample.first; first < sample.last; first += chunk) {
-        const std::size_t count = std::min(chunk, sample.last - first);
-        block = reader.read_particles(first, count, read_fields, p0, np, std::move(block));
-        std::span<const double> x = kind == SeriesKind::displacement ? unwrapper.unwrap(block) : std::span<const double>(block.position);
-        const std::size_t skip = sample.first > first ? sample.first - first : 0;  // frames before the sample
-        if (skip >= count) continue;
-        const std::size_t t0 = first + skip - sample.first;
-        const std::size_t stride = np * d;
-        if (kind == SeriesKind::displacement) {
-          // Block transpose, series outer and frames inner: contiguous writes, and the block's
-          // few rows stay in cache for the strided reads.
-          for (std::size_t c = 0; c < stride; ++c) {
-            double* out_series = series.data() + c * T + t0;
-            const double* in = x.data() + skip * stride + c;
-            for (std::size_t t = 0; t + skip < count; ++t) out_series[t] = in[t * stride];
-          }
-        } else {
-          for (std::size_t i = 0; i < np; ++i) {
-            double* re = series.data() + (i * 2) * T + t0;
-            double* im = series.data() + (i * 2 + 1) * T + t0;
-            for (std::size_t t = 0; t + skip < count; ++t) {
-              const std::size_t row = (t + skip) * stride;
-              const double phase = wave_number * x[row + i * d];
-              const double vy = block.velocity[row + i * d + 1];
-              re[t] = vy * std::cos(phase);
-              im[t] = vy * std::sin(phase);
-            }
-          }
-        }
-      }
-      if (kind == SeriesKind::displacement)  // relative to each particle's own origin: no precision lost
-        for (std::size_t c = 0; c < np * d; ++c) {
-          const double origin = series[c * T];
-          for (std::size_t t = 0; t < T; ++t) series[c * T + t] -= origin;
-        }
+      fill_series(reader, sample, kind, wave_number, unwrapper, from_start, p0, np, series);
       auto work = [&](std::size_t thread) {
         Partial& p = partials[thread];
         for (std::size_t i = thread; i < np; i += threads) {
@@ -124,12 +149,18 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
               if (fft) {
                 p.correlators[s].add({u, T});
                 for (std::size_t t = 0; t < T; ++t) p.squares[s][t] += u[t] * u[t];
-              } else {
+              } else if (spacing) {
                 for (std::size_t m = 1; m <= L; ++m) {
                   double acc = 0;
                   for (std::size_t t = 0; t + m < T; ++t) acc += (u[t + m] - u[t]) * (u[t + m] - u[t]);
                   p.direct[s][m] += acc;
                 }
+              } else {
+                for (std::size_t f1 = 0; f1 < T; ++f1)
+                  for (std::size_t f2 = f1 + 1; f2 < T; ++f2) {
+                    const auto m = static_cast<std::size_t>(std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
+                    if (m <= L) p.direct[s][m] += (u[f2] - u[f1]) * (u[f2] - u[f1]);
+                  }
               }
             }
           } else {
@@ -137,12 +168,18 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
             const double* im = base + T;
             if (fft) {
               p.correlators[s].add({re, T}, {im, T});
-            } else {
+            } else if (spacing) {
               for (std::size_t m = 0; m <= L; ++m) {
                 double acc = 0;
                 for (std::size_t t = 0; t + m < T; ++t) acc += re[t] * re[t + m] + im[t] * im[t + m];
                 p.direct[s][m] += acc;
               }
+            } else {
+              for (std::size_t f1 = 0; f1 < T; ++f1)
+                for (std::size_t f2 = f1; f2 < T; ++f2) {
+                  const auto m = static_cast<std::size_t>(std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
+                  if (m <= L) p.direct[s][m] += re[f1] * re[f2] + im[f1] * im[f2];
+                }
             }
           }
         }
@@ -158,7 +195,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     // Reduce the threads and normalise: per particle (and axis), per origin.
     SampleCorrelation result;
     result.per_species.assign(S, std::vector<double>(L + 1, 0.0));
-    for (std::size_t m = 0; m <= L; ++m) result.weight.push_back(static_cast<double>(T - m));
+    for (std::size_t m = 0; m <= L; ++m) result.weight.push_back(spacing ? static_cast<double>(T - m) : pairs[m]);
     for (std::size_t s = 0; s < S; ++s) {
       const double norm = static_cast<double>(ens.count(s)) * (kind == SeriesKind::displacement ? static_cast<double>(d) : 1.0);
       std::vector<double> total(L + 1, 0.0);
@@ -184,11 +221,12 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
         for (const auto& p : partials)
           for (std::size_t m = 0; m <= L; ++m) total[m] += p.direct[s][m];
       }
-      for (std::size_t m = 0; m <= L; ++m) result.per_species[s][m] = total[m] / (static_cast<double>(T - m) * norm);
+      for (std::size_t m = 0; m <= L; ++m)
+        result.per_species[s][m] = result.weight[m] > 0 ? total[m] / (result.weight[m] * norm) : std::nan("");
     }
     out.samples.push_back(std::move(result));
   }
-  out.method = std::string(fft ? "FFT" : "direct") + ", " +
+  out.method = std::string(fft ? "FFT" : spacing ? "direct" : "direct pair loop over non-uniform times, lags binned by " + number_text(bin)) + ", " +
                (ens.size() > 1 ? std::to_string(ens.size()) + " realizations (files)"
                                : std::to_string(samples.size()) + " time blocks of one file");
   return out;

@@ -9,6 +9,7 @@
 #include "granfd/analyze/correlator.hpp"
 #include "granfd/analyze/observables.hpp"
 #include "granfd/formats/h5md_writer.hpp"
+#include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"
 
 namespace granfd {
@@ -47,7 +48,7 @@ TEST(Correlator, FftMatchesDirectSums) {
 
 namespace {
 // A random walk of N particles over T frames in a box, written with the granfd writer.
-std::filesystem::path random_walk(const std::string& name, double offset, double box) {
+std::filesystem::path random_walk(const std::string& name, double offset, double box, bool gaps = false) {
   const std::size_t N = 40, T = 300;
   H5mdWriterConfig c;
   c.n_particles = N;
@@ -69,6 +70,7 @@ std::filesystem::path random_walk(const std::string& name, double offset, double
       const auto f = fold_into_box(u[k], box);
       x[k] = f.x, n[k] = f.image;
     }
+    if (gaps && t % 3 == 1) continue;  // non-uniform times: every third frame missing
     w.append_frame(static_cast<std::int64_t>(t), 0.5 * static_cast<double>(t), x, n, {});
   }
   return path;
@@ -94,6 +96,37 @@ TEST(Msd, FftMatchesDirect) {
       for (std::size_t m = 1; m < fft.msd[s].value.size(); ++m)
         ASSERT_NEAR(fft.msd[s].value[m], direct.msd[s].value[m], 1e-10 * direct.msd[s].value[m]) << "offset " << offset << " lag " << m;
     }
+  }
+}
+
+TEST(Msd, NonUniformTimesByBinnedPairLoop) {
+  const auto path = random_walk("gaps", 0.0, 50.0, true);
+  AnalysisOptions o;
+  o.blocks = 1;
+  Ensemble e({path}, o);
+  ASSERT_FALSE(e.frame_spacing().has_value());
+  const auto r = compute_msd(e);
+  // Against a brute-force average over every pair of frames at each lag.
+  auto reader = open_trajectory(path);
+  const auto& info = reader->info();
+  Unwrapper unwrapper(info, UnwrapMode::automatic);
+  const auto block = reader->read(0, info.n_frames, unwrapper.required_fields());
+  const auto x = unwrapper.unwrap(block);
+  for (std::size_t m : {1U, 2U, 3U, 7U, 40U}) {
+    double sum = 0;
+    double pairs = 0;
+    for (std::size_t a = 0; a < info.n_frames; ++a)
+      for (std::size_t b = a + 1; b < info.n_frames; ++b) {
+        if (std::llround((info.time[b] - info.time[a]) / 0.5) != static_cast<long long>(m)) continue;
+        pairs += 1;
+        for (std::size_t i = 0; i < 25; ++i)
+          for (std::size_t ax = 0; ax < 2; ++ax) {
+            const double dx = x[b * 80 + 2 * i + ax] - x[a * 80 + 2 * i + ax];
+            sum += dx * dx;
+          }
+      }
+    ASSERT_GT(pairs, 0);
+    EXPECT_NEAR(r.msd[0].value[m], sum / (pairs * 25 * 2), 1e-10 * r.msd[0].value[m]) << "lag " << m;
   }
 }
 

@@ -104,6 +104,55 @@ TEST(Cli, SingleAnalyzersAndTheirErrors) {
   EXPECT_EQ(msd.exit_code, 0) << msd.err;
 }
 
+TEST(Cli, SingleTracerThermometer) {
+  // N_B = 1: an uncoupled heavy tracer in a driven gas (the paper's thermometer case B).
+  const auto scene_path = test::temp_path("tracer.toml");
+  std::ofstream(scene_path) << R"(method = "dsmc-homogeneous"
+seed = 8
+measurements = ["temperature", "msd", "mobility"]
+[box]
+number_density = 0.2
+[[species]]
+name = "gas"
+count = 300
+mass = 1.0
+[[species]]
+name = "tracer"
+count = 1
+mass = 4.0
+coupled = false
+[restitution]
+all = 0.7
+[thermostat]
+kind = "heat-bath"
+temperature = 1.0
+gamma = 0.5
+[time]
+dt = 0.05
+equilibration = 10
+production = 400
+[output]
+interval = 0.5
+[perturbation.drag]
+amplitude = 0.05
+tagged = [0, 1]
+segment = 20.0
+)";
+  const auto out = test::temp_path("tracer.h5");
+  ASSERT_EQ(test::granfd("simulate -q " + scene_path.string() + " -o " + out.string()).exit_code, 0);
+  const auto json = test::temp_path("tracer.json");
+  const auto r = test::granfd("analyze " + out.string() + " --json " + json.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("tracer        1"), std::string::npos) << r.out;
+  const std::string j = slurp(json);
+  // The tracer's temperature, diffusion, mobility and Einstein temperature all carry errors.
+  const auto at = j.find("\"name\": \"tracer\"");
+  ASSERT_NE(at, std::string::npos);
+  const std::string tracer = j.substr(at, j.find('}', j.find("\"rc_ratio\"", at)) - at);
+  for (const char* key : {"\"temperature\": {", "\"diffusion\": {", "\"mobility\": {", "\"einstein_temperature\": {"})
+    EXPECT_NE(tracer.find(key), std::string::npos) << key << " in " << tracer;
+}
+
 TEST(Cli, EnsembleOfRealizations) {
   const auto scene_path = test::temp_path("scene.toml");
   std::ofstream(scene_path) << "realizations = 3\n" + scene;  // a top-level key: before the first table
