@@ -141,6 +141,15 @@ void Edmd::build_cells() {
     throw InputError("edmd: the box side " + number_text(m_state.box) + " is below three diameters");
   m_cell_side = m_state.box / static_cast<double>(m_cells_per_axis);
   m_head.assign(m_cells_per_axis * m_cells_per_axis, -1);
+  // The 3 × 3 neighbourhood of every cell, periodic, computed once.
+  const std::size_t n_c = m_cells_per_axis;
+  m_neighbours.resize(9 * n_c * n_c);
+  for (std::size_t cy = 0; cy < n_c; ++cy)
+    for (std::size_t cx = 0; cx < n_c; ++cx)
+      for (std::size_t dy = 0; dy < 3; ++dy)
+        for (std::size_t dx = 0; dx < 3; ++dx)
+          m_neighbours[9 * (cy * n_c + cx) + 3 * dy + dx] =
+              static_cast<std::uint32_t>(((cy + n_c + dy - 1) % n_c) * n_c + (cx + n_c + dx - 1) % n_c);
   m_next.assign(m_state.n, -1);
   m_prev.assign(m_state.n, -1);
   m_cell.assign(m_state.n, 0);
@@ -182,19 +191,16 @@ void Edmd::push(const Event& e) {
 template <class F>
 void Edmd::for_each_neighbour(std::size_t i, double xi, double yi, F&& visit) const {
   const double L = m_state.box;
-  const std::size_t n_c = m_cells_per_axis;
-  const std::size_t cx = m_cell[i] % n_c, cy = m_cell[i] / n_c;
-  for (std::size_t dy = 0; dy < 3; ++dy)
-    for (std::size_t dx = 0; dx < 3; ++dx) {
-      const std::size_t c = ((cy + n_c + dy - 1) % n_c) * n_c + (cx + n_c + dx - 1) % n_c;
-      for (std::int64_t jj = m_head[c]; jj >= 0; jj = m_next[static_cast<std::size_t>(jj)]) {
-        const auto j = static_cast<std::size_t>(jj);
-        if (j == i) continue;
-        const double rx = m_state.position[2 * j] + m_state.velocity[2 * j] * (m_now - m_local_time[j]) - xi;
-        const double ry = m_state.position[2 * j + 1] + m_state.velocity[2 * j + 1] * (m_now - m_local_time[j]) - yi;
-        visit(j, nearest(rx, L), nearest(ry, L));
-      }
+  const std::uint32_t* cells = m_neighbours.data() + 9 * m_cell[i];
+  for (std::size_t k = 0; k < 9; ++k) {
+    for (std::int64_t jj = m_head[cells[k]]; jj >= 0; jj = m_next[static_cast<std::size_t>(jj)]) {
+      const auto j = static_cast<std::size_t>(jj);
+      if (j == i) continue;
+      const double rx = m_state.position[2 * j] + m_state.velocity[2 * j] * (m_now - m_local_time[j]) - xi;
+      const double ry = m_state.position[2 * j + 1] + m_state.velocity[2 * j + 1] * (m_now - m_local_time[j]) - yi;
+      visit(j, nearest(rx, L), nearest(ry, L));
     }
+  }
 }
 
 double Edmd::next_kick_of(std::size_t i) const {
@@ -228,7 +234,7 @@ void Edmd::predict(std::size_t i) {
       if (disc <= 0) return;
       t = gap / (-b + std::sqrt(disc));  // the stable root of u²t² + 2bt + gap = 0
     }
-    if (m_now + t > std::min(horizon_i, next_kick_of(j))) return;
+    if (m_now + t > horizon_i || m_now + t > next_kick_of(j)) return;
     push({m_now + t, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), m_count[i], m_count[j]});
   });
   const std::size_t n_c = m_cells_per_axis;

@@ -73,6 +73,7 @@ class Edmd final : public Integrator {
   double m_cell_side = 0.0;
   std::vector<std::int64_t> m_head, m_next, m_prev;  // doubly linked lists per cell
   std::vector<std::size_t> m_cell;
+  std::vector<std::uint32_t> m_neighbours;  // 9 cells around each cell
   // Species
   std::vector<double> m_diameter;       // σ_s
   std::vector<std::vector<double>> m_alpha;
