@@ -96,7 +96,7 @@ void print_table(const AnalysisReport& r) {
   o << line;
   for (const auto& sp : r.species) {
     std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s\n", sp.name.c_str(), sp.count,
-                  number_text(sp.mass).c_str(), cell(sp.temperature).c_str(), cell(sp.diffusion).c_str(), cell(sp.mobility).c_str(),
+                  std::isnan(sp.mass) ? "-" : number_text(sp.mass).c_str(), cell(sp.temperature).c_str(), cell(sp.diffusion).c_str(), cell(sp.mobility).c_str(),
                   cell(sp.einstein_temperature).c_str(), cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(),
                   cell(sp.rc_ratio).c_str());
     o << line;
