@@ -9,6 +9,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 
 #include "../formats/synthetic.hpp"
@@ -120,6 +121,7 @@ TEST(AnalysisValidation, ErrorBarsCoverTheExactAnswerAtTheStatedRate) {
     if (std::abs(t.species[0].value - T) <= 2 * t.species[0].error) ++covered;
   }
   EXPECT_GE(covered, 52) << covered << " of " << runs;
+  std::cout << "T within 2σ in " << covered << " of " << runs << " runs\n";
 }
 
 TEST(AnalysisValidation, LammpsTextDumpAndH5mdGiveTheSameMsd) {

@@ -6,6 +6,7 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <iostream>
 #include <numbers>
 
 #include "../formats/synthetic.hpp"
@@ -49,9 +50,12 @@ TEST(DsmcValidation, ElasticMixtureUnderAHeatBathIsInEquipartition) {
   // so T_1 = T_2 = T_b for any dt.
   for (const char* method : {"dsmc-homogeneous", "dsmc-cells"}) {
     const auto s = run(mixture(method, 3.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.5\ngamma = 0.2", 0.2, 400, 400,
-                               1.0, "dt = 0.05\nequilibration = 10\nproduction = 400", "[output]\ninterval = 0.5"),
+                               1.0, "dt = 0.05\nequilibration = 60\nproduction = 400", "[output]\ninterval = 0.5"),
                        std::string("equipartition_") + method);
-    for (const auto& sp : s.species) EXPECT_WITHIN_SIGMA(sp.temperature, 1.5, 4) << method << " " << sp.name;
+    for (const auto& sp : s.species) {
+      EXPECT_WITHIN_SIGMA(sp.temperature, 1.5, 4) << method << " " << sp.name;
+      std::cout << method << " T_" << sp.name << " = " << sp.temperature.value << " ± " << sp.temperature.error << '\n';
+    }
   }
 }
 
@@ -94,6 +98,7 @@ TEST(DsmcValidation, FreeParticleUnderTheBathIsAnExactOrnsteinUhlenbeckProcess) 
     var /= static_cast<double>(per_particle.size() - 1);
     const Estimate msd{mean, std::sqrt(var / static_cast<double>(per_particle.size()))};
     EXPECT_WITHIN_SIGMA(msd, exact, 4) << "lag " << tau;
+    std::cout << "MSD(" << tau << ") = " << msd.value << " ± " << msd.error << ", exact " << exact << '\n';
   }
 }
 
@@ -107,6 +112,7 @@ TEST(DsmcValidation, ElasticCollisionFrequencyIsTheBoltzmannValue) {
   const double exact = 2.0 * n * 1.0 * std::sqrt(std::numbers::pi * T / 1.0) * 2000.0 / 2001.0;
   const Estimate nu = test::collision_frequency(s.output, 2001);
   EXPECT_WITHIN_SIGMA(nu, exact, 4);
+  std::cout << "collision frequency " << nu.value << " ± " << nu.error << ", Boltzmann " << exact << '\n';
 }
 
 TEST(DsmcValidation, WhiteNoiseTemperatureRatioIsIndependentOfNoiseAndDensity) {
@@ -124,6 +130,7 @@ TEST(DsmcValidation, WhiteNoiseTemperatureRatioIsIndependentOfNoiseAndDensity) {
   };
   const Estimate r1 = ratio(0.01, 0.1, "ratio1"), r2 = ratio(0.04, 0.2, "ratio2");
   EXPECT_LE(std::abs(r1.value - r2.value), 4 * std::hypot(r1.error, r2.error)) << r1.value << " vs " << r2.value;
+  std::cout << "T_B/T_A " << r1.value << " ± " << r1.error << " and " << r2.value << " ± " << r2.error << '\n';
 }
 
 TEST(DsmcValidation, SameSeedGivesTheSameFileAndRealizationsDiffer) {
