@@ -11,7 +11,8 @@ add_library(granfd_analyze
   src/msd.cpp
   src/mobility.cpp
   src/response.cpp
-  src/report.cpp)
+  src/report.cpp
+  src/kinetic_theory.cpp)
 add_library(granfd::analyze ALIAS granfd_analyze)
 target_include_directories(granfd_analyze PUBLIC include PRIVATE src)
 target_link_libraries(granfd_analyze PUBLIC granfd::formats granfd_warnings PRIVATE PkgConfig::FFTW3 Threads::Threads)

@@ -41,7 +41,8 @@ granfd_test(test_simulate_validation validation
 target_link_libraries(test_simulate_validation PRIVATE granfd::simulate)
 
 granfd_test(test_analyze unit
-  analyze/test_correlator.cpp)
+  analyze/test_correlator.cpp
+  analyze/test_kinetic_theory.cpp)
 target_link_libraries(test_analyze PRIVATE granfd::analyze)
 
 granfd_test(test_analyze_validation validation

@@ -91,14 +91,14 @@ std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens)
 void print_table(const AnalysisReport& r) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s\n", "species", "N", "mass", "T",
-                "D", "mu", "T_Einstein=D/mu", "T_Einstein/T", "T_RC", "T_RC/T");
+  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s %-9s\n", "species", "N", "mass", "T",
+                "D", "mu", "T_Einstein=D/mu", "T_Einstein/T", "T_RC", "T_RC/T", "T_theory");
   o << line;
   for (const auto& sp : r.species) {
-    std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s\n", sp.name.c_str(), sp.count,
+    std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s %-9s\n", sp.name.c_str(), sp.count,
                   std::isnan(sp.mass) ? "-" : number_text(sp.mass).c_str(), cell(sp.temperature).c_str(), cell(sp.diffusion).c_str(), cell(sp.mobility).c_str(),
                   cell(sp.einstein_temperature).c_str(), cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(),
-                  cell(sp.rc_ratio).c_str());
+                  cell(sp.rc_ratio).c_str(), sp.theory_temperature ? number_text(*sp.theory_temperature).substr(0, 9).c_str() : "-");
     o << line;
   }
   std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s %-19s %-17s %-19s\n", "global", "", "", cell(r.global.temperature).c_str(),
@@ -126,7 +126,8 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
       << ", \"fraction\": " << json_number(sp.fraction) << ", \"temperature\": " << json_estimate(sp.temperature)
       << ", \"diffusion\": " << json_estimate(sp.diffusion) << ", \"mobility\": " << json_estimate(sp.mobility)
       << ", \"einstein_temperature\": " << json_estimate(sp.einstein_temperature) << ", \"einstein_ratio\": " << json_estimate(sp.einstein_ratio)
-      << ", \"rc_temperature\": " << json_estimate(sp.rc_temperature) << ", \"rc_ratio\": " << json_estimate(sp.rc_ratio) << "}"
+      << ", \"rc_temperature\": " << json_estimate(sp.rc_temperature) << ", \"rc_ratio\": " << json_estimate(sp.rc_ratio)
+      << ", \"theory_temperature\": " << (sp.theory_temperature ? json_number(*sp.theory_temperature) : std::string("null")) << "}"
       << (s + 1 < r.species.size() ? "," : "") << '\n';
   }
   const auto& g = r.global;

@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "granfd/analyze/kinetic_theory.hpp"
 #include "granfd/formats/error.hpp"
 
 namespace granfd {
@@ -28,7 +29,11 @@ Estimate propagate(const std::vector<Estimate>& x, const std::function<double(co
 AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   AnalysisReport r;
   const std::size_t S = ens.n_species();
-  for (std::size_t s = 0; s < S; ++s) r.species.push_back({ens.species_name(s), ens.count(s), ens.mass(s), ens.fraction(s), {}, {}, {}, {}, {}, {}, {}});
+  for (std::size_t s = 0; s < S; ++s) {
+    SpeciesReport sp;
+    sp.name = ens.species_name(s), sp.count = ens.count(s), sp.mass = ens.mass(s), sp.fraction = ens.fraction(s);
+    r.species.push_back(sp);
+  }
   auto attempt = [&](bool want, const char* name, auto compute, auto& into) {
     if (!want) return;
     try {
@@ -66,6 +71,19 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
     for (std::size_t s = 0; s < S; ++s) r.species[s].rc_temperature = r.response->rc_temperature[s];
     r.global.rc_temperature = r.response->global_rc_temperature;
     r.global.rc_curvature = r.response->global_rc_curvature;
+  }
+  if (const auto& physics = ens.info(0).physics; physics && ens.info(0).box.volume() > 0) {
+    KineticTheoryInput in;
+    in.physics = *physics;
+    for (std::size_t s = 0; s < S; ++s) {
+      in.mass.push_back(ens.mass(s));
+      in.number_density.push_back(static_cast<double>(ens.count(s)) / ens.info(0).box.volume());
+    }
+    if (const auto T = gaussian_temperatures(in)) {
+      for (std::size_t s = 0; s < S; ++s) r.species[s].theory_temperature = (*T)[s];
+      r.notes.push_back(std::string("theory: Gaussian Enskog–Boltzmann stationary T_s (Barrat & Trizac 2002), χ = ") +
+                        (physics->method == "edmd" ? "Henderson" : "1"));
+    }
   }
   auto ratio = [](const std::vector<double>& v) { return v[0] / v[1]; };
   for (auto& sp : r.species) {

@@ -251,6 +251,28 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
       }
     }
   }
+  if (hdf5::is_group(f, "/parameters/granfd/physics")) {
+    const std::string base = "/parameters/granfd/physics";
+    const std::string w = m_where + ": " + base;
+    auto g = hdf5::open_group(f, base, m_where);
+    RunParameters p;
+    p.method = hdf5::read_string_attribute(g.id(), "method", w);
+    p.thermostat = hdf5::read_string_attribute(g.id(), "thermostat", w);
+    const auto scalars = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "scalars", w).id(), w + "/scalars");
+    if (scalars.size() != 7) throw FormatError(w + "/scalars has " + std::to_string(scalars.size()) + " values, expected 7");
+    p.dimension = static_cast<int>(scalars[0]);
+    p.number_density = scalars[1], p.packing_fraction = scalars[2], p.xi0_squared = scalars[3], p.zeta = scalars[4];
+    p.bath_temperature = scalars[5], p.bath_gamma = scalars[6];
+    p.diameter = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "diameter", w).id(), w + "/diameter");
+    const auto coupled = hdf5::read_all<std::int32_t>(hdf5::open_dataset(g.id(), "coupled", w).id(), w + "/coupled");
+    p.coupled.assign(coupled.begin(), coupled.end());
+    const auto alpha = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "restitution", w).id(), w + "/restitution");
+    const std::size_t S = p.diameter.size();
+    if (alpha.size() != S * S || p.coupled.size() != S)
+      throw FormatError(w + ": restitution, coupled and diameter do not describe the same species");
+    for (std::size_t r = 0; r < S; ++r) p.alpha.emplace_back(alpha.begin() + static_cast<std::ptrdiff_t>(r * S), alpha.begin() + static_cast<std::ptrdiff_t>((r + 1) * S));
+    m_info.physics = std::move(p);
+  }
   apply_options(m_info, options);
 }
 

@@ -217,6 +217,22 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   hdf5::write_string_attribute(params.id(), "host", host_name(), w.where);
   hdf5::write_strings_attribute(params.id(), "species_names", c.species_names, w.where);
   if (!c.imported_from.empty()) hdf5::write_string_attribute(params.id(), "imported_from", c.imported_from, w.where);
+  if (c.physics) {
+    const auto& p = *c.physics;
+    auto g = hdf5::create_group(f, "/parameters/granfd/physics", w.where);
+    hdf5::write_string_attribute(g.id(), "method", p.method, w.where);
+    hdf5::write_string_attribute(g.id(), "thermostat", p.thermostat, w.where);
+    const auto S = static_cast<hsize_t>(p.diameter.size());
+    std::vector<double> alpha;
+    for (const auto& row : p.alpha) alpha.insert(alpha.end(), row.begin(), row.end());
+    std::vector<std::int32_t> coupled(p.coupled.begin(), p.coupled.end());
+    const double scalars[7] = {static_cast<double>(p.dimension), p.number_density, p.packing_fraction, p.xi0_squared, p.zeta,
+                               p.bath_temperature, p.bath_gamma};
+    hdf5::write_fixed(g.id(), "scalars", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {7}, scalars, w.where);
+    hdf5::write_fixed(g.id(), "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.diameter.data(), w.where);
+    hdf5::write_fixed(g.id(), "coupled", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, coupled.data(), w.where);
+    hdf5::write_fixed(g.id(), "restitution", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S, S}, alpha.data(), w.where);
+  }
 
   w.step_buf.resize(w.block);
   w.time_buf.resize(w.block);

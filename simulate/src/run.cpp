@@ -73,6 +73,20 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   config.method = scene.method_name();
   config.thermostat = scene.thermostat_description();
   config.author = "granfd simulate";
+  RunParameters physics;
+  physics.method = scene.method_name();
+  physics.dimension = scene.dimension;
+  physics.number_density = scene.number_density();
+  physics.packing_fraction = scene.packing_fraction();
+  for (const auto& sp : scene.species) physics.diameter.push_back(sp.diameter), physics.coupled.push_back(sp.coupled ? 1 : 0);
+  physics.alpha = scene.alpha;
+  physics.thermostat = scene.thermostat.kind == ThermostatKind::white_noise ? "white-noise"
+                       : scene.thermostat.kind == ThermostatKind::heat_bath ? "heat-bath" : "none";
+  physics.xi0_squared = scene.thermostat.xi0_squared;
+  physics.zeta = scene.thermostat.zeta;
+  physics.bath_temperature = scene.thermostat.temperature;
+  physics.bath_gamma = scene.thermostat.gamma;
+  config.physics = physics;
 
   // Drag: the tagged particles are fixed for the run, chosen at random in each species.
   RandomStream drag_rng(scene.seed, StreamPurpose::drag_signs, realization);

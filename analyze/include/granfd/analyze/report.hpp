@@ -25,6 +25,7 @@ struct SpeciesReport {
   double mass = 0;
   double fraction = 0;
   std::optional<Estimate> temperature, diffusion, mobility, einstein_temperature, einstein_ratio, rc_temperature, rc_ratio;
+  std::optional<double> theory_temperature;  ///< Gaussian kinetic theory (kinetic_theory.hpp), for simulated runs
 };
 
 struct GlobalReport {

@@ -7,12 +7,14 @@
 #include <cstdint>
 #include <filesystem>
 #include <memory>
+#include <optional>
 #include <span>
 #include <string>
 #include <vector>
 
 #include "granfd/formats/fields.hpp"
 #include "granfd/formats/perturbation.hpp"
+#include "granfd/formats/run_parameters.hpp"
 
 namespace granfd {
 
@@ -44,6 +46,7 @@ struct H5mdWriterConfig {
   std::string method;
   std::string thermostat;
   std::string imported_from;            ///< `granfd import`: the source file, format and creator
+  std::optional<RunParameters> physics; ///< /parameters/granfd/physics (simulated runs)
 };
 
 class H5mdWriter {

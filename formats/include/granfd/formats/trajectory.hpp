@@ -14,6 +14,7 @@
 #include "granfd/formats/fields.hpp"
 #include "granfd/formats/frame_block.hpp"
 #include "granfd/formats/perturbation.hpp"
+#include "granfd/formats/run_parameters.hpp"
 
 namespace granfd {
 
@@ -58,6 +59,7 @@ struct TrajectoryInfo {
   std::string scene_text;            ///< /parameters/granfd/scene (our files)
   std::optional<std::uint64_t> seed; ///< /parameters/granfd/seed (our files)
   std::string method;                ///< /parameters/granfd/method (our files)
+  std::optional<RunParameters> physics;  ///< /parameters/granfd/physics (simulated runs)
 
   std::vector<std::string> warnings;  ///< things the reader guessed or fixed, one line each
 

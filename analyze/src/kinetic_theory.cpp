@@ -1,0 +1,88 @@
+#include "granfd/analyze/kinetic_theory.hpp"
+
+#include <cmath>
+#include <numbers>
+
+namespace granfd {
+
+namespace {
+
+std::vector<double> balance(const std::vector<double>& T, const KineticTheoryInput& in, double chi) {
+  const auto& p = in.physics;
+  const std::size_t S = T.size();
+  const double d = 2.0;
+  std::vector<double> f(S, 0.0);
+  for (std::size_t s = 0; s < S; ++s) {
+    const double m = in.mass[s];
+    if (p.coupled[s]) {
+      if (p.thermostat == "white-noise") f[s] += 0.5 * d * (m * p.xi0_squared - 2.0 * p.zeta * T[s] / m);
+      else if (p.thermostat == "heat-bath") f[s] += d * p.bath_gamma * (p.bath_temperature - T[s]) / m;
+    }
+    for (std::size_t r = 0; r < S; ++r) {
+      const double M = m + in.mass[r], mu = in.mass[r] / M, tau = T[s] / m + T[r] / in.mass[r];
+      const double sigma = 0.5 * (p.diameter[s] + p.diameter[r]);
+      const double a = p.alpha[s][r];
+      f[s] += in.number_density[r] * chi * sigma * 4.0 * std::sqrt(std::numbers::pi / 2.0) * std::pow(tau, 1.5) * (1.0 + a) * m * mu *
+              (0.5 * mu * (a - 1.0) - (T[s] - T[r]) / (M * tau));
+    }
+  }
+  return f;
+}
+
+}  // namespace
+
+std::optional<std::vector<double>> gaussian_temperatures(const KineticTheoryInput& in) {
+  const auto& p = in.physics;
+  const std::size_t S = in.mass.size();
+  if (p.dimension != 2 || S == 0 || p.thermostat == "none" || p.diameter.size() != S || p.alpha.size() != S) return std::nullopt;
+  bool driven = false;
+  for (auto c : p.coupled) driven = driven || c != 0;
+  if (!driven) return std::nullopt;
+  const double phi = p.packing_fraction;
+  const double chi = p.method == "edmd" ? (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi)) : 1.0;
+  // Start from the driving's own scale and iterate Newton with a numerical Jacobian.
+  std::vector<double> T(S, p.thermostat == "heat-bath" ? p.bath_temperature : 1.0);
+  for (int iteration = 0; iteration < 200; ++iteration) {
+    const auto f = balance(T, in, chi);
+    std::vector<double> J(S * S);
+    for (std::size_t c = 0; c < S; ++c) {
+      auto up = T;
+      const double h = 1e-7 * std::max(T[c], 1e-12);
+      up[c] += h;
+      const auto g = balance(up, in, chi);
+      for (std::size_t r = 0; r < S; ++r) J[r * S + c] = (g[r] - f[r]) / h;
+    }
+    // Solve J Δ = f by Gaussian elimination with partial pivoting.
+    std::vector<double> b = f;
+    for (std::size_t c = 0; c < S; ++c) {
+      std::size_t pivot = c;
+      for (std::size_t r = c + 1; r < S; ++r)
+        if (std::abs(J[r * S + c]) > std::abs(J[pivot * S + c])) pivot = r;
+      if (J[pivot * S + c] == 0.0) return std::nullopt;
+      for (std::size_t k = 0; k < S; ++k) std::swap(J[c * S + k], J[pivot * S + k]);
+      std::swap(b[c], b[pivot]);
+      for (std::size_t r = c + 1; r < S; ++r) {
+        const double factor = J[r * S + c] / J[c * S + c];
+        for (std::size_t k = c; k < S; ++k) J[r * S + k] -= factor * J[c * S + k];
+        b[r] -= factor * b[c];
+      }
+    }
+    std::vector<double> delta(S);
+    for (std::size_t c = S; c-- > 0;) {
+      double x = b[c];
+      for (std::size_t k = c + 1; k < S; ++k) x -= J[c * S + k] * delta[k];
+      delta[c] = x / J[c * S + c];
+    }
+    double change = 0;
+    for (std::size_t s = 0; s < S; ++s) {
+      // Damped: temperatures stay positive.
+      const double next = T[s] - delta[s];
+      T[s] = next > 0 ? next : 0.5 * T[s];
+      change = std::max(change, std::abs(delta[s]) / T[s]);
+    }
+    if (change < 1e-13) return T;
+  }
+  return std::nullopt;
+}
+
+}  // namespace granfd

@@ -1,0 +1,23 @@
+#pragma once
+// The physical parameters of a granfd run, stored in /parameters/granfd/physics so that an
+// analysis can put kinetic theory beside its measurements without parsing the scene (the
+// simulator and the analysis share only the file). Symbols as in the paper; reduced units.
+#include <string>
+#include <vector>
+
+namespace granfd {
+
+struct RunParameters {
+  std::string method;                      ///< dsmc-homogeneous, dsmc-cells, edmd
+  int dimension = 2;
+  double number_density = 0;               ///< n = N / L^d
+  double packing_fraction = 0;             ///< φ
+  std::vector<double> diameter;            ///< σ_s
+  std::vector<int> coupled;                ///< 1 when species s is driven
+  std::vector<std::vector<double>> alpha;  ///< α_rs
+  std::string thermostat;                  ///< white-noise, heat-bath, none
+  double xi0_squared = 0, zeta = 0;        ///< white noise
+  double bath_temperature = 0, bath_gamma = 0;  ///< heat bath
+};
+
+}  // namespace granfd
