@@ -51,14 +51,6 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   auto report = [&](std::int64_t done) {
     if (progress) progress(total > 0 ? static_cast<double>(done) / total : 1.0);
   };
-  const std::int64_t chunk = std::max<std::int64_t>(1, (equilibration + production) / 200);
-  for (std::int64_t done = 0; done < equilibration;) {
-    const std::int64_t n = std::min(chunk, equilibration - done);
-    engine->advance(n);
-    done += n;
-    report(done);
-  }
-
   H5mdWriterConfig config;
   config.n_particles = state.n;
   config.dimension = scene.dimension;
@@ -107,7 +99,16 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
     for (auto i : tagged) config.drag_tagged.push_back(static_cast<std::int64_t>(i));
   }
   config.kicks = scene.kick.enabled;
-  H5mdWriter writer(output, config);
+  H5mdWriter writer(output, config);  // before equilibrating: a bad output path fails at once
+
+  const std::int64_t chunk = std::max<std::int64_t>(1, (equilibration + production) / 200);
+  for (std::int64_t done = 0; done < equilibration;) {
+    const std::int64_t n = std::min(chunk, equilibration - done);
+    engine->advance(n);
+    done += n;
+    report(done);
+  }
+
 
   const std::int64_t output_every = steps_of(scene.output_interval, scene.dt);
   const std::int64_t observables_every = steps_of(scene.observables_interval, scene.dt);
