@@ -95,7 +95,8 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   m_alpha = scene.alpha;
   const std::size_t N = m_state.n, S = scene.species.size();
   RandomStream placement(scene.seed, StreamPurpose::initial_state, realization + 0x5eed);
-  place_without_overlap(m_state, m_diameter, placement);
+  m_initial_file = scene.initial_state.string();
+  if (scene.initial_state.empty()) place_without_overlap(m_state, m_diameter, placement);
   std::fill(m_state.image.begin(), m_state.image.end(), 0);
   m_local_time.assign(N, 0.0);
   m_count.assign(N, 0);
@@ -119,8 +120,8 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   build_cells();
   const auto overlap = find_overlap(1e-12);
   if (overlap.first < N)
-    throw StateError("edmd: particles " + std::to_string(overlap.first) + " and " + std::to_string(overlap.second) +
-                     " overlap in the initial state");
+    throw InputError((m_initial_file.empty() ? std::string("edmd") : m_initial_file) + ": particles " +
+                     std::to_string(overlap.first) + " and " + std::to_string(overlap.second) + " overlap in the initial state");
   rebuild();
 }
 

@@ -90,6 +90,7 @@ class Edmd final : public Integrator {
   std::vector<double> m_last_collision;  // absolute-relative time of the last collision (−inf: none)
   std::vector<std::uint32_t> m_recent;   // collisions since the mark
   std::vector<double> m_mark;            // time of the mark
+  std::string m_initial_file;  // the scene's initial_state, for messages
   RandomStream m_noise;
   std::uint64_t m_events = 0, m_kicks = 0;
 };

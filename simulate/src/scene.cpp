@@ -160,6 +160,12 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   s.seed = static_cast<std::uint64_t>(top.integer("seed", std::nullopt, 0, INT64_MAX));
   s.realizations = static_cast<std::size_t>(top.integer("realizations", 1, 1, 1000000));
   s.initial_temperature = top.number("initial_temperature", 1.0, 0.0, 1e12, true);
+  if (top.has("initial_state")) {
+    s.initial_state = top.string("initial_state", std::nullopt);
+    // Relative to the scene file's folder.
+    if (s.initial_state.is_relative() && name.find('/') != std::string::npos)
+      s.initial_state = std::filesystem::path(name).parent_path() / s.initial_state;
+  }
 
   // Species
   if (!top.has("species")) throw InputError(name + ": [[species]] is missing");
@@ -302,7 +308,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       if (!d->has("tagged")) throw d->error("tagged", "is missing (a count per species, or one count for all)");
       const auto& tagged = d->get("tagged");
       if (tagged.is_integer()) {
-        for (const auto& sp : s.species) s.drag.tagged.push_back(static_cast<std::size_t>(std::max<std::int64_t>(0, tagged.as_integer())));
+        s.drag.tagged.assign(S, static_cast<std::size_t>(std::max<std::int64_t>(0, tagged.as_integer())));
       } else if (tagged.is_array() && tagged.as_array().size() == S) {
         for (const auto& x : tagged.as_array()) {
           if (!x.is_integer() || x.as_integer() < 0) throw d->error("tagged", "holds " + toml::format(x) + ", not a count");

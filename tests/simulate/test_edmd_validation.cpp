@@ -11,6 +11,7 @@
 #include "observables.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/estimate.hpp"
+#include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
@@ -128,6 +129,50 @@ TEST(EdmdValidation, StronglyInelasticDenseRunEnds) {
 TEST(EdmdValidation, OverlappingPlacementIsRefused) {
   EXPECT_THROW((void)parse_scene(md_scene(0.6, 10, 10, 1.0, "all = 1", "kind = \"none\"", "dt = 0.1\nproduction = 1"), "dense"),
                InputError);
+}
+
+namespace {
+// 20 disks (A: 0–9, B: 10–19) on a grid of spacing 2 in a box of side 20; `overlap` moves
+// particle 7 to 0.5 from particle 3.
+std::filesystem::path grid_file(const std::string& name, bool overlap) {
+  H5mdWriterConfig c;
+  c.n_particles = 20;
+  c.dimension = 2;
+  c.box_edges = {20.0, 20.0};
+  c.species_names = {"A", "B"};
+  for (int i = 0; i < 20; ++i) c.species.push_back(i < 10 ? 0 : 1), c.mass.push_back(i < 10 ? 1.0 : 2.0);
+  c.fields = Field::position | Field::image | Field::velocity;
+  const auto path = test::temp_path(name);
+  H5mdWriter w(path, c);
+  std::vector<double> x(40), v(40, 0.1);
+  std::vector<std::int32_t> n(40, 0);
+  for (int i = 0; i < 20; ++i) x[2 * i] = 1.0 + 2.0 * (i % 5), x[2 * i + 1] = 1.0 + 4.0 * (i / 5);
+  if (overlap) x[14] = x[6] + 0.5, x[15] = x[7];
+  w.append_frame(0, 0.0, x, n, v);
+  return path;
+}
+std::string grid_scene(const std::filesystem::path& file) {
+  return "method = \"edmd\"\nseed = 2\nmeasurements = [\"msd\", \"temperature\"]\ninitial_state = \"" + file.string() +
+         "\"\n[box]\nside = 20.0\n[[species]]\nname = \"A\"\ncount = 10\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = 10\nmass = 2.0\n"
+         "[restitution]\nall = 1.0\n[thermostat]\nkind = \"none\"\n[time]\ndt = 0.1\nproduction = 1.0\n";
+}
+}  // namespace
+
+TEST(EdmdValidation, InitialStateFromAFileAndOverlapsRefusedNamingThePair) {
+  const Scene good = parse_scene(grid_scene(grid_file("grid.h5", false)), "grid");
+  const auto s = run_realization(good, 0, test::temp_path("from_file.h5"));
+  auto reader = open_trajectory(s.output);
+  const auto first = reader->read(0, 1, Field::position | Field::velocity);
+  EXPECT_DOUBLE_EQ(first.position[0], 1.0);
+  EXPECT_DOUBLE_EQ(first.position[39], 13.0);  // particle 19: y = 1 + 4·3
+  EXPECT_DOUBLE_EQ(first.velocity[5], 0.1);
+  const Scene bad = parse_scene(grid_scene(grid_file("overlap.h5", true)), "overlap");
+  try {
+    (void)run_realization(bad, 0, test::temp_path("never.h5"));
+    FAIL() << "an overlapping initial state was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("particles 3 and 7 overlap"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace granfd

@@ -77,6 +77,7 @@ struct Scene {
   double output_interval = 0.1;   ///< time between frames
   double observables_interval = 0.1;  ///< time between /observables samples
   double initial_temperature = 1.0;
+  std::filesystem::path initial_state;  ///< a trajectory whose last frame starts the run ("" = random)
   double cell_size = 0.0;         ///< dsmc-cells: cell side (0 = automatic, half the mean free path)
   Measurements measurements;
   DragSpec drag;
