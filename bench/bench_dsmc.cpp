@@ -12,11 +12,12 @@
 namespace {
 
 granfd::Scene scene(const std::string& method, const std::string& thermostat) {
-  return granfd::parse_scene("method = \"" + method + "\"\nseed = 5\n[box]\nnumber_density = 0.2\n"
-                             "[[species]]\nname = \"A\"\ncount = 2500\nmass = 1.0\n"
-                             "[[species]]\nname = \"B\"\ncount = 2500\nmass = 3.0\n"
-                             "[restitution]\nall = 0.9\n[thermostat]\n" + thermostat +
-                                 "\n[time]\ndt = 0.05\nproduction = 1\n",
+  return granfd::parse_scene("method = \"" + method +
+                                 "\"\nseed = 5\n[box]\nnumber_density = 0.2\n"
+                                 "[[species]]\nname = \"A\"\ncount = 2500\nmass = 1.0\n"
+                                 "[[species]]\nname = \"B\"\ncount = 2500\nmass = 3.0\n"
+                                 "[restitution]\nall = 0.9\n[thermostat]\n" +
+                                 thermostat + "\n[time]\ndt = 0.05\nproduction = 1\n",
                              "bench");
 }
 
@@ -54,8 +55,9 @@ void free_flight(benchmark::State& state, const std::string& thermostat) {
   granfd::Driving driving(s, st);
   granfd::RandomStream noise(1, granfd::StreamPurpose::thermostat, 0);
   for (auto _ : state) benchmark::DoNotOptimize(driving.free_flight(st, s.dt, noise));
-  state.counters["ns/particle-step"] = benchmark::Counter(static_cast<double>(st.n) * static_cast<double>(state.iterations()),
-                                                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
+  state.counters["ns/particle-step"] =
+      benchmark::Counter(static_cast<double>(st.n) * static_cast<double>(state.iterations()),
+                         benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
   state.counters["ns/particle-step"] = state.counters["ns/particle-step"];
 }
 

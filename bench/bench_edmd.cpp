@@ -14,8 +14,8 @@ namespace {
 void BM_Edmd(benchmark::State& state) {
   const auto N = static_cast<std::size_t>(state.range(0));
   const auto scene = granfd::parse_scene(
-      "method = \"edmd\"\nseed = 3\n[box]\npacking_fraction = 0.1\n[[species]]\nname = \"A\"\ncount = " + std::to_string(N / 2) +
-          "\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = " + std::to_string(N - N / 2) +
+      "method = \"edmd\"\nseed = 3\n[box]\npacking_fraction = 0.1\n[[species]]\nname = \"A\"\ncount = " +
+          std::to_string(N / 2) + "\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = " + std::to_string(N - N / 2) +
           "\nmass = 3.0\n[restitution]\nall = 0.9\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.1\n"
           "[time]\ndt = 1.0\nproduction = 1\n[edmd]\ncheck_interval = 1e9\n",
       "bench");
@@ -31,7 +31,8 @@ void BM_Edmd(benchmark::State& state) {
   state.counters["collisions/s"] = benchmark::Counter(collisions, benchmark::Counter::kIsRate);
   state.counters["kicks/s"] = benchmark::Counter(static_cast<double>(engine.kicks() - k0), benchmark::Counter::kIsRate);
   state.counters["events/collision"] = static_cast<double>(engine.events() - e0) / collisions;
-  state.counters["collisions/particle/step"] = collisions / static_cast<double>(N) / static_cast<double>(state.iterations());
+  state.counters["collisions/particle/step"] =
+      collisions / static_cast<double>(N) / static_cast<double>(state.iterations());
   state.counters["peak_MiB"] = granfd::bench::peak_rss_mib();
 }
 

@@ -54,9 +54,10 @@ void write_plain(std::size_t N, std::size_t T, const std::vector<double>& x, con
   hid_t file = H5Fcreate(plain_file.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
   hsize_t dims[3] = {T, N, 2};
   hid_t space = H5Screate_simple(3, dims, nullptr);
-  for (auto [name, ftype, mtype, data] : {std::tuple{"x", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, static_cast<const void*>(x.data())},
-                                          std::tuple{"n", H5T_STD_I32LE, H5T_NATIVE_INT32, static_cast<const void*>(n.data())},
-                                          std::tuple{"v", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, static_cast<const void*>(v.data())}}) {
+  for (auto [name, ftype, mtype, data] :
+       {std::tuple{"x", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, static_cast<const void*>(x.data())},
+        std::tuple{"n", H5T_STD_I32LE, H5T_NATIVE_INT32, static_cast<const void*>(n.data())},
+        std::tuple{"v", H5T_IEEE_F64LE, H5T_NATIVE_DOUBLE, static_cast<const void*>(v.data())}}) {
     hid_t ds = H5Dcreate2(file, name, ftype, space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT);
     H5Dwrite(ds, mtype, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
     H5Dclose(ds);
@@ -125,7 +126,8 @@ void BM_ReadPlainHdf5(benchmark::State& state) {
   std::vector<std::int32_t> n(block * N * 2);
   for (auto _ : state) {
     hid_t file = H5Fopen(plain_file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
-    hid_t dx = H5Dopen2(file, "x", H5P_DEFAULT), dn = H5Dopen2(file, "n", H5P_DEFAULT), dv = H5Dopen2(file, "v", H5P_DEFAULT);
+    hid_t dx = H5Dopen2(file, "x", H5P_DEFAULT), dn = H5Dopen2(file, "n", H5P_DEFAULT),
+          dv = H5Dopen2(file, "v", H5P_DEFAULT);
     for (std::size_t first = 0; first < T; first += block) {
       hsize_t start[3] = {first, 0, 0}, count[3] = {std::min(block, T - first), N, 2};
       hid_t mem = H5Screate_simple(3, count, nullptr);

@@ -54,7 +54,8 @@ void run(benchmark::State& state, bool direct, std::size_t threads) {
     auto r = granfd::compute_msd(e);
     benchmark::DoNotOptimize(r.msd[0].value.back());
   }
-  state.counters["particle_frames/s"] = benchmark::Counter(static_cast<double>(N * T), benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["particle_frames/s"] =
+      benchmark::Counter(static_cast<double>(N * T), benchmark::Counter::kIsIterationInvariantRate);
   state.counters["peak_MiB"] = granfd::bench::peak_rss_mib();
 }
 

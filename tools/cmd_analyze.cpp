@@ -75,7 +75,9 @@ std::string json_estimate(const std::optional<Estimate>& e) {
 
 std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens) {
   std::vector<ResultCurve> out;
-  auto add = [&](const std::string& name, const Curve& c) { out.push_back({name, c.lag_time, c.value, c.error, c.count}); };
+  auto add = [&](const std::string& name, const Curve& c) {
+    out.push_back({name, c.lag_time, c.value, c.error, c.count});
+  };
   for (std::size_t s = 0; s < ens.n_species(); ++s) {
     const std::string n = ens.species_name(s);
     if (r.msd) add("msd_" + n, r.msd->msd[s]);
@@ -84,32 +86,38 @@ std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens)
   }
   if (r.msd) add("msd_global", r.msd->global_msd);
   if (r.mobility && !r.mobility->global_chi.value.empty()) add("chi_global", r.mobility->global_chi);
-  if (r.response) add("response_global", r.response->global_response), add("correlation_global", r.response->global_correlation);
+  if (r.response)
+    add("response_global", r.response->global_response), add("correlation_global", r.response->global_correlation);
   return out;
 }
 
 void print_table(const AnalysisReport& r) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s %-9s\n", "species", "N", "mass", "T",
-                "D", "mu", "T_Einstein=D/mu", "T_Einstein/T", "T_RC", "T_RC/T", "T_theory");
+  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s %-9s\n", "species", "N",
+                "mass", "T", "D", "mu", "T_Einstein=D/mu", "T_Einstein/T", "T_RC", "T_RC/T", "T_theory");
   o << line;
   for (const auto& sp : r.species) {
-    std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s %-9s\n", sp.name.c_str(), sp.count,
-                  std::isnan(sp.mass) ? "-" : number_text(sp.mass).c_str(), cell(sp.temperature).c_str(), cell(sp.diffusion).c_str(), cell(sp.mobility).c_str(),
-                  cell(sp.einstein_temperature).c_str(), cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(),
-                  cell(sp.rc_ratio).c_str(), sp.theory_temperature ? number_text(*sp.theory_temperature).substr(0, 9).c_str() : "-");
+    std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s %-9s\n", sp.name.c_str(),
+                  sp.count, std::isnan(sp.mass) ? "-" : number_text(sp.mass).c_str(), cell(sp.temperature).c_str(),
+                  cell(sp.diffusion).c_str(), cell(sp.mobility).c_str(), cell(sp.einstein_temperature).c_str(),
+                  cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(), cell(sp.rc_ratio).c_str(),
+                  sp.theory_temperature ? number_text(*sp.theory_temperature).substr(0, 9).c_str() : "-");
     o << line;
   }
-  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s %-19s %-17s %-19s\n", "global", "", "", cell(r.global.temperature).c_str(),
-                cell(r.global.diffusion).c_str(), cell(r.global.mobility).c_str(), cell(r.global.einstein_temperature).c_str(), "",
-                cell(r.global.rc_temperature).c_str());
+  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s %-19s %-17s %-19s\n", "global", "", "",
+                cell(r.global.temperature).c_str(), cell(r.global.diffusion).c_str(), cell(r.global.mobility).c_str(),
+                cell(r.global.einstein_temperature).c_str(), "", cell(r.global.rc_temperature).c_str());
   o << line;
   if (r.global.einstein_prediction)
     o << "Eq. (global) prediction of D/mu from D_s, T_s: " << format_estimate(*r.global.einstein_prediction)
-      << (r.global.einstein_temperature ? ", measured " + format_estimate(*r.global.einstein_temperature) : std::string()) << '\n';
-  if (r.global.rc_curvature) o << "global R(C) curvature (0 for a straight line): " << format_estimate(*r.global.rc_curvature) << '\n';
-  o << "D in the standard convention <|dr|^2> = 2dD t (the paper's D is half); T_Einstein = D/mu (= 2D/mu in the paper's).\n";
+      << (r.global.einstein_temperature ? ", measured " + format_estimate(*r.global.einstein_temperature)
+                                        : std::string())
+      << '\n';
+  if (r.global.rc_curvature)
+    o << "global R(C) curvature (0 for a straight line): " << format_estimate(*r.global.rc_curvature) << '\n';
+  o << "D in the standard convention <|dr|^2> = 2dD t (the paper's D is half); T_Einstein = D/mu (= 2D/mu in the "
+       "paper's).\n";
   for (const auto& n : r.notes) o << n << '\n';
   std::cout << o.str();
 }
@@ -119,21 +127,27 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
   std::ostringstream o;
   o << "{\n  \"files\": [";
   for (std::size_t k = 0; k < files.size(); ++k) o << (k ? ", " : "") << json_string(files[k].string());
-  o << "],\n  \"conventions\": {\"diffusion\": \"<|dr|^2> = 2 d D t\", \"einstein_temperature\": \"D / mobility\"},\n  \"species\": [\n";
+  o << "],\n  \"conventions\": {\"diffusion\": \"<|dr|^2> = 2 d D t\", \"einstein_temperature\": \"D / mobility\"},\n  "
+       "\"species\": [\n";
   for (std::size_t s = 0; s < r.species.size(); ++s) {
     const auto& sp = r.species[s];
-    o << "    {\"name\": " << json_string(sp.name) << ", \"count\": " << sp.count << ", \"mass\": " << json_number(sp.mass)
-      << ", \"fraction\": " << json_number(sp.fraction) << ", \"temperature\": " << json_estimate(sp.temperature)
-      << ", \"diffusion\": " << json_estimate(sp.diffusion) << ", \"mobility\": " << json_estimate(sp.mobility)
-      << ", \"einstein_temperature\": " << json_estimate(sp.einstein_temperature) << ", \"einstein_ratio\": " << json_estimate(sp.einstein_ratio)
-      << ", \"rc_temperature\": " << json_estimate(sp.rc_temperature) << ", \"rc_ratio\": " << json_estimate(sp.rc_ratio)
-      << ", \"theory_temperature\": " << (sp.theory_temperature ? json_number(*sp.theory_temperature) : std::string("null")) << "}"
+    o << "    {\"name\": " << json_string(sp.name) << ", \"count\": " << sp.count
+      << ", \"mass\": " << json_number(sp.mass) << ", \"fraction\": " << json_number(sp.fraction)
+      << ", \"temperature\": " << json_estimate(sp.temperature) << ", \"diffusion\": " << json_estimate(sp.diffusion)
+      << ", \"mobility\": " << json_estimate(sp.mobility)
+      << ", \"einstein_temperature\": " << json_estimate(sp.einstein_temperature)
+      << ", \"einstein_ratio\": " << json_estimate(sp.einstein_ratio)
+      << ", \"rc_temperature\": " << json_estimate(sp.rc_temperature)
+      << ", \"rc_ratio\": " << json_estimate(sp.rc_ratio) << ", \"theory_temperature\": "
+      << (sp.theory_temperature ? json_number(*sp.theory_temperature) : std::string("null")) << "}"
       << (s + 1 < r.species.size() ? "," : "") << '\n';
   }
   const auto& g = r.global;
-  o << "  ],\n  \"global\": {\"temperature\": " << json_estimate(g.temperature) << ", \"diffusion\": " << json_estimate(g.diffusion)
-    << ", \"mobility\": " << json_estimate(g.mobility) << ", \"einstein_temperature\": " << json_estimate(g.einstein_temperature)
-    << ", \"einstein_prediction\": " << json_estimate(g.einstein_prediction) << ", \"rc_temperature\": " << json_estimate(g.rc_temperature)
+  o << "  ],\n  \"global\": {\"temperature\": " << json_estimate(g.temperature)
+    << ", \"diffusion\": " << json_estimate(g.diffusion) << ", \"mobility\": " << json_estimate(g.mobility)
+    << ", \"einstein_temperature\": " << json_estimate(g.einstein_temperature)
+    << ", \"einstein_prediction\": " << json_estimate(g.einstein_prediction)
+    << ", \"rc_temperature\": " << json_estimate(g.rc_temperature)
     << ", \"rc_curvature\": " << json_estimate(g.rc_curvature) << "},\n  \"series\": {\n";
   for (std::size_t k = 0; k < curves.size(); ++k) {
     const auto& c = curves[k];
@@ -143,7 +157,8 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
       return s + "]";
     };
     o << "    " << json_string(c.name) << ": {\"lag_time\": " << list(c.lag_time) << ", \"value\": " << list(c.value)
-      << ", \"error\": " << list(c.error) << ", \"count\": " << list(c.count) << "}" << (k + 1 < curves.size() ? "," : "") << '\n';
+      << ", \"error\": " << list(c.error) << ", \"count\": " << list(c.count) << "}"
+      << (k + 1 < curves.size() ? "," : "") << '\n';
   }
   o << "  },\n  \"notes\": [";
   for (std::size_t k = 0; k < r.notes.size(); ++k) o << (k ? ", " : "") << json_string(r.notes[k]);
@@ -165,8 +180,10 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   if (!o.fit.empty()) {
     const auto [lo, hi] = parse_interval(o.fit, "--fit");
     a.fit_begin = std::isfinite(lo) ? lo : 0.0;
-    if (std::isfinite(hi)) a.fit_end = hi;
-    else a.fit_end = 1e300;
+    if (std::isfinite(hi))
+      a.fit_end = hi;
+    else
+      a.fit_end = 1e300;
   }
   if (o.max_lag < 0) throw InputError("--max-lag " + number_text(o.max_lag) + " is negative");
   if (o.max_lag > 0) a.max_lag = o.max_lag;
@@ -181,11 +198,16 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
     std::stringstream list(o.observables);
     std::string item;
     while (std::getline(list, item, ',')) {
-      if (item == "temperature") wanted.temperature = true;
-      else if (item == "msd") wanted.msd = true;
-      else if (item == "mobility") wanted.mobility = true;
-      else if (item == "response") wanted.response = true;
-      else throw InputError("--observables: '" + item + "' is not one of temperature, msd, mobility, response");
+      if (item == "temperature")
+        wanted.temperature = true;
+      else if (item == "msd")
+        wanted.msd = true;
+      else if (item == "mobility")
+        wanted.mobility = true;
+      else if (item == "response")
+        wanted.response = true;
+      else
+        throw InputError("--observables: '" + item + "' is not one of temperature, msd, mobility, response");
     }
   }
   const auto files = expand(o.files);
@@ -200,12 +222,16 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
       if (e) scalars.push_back({name, e->value, e->error});
     };
     for (const auto& sp : report.species) {
-      add("temperature_" + sp.name, sp.temperature), add("diffusion_" + sp.name, sp.diffusion), add("mobility_" + sp.name, sp.mobility);
-      add("einstein_temperature_" + sp.name, sp.einstein_temperature), add("rc_temperature_" + sp.name, sp.rc_temperature);
+      add("temperature_" + sp.name, sp.temperature), add("diffusion_" + sp.name, sp.diffusion),
+          add("mobility_" + sp.name, sp.mobility);
+      add("einstein_temperature_" + sp.name, sp.einstein_temperature),
+          add("rc_temperature_" + sp.name, sp.rc_temperature);
     }
     add("temperature_global", report.global.temperature), add("diffusion_global", report.global.diffusion);
-    add("mobility_global", report.global.mobility), add("einstein_temperature_global", report.global.einstein_temperature);
-    add("einstein_prediction_global", report.global.einstein_prediction), add("rc_temperature_global", report.global.rc_temperature);
+    add("mobility_global", report.global.mobility),
+        add("einstein_temperature_global", report.global.einstein_temperature);
+    add("einstein_prediction_global", report.global.einstein_prediction),
+        add("rc_temperature_global", report.global.rc_temperature);
     std::string provenance;
     for (const auto& n : report.notes) provenance += n + "\n";
     write_results(o.results, curves, scalars, provenance);
@@ -215,9 +241,12 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
 void add_one(CLI::App& app, const std::string& name, const std::string& help, ObservableSet wanted, bool strict) {
   auto options = std::make_shared<AnalyzeOptions>();
   auto* cmd = app.add_subcommand(name, help);
-  cmd->add_option("files", options->files, "trajectories; several files (or a quoted glob) are one ensemble of realizations")->required();
+  cmd->add_option("files", options->files,
+                  "trajectories; several files (or a quoted glob) are one ensemble of realizations")
+      ->required();
   if (name == "analyze")
-    cmd->add_option("--observables", options->observables, "comma list of temperature, msd, mobility, response (default: what the input allows)");
+    cmd->add_option("--observables", options->observables,
+                    "comma list of temperature, msd, mobility, response (default: what the input allows)");
   cmd->add_option("--json", options->json, "write the results as JSON (README: JSON schema)");
   cmd->add_option("-o,--output", options->results, "write the curves and numbers as H5MD observables/analysis/<name>");
   cmd->add_option("--window", options->window, "a:b time window of the steady part (either side may be empty)");
@@ -234,12 +263,14 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
 }  // namespace
 
 void add_analyze_commands(CLI::App& app) {
-  add_one(app, "analyze", "Everything the input allows: T_s, MSD and D_s, mobility, R and C, FD ratios, global quantities",
+  add_one(app, "analyze",
+          "Everything the input allows: T_s, MSD and D_s, mobility, R and C, FD ratios, global quantities",
           {true, true, true, true}, false);
   add_one(app, "temperature", "Partial temperatures T_s and the global T", {true, false, false, false}, true);
   add_one(app, "msd", "Mean-square displacement B_s(t) and D_s", {false, true, false, false}, true);
   add_one(app, "mobility", "Mobility chi_s(t) and mu_s from the drag markers", {false, false, true, false}, true);
-  add_one(app, "response", "Staggered response R_s(t) and correlation C_s(t) from the kick markers", {false, false, false, true}, true);
+  add_one(app, "response", "Staggered response R_s(t) and correlation C_s(t) from the kick markers",
+          {false, false, false, true}, true);
   add_one(app, "fdr", "FD checks: Einstein (D/mu) and R-C temperatures against T_s, and the global Eq. (global)",
           {true, true, true, true}, false);
 }

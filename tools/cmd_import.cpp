@@ -17,7 +17,8 @@ struct ImportOptions {
 
 void add_import_command(CLI::App& app) {
   auto options = std::make_shared<ImportOptions>();
-  auto* cmd = app.add_subcommand("import", "Convert a LAMMPS dump, extended XYZ or foreign H5MD file to the granfd contract");
+  auto* cmd =
+      app.add_subcommand("import", "Convert a LAMMPS dump, extended XYZ or foreign H5MD file to the granfd contract");
   cmd->add_option("input", options->input, "input trajectory")->required();
   cmd->add_option("-o,--output", options->output, "output H5MD file")->required();
   add_reader_flags(*cmd, options->reader);

@@ -20,9 +20,12 @@ struct InfoOptions {
 
 const char* convention_name(PositionConvention c) {
   switch (c) {
-    case PositionConvention::wrapped: return "wrapped";
-    case PositionConvention::unwrapped: return "unwrapped";
-    case PositionConvention::open: return "open box";
+    case PositionConvention::wrapped:
+      return "wrapped";
+    case PositionConvention::unwrapped:
+      return "unwrapped";
+    case PositionConvention::open:
+      return "open box";
   }
   return "";
 }
@@ -32,8 +35,8 @@ std::pair<double, double> spacing(const TrajectoryInfo& info) {
   double lo = INFINITY, hi = -INFINITY;
   const std::size_t T = info.n_frames;
   for (std::size_t t = 1; t < T; ++t) {
-    const double dt = info.has_time() ? info.time[t] - info.time[t - 1]
-                                      : static_cast<double>(info.step[t] - info.step[t - 1]);
+    const double dt =
+        info.has_time() ? info.time[t] - info.time[t - 1] : static_cast<double>(info.step[t] - info.step[t - 1]);
     lo = std::min(lo, dt);
     hi = std::max(hi, dt);
   }
@@ -50,7 +53,8 @@ void print_text(const TrajectoryInfo& info) {
   std::ostringstream o;
   o << "file:        " << info.path.string() << '\n';
   o << "format:      " << info.format << (info.format_version.empty() ? "" : " " + info.format_version) << '\n';
-  if (!info.creator.empty()) o << "creator:     " << info.creator << (info.creator_version.empty() ? "" : " " + info.creator_version) << '\n';
+  if (!info.creator.empty())
+    o << "creator:     " << info.creator << (info.creator_version.empty() ? "" : " " + info.creator_version) << '\n';
   if (!info.particle_group.empty()) {
     o << "group:       " << info.particle_group;
     if (info.particle_groups.size() > 1) {
@@ -70,8 +74,11 @@ void print_text(const TrajectoryInfo& info) {
   o << "frames:      " << info.n_frames << ", steps " << info.step.front() << " … " << info.step.back() << '\n';
   const auto [lo, hi] = spacing(info);
   if (info.has_time()) {
-    o << "time:        " << number(info.time.front()) << " … " << number(info.time.back()) << (info.time_from_dt ? " (step · dt)" : "");
-    if (info.n_frames > 1) o << ", spacing " << (std::abs(hi - lo) <= 1e-9 * std::abs(hi) ? number(lo) : number(lo) + " … " + number(hi) + " (non-uniform)");
+    o << "time:        " << number(info.time.front()) << " … " << number(info.time.back())
+      << (info.time_from_dt ? " (step · dt)" : "");
+    if (info.n_frames > 1)
+      o << ", spacing "
+        << (std::abs(hi - lo) <= 1e-9 * std::abs(hi) ? number(lo) : number(lo) + " … " + number(hi) + " (non-uniform)");
     o << '\n';
   } else {
     o << "time:        absent (give --dt)";
@@ -96,8 +103,8 @@ void print_text(const TrajectoryInfo& info) {
   if (mk.has_kicks) {
     o << "kicks:       " << mk.kick.kicks.size();
     if (!mk.kick.kicks.empty())
-      o << ", first at t = " << number(mk.kick.kicks.front().time) << ", xi = " << number(mk.kick.kicks.front().amplitude)
-        << ", n_k = " << mk.kick.kicks.front().mode;
+      o << ", first at t = " << number(mk.kick.kicks.front().time)
+        << ", xi = " << number(mk.kick.kicks.front().amplitude) << ", n_k = " << mk.kick.kicks.front().mode;
     o << '\n';
   }
   if (!info.method.empty()) o << "method:      " << info.method << '\n';
@@ -109,26 +116,31 @@ void print_text(const TrajectoryInfo& info) {
 void print_json(const TrajectoryInfo& info) {
   std::ostringstream o;
   o << "{\n  \"file\": " << json_string(info.path.string()) << ",\n  \"format\": " << json_string(info.format)
-    << ",\n  \"format_version\": " << json_string(info.format_version) << ",\n  \"creator\": " << json_string(info.creator)
+    << ",\n  \"format_version\": " << json_string(info.format_version)
+    << ",\n  \"creator\": " << json_string(info.creator)
     << ",\n  \"creator_version\": " << json_string(info.creator_version)
     << ",\n  \"particle_group\": " << json_string(info.particle_group) << ",\n  \"n_particles\": " << info.n_particles
-    << ",\n  \"dimension\": " << info.dimension << ",\n  \"n_frames\": " << info.n_frames << ",\n  \"box\": {\"edges\": [";
+    << ",\n  \"dimension\": " << info.dimension << ",\n  \"n_frames\": " << info.n_frames
+    << ",\n  \"box\": {\"edges\": [";
   for (std::size_t a = 0; a < info.box.edges.size(); ++a) o << (a ? ", " : "") << json_number(info.box.edges[a]);
   o << "], \"periodic\": [";
-  for (std::size_t a = 0; a < info.box.periodic.size(); ++a) o << (a ? ", " : "") << (info.box.periodic[a] ? "true" : "false");
+  for (std::size_t a = 0; a < info.box.periodic.size(); ++a)
+    o << (a ? ", " : "") << (info.box.periodic[a] ? "true" : "false");
   o << "], \"varies\": " << (info.box_varies ? "true" : "false") << "},\n";
   o << "  \"step\": {\"first\": " << info.step.front() << ", \"last\": " << info.step.back() << "},\n";
   if (info.has_time()) {
     const auto [lo, hi] = spacing(info);
     o << "  \"time\": {\"first\": " << json_number(info.time.front()) << ", \"last\": " << json_number(info.time.back())
-      << ", \"spacing_min\": " << json_number(info.n_frames > 1 ? lo : 0.0) << ", \"spacing_max\": "
-      << json_number(info.n_frames > 1 ? hi : 0.0) << ", \"from_dt\": " << (info.time_from_dt ? "true" : "false") << "},\n";
+      << ", \"spacing_min\": " << json_number(info.n_frames > 1 ? lo : 0.0)
+      << ", \"spacing_max\": " << json_number(info.n_frames > 1 ? hi : 0.0)
+      << ", \"from_dt\": " << (info.time_from_dt ? "true" : "false") << "},\n";
   } else {
     o << "  \"time\": null,\n";
   }
   o << "  \"fields\": [";
   bool first = true;
-  for (auto [f, name] : {std::pair{Field::position, "position"}, std::pair{Field::image, "image"}, std::pair{Field::velocity, "velocity"}}) {
+  for (auto [f, name] : {std::pair{Field::position, "position"}, std::pair{Field::image, "image"},
+                         std::pair{Field::velocity, "velocity"}}) {
     if (!info.fields.contains(f)) continue;
     o << (first ? "" : ", ") << json_string(name);
     first = false;
@@ -139,7 +151,8 @@ void print_json(const TrajectoryInfo& info) {
     o << (s ? ", " : "") << "{\"name\": " << json_string(info.species_names[s]) << ", \"count\": " << info.count(si)
       << ", \"mass\": " << json_number(info.species_mass(si)) << "}";
   }
-  o << "],\n  \"markers\": {\"drag_segments\": " << (info.markers.has_drag ? std::to_string(info.markers.drag.segments.size()) : "null")
+  o << "],\n  \"markers\": {\"drag_segments\": "
+    << (info.markers.has_drag ? std::to_string(info.markers.drag.segments.size()) : "null")
     << ", \"kicks\": " << (info.markers.has_kicks ? std::to_string(info.markers.kick.kicks.size()) : "null") << "},\n";
   o << "  \"warnings\": [";
   for (std::size_t k = 0; k < info.warnings.size(); ++k) o << (k ? ", " : "") << json_string(info.warnings[k]);
@@ -157,8 +170,10 @@ void add_info_command(CLI::App& app) {
   add_reader_flags(*cmd, options->reader);
   cmd->callback([options] {
     auto reader = open_trajectory(options->file, to_reader_options(options->reader));
-    if (options->json) print_json(reader->info());
-    else print_text(reader->info());
+    if (options->json)
+      print_json(reader->info());
+    else
+      print_text(reader->info());
   });
 }
 

@@ -51,24 +51,25 @@ std::filesystem::path output_for(const std::filesystem::path& base, std::size_t 
 
 void print_summary(const Scene& scene, const RunSummary& s) {
   std::ostringstream o;
-  o << "realization " << s.realization << " -> " << s.output.string() << ": " << s.frames << " frames (" << s.fields.names()
-    << "), " << number_text(s.wall_seconds) << " s\n";
+  o << "realization " << s.realization << " -> " << s.output.string() << ": " << s.frames << " frames ("
+    << s.fields.names() << "), " << number_text(s.wall_seconds) << " s\n";
   o << "  engine:     " << s.engine << '\n';
   o << "  collisions: " << s.collisions << " in production (";
   const std::size_t S = scene.species.size();
   for (std::size_t r = 0, first = 1; r < S; ++r)
     for (std::size_t q = r; q < S; ++q, first = 0)
-      o << (first ? "" : ", ") << scene.species[r].name << "-" << scene.species[q].name << " " << s.pair_collisions[pair_index(r, q, S)];
+      o << (first ? "" : ", ") << scene.species[r].name << "-" << scene.species[q].name << " "
+        << s.pair_collisions[pair_index(r, q, S)];
   char rate[32];
   std::snprintf(rate, sizeof rate, "%.3g", s.collisions_per_second / 1e6);
   o << "), " << rate << " M collisions/s\n";
-  o << "  energy:     injected " << number_text(s.energy_injected) << ", dissipated " << number_text(s.energy_dissipated)
-    << " (production)\n";
+  o << "  energy:     injected " << number_text(s.energy_injected) << ", dissipated "
+    << number_text(s.energy_dissipated) << " (production)\n";
   o << "  species     count  mass        T_s (time average, blocking error)\n";
   for (const auto& sp : s.species) {
     char line[160];
-    std::snprintf(line, sizeof line, "  %-10s %6zu  %-10s  %s\n", sp.name.c_str(), sp.count, number_text(sp.mass).c_str(),
-                  format_estimate(sp.temperature).c_str());
+    std::snprintf(line, sizeof line, "  %-10s %6zu  %-10s  %s\n", sp.name.c_str(), sp.count,
+                  number_text(sp.mass).c_str(), format_estimate(sp.temperature).c_str());
     o << line;
   }
   std::cout << o.str() << std::flush;
@@ -80,24 +81,26 @@ void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   auto* cmd = app.add_subcommand("simulate", "Run a scene (TOML) and write its trajectory (H5MD)");
   cmd->add_option("scene", options->scene, "scene file (TOML), see README 'Scenes'")->required();
-  cmd->add_option("-o,--output", options->output, "output H5MD file (with several realizations: OUT.r0000.h5, …)")->required();
-  cmd->add_option("--realizations", options->realizations, "a:b runs realizations a … b-1 (default: all of the scene's)");
+  cmd->add_option("-o,--output", options->output, "output H5MD file (with several realizations: OUT.r0000.h5, …)")
+      ->required();
+  cmd->add_option("--realizations", options->realizations,
+                  "a:b runs realizations a … b-1 (default: all of the scene's)");
   cmd->add_flag("-q,--quiet", options->quiet, "no progress bar");
   cmd->callback([options] {
     const Scene scene = load_scene(options->scene);
     const auto [first, last] = parse_range(options->realizations, scene.realizations);
     const bool several = last - first > 1 || (!options->realizations.empty() && scene.realizations > 1);
-    std::cout << options->scene << ": " << scene.method_name() << ", d = " << scene.dimension << ", N = " << scene.n_particles()
-              << ", L = " << number_text(scene.box) << ", packing fraction " << number_text(scene.packing_fraction())
-              << ", thermostat: " << scene.thermostat_description() << '\n';
+    std::cout << options->scene << ": " << scene.method_name() << ", d = " << scene.dimension
+              << ", N = " << scene.n_particles() << ", L = " << number_text(scene.box) << ", packing fraction "
+              << number_text(scene.packing_fraction()) << ", thermostat: " << scene.thermostat_description() << '\n';
     const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0;
     for (std::size_t r = first; r < last; ++r) {
       Progress progress;
       if (bar) {
         progress = [r](double f) {
           const int width = 40, filled = static_cast<int>(f * width);
-          std::fprintf(stderr, "\r  realization %zu [%.*s%*s] %3d%%", r, filled, "########################################",
-                       width - filled, "", static_cast<int>(100 * f));
+          std::fprintf(stderr, "\r  realization %zu [%.*s%*s] %3d%%", r, filled,
+                       "########################################", width - filled, "", static_cast<int>(100 * f));
           std::fflush(stderr);
         };
       }

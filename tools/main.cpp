@@ -1,7 +1,6 @@
 // granfd: simulate, import and analyse driven granular mixtures. Each subcommand lives in its own
 // cmd_<name>.cpp; this file only maps errors to exit codes.
 #include <CLI/CLI.hpp>
-
 #include <iostream>
 
 #include "commands.hpp"

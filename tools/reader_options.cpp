@@ -25,15 +25,19 @@ static std::pair<std::string, std::string> split_pair(const std::string& item, c
 
 ReaderOptions to_reader_options(const ReaderFlags& flags) {
   ReaderOptions o;
-  if (flags.format == "h5md") o.format = FileFormat::h5md;
-  else if (flags.format == "lammps") o.format = FileFormat::lammps_dump;
-  else if (flags.format == "extxyz") o.format = FileFormat::extxyz;
+  if (flags.format == "h5md")
+    o.format = FileFormat::h5md;
+  else if (flags.format == "lammps")
+    o.format = FileFormat::lammps_dump;
+  else if (flags.format == "extxyz")
+    o.format = FileFormat::extxyz;
   if (flags.dt != 0.0) o.dt = flags.dt;
   for (const auto& item : flags.masses) {
     auto [label, text] = split_pair(item, "--mass");
     double m = 0.0;
     auto [ptr, ec] = std::from_chars(text.data(), text.data() + text.size(), m);
-    if (ec != std::errc() || ptr != text.data() + text.size()) throw InputError("--mass " + item + ": '" + text + "' is not a number");
+    if (ec != std::errc() || ptr != text.data() + text.size())
+      throw InputError("--mass " + item + ": '" + text + "' is not a number");
     o.masses[label] = m;
   }
   std::size_t start = 0;

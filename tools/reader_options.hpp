@@ -2,7 +2,6 @@
 // The options every subcommand that reads a trajectory shares: --format, --dt, --mass,
 // --species-map, --group, --dimension.
 #include <CLI/CLI.hpp>
-
 #include <string>
 #include <vector>
 

@@ -60,8 +60,11 @@ struct FftCorrelator::Impl {
   Plan forward, backward;
   std::vector<double> power;  // Σ |X(ω)|², ω = 0 … n/2 (real) or n−1 (complex)
   Impl(std::size_t length, Kind k)
-      : T(length), n(next_fast_size(2 * length)), kind(k),
-        time(sizeof(fftw_complex) * n), freq(sizeof(fftw_complex) * n) {
+      : T(length),
+        n(next_fast_size(2 * length)),
+        kind(k),
+        time(sizeof(fftw_complex) * n),
+        freq(sizeof(fftw_complex) * n) {
     std::lock_guard lock(planner_mutex());
     auto* t = static_cast<double*>(time.data);
     auto* tc = static_cast<fftw_complex*>(time.data);
@@ -76,7 +79,8 @@ struct FftCorrelator::Impl {
       backward = Plan(fftw_plan_dft_1d(size, f, tc, FFTW_BACKWARD, FFTW_ESTIMATE));
       power.assign(n, 0.0);
     }
-    if (!forward.plan || !backward.plan) throw StateError("FFTW could not plan a transform of size " + std::to_string(n));
+    if (!forward.plan || !backward.plan)
+      throw StateError("FFTW could not plan a transform of size " + std::to_string(n));
   }
 };
 

@@ -7,7 +7,8 @@
 
 namespace granfd {
 
-Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOptions options) : m_options(std::move(options)) {
+Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOptions options)
+    : m_options(std::move(options)) {
   if (files.empty()) throw InputError("no input file");
   for (const auto& f : files) m_readers.push_back(open_trajectory(f, m_options.reader));
   const TrajectoryInfo& first = m_readers.front()->info();
@@ -22,26 +23,30 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
     const std::string where = info.path.string();
     for (const auto& w : info.warnings) m_notes.push_back("warning: " + w);
     if (info.dimension != m_dimension || info.species_names != m_names)
-      throw FormatError(where + ": its dimension or species differ from " + first.path.string() + "'s; not one ensemble");
+      throw FormatError(where + ": its dimension or species differ from " + first.path.string() +
+                        "'s; not one ensemble");
     for (std::size_t s = 0; s < m_names.size(); ++s) {
       const auto si = static_cast<std::int32_t>(s);
       if (info.count(si) != m_counts[s])
-        throw FormatError(where + ": species " + m_names[s] + " has " + std::to_string(info.count(si)) + " particles, " +
-                          first.path.string() + " " + std::to_string(m_counts[s]));
+        throw FormatError(where + ": species " + m_names[s] + " has " + std::to_string(info.count(si)) +
+                          " particles, " + first.path.string() + " " + std::to_string(m_counts[s]));
       const double m = info.species_mass(si);
       if (!(std::isnan(m) && std::isnan(m_masses[s])) && m != m_masses[s])
-        throw FormatError(where + ": species " + m_names[s] + " has mass " + number_text(m) + ", " + first.path.string() + " " +
-                          number_text(m_masses[s]));
+        throw FormatError(where + ": species " + m_names[s] + " has mass " + number_text(m) + ", " +
+                          first.path.string() + " " + number_text(m_masses[s]));
     }
     if (!info.has_time()) throw FormatError(where + ": has no time; give --dt (time = step · dt)");
     // Window
     std::size_t a = 0, b = info.n_frames;
     if (m_options.window_begin)
-      a = static_cast<std::size_t>(std::lower_bound(info.time.begin(), info.time.end(), *m_options.window_begin) - info.time.begin());
+      a = static_cast<std::size_t>(std::lower_bound(info.time.begin(), info.time.end(), *m_options.window_begin) -
+                                   info.time.begin());
     if (m_options.window_end)
-      b = static_cast<std::size_t>(std::upper_bound(info.time.begin(), info.time.end(), *m_options.window_end) - info.time.begin());
+      b = static_cast<std::size_t>(std::upper_bound(info.time.begin(), info.time.end(), *m_options.window_end) -
+                                   info.time.begin());
     if (b <= a + 1)
-      throw InputError(where + ": has fewer than 2 frames" + (m_options.window_begin || m_options.window_end ? " in the --window" : ""));
+      throw InputError(where + ": has fewer than 2 frames" +
+                       (m_options.window_begin || m_options.window_end ? " in the --window" : ""));
     m_frames.emplace_back(a, b);
   }
   // Uniform spacing (relative tolerance 1e-9), the same in every file.
@@ -70,8 +75,8 @@ void Ensemble::require(FieldSet fields, const std::string& what) const {
     const auto& info = r->info();
     for (Field f : {Field::position, Field::velocity}) {
       if (fields.contains(f) && !info.fields.contains(f))
-        throw InputError(info.path.string() + ": " + what + " needs " + FieldSet(f).names() + ", which the file lacks (fields: " +
-                         info.fields.names() + ")");
+        throw InputError(info.path.string() + ": " + what + " needs " + FieldSet(f).names() +
+                         ", which the file lacks (fields: " + info.fields.names() + ")");
     }
   }
 }
@@ -79,8 +84,8 @@ void Ensemble::require(FieldSet fields, const std::string& what) const {
 void Ensemble::require_masses(const std::string& what) const {
   for (std::size_t s = 0; s < m_masses.size(); ++s)
     if (std::isnan(m_masses[s]))
-      throw InputError(info(0).path.string() + ": " + what + " needs the mass of species " + m_names[s] + "; give --mass " +
-                       m_names[s] + "=M");
+      throw InputError(info(0).path.string() + ": " + what + " needs the mass of species " + m_names[s] +
+                       "; give --mass " + m_names[s] + "=M");
 }
 
 void CurveSamples::add(const std::vector<double>& value, const std::vector<double>& weight) {
@@ -108,8 +113,9 @@ Curve CurveSamples::result(double lag_step) const {
       spread += m_weights[k][m] * m_weights[k][m] * (m_values[k][m] - mean) * (m_values[k][m] - mean);
     }
     // Weighted standard error of the mean of independent samples.
-    const double se = k_count > 1 ? std::sqrt(spread / (w * w) * static_cast<double>(k_count) / static_cast<double>(k_count - 1))
-                                  : std::nan("");
+    const double se =
+        k_count > 1 ? std::sqrt(spread / (w * w) * static_cast<double>(k_count) / static_cast<double>(k_count - 1))
+                    : std::nan("");
     c.lag_time.push_back(static_cast<double>(m) * lag_step);
     c.value.push_back(mean);
     c.error.push_back(se);

@@ -15,15 +15,17 @@ std::vector<double> balance(const std::vector<double>& T, const KineticTheoryInp
   for (std::size_t s = 0; s < S; ++s) {
     const double m = in.mass[s];
     if (p.coupled[s]) {
-      if (p.thermostat == "white-noise") f[s] += 0.5 * d * (m * p.xi0_squared - 2.0 * p.zeta * T[s] / m);
-      else if (p.thermostat == "heat-bath") f[s] += d * p.bath_gamma * (p.bath_temperature - T[s]) / m;
+      if (p.thermostat == "white-noise")
+        f[s] += 0.5 * d * (m * p.xi0_squared - 2.0 * p.zeta * T[s] / m);
+      else if (p.thermostat == "heat-bath")
+        f[s] += d * p.bath_gamma * (p.bath_temperature - T[s]) / m;
     }
     for (std::size_t r = 0; r < S; ++r) {
       const double M = m + in.mass[r], mu = in.mass[r] / M, tau = T[s] / m + T[r] / in.mass[r];
       const double sigma = 0.5 * (p.diameter[s] + p.diameter[r]);
       const double a = p.alpha[s][r];
-      f[s] += in.number_density[r] * chi * sigma * 4.0 * std::sqrt(std::numbers::pi / 2.0) * std::pow(tau, 1.5) * (1.0 + a) * m * mu *
-              (0.5 * mu * (a - 1.0) - (T[s] - T[r]) / (M * tau));
+      f[s] += in.number_density[r] * chi * sigma * 4.0 * std::sqrt(std::numbers::pi / 2.0) * std::pow(tau, 1.5) *
+              (1.0 + a) * m * mu * (0.5 * mu * (a - 1.0) - (T[s] - T[r]) / (M * tau));
     }
   }
   return f;
@@ -34,7 +36,8 @@ std::vector<double> balance(const std::vector<double>& T, const KineticTheoryInp
 std::optional<std::vector<double>> gaussian_temperatures(const KineticTheoryInput& in) {
   const auto& p = in.physics;
   const std::size_t S = in.mass.size();
-  if (p.dimension != 2 || S == 0 || p.thermostat == "none" || p.diameter.size() != S || p.alpha.size() != S) return std::nullopt;
+  if (p.dimension != 2 || S == 0 || p.thermostat == "none" || p.diameter.size() != S || p.alpha.size() != S)
+    return std::nullopt;
   bool driven = false;
   for (auto c : p.coupled) driven = driven || c != 0;
   if (!driven) return std::nullopt;

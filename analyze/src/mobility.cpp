@@ -11,7 +11,8 @@ MobilityResult compute_mobility(Ensemble& ens) {
   const std::size_t S = ens.n_species();
   const auto d = static_cast<std::size_t>(ens.dimension());
   const auto spacing = ens.frame_spacing();
-  if (!spacing) throw InputError(ens.info(0).path.string() + ": frame times are not uniform; χ(τ) needs uniform sampling");
+  if (!spacing)
+    throw InputError(ens.info(0).path.string() + ": frame times are not uniform; χ(τ) needs uniform sampling");
   const auto& options = ens.options();
   std::vector<CurveSamples> per_species(S);
   CurveSamples global;
@@ -20,7 +21,8 @@ MobilityResult compute_mobility(Ensemble& ens) {
     auto& reader = ens.reader(k);
     const auto& info = reader.info();
     if (!info.markers.has_drag || info.markers.drag.segments.empty())
-      throw InputError(info.path.string() + ": the mobility needs drag markers (/observables/perturbation/drag), which the file lacks");
+      throw InputError(info.path.string() +
+                       ": the mobility needs drag markers (/observables/perturbation/drag), which the file lacks");
     const auto& drag = info.markers.drag;
     double xi = 0;
     for (double f : drag.force) xi += f * f;
@@ -28,32 +30,42 @@ MobilityResult compute_mobility(Ensemble& ens) {
     std::vector<double> direction(d);
     for (std::size_t a = 0; a < d; ++a) direction[a] = drag.force[a] / xi;
     std::vector<std::size_t> tagged_per_species(S, 0);
-    for (auto i : drag.tagged) ++tagged_per_species[static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)])];
+    for (auto i : drag.tagged)
+      ++tagged_per_species[static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)])];
     const auto [a, b] = ens.frames(k);
     // Each segment: origin = first frame at or after its switch-on, end = last frame before it
     // is switched off (or the end of the window).
     struct Active {
       std::size_t origin, end;
-      std::vector<double> x0;  // projected unwrapped position of each tagged particle at the origin
+      std::vector<double> x0;                // projected unwrapped position of each tagged particle at the origin
       std::vector<std::vector<double>> chi;  // [s][m]
       const DragSegment* segment;
     };
     std::vector<Active> segments;
     for (const auto& seg : drag.segments) {
-      const auto origin = static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), seg.step_on) - info.step.begin());
+      const auto origin = static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), seg.step_on) -
+                                                   info.step.begin());
       std::size_t end = b;
       if (seg.step_off >= 0)
-        end = std::min(end, static_cast<std::size_t>(std::upper_bound(info.step.begin(), info.step.end(), seg.step_off) - info.step.begin()));
+        end =
+            std::min(end, static_cast<std::size_t>(std::upper_bound(info.step.begin(), info.step.end(), seg.step_off) -
+                                                   info.step.begin()));
       if (origin < a || origin + 1 >= end) continue;
       std::size_t lags = end - origin;
-      if (options.max_lag) lags = std::min(lags, static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
-      segments.push_back({origin, origin + lags, {}, std::vector<std::vector<double>>(S, std::vector<double>(lags, 0.0)), &seg});
+      if (options.max_lag)
+        lags = std::min(lags, static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
+      segments.push_back(
+          {origin, origin + lags, {}, std::vector<std::vector<double>>(S, std::vector<double>(lags, 0.0)), &seg});
     }
     Unwrapper unwrapper(info, options.unwrap);
     FrameBlock block;
     const std::size_t chunk = reader.preferred_block_frames();
-    const std::size_t stop = segments.empty() ? 0 : std::max_element(segments.begin(), segments.end(), [](auto& x, auto& y) { return x.end < y.end; })->end;
-    const std::size_t begin = unwrapper.mode() == UnwrapMode::minimum_image ? 0 : (segments.empty() ? 0 : segments.front().origin);
+    const std::size_t stop =
+        segments.empty()
+            ? 0
+            : std::max_element(segments.begin(), segments.end(), [](auto& x, auto& y) { return x.end < y.end; })->end;
+    const std::size_t begin =
+        unwrapper.mode() == UnwrapMode::minimum_image ? 0 : (segments.empty() ? 0 : segments.front().origin);
     for (std::size_t first = begin; first < stop; first += chunk) {
       const std::size_t count = std::min(chunk, stop - first);
       block = reader.read(first, count, unwrapper.required_fields(), std::move(block));
@@ -67,7 +79,8 @@ MobilityResult compute_mobility(Ensemble& ens) {
             seg.x0.resize(drag.tagged.size());
             for (std::size_t j = 0; j < drag.tagged.size(); ++j) {
               double p = 0;
-              for (std::size_t ax = 0; ax < d; ++ax) p += direction[ax] * xf[static_cast<std::size_t>(drag.tagged[j]) * d + ax];
+              for (std::size_t ax = 0; ax < d; ++ax)
+                p += direction[ax] * xf[static_cast<std::size_t>(drag.tagged[j]) * d + ax];
               seg.x0[j] = p;
             }
           }
@@ -99,7 +112,9 @@ MobilityResult compute_mobility(Ensemble& ens) {
   const auto window = diffusive_window(r.global_chi);
   r.fit_begin = options.fit_begin.value_or(window.first);
   r.fit_end = options.fit_end.value_or(window.second);
-  auto mobility = [&](const CurveSamples& samples) { return slope_over_samples(samples, *spacing, r.fit_begin, r.fit_end, 1.0); };
+  auto mobility = [&](const CurveSamples& samples) {
+    return slope_over_samples(samples, *spacing, r.fit_begin, r.fit_end, 1.0);
+  };
   bool every_species_tagged = true;
   for (std::size_t s = 0; s < S; ++s) {
     r.mobility.push_back(per_species[s].samples() ? mobility(per_species[s]) : Estimate{std::nan(""), std::nan("")});

@@ -29,7 +29,9 @@ DiffusionResult compute_msd(Ensemble& ens) {
   r.fit_end = options.fit_end.value_or(window.second);
   // D per sample from the slope of its own curve over the window (B ≈ 2Dτ), then mean ± error
   // over the independent samples.
-  auto diffusion = [&](const CurveSamples& samples) { return slope_over_samples(samples, corr.lag_step, r.fit_begin, r.fit_end, 0.5); };
+  auto diffusion = [&](const CurveSamples& samples) {
+    return slope_over_samples(samples, corr.lag_step, r.fit_begin, r.fit_end, 0.5);
+  };
   for (std::size_t s = 0; s < S; ++s) r.diffusion.push_back(diffusion(per_species[s]));
   r.global_diffusion = diffusion(global);
   return r;

@@ -54,14 +54,15 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
     r.global.temperature = r.temperature->global;
   }
   if (r.msd) {
-    r.notes.push_back("msd: " + r.msd->method + "; D from B(τ) ≈ 2Dτ (standard convention ⟨|Δr|²⟩ = 2dDτ; the paper's D is half) over τ in [" +
+    r.notes.push_back("msd: " + r.msd->method +
+                      "; D from B(τ) ≈ 2Dτ (standard convention ⟨|Δr|²⟩ = 2dDτ; the paper's D is half) over τ in [" +
                       number_text(r.msd->fit_begin) + ", " + number_text(r.msd->fit_end) + "]");
     for (std::size_t s = 0; s < S; ++s) r.species[s].diffusion = r.msd->diffusion[s];
     r.global.diffusion = r.msd->global_diffusion;
   }
   if (r.mobility) {
-    r.notes.push_back("mobility: " + r.mobility->method + ", μ from χ(τ) ≈ μτ over τ in [" + number_text(r.mobility->fit_begin) + ", " +
-                      number_text(r.mobility->fit_end) + "]");
+    r.notes.push_back("mobility: " + r.mobility->method + ", μ from χ(τ) ≈ μτ over τ in [" +
+                      number_text(r.mobility->fit_begin) + ", " + number_text(r.mobility->fit_end) + "]");
     for (std::size_t s = 0; s < S; ++s)
       if (std::isfinite(r.mobility->mobility[s].value)) r.species[s].mobility = r.mobility->mobility[s];
     if (std::isfinite(r.mobility->global_mobility.value)) r.global.mobility = r.mobility->global_mobility;
@@ -88,10 +89,12 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   auto ratio = [](const std::vector<double>& v) { return v[0] / v[1]; };
   for (auto& sp : r.species) {
     if (sp.diffusion && sp.mobility) sp.einstein_temperature = propagate({*sp.diffusion, *sp.mobility}, ratio);
-    if (sp.einstein_temperature && sp.temperature) sp.einstein_ratio = propagate({*sp.einstein_temperature, *sp.temperature}, ratio);
+    if (sp.einstein_temperature && sp.temperature)
+      sp.einstein_ratio = propagate({*sp.einstein_temperature, *sp.temperature}, ratio);
     if (sp.rc_temperature && sp.temperature) sp.rc_ratio = propagate({*sp.rc_temperature, *sp.temperature}, ratio);
   }
-  if (r.global.diffusion && r.global.mobility) r.global.einstein_temperature = propagate({*r.global.diffusion, *r.global.mobility}, ratio);
+  if (r.global.diffusion && r.global.mobility)
+    r.global.einstein_temperature = propagate({*r.global.diffusion, *r.global.mobility}, ratio);
   bool all = true;
   std::vector<Estimate> inputs;
   for (const auto& sp : r.species) {

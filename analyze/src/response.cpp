@@ -63,7 +63,8 @@ Estimate jackknife(const std::vector<std::vector<double>>& R, const std::vector<
       return e;
     }
     std::vector<double> leave(n);
-    for (std::size_t k = 0; k < n; ++k) leave[k] = set == &R ? statistic(mean_of(R, k), Cm) : statistic(Rm, mean_of(C, k));
+    for (std::size_t k = 0; k < n; ++k)
+      leave[k] = set == &R ? statistic(mean_of(R, k), Cm) : statistic(Rm, mean_of(C, k));
     double mean = 0;
     for (double x : leave) mean += x;
     mean /= static_cast<double>(n);
@@ -78,11 +79,13 @@ Estimate jackknife(const std::vector<std::vector<double>>& R, const std::vector<
 
 ResponseResult compute_response(Ensemble& ens) {
   ens.require(Field::position | Field::velocity, "the response and correlation");
-  if (ens.dimension() < 2) throw InputError(ens.info(0).path.string() + ": R and C need d ≥ 2 (a kick along y, a wave along x)");
+  if (ens.dimension() < 2)
+    throw InputError(ens.info(0).path.string() + ": R and C need d ≥ 2 (a kick along y, a wave along x)");
   const std::size_t S = ens.n_species();
   const auto d = static_cast<std::size_t>(ens.dimension());
   const auto spacing = ens.frame_spacing();
-  if (!spacing) throw InputError(ens.info(0).path.string() + ": frame times are not uniform; R and C need uniform sampling");
+  if (!spacing)
+    throw InputError(ens.info(0).path.string() + ": frame times are not uniform; R and C need uniform sampling");
   const auto& options = ens.options();
   ResponseResult r;
   std::vector<std::vector<std::vector<double>>> R_samples(S + 1);  // [s or global][kick][m]
@@ -92,20 +95,28 @@ ResponseResult compute_response(Ensemble& ens) {
     auto& reader = ens.reader(k);
     const auto& info = reader.info();
     if (!info.markers.has_kicks || info.markers.kick.kicks.empty())
-      throw InputError(info.path.string() + ": the response needs kick markers (/observables/perturbation/kick), which the file lacks");
+      throw InputError(info.path.string() +
+                       ": the response needs kick markers (/observables/perturbation/kick), which the file lacks");
     const auto& kicks = info.markers.kick.kicks;
     const auto [a, b] = ens.frames(k);
     for (std::size_t j = 0; j < kicks.size(); ++j) {
       const Kick& kick = kicks[j];
       if (mode == 0) mode = kick.mode;
-      if (kick.mode != mode) throw FormatError(info.path.string() + ": kicks with different modes n_k (" + std::to_string(mode) + ", " + std::to_string(kick.mode) + ")");
-      const auto origin = static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kick.step) - info.step.begin());
+      if (kick.mode != mode)
+        throw FormatError(info.path.string() + ": kicks with different modes n_k (" + std::to_string(mode) + ", " +
+                          std::to_string(kick.mode) + ")");
+      const auto origin =
+          static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kick.step) - info.step.begin());
       if (origin >= b || origin < a || info.step[origin] != kick.step) continue;  // no frame at the kick
       std::size_t end = b;
       if (j + 1 < kicks.size())
-        end = std::min(end, static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kicks[j + 1].step) - info.step.begin()));
-      if (options.max_lag) end = std::min(end, origin + static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
-      const double k_x = 2.0 * std::numbers::pi * kick.mode / info.box.edges[static_cast<std::size_t>(info.markers.kick.wave_axis)];
+        end = std::min(
+            end, static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kicks[j + 1].step) -
+                                          info.step.begin()));
+      if (options.max_lag)
+        end = std::min(end, origin + static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
+      const double k_x =
+          2.0 * std::numbers::pi * kick.mode / info.box.edges[static_cast<std::size_t>(info.markers.kick.wave_axis)];
       const auto block = reader.read(origin, end - origin, Field::position | Field::velocity);
       std::vector<std::vector<double>> curve(S + 1, std::vector<double>(end - origin, 0.0));
       for (std::size_t t = 0; t < block.n_frames; ++t) {
@@ -153,7 +164,8 @@ ResponseResult compute_response(Ensemble& ens) {
       r.global_rc_curvature = jackknife(R_samples[s], C_samples[s], rc_curvature);
     }
   }
-  r.method = "R over " + std::to_string(r.kicks) + " kicks (fresh signs each), C " + corr.method + ", n_k = " + std::to_string(mode);
+  r.method = "R over " + std::to_string(r.kicks) + " kicks (fresh signs each), C " + corr.method +
+             ", n_k = " + std::to_string(mode);
   return r;
 }
 

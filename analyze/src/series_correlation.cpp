@@ -25,19 +25,21 @@ struct Partial {
 // The series of particles [p0, p0 + np) over the sample's frames, [particle][component][t]:
 // displacements from each particle's first position (so no precision is lost far from the
 // origin), or v_y cos(kx), v_y sin(kx).
-void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind, double wave_number, Unwrapper& unwrapper,
-                 bool from_start, std::size_t p0, std::size_t np, std::vector<double>& series) {
+void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind, double wave_number,
+                 Unwrapper& unwrapper, bool from_start, std::size_t p0, std::size_t np, std::vector<double>& series) {
   const auto d = static_cast<std::size_t>(reader.info().dimension);
   const std::size_t T = sample.last - sample.first;
   const std::size_t components = kind == SeriesKind::displacement ? d : 2;
-  const FieldSet read_fields = kind == SeriesKind::displacement ? unwrapper.required_fields() : (Field::position | Field::velocity);
+  const FieldSet read_fields =
+      kind == SeriesKind::displacement ? unwrapper.required_fields() : (Field::position | Field::velocity);
   series.assign(np * components * T, 0.0);  // [particle][component][t]
   FrameBlock block;
   const std::size_t chunk = reader.preferred_block_frames();
   for (std::size_t first = from_start ? 0 : sample.first; first < sample.last; first += chunk) {
     const std::size_t count = std::min(chunk, sample.last - first);
     block = reader.read_particles(first, count, read_fields, p0, np, std::move(block));
-    std::span<const double> x = kind == SeriesKind::displacement ? unwrapper.unwrap(block) : std::span<const double>(block.position);
+    std::span<const double> x =
+        kind == SeriesKind::displacement ? unwrapper.unwrap(block) : std::span<const double>(block.position);
     const std::size_t skip = sample.first > first ? sample.first - first : 0;  // frames before the sample
     if (skip >= count) continue;
     const std::size_t t0 = first + skip - sample.first;
@@ -127,7 +129,8 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     for (auto& p : partials) {
       if (fft) {
         for (std::size_t s = 0; s < S; ++s)
-          p.correlators.emplace_back(T, kind == SeriesKind::displacement ? FftCorrelator::Kind::real : FftCorrelator::Kind::complex);
+          p.correlators.emplace_back(
+              T, kind == SeriesKind::displacement ? FftCorrelator::Kind::real : FftCorrelator::Kind::complex);
         if (kind == SeriesKind::displacement) p.squares.assign(S, std::vector<double>(T, 0.0));
       } else {
         p.direct.assign(S, std::vector<double>(L + 1, 0.0));
@@ -158,7 +161,8 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
               } else {
                 for (std::size_t f1 = 0; f1 < T; ++f1)
                   for (std::size_t f2 = f1 + 1; f2 < T; ++f2) {
-                    const auto m = static_cast<std::size_t>(std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
+                    const auto m = static_cast<std::size_t>(
+                        std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
                     if (m <= L) p.direct[s][m] += (u[f2] - u[f1]) * (u[f2] - u[f1]);
                   }
               }
@@ -177,7 +181,8 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
             } else {
               for (std::size_t f1 = 0; f1 < T; ++f1)
                 for (std::size_t f2 = f1; f2 < T; ++f2) {
-                  const auto m = static_cast<std::size_t>(std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
+                  const auto m = static_cast<std::size_t>(
+                      std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
                   if (m <= L) p.direct[s][m] += re[f1] * re[f2] + im[f1] * im[f2];
                 }
             }
@@ -197,7 +202,8 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     result.per_species.assign(S, std::vector<double>(L + 1, 0.0));
     for (std::size_t m = 0; m <= L; ++m) result.weight.push_back(spacing ? static_cast<double>(T - m) : pairs[m]);
     for (std::size_t s = 0; s < S; ++s) {
-      const double norm = static_cast<double>(ens.count(s)) * (kind == SeriesKind::displacement ? static_cast<double>(d) : 1.0);
+      const double norm =
+          static_cast<double>(ens.count(s)) * (kind == SeriesKind::displacement ? static_cast<double>(d) : 1.0);
       std::vector<double> total(L + 1, 0.0);
       if (fft) {
         for (std::size_t th = 1; th < threads; ++th) partials[0].correlators[s].merge(partials[th].correlators[s]);
@@ -226,7 +232,10 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     }
     out.samples.push_back(std::move(result));
   }
-  out.method = std::string(fft ? "FFT" : spacing ? "direct" : "direct pair loop over non-uniform times, lags binned by " + number_text(bin)) + ", " +
+  out.method = std::string(fft       ? "FFT"
+                           : spacing ? "direct"
+                                     : "direct pair loop over non-uniform times, lags binned by " + number_text(bin)) +
+               ", " +
                (ens.size() > 1 ? std::to_string(ens.size()) + " realizations (files)"
                                : std::to_string(samples.size()) + " time blocks of one file");
   return out;

@@ -17,7 +17,8 @@ std::vector<double> inverse_bias(const Ensemble& ens) {
   std::vector<double> A(S * S), inverse(S * S, 0.0);
   for (std::size_t s = 0; s < S; ++s) {
     for (std::size_t r = 0; r < S; ++r)
-      A[s * S + r] = (s == r ? 1.0 - 2.0 * ens.mass(s) / M : 0.0) + ens.mass(s) * static_cast<double>(ens.count(r)) * ens.mass(r) / (M * M);
+      A[s * S + r] = (s == r ? 1.0 - 2.0 * ens.mass(s) / M : 0.0) +
+                     ens.mass(s) * static_cast<double>(ens.count(r)) * ens.mass(r) / (M * M);
     inverse[s * S + s] = 1.0;
   }
   // Gauss–Jordan with partial pivoting (S is small).
@@ -25,13 +26,15 @@ std::vector<double> inverse_bias(const Ensemble& ens) {
     std::size_t pivot = c;
     for (std::size_t r = c + 1; r < S; ++r)
       if (std::abs(A[r * S + c]) > std::abs(A[pivot * S + c])) pivot = r;
-    for (std::size_t k = 0; k < S; ++k) std::swap(A[c * S + k], A[pivot * S + k]), std::swap(inverse[c * S + k], inverse[pivot * S + k]);
+    for (std::size_t k = 0; k < S; ++k)
+      std::swap(A[c * S + k], A[pivot * S + k]), std::swap(inverse[c * S + k], inverse[pivot * S + k]);
     const double p = A[c * S + c];
     for (std::size_t k = 0; k < S; ++k) A[c * S + k] /= p, inverse[c * S + k] /= p;
     for (std::size_t r = 0; r < S; ++r) {
       if (r == c) continue;
       const double f = A[r * S + c];
-      for (std::size_t k = 0; k < S; ++k) A[r * S + k] -= f * A[c * S + k], inverse[r * S + k] -= f * inverse[c * S + k];
+      for (std::size_t k = 0; k < S; ++k)
+        A[r * S + k] -= f * A[c * S + k], inverse[r * S + k] -= f * inverse[c * S + k];
     }
   }
   return inverse;
@@ -75,7 +78,8 @@ TemperatureResult compute_temperature(Ensemble& ens) {
           sum[static_cast<std::size_t>(info.species[i])] += info.mass[i] * v2;
         }
         double global = 0;
-        for (std::size_t s = 0; s < S; ++s) raw[s] = sum[s] / (static_cast<double>(d) * static_cast<double>(ens.count(s)));
+        for (std::size_t s = 0; s < S; ++s)
+          raw[s] = sum[s] / (static_cast<double>(d) * static_cast<double>(ens.count(s)));
         for (std::size_t s = 0; s < S; ++s) {
           double T = 0;
           for (std::size_t r = 0; r < S; ++r) T += unbias[s * S + r] * raw[r];
@@ -92,12 +96,15 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   }
   for (std::size_t s = 0; s <= S; ++s) {
     const Estimate e = ens.size() > 1 ? sample_mean(file_means[s]) : last[s].mean;
-    if (s < S) result.species.push_back(e);
-    else result.global = e;
+    if (s < S)
+      result.species.push_back(e);
+    else
+      result.global = e;
   }
-  result.method = ens.size() > 1 ? "mean over " + std::to_string(ens.size()) + " realizations (files)"
-                                 : "time average, blocking error (block of " + std::to_string(last[0].block_size) + " frames" +
-                                       (last[0].plateau ? ")" : "; no plateau reached, the error is a lower bound)");
+  result.method = ens.size() > 1
+                      ? "mean over " + std::to_string(ens.size()) + " realizations (files)"
+                      : "time average, blocking error (block of " + std::to_string(last[0].block_size) + " frames" +
+                            (last[0].plateau ? ")" : "; no plateau reached, the error is a lower bound)");
   return result;
 }
 

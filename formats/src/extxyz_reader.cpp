@@ -69,17 +69,24 @@ Layout parse_properties(const std::string& properties, const std::string& where)
     if (end == std::string::npos) break;
     start = end + 1;
   }
-  if (parts.size() % 3 != 0) throw FormatError(where + ": Properties=" + properties + " is not name:type:count triples");
+  if (parts.size() % 3 != 0)
+    throw FormatError(where + ": Properties=" + properties + " is not name:type:count triples");
   int column = 0;
   for (std::size_t k = 0; k < parts.size(); k += 3) {
     const std::string& name = parts[k];
     const int n = static_cast<int>(parse_int(parts[k + 2], where + ": Properties"));
-    if (name == "species" || name == "element") l.species = column;
-    else if (name == "pos") l.position = column;
-    else if (name == "vel" || name == "velo" || name == "velocities") l.velocity = column;
-    else if (name == "momenta") l.momenta = column;
-    else if (name == "masses" || name == "mass") l.mass = column;
-    else if (name == "id") l.id = column;
+    if (name == "species" || name == "element")
+      l.species = column;
+    else if (name == "pos")
+      l.position = column;
+    else if (name == "vel" || name == "velo" || name == "velocities")
+      l.velocity = column;
+    else if (name == "momenta")
+      l.momenta = column;
+    else if (name == "masses" || name == "mass")
+      l.mass = column;
+    else if (name == "id")
+      l.id = column;
     if ((name == "pos" || name == "vel" || name == "velo" || name == "momenta") && n != 3)
       throw FormatError(where + ": Properties " + name + " has " + std::to_string(n) + " columns, expected 3");
     column += n;
@@ -113,19 +120,23 @@ void ExtxyzReader::scan() {
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = m_where + ":" + std::to_string(line_number);
     split_words(line, words);
-    if (words.size() != 1) throw FormatError(where + ": expected the atom count of frame " + std::to_string(m_frames.size()) + ", got '" + line.substr(0, 40) + "'");
+    if (words.size() != 1)
+      throw FormatError(where + ": expected the atom count of frame " + std::to_string(m_frames.size()) + ", got '" +
+                        line.substr(0, 40) + "'");
     const auto n = parse_int(words[0], where);
     if (n <= 0) throw FormatError(where + ": atom count " + std::to_string(n));
     XyzFrame f;
     f.n_atoms = static_cast<std::size_t>(n);
-    if (!std::getline(m_in, line)) throw FormatError(where + ": file ends before the comment line of frame " + std::to_string(m_frames.size()));
+    if (!std::getline(m_in, line))
+      throw FormatError(where + ": file ends before the comment line of frame " + std::to_string(m_frames.size()));
     ++line_number;
     const std::string cwhere = m_where + ":" + std::to_string(line_number);
     const auto kv = parse_comment(line);
     f.properties = kv.count("Properties") ? kv.at("Properties") : "species:S:1:pos:R:3";
     if (kv.count("Lattice")) {
       split_words(kv.at("Lattice"), words);
-      if (words.size() != 9) throw FormatError(cwhere + ": Lattice has " + std::to_string(words.size()) + " numbers, expected 9");
+      if (words.size() != 9)
+        throw FormatError(cwhere + ": Lattice has " + std::to_string(words.size()) + " numbers, expected 9");
       double h[9];
       for (int k = 0; k < 9; ++k) h[k] = parse_double(words[static_cast<std::size_t>(k)], cwhere + ": Lattice");
       for (int i = 0; i < 3; ++i)
@@ -140,7 +151,8 @@ void ExtxyzReader::scan() {
     }
     if (kv.count("pbc")) {
       split_words(kv.at("pbc"), words);
-      for (std::size_t a = 0; a < 3 && a < words.size(); ++a) f.periodic[a] = words[a] == "T" || words[a] == "True" || words[a] == "1";
+      for (std::size_t a = 0; a < 3 && a < words.size(); ++a)
+        f.periodic[a] = words[a] == "T" || words[a] == "True" || words[a] == "1";
     }
     for (const char* key : {"time", "Time"})
       if (kv.count(key)) f.time = parse_double(kv.at(key), cwhere + ": " + key);
@@ -151,8 +163,8 @@ void ExtxyzReader::scan() {
     const Layout layout = parse_properties(f.properties, cwhere);
     for (std::size_t k = 0; k < f.n_atoms; ++k) {
       if (!std::getline(m_in, line))
-        throw FormatError(m_where + ": frame " + std::to_string(m_frames.size()) + " is cut after " + std::to_string(k) +
-                          " of " + std::to_string(f.n_atoms) + " atoms");
+        throw FormatError(m_where + ": frame " + std::to_string(m_frames.size()) + " is cut after " +
+                          std::to_string(k) + " of " + std::to_string(f.n_atoms) + " atoms");
       ++line_number;
       split_words(line, words);
       if (words.size() != layout.count)
@@ -259,7 +271,8 @@ void ExtxyzReader::read_frames(std::size_t first, std::size_t count, FieldSet fi
       split_words(line, words);
       for (std::size_t a = 0; a < d; ++a) {
         if (fields.contains(Field::position))
-          out.position[t * stride + i * d + a] = parse_double(words[static_cast<std::size_t>(m_layout.position) + a], where);
+          out.position[t * stride + i * d + a] =
+              parse_double(words[static_cast<std::size_t>(m_layout.position) + a], where);
         if (fields.contains(Field::velocity)) {
           double v = parse_double(words[static_cast<std::size_t>(vcol) + a], where);
           if (m_from_momenta) v /= m_info.mass[i];

@@ -27,7 +27,8 @@ std::vector<std::int64_t> read_steps(hid_t group, std::size_t n, const std::stri
   if (shape.empty()) {  // fixed interval: step_i = offset + i · step
     const auto interval = hdf5::read_all<std::int64_t>(ds.id(), where + "/step").at(0);
     std::int64_t offset = 0;
-    if (hdf5::has_attribute(ds.id(), "offset")) offset = hdf5::read_int_attribute(ds.id(), "offset", where + "/step").at(0);
+    if (hdf5::has_attribute(ds.id(), "offset"))
+      offset = hdf5::read_int_attribute(ds.id(), "offset", where + "/step").at(0);
     std::vector<std::int64_t> steps(n);
     for (std::size_t i = 0; i < n; ++i) steps[i] = offset + static_cast<std::int64_t>(i) * interval;
     return steps;
@@ -42,7 +43,8 @@ std::vector<double> read_times(hid_t group, std::size_t n, const std::string& wh
   if (shape.empty()) {
     const double interval = hdf5::read_all<double>(ds.id(), where + "/time").at(0);
     double offset = 0.0;
-    if (hdf5::has_attribute(ds.id(), "offset")) offset = hdf5::read_double_attribute(ds.id(), "offset", where + "/time").at(0);
+    if (hdf5::has_attribute(ds.id(), "offset"))
+      offset = hdf5::read_double_attribute(ds.id(), "offset", where + "/time").at(0);
     std::vector<double> times(n);
     for (std::size_t i = 0; i < n; ++i) times[i] = offset + static_cast<double>(i) * interval;
     return times;
@@ -70,7 +72,7 @@ class H5mdReader final : public TrajectoryReader {
   std::string m_where;
   hdf5::Handle m_file;
   hdf5::Handle m_position, m_image, m_velocity;
-  std::vector<double> m_edges;   // [T][d] when the box varies, else [d]
+  std::vector<double> m_edges;  // [T][d] when the box varies, else [d]
   std::size_t m_frames_in_value = 0;
 };
 
@@ -90,8 +92,7 @@ Element H5mdReader::open_element(hid_t file, const std::string& path, bool requi
   hdf5::require_available_filters(e.value.id(), m_where + ": " + path + "/value");
   e.shape = hdf5::shape(e.value.id());
   const H5T_class_t cls = hdf5::type_class(e.value.id());
-  if (cls != H5T_INTEGER && cls != H5T_FLOAT)
-    throw FormatError(m_where + ": " + path + "/value is not numeric");
+  if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw FormatError(m_where + ": " + path + "/value is not numeric");
   if (e.shape.empty()) throw FormatError(m_where + ": " + path + "/value is a scalar, expected [frames][…]");
   auto group = hdf5::open_group(file, path, m_where);
   if (!hdf5::is_dataset(group.id(), "step")) throw FormatError(m_where + ": " + path + "/step is missing");
@@ -116,8 +117,11 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   auto h5md = hdf5::open_group(f, "/h5md", m_where);
   if (hdf5::has_attribute(h5md.id(), "version")) {
     const auto v = hdf5::read_int_attribute(h5md.id(), "version", m_where + ": /h5md");
-    if (v.size() != 2) throw FormatError(m_where + ": /h5md version has " + std::to_string(v.size()) + " entries, expected 2");
-    if (v[0] != 1) throw FormatError(m_where + ": H5MD version " + std::to_string(v[0]) + "." + std::to_string(v[1]) + " is not supported (1.0 and 1.1 are)");
+    if (v.size() != 2)
+      throw FormatError(m_where + ": /h5md version has " + std::to_string(v.size()) + " entries, expected 2");
+    if (v[0] != 1)
+      throw FormatError(m_where + ": H5MD version " + std::to_string(v[0]) + "." + std::to_string(v[1]) +
+                        " is not supported (1.0 and 1.1 are)");
     m_info.format_version = std::to_string(v[0]) + "." + std::to_string(v[1]);
   } else {
     m_info.warnings.push_back(m_where + ": /h5md has no version attribute; read as H5MD 1.1");
@@ -137,8 +141,8 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   auto particles = hdf5::open_group(f, "/particles", m_where);
   for (const auto& name : hdf5::members(particles.id())) {
     const std::string p = "/particles/" + name;
-    if (hdf5::is_group(f, p) && (hdf5::is_group(f, p + "/box") || hdf5::is_group(f, p + "/position") ||
-                                 hdf5::is_group(f, p + "/velocity")))
+    if (hdf5::is_group(f, p) &&
+        (hdf5::is_group(f, p + "/box") || hdf5::is_group(f, p + "/position") || hdf5::is_group(f, p + "/velocity")))
       m_info.particle_groups.push_back(name);
   }
   if (m_info.particle_groups.empty()) throw FormatError(m_where + ": /particles holds no particle group");
@@ -150,7 +154,8 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     group = options.particle_group;
   } else if (m_info.particle_groups.size() == 1) {
     group = m_info.particle_groups.front();
-  } else if (std::find(m_info.particle_groups.begin(), m_info.particle_groups.end(), "all") != m_info.particle_groups.end()) {
+  } else if (std::find(m_info.particle_groups.begin(), m_info.particle_groups.end(), "all") !=
+             m_info.particle_groups.end()) {
     group = "all";
   } else {
     throw InputError(m_where + ": several particle groups and none named 'all'; choose one with --group");
@@ -165,7 +170,8 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   Element image = hdf5::is_group(f, base + "/image") ? open_element(f, base + "/image", true) : Element{};
   Element velocity = hdf5::is_group(f, base + "/velocity") ? open_element(f, base + "/velocity", true) : Element{};
   Element* lead = position.value.valid() ? &position : (velocity.value.valid() ? &velocity : nullptr);
-  if (lead == nullptr) throw FormatError(m_where + ": " + base + "/position/value is missing (and there is no velocity)");
+  if (lead == nullptr)
+    throw FormatError(m_where + ": " + base + "/position/value is missing (and there is no velocity)");
   if (lead->shape.size() != 3)
     throw FormatError(m_where + ": " + lead->path + "/value has rank " + std::to_string(lead->shape.size()) +
                       ", expected [frames][particles][dimension]");
@@ -178,7 +184,8 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     std::size_t complete = std::min(frames, m_frames_in_value);
     if (!lead->time.empty()) complete = std::min(complete, lead->time.size());
     for (const Element* e : {&position, &image, &velocity})
-      if (e->value.valid() && !e->shape.empty()) complete = std::min(complete, std::min<std::size_t>(e->shape[0], e->step.size()));
+      if (e->value.valid() && !e->shape.empty())
+        complete = std::min(complete, std::min<std::size_t>(e->shape[0], e->step.size()));
     if (complete < std::max(frames, m_frames_in_value))
       m_info.warnings.push_back(m_where + ": " + std::to_string(std::max(frames, m_frames_in_value) - complete) +
                                 " frames of an interrupted write are incomplete and not read");
@@ -204,8 +211,9 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     if (!e.value.valid()) return;
     if (e.shape.size() != 3 || e.shape[1] != m_info.n_particles || e.shape[2] != lead->shape[2])
       throw FormatError(m_where + ": " + e.path + "/value has a shape that differs from " + lead->path + "/value");
-    const bool same_steps = e.step.size() >= frames && e.shape[0] >= frames &&
-                            std::equal(lead->step.begin(), lead->step.begin() + static_cast<std::ptrdiff_t>(frames), e.step.begin());
+    const bool same_steps =
+        e.step.size() >= frames && e.shape[0] >= frames &&
+        std::equal(lead->step.begin(), lead->step.begin() + static_cast<std::ptrdiff_t>(frames), e.step.begin());
     if (!same_steps) {
       if (e.step.size() != e.shape[0] && m_info.creator != "granfd")
         throw FormatError(m_where + ": " + e.path + "/value has " + std::to_string(e.shape[0]) +
@@ -233,15 +241,19 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   read_fixed_particle_data(f, base);
   if (m_info.fields.contains(Field::image) && !m_info.fields.contains(Field::position))
     m_info.fields = m_info.fields & FieldSet(Field::velocity);
-  if (!m_info.box.any_periodic()) m_info.positions = PositionConvention::open;
-  else if (m_info.creator != "granfd") detect_unwrapped_positions();  // our writer refuses unwrapped positions
+  if (!m_info.box.any_periodic())
+    m_info.positions = PositionConvention::open;
+  else if (m_info.creator != "granfd")
+    detect_unwrapped_positions();  // our writer refuses unwrapped positions
   read_markers(f);
 
   if (hdf5::is_group(f, "/parameters/granfd")) {
     auto params = hdf5::open_group(f, "/parameters/granfd", m_where);
     const std::string w = m_where + ": /parameters/granfd";
-    if (hdf5::has_attribute(params.id(), "scene")) m_info.scene_text = hdf5::read_string_attribute(params.id(), "scene", w);
-    if (hdf5::has_attribute(params.id(), "method")) m_info.method = hdf5::read_string_attribute(params.id(), "method", w);
+    if (hdf5::has_attribute(params.id(), "scene"))
+      m_info.scene_text = hdf5::read_string_attribute(params.id(), "scene", w);
+    if (hdf5::has_attribute(params.id(), "method"))
+      m_info.method = hdf5::read_string_attribute(params.id(), "method", w);
     if (hdf5::has_attribute(params.id(), "seed")) {
       const auto text = hdf5::read_string_attribute(params.id(), "seed", w);
       try {
@@ -252,14 +264,15 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     }
   }
   if (hdf5::is_group(f, "/parameters/granfd/physics")) {
-    const std::string base = "/parameters/granfd/physics";
-    const std::string w = m_where + ": " + base;
-    auto g = hdf5::open_group(f, base, m_where);
+    const std::string physics_group = "/parameters/granfd/physics";
+    const std::string w = m_where + ": " + physics_group;
+    auto g = hdf5::open_group(f, physics_group, m_where);
     RunParameters p;
     p.method = hdf5::read_string_attribute(g.id(), "method", w);
     p.thermostat = hdf5::read_string_attribute(g.id(), "thermostat", w);
     const auto scalars = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "scalars", w).id(), w + "/scalars");
-    if (scalars.size() != 7) throw FormatError(w + "/scalars has " + std::to_string(scalars.size()) + " values, expected 7");
+    if (scalars.size() != 7)
+      throw FormatError(w + "/scalars has " + std::to_string(scalars.size()) + " values, expected 7");
     p.dimension = static_cast<int>(scalars[0]);
     p.number_density = scalars[1], p.packing_fraction = scalars[2], p.xi0_squared = scalars[3], p.zeta = scalars[4];
     p.bath_temperature = scalars[5], p.bath_gamma = scalars[6];
@@ -270,7 +283,9 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     const std::size_t S = p.diameter.size();
     if (alpha.size() != S * S || p.coupled.size() != S)
       throw FormatError(w + ": restitution, coupled and diameter do not describe the same species");
-    for (std::size_t r = 0; r < S; ++r) p.alpha.emplace_back(alpha.begin() + static_cast<std::ptrdiff_t>(r * S), alpha.begin() + static_cast<std::ptrdiff_t>((r + 1) * S));
+    for (std::size_t r = 0; r < S; ++r)
+      p.alpha.emplace_back(alpha.begin() + static_cast<std::ptrdiff_t>(r * S),
+                           alpha.begin() + static_cast<std::ptrdiff_t>((r + 1) * S));
     m_info.physics = std::move(p);
   }
   apply_options(m_info, options);
@@ -298,7 +313,8 @@ void H5mdReader::read_box(hid_t file, const std::string& group) {
   bool any_periodic = false;
   for (int a = 0; a < d; ++a) {
     const std::string b = a < static_cast<int>(boundary.size()) ? boundary[static_cast<std::size_t>(a)] : "none";
-    if (b != "periodic" && b != "none") throw FormatError(where + ": boundary '" + b + "' is neither periodic nor none");
+    if (b != "periodic" && b != "none")
+      throw FormatError(where + ": boundary '" + b + "' is neither periodic nor none");
     m_info.box.periodic[static_cast<std::size_t>(a)] = b == "periodic";
     any_periodic = any_periodic || b == "periodic";
   }
@@ -326,8 +342,7 @@ void H5mdReader::read_box(hid_t file, const std::string& group) {
     raw = hdf5::read_all<double>(ds.id(), edges_where);
     const auto steps = read_steps(g.id(), rows, edges_where);
     if (rows != m_info.n_frames && rows < m_frames_in_value) {
-      if (steps.size() < m_info.n_frames ||
-          !std::equal(m_info.step.begin(), m_info.step.end(), steps.begin()))
+      if (steps.size() < m_info.n_frames || !std::equal(m_info.step.begin(), m_info.step.end(), steps.begin()))
         throw FormatError(edges_where + " has " + std::to_string(rows) + " frames but positions have " +
                           std::to_string(m_info.n_frames));
     }
@@ -361,7 +376,8 @@ void H5mdReader::read_box(hid_t file, const std::string& group) {
   m_info.box.edges.assign(edges.begin(), edges.begin() + d);
   m_info.box_varies = false;
   for (std::size_t r = 1; r < rows && r < m_info.n_frames; ++r)
-    if (!std::equal(m_info.box.edges.begin(), m_info.box.edges.end(), edges.begin() + static_cast<std::ptrdiff_t>(r) * d))
+    if (!std::equal(m_info.box.edges.begin(), m_info.box.edges.end(),
+                    edges.begin() + static_cast<std::ptrdiff_t>(r) * d))
       m_info.box_varies = true;
   m_edges = m_info.box_varies ? std::move(edges) : m_info.box.edges;
 }
@@ -378,7 +394,8 @@ void H5mdReader::read_fixed_particle_data(hid_t file, const std::string& group) 
     if (hdf5::is_dataset(file, path)) {
       auto ds = hdf5::open_dataset(file, path, m_where);
       out = hdf5::read_all<T>(ds.id(), where);
-      if (out.size() != N) throw FormatError(where + " has " + std::to_string(out.size()) + " entries for N = " + std::to_string(N));
+      if (out.size() != N)
+        throw FormatError(where + " has " + std::to_string(out.size()) + " entries for N = " + std::to_string(N));
     } else if (hdf5::is_group(file, path)) {
       auto ds = hdf5::open_dataset(file, path + "/value", m_where);
       const auto shape = hdf5::shape(ds.id());
@@ -418,7 +435,7 @@ void H5mdReader::read_fixed_particle_data(hid_t file, const std::string& group) 
     } else {
       const auto s = species[i];
       labels[i] = (s >= 0 && static_cast<std::size_t>(s) < our_names.size()) ? our_names[static_cast<std::size_t>(s)]
-                                                                              : std::to_string(s);
+                                                                             : std::to_string(s);
     }
   }
   assign_species(m_info, labels);
@@ -461,7 +478,8 @@ void H5mdReader::detect_unwrapped_positions() {
     if (!any_image || wrapped == unwrapped) continue;
     if (unwrapped) {
       m_info.positions = PositionConvention::unwrapped;
-      m_info.warnings.push_back(m_where + ": positions are already unwrapped although images are stored "
+      m_info.warnings.push_back(m_where +
+                                ": positions are already unwrapped although images are stored "
                                 "(LAMMPS dump_modify unwrap yes); images are not applied again");
     }
     return;
@@ -474,16 +492,20 @@ void H5mdReader::read_markers(hid_t file) {
     const std::string w = m_where + ": " + drag;
     auto& m = m_info.markers;
     m.has_drag = true;
-    m.drag.tagged = hdf5::read_all<std::int64_t>(hdf5::open_dataset(file, drag + "/tagged", m_where).id(), w + "/tagged");
+    m.drag.tagged =
+        hdf5::read_all<std::int64_t>(hdf5::open_dataset(file, drag + "/tagged", m_where).id(), w + "/tagged");
     m.drag.force = hdf5::read_all<double>(hdf5::open_dataset(file, drag + "/force", m_where).id(), w + "/force");
     for (auto t : m.drag.tagged)
       if (t < 0 || static_cast<std::size_t>(t) >= m_info.n_particles)
         throw FormatError(w + "/tagged holds particle " + std::to_string(t) + ", outside [0, N)");
     if (m.drag.force.size() != static_cast<std::size_t>(m_info.dimension))
-      throw FormatError(w + "/force has " + std::to_string(m.drag.force.size()) + " components for d = " + std::to_string(m_info.dimension));
-    auto step_on = hdf5::read_all<std::int64_t>(hdf5::open_dataset(file, drag + "/step_on", m_where).id(), w + "/step_on");
+      throw FormatError(w + "/force has " + std::to_string(m.drag.force.size()) +
+                        " components for d = " + std::to_string(m_info.dimension));
+    auto step_on =
+        hdf5::read_all<std::int64_t>(hdf5::open_dataset(file, drag + "/step_on", m_where).id(), w + "/step_on");
     auto time_on = hdf5::read_all<double>(hdf5::open_dataset(file, drag + "/time_on", m_where).id(), w + "/time_on");
-    auto step_off = hdf5::read_all<std::int64_t>(hdf5::open_dataset(file, drag + "/step_off", m_where).id(), w + "/step_off");
+    auto step_off =
+        hdf5::read_all<std::int64_t>(hdf5::open_dataset(file, drag + "/step_off", m_where).id(), w + "/step_off");
     auto time_off = hdf5::read_all<double>(hdf5::open_dataset(file, drag + "/time_off", m_where).id(), w + "/time_off");
     auto sign_ds = hdf5::open_dataset(file, drag + "/sign", m_where);
     auto sign = hdf5::read_all<std::int8_t>(sign_ds.id(), w + "/sign");
@@ -526,7 +548,8 @@ void H5mdReader::read_markers(hid_t file) {
       throw FormatError(w + ": amplitude, mode and kick_sign differ in length");
     for (std::size_t k = 0; k < K; ++k) {
       Kick kk{steps[k], times[k], amps[k], modes[k], {}};
-      kk.sign.assign(signs.begin() + static_cast<std::ptrdiff_t>(k * N), signs.begin() + static_cast<std::ptrdiff_t>((k + 1) * N));
+      kk.sign.assign(signs.begin() + static_cast<std::ptrdiff_t>(k * N),
+                     signs.begin() + static_cast<std::ptrdiff_t>((k + 1) * N));
       m.kick.kicks.push_back(std::move(kk));
     }
   }

@@ -35,7 +35,7 @@ struct H5mdWriter::Impl {
   std::string where;
   H5mdWriterConfig config;
   hdf5::Handle file;
-  hdf5::Handle step_ds, time_ds;        // shared by every per-frame field (hard links)
+  hdf5::Handle step_ds, time_ds;  // shared by every per-frame field (hard links)
   hdf5::Handle position_ds, image_ds, velocity_ds;
   std::vector<Series> observables;
   std::vector<std::vector<std::int64_t>> obs_step;
@@ -62,12 +62,13 @@ static void validate_config(const H5mdWriterConfig& c, const std::string& where)
     throw InputError(where + ": dimension " + std::to_string(c.dimension) + " is outside [1, 3]");
   if (c.n_particles == 0) throw InputError(where + ": no particles to write");
   if (!c.periodic.empty() && c.periodic.size() != static_cast<std::size_t>(c.dimension))
-    throw InputError(where + ": box has " + std::to_string(c.periodic.size()) + " boundaries for d = " +
-                     std::to_string(c.dimension));
-  const bool any_periodic = c.periodic.empty() || std::find(c.periodic.begin(), c.periodic.end(), true) != c.periodic.end();
+    throw InputError(where + ": box has " + std::to_string(c.periodic.size()) +
+                     " boundaries for d = " + std::to_string(c.dimension));
+  const bool any_periodic =
+      c.periodic.empty() || std::find(c.periodic.begin(), c.periodic.end(), true) != c.periodic.end();
   if (any_periodic && c.box_edges.size() != static_cast<std::size_t>(c.dimension))
-    throw InputError(where + ": box has " + std::to_string(c.box_edges.size()) + " edges for d = " +
-                     std::to_string(c.dimension));
+    throw InputError(where + ": box has " + std::to_string(c.box_edges.size()) +
+                     " edges for d = " + std::to_string(c.dimension));
   for (std::size_t a = 0; a < c.box_edges.size(); ++a)
     if ((c.periodic.empty() || c.periodic[a]) && (!(c.box_edges[a] > 0.0) || !std::isfinite(c.box_edges[a])))
       throw InputError(where + ": box edge " + number_text(c.box_edges[a]) + " is not positive");
@@ -103,8 +104,8 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   // writes so that the file on disk is readable at any instant, which is what keeps a killed
   // run's flushed frames.
   hdf5::checked(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), w.where, "file format version");
-  w.file = hdf5::checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), w.where,
-                         "cannot create the file");
+  w.file =
+      hdf5::checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), w.where, "cannot create the file");
   const hid_t f = w.file.id();
 
   auto h5md = hdf5::create_group(f, "/h5md", w.where);
@@ -145,8 +146,10 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
     value = hdf5::create_extensible(f, base + "/value", type, {N, d}, w.block, w.where);
     if (owner.empty()) {
       owner = base;
-      w.step_ds = hdf5::create_extensible(f, base + "/step", H5T_STD_I64LE, {}, std::max<std::size_t>(w.block, 64), w.where);
-      w.time_ds = hdf5::create_extensible(f, base + "/time", H5T_IEEE_F64LE, {}, std::max<std::size_t>(w.block, 64), w.where);
+      w.step_ds =
+          hdf5::create_extensible(f, base + "/step", H5T_STD_I64LE, {}, std::max<std::size_t>(w.block, 64), w.where);
+      w.time_ds =
+          hdf5::create_extensible(f, base + "/time", H5T_IEEE_F64LE, {}, std::max<std::size_t>(w.block, 64), w.where);
     } else {
       hdf5::checked(H5Lcreate_hard(f, (owner + "/step").c_str(), f, (base + "/step").c_str(), H5P_DEFAULT, H5P_DEFAULT),
                     w.where, "cannot link " + base + "/step");
@@ -175,7 +178,8 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   if (c.drag) {
     const std::string base = "/observables/perturbation/drag";
     const auto n_tag = static_cast<hsize_t>(c.drag_tagged.size());
-    auto tagged = hdf5::write_fixed(f, base + "/tagged", H5T_NATIVE_INT64, H5T_STD_I64LE, {n_tag}, c.drag_tagged.data(), w.where);
+    auto tagged =
+        hdf5::write_fixed(f, base + "/tagged", H5T_NATIVE_INT64, H5T_STD_I64LE, {n_tag}, c.drag_tagged.data(), w.where);
     hobj_ref_t ref;
     hdf5::checked(H5Rcreate(&ref, f, "/particles/all", H5R_OBJECT, -1), w.where, "cannot reference /particles/all");
     hdf5::Handle ref_space = hdf5::checked(H5Screate(H5S_SCALAR), w.where, "dataspace");
@@ -226,8 +230,13 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
     std::vector<double> alpha;
     for (const auto& row : p.alpha) alpha.insert(alpha.end(), row.begin(), row.end());
     std::vector<std::int32_t> coupled(p.coupled.begin(), p.coupled.end());
-    const double scalars[7] = {static_cast<double>(p.dimension), p.number_density, p.packing_fraction, p.xi0_squared, p.zeta,
-                               p.bath_temperature, p.bath_gamma};
+    const double scalars[7] = {static_cast<double>(p.dimension),
+                               p.number_density,
+                               p.packing_fraction,
+                               p.xi0_squared,
+                               p.zeta,
+                               p.bath_temperature,
+                               p.bath_gamma};
     hdf5::write_fixed(g.id(), "scalars", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {7}, scalars, w.where);
     hdf5::write_fixed(g.id(), "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.diameter.data(), w.where);
     hdf5::write_fixed(g.id(), "coupled", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, coupled.data(), w.where);
@@ -274,7 +283,8 @@ static std::size_t first_outside_box(std::span<const double> x, const H5mdWriter
 
 static void require_span(std::size_t got, std::size_t want, const char* name, const std::string& where) {
   if (got != want)
-    throw InputError(where + ": " + name + " frame has " + std::to_string(got) + " values, expected " + std::to_string(want));
+    throw InputError(where + ": " + name + " frame has " + std::to_string(got) + " values, expected " +
+                     std::to_string(want));
 }
 
 void H5mdWriter::append_frame(std::int64_t step, double time, std::span<const double> position,
@@ -314,9 +324,11 @@ void H5mdWriter::Impl::write_block() {
   const std::vector<hsize_t> inner{config.n_particles, static_cast<hsize_t>(config.dimension)};
   // Field values first, step/time last: a reader sizes the trajectory by step, so a kill between
   // the two leaves frames that are complete or not counted, never half-written ones.
-  if (position_ds.valid()) hdf5::append_rows(position_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, position_buf.data(), where);
+  if (position_ds.valid())
+    hdf5::append_rows(position_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, position_buf.data(), where);
   if (image_ds.valid()) hdf5::append_rows(image_ds.id(), rows, inner, H5T_NATIVE_INT32, image_buf.data(), where);
-  if (velocity_ds.valid()) hdf5::append_rows(velocity_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, velocity_buf.data(), where);
+  if (velocity_ds.valid())
+    hdf5::append_rows(velocity_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, velocity_buf.data(), where);
   hdf5::append_rows(time_ds.id(), rows, {}, H5T_NATIVE_DOUBLE, time_buf.data(), where);
   hdf5::append_rows(step_ds.id(), rows, {}, H5T_NATIVE_INT64, step_buf.data(), where);
   written += buffered;
@@ -337,10 +349,13 @@ void H5mdWriter::Impl::write_observables() {
   }
 }
 
-void H5mdWriter::append_observable(std::size_t observable, std::int64_t step, double time, std::span<const double> values) {
+void H5mdWriter::append_observable(std::size_t observable, std::int64_t step, double time,
+                                   std::span<const double> values) {
   Impl& w = *m_impl;
-  if (observable >= w.observables.size()) throw InputError(w.where + ": observable " + std::to_string(observable) + " was not declared");
-  require_span(values.size(), w.observables[observable].row_size, w.config.observables[observable].name.c_str(), w.where);
+  if (observable >= w.observables.size())
+    throw InputError(w.where + ": observable " + std::to_string(observable) + " was not declared");
+  require_span(values.size(), w.observables[observable].row_size, w.config.observables[observable].name.c_str(),
+               w.where);
   w.obs_step[observable].push_back(step);
   w.obs_time[observable].push_back(time);
   w.obs_value[observable].insert(w.obs_value[observable].end(), values.begin(), values.end());

@@ -11,14 +11,30 @@ namespace granfd::hdf5 {
 void Handle::reset() noexcept {
   if (m_id < 0) return;
   switch (H5Iget_type(m_id)) {
-    case H5I_FILE: H5Fclose(m_id); break;
-    case H5I_GROUP: H5Gclose(m_id); break;
-    case H5I_DATASET: H5Dclose(m_id); break;
-    case H5I_ATTR: H5Aclose(m_id); break;
-    case H5I_DATASPACE: H5Sclose(m_id); break;
-    case H5I_DATATYPE: H5Tclose(m_id); break;
-    case H5I_GENPROP_LST: H5Pclose(m_id); break;
-    default: H5Idec_ref(m_id); break;
+    case H5I_FILE:
+      H5Fclose(m_id);
+      break;
+    case H5I_GROUP:
+      H5Gclose(m_id);
+      break;
+    case H5I_DATASET:
+      H5Dclose(m_id);
+      break;
+    case H5I_ATTR:
+      H5Aclose(m_id);
+      break;
+    case H5I_DATASPACE:
+      H5Sclose(m_id);
+      break;
+    case H5I_DATATYPE:
+      H5Tclose(m_id);
+      break;
+    case H5I_GENPROP_LST:
+      H5Pclose(m_id);
+      break;
+    default:
+      H5Idec_ref(m_id);
+      break;
   }
   m_id = H5I_INVALID_HID;
 }
@@ -207,7 +223,8 @@ void write_strings_attribute(hid_t loc, const std::string& name, const std::vect
   const hsize_t n = values.size();
   Handle space = checked(H5Screate_simple(1, &n, nullptr), where, "dataspace");
   std::vector<char> raw(values.size() * width, '\0');
-  for (std::size_t i = 0; i < values.size(); ++i) std::memcpy(raw.data() + i * width, values[i].data(), values[i].size());
+  for (std::size_t i = 0; i < values.size(); ++i)
+    std::memcpy(raw.data() + i * width, values[i].data(), values[i].size());
   Handle attr = checked(H5Acreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), where,
                         "cannot create attribute " + name);
   checked(H5Awrite(attr.id(), type.id(), raw.data()), where, "cannot write attribute " + name);
@@ -257,8 +274,8 @@ void require_available_filters(hid_t dataset, const std::string& where) {
     std::size_t n_values = 0;
     char name[256] = {};
     unsigned config = 0;
-    const H5Z_filter_t filter = H5Pget_filter2(dcpl.id(), static_cast<unsigned>(i), &flags, &n_values, nullptr,
-                                               sizeof name, name, &config);
+    const H5Z_filter_t filter =
+        H5Pget_filter2(dcpl.id(), static_cast<unsigned>(i), &flags, &n_values, nullptr, sizeof name, name, &config);
     if (filter < 0) continue;
     if (H5Zfilter_avail(filter) <= 0) {
       std::string label = name[0] != '\0' ? std::string(name) : std::string("unnamed");
@@ -278,21 +295,30 @@ void read_slab(hid_t dataset, const std::vector<hsize_t>& start, const std::vect
             "cannot select frames");
   }
   std::vector<hsize_t> mem_dims = count;
-  Handle mem_space = checked(mem_dims.empty() ? H5Screate(H5S_SCALAR)
-                                              : H5Screate_simple(static_cast<int>(mem_dims.size()), mem_dims.data(), nullptr),
-                             where, "dataspace");
+  Handle mem_space =
+      checked(mem_dims.empty() ? H5Screate(H5S_SCALAR)
+                               : H5Screate_simple(static_cast<int>(mem_dims.size()), mem_dims.data(), nullptr),
+              where, "dataspace");
   checked(H5Dread(dataset, mem_type, mem_space.id(), file_space.id(), H5P_DEFAULT, buffer), where,
           "cannot read data (file truncated or corrupt?)");
 }
 
 template <>
-hid_t native_type<double>() { return H5T_NATIVE_DOUBLE; }
+hid_t native_type<double>() {
+  return H5T_NATIVE_DOUBLE;
+}
 template <>
-hid_t native_type<std::int64_t>() { return H5T_NATIVE_INT64; }
+hid_t native_type<std::int64_t>() {
+  return H5T_NATIVE_INT64;
+}
 template <>
-hid_t native_type<std::int32_t>() { return H5T_NATIVE_INT32; }
+hid_t native_type<std::int32_t>() {
+  return H5T_NATIVE_INT32;
+}
 template <>
-hid_t native_type<std::int8_t>() { return H5T_NATIVE_INT8; }
+hid_t native_type<std::int8_t>() {
+  return H5T_NATIVE_INT8;
+}
 
 template <class T>
 std::vector<T> read_all(hid_t dataset, const std::string& where) {
@@ -322,7 +348,8 @@ Handle create_extensible(hid_t loc, const std::string& name, hid_t type, const s
     max_dims.push_back(d);
     chunk.push_back(std::max<hsize_t>(d, 1));
   }
-  Handle space = checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()), where, "dataspace");
+  Handle space =
+      checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()), where, "dataspace");
   Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), where, "property list");
   checked(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), where, "cannot set chunking");
   Handle lcpl = checked(H5Pcreate(H5P_LINK_CREATE), where, "property list");
@@ -331,11 +358,11 @@ Handle create_extensible(hid_t loc, const std::string& name, hid_t type, const s
                  "cannot create dataset " + name);
 }
 
-Handle write_fixed(hid_t loc, const std::string& name, hid_t mem_type, hid_t file_type, const std::vector<hsize_t>& dims,
-                   const void* data, const std::string& where) {
-  Handle space = checked(dims.empty() ? H5Screate(H5S_SCALAR)
-                                      : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
-                         where, "dataspace");
+Handle write_fixed(hid_t loc, const std::string& name, hid_t mem_type, hid_t file_type,
+                   const std::vector<hsize_t>& dims, const void* data, const std::string& where) {
+  Handle space = checked(
+      dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+      where, "dataspace");
   Handle lcpl = checked(H5Pcreate(H5P_LINK_CREATE), where, "property list");
   H5Pset_create_intermediate_group(lcpl.id(), 1);
   Handle dset = checked(H5Dcreate2(loc, name.c_str(), file_type, space.id(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT),
@@ -358,7 +385,8 @@ void append_rows(hid_t dataset, hsize_t rows, const std::vector<hsize_t>& inner,
   count.insert(count.end(), inner.begin(), inner.end());
   checked(H5Sselect_hyperslab(file_space.id(), H5S_SELECT_SET, start.data(), nullptr, count.data(), nullptr), where,
           "cannot select rows");
-  Handle mem_space = checked(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), where, "dataspace");
+  Handle mem_space =
+      checked(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), where, "dataspace");
   checked(H5Dwrite(dataset, mem_type, mem_space.id(), file_space.id(), H5P_DEFAULT, data), where, "cannot write rows");
 }
 

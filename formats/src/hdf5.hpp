@@ -65,13 +65,12 @@ Handle create_group(hid_t loc, const std::string& path, const std::string& where
                                                               const std::string& where);
 [[nodiscard]] std::vector<std::int64_t> read_int_attribute(hid_t loc, const std::string& name,
                                                            const std::string& where);
-[[nodiscard]] std::vector<double> read_double_attribute(hid_t loc, const std::string& name,
-                                                        const std::string& where);
+[[nodiscard]] std::vector<double> read_double_attribute(hid_t loc, const std::string& name, const std::string& where);
 void write_string_attribute(hid_t loc, const std::string& name, const std::string& value, const std::string& where);
 void write_strings_attribute(hid_t loc, const std::string& name, const std::vector<std::string>& values,
                              const std::string& where);
-void write_int_attribute(hid_t loc, const std::string& name, const std::vector<std::int32_t>& values,
-                         bool scalar, const std::string& where);
+void write_int_attribute(hid_t loc, const std::string& name, const std::vector<std::int32_t>& values, bool scalar,
+                         const std::string& where);
 
 /// Dimensions of a dataset; {} for a scalar.
 [[nodiscard]] std::vector<hsize_t> shape(hid_t dataset);
@@ -80,8 +79,8 @@ void write_int_attribute(hid_t loc, const std::string& name, const std::vector<s
 void require_available_filters(hid_t dataset, const std::string& where);
 
 /// Reads a hyperslab [start, start+count) of a dataset into `buffer`, converted to `mem_type`.
-void read_slab(hid_t dataset, const std::vector<hsize_t>& start, const std::vector<hsize_t>& count,
-               hid_t mem_type, void* buffer, const std::string& where);
+void read_slab(hid_t dataset, const std::vector<hsize_t>& start, const std::vector<hsize_t>& count, hid_t mem_type,
+               void* buffer, const std::string& where);
 /// Reads a whole dataset converted to T (double, int64, int32 or int8).
 template <class T>
 [[nodiscard]] std::vector<T> read_all(hid_t dataset, const std::string& where);
@@ -96,7 +95,7 @@ Handle create_extensible(hid_t loc, const std::string& name, hid_t type, const s
 Handle write_fixed(hid_t loc, const std::string& name, hid_t mem_type, hid_t file_type,
                    const std::vector<hsize_t>& dims, const void* data, const std::string& where);
 /// Appends `rows` rows of `mem_type` to an extensible dataset of row shape `inner`.
-void append_rows(hid_t dataset, hsize_t rows, const std::vector<hsize_t>& inner, hid_t mem_type,
-                 const void* data, const std::string& where);
+void append_rows(hid_t dataset, hsize_t rows, const std::vector<hsize_t>& inner, hid_t mem_type, const void* data,
+                 const std::string& where);
 
 }  // namespace granfd::hdf5

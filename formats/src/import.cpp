@@ -17,8 +17,12 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
   const TrajectoryInfo& info = reader->info();
   const std::string where = input.string();
   if (!info.has_time()) throw FormatError(where + ": has no time; give --dt (time = step · dt)");
-  if (!info.has_mass()) throw FormatError(where + ": has no masses; give --mass LABEL=M for each species (" +
-                                          [&] { std::string s; for (const auto& n : info.species_names) s += (s.empty() ? "" : ", ") + n; return s; }() + ")");
+  if (!info.has_mass())
+    throw FormatError(where + ": has no masses; give --mass LABEL=M for each species (" + [&] {
+      std::string s;
+      for (const auto& n : info.species_names) s += (s.empty() ? "" : ", ") + n;
+      return s;
+    }() + ")");
   if (info.box_varies) throw FormatError(where + ": the box changes in time; the granfd contract needs a fixed box");
 
   H5mdWriterConfig config;
@@ -32,13 +36,16 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
   config.mass = info.mass;
   const bool periodic = info.box.any_periodic();
   FieldSet fields;
-  if (info.fields.contains(Field::position)) fields |= periodic ? (Field::position | Field::image) : FieldSet(Field::position);
+  if (info.fields.contains(Field::position))
+    fields |= periodic ? (Field::position | Field::image) : FieldSet(Field::position);
   if (info.fields.contains(Field::velocity)) fields |= Field::velocity;
   config.fields = fields;
   config.method = "import";
-  config.imported_from = info.format + (info.format_version.empty() ? "" : " " + info.format_version) + " file " + where +
-                         (info.creator.empty() ? "" : ", written by " + info.creator +
-                                                          (info.creator_version.empty() ? "" : " " + info.creator_version));
+  config.imported_from =
+      info.format + (info.format_version.empty() ? "" : " " + info.format_version) + " file " + where +
+      (info.creator.empty()
+           ? ""
+           : ", written by " + info.creator + (info.creator_version.empty() ? "" : " " + info.creator_version));
   config.scene_text = info.scene_text;
   config.seed = info.seed.value_or(0);
   config.drag = info.markers.has_drag;

@@ -47,15 +47,18 @@ Columns parse_columns(const std::string& header, const std::string& where) {
   c.count = words.size();
   std::map<std::string, int> at;
   for (std::size_t k = 0; k < words.size(); ++k) at[std::string(words[k])] = static_cast<int>(k);
-  auto find = [&](const char* name) { auto it = at.find(name); return it == at.end() ? -1 : it->second; };
+  auto find = [&](const char* name) {
+    auto it = at.find(name);
+    return it == at.end() ? -1 : it->second;
+  };
   c.id = find("id");
   c.type = find("type");
   c.element = find("element");
   c.mass = find("mass");
   const char* axes[3] = {"x", "y", "z"};
   // Prefer what needs no reconstruction: unwrapped, then wrapped, then scaled.
-  for (const auto& [suffix, scaled, unwrapped] :
-       {std::tuple{"u", false, true}, std::tuple{"", false, false}, std::tuple{"su", true, true}, std::tuple{"s", true, false}}) {
+  for (const auto& [suffix, scaled, unwrapped] : {std::tuple{"u", false, true}, std::tuple{"", false, false},
+                                                  std::tuple{"su", true, true}, std::tuple{"s", true, false}}) {
     if (find((std::string("x") + suffix).c_str()) < 0) continue;
     for (int a = 0; a < 3; ++a) c.position[a] = find((std::string(axes[a]) + suffix).c_str());
     c.scaled = scaled;
@@ -67,7 +70,8 @@ Columns parse_columns(const std::string& header, const std::string& where) {
     c.velocity[a] = find((std::string("v") + axes[a]).c_str());
   }
   if (c.position[0] < 0 && c.velocity[0] < 0)
-    throw FormatError(where + ": ATOMS columns '" + header + "' hold neither positions (x, xu, xs, xsu) nor velocities");
+    throw FormatError(where + ": ATOMS columns '" + header +
+                      "' hold neither positions (x, xu, xs, xsu) nor velocities");
   return c;
 }
 
@@ -112,10 +116,13 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
     const std::string where = m_where + ":" + std::to_string(f0.atoms_line + k);
     split_words(line, words);
     if (words.size() != c0.count)
-      throw FormatError(where + ": " + std::to_string(words.size()) + " columns, the ATOMS header names " + std::to_string(c0.count));
+      throw FormatError(where + ": " + std::to_string(words.size()) + " columns, the ATOMS header names " +
+                        std::to_string(c0.count));
     ids[k] = c0.id >= 0 ? parse_int(words[static_cast<std::size_t>(c0.id)], where) : static_cast<std::int64_t>(k + 1);
-    if (c0.type >= 0) labels[k] = std::string(words[static_cast<std::size_t>(c0.type)]);
-    else if (c0.element >= 0) labels[k] = std::string(words[static_cast<std::size_t>(c0.element)]);
+    if (c0.type >= 0)
+      labels[k] = std::string(words[static_cast<std::size_t>(c0.type)]);
+    else if (c0.element >= 0)
+      labels[k] = std::string(words[static_cast<std::size_t>(c0.element)]);
     if (c0.mass >= 0) masses[k] = parse_double(words[static_cast<std::size_t>(c0.mass)], where);
     const int zc = c0.position[2] >= 0 ? c0.position[2] : -1;
     if (zc >= 0) z[k] = parse_double(words[static_cast<std::size_t>(zc)], where);
@@ -133,7 +140,8 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
   const auto span = static_cast<std::size_t>(m_sorted_ids.back() - m_min_id + 1);
   if (span <= 4 * m_sorted_ids.size() + 16) {
     m_dense_row.assign(span, SIZE_MAX);
-    for (std::size_t r = 0; r < m_sorted_ids.size(); ++r) m_dense_row[static_cast<std::size_t>(m_sorted_ids[r] - m_min_id)] = r;
+    for (std::size_t r = 0; r < m_sorted_ids.size(); ++r)
+      m_dense_row[static_cast<std::size_t>(m_sorted_ids[r] - m_min_id)] = r;
   }
   std::vector<std::string> sorted_labels(ids.size());
   std::vector<double> sorted_masses(masses.size());
@@ -146,8 +154,10 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
   assign_species(m_info, sorted_labels);
 
   int d = 3;
-  if (options.dimension) d = *options.dimension;
-  else if (c0.position[2] < 0 || third_axis_is_flat(z)) d = 2;
+  if (options.dimension)
+    d = *options.dimension;
+  else if (c0.position[2] < 0 || third_axis_is_flat(z))
+    d = 2;
   if (d < 1 || d > 3) throw InputError("--dimension " + std::to_string(d) + " is outside [1, 3]");
   m_info.dimension = d;
   m_info.n_particles = f0.n_atoms;
@@ -186,8 +196,8 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
   if (position && !unwrapped && !wrapped)
     throw FormatError(m_where + ": frames mix wrapped and unwrapped position columns");
   m_info.positions = !m_info.box.any_periodic() ? PositionConvention::open
-                     : unwrapped               ? PositionConvention::unwrapped
-                                               : PositionConvention::wrapped;
+                     : unwrapped                ? PositionConvention::unwrapped
+                                                : PositionConvention::wrapped;
   apply_options(m_info, options);
 }
 
@@ -196,7 +206,8 @@ void LammpsDumpReader::scan() {
   std::size_t line_number = 0;
   auto next = [&](const char* expecting) -> std::string& {
     if (!std::getline(m_in, line))
-      throw FormatError(m_where + ":" + std::to_string(line_number) + ": file ends where " + expecting + " was expected");
+      throw FormatError(m_where + ":" + std::to_string(line_number) + ": file ends where " + expecting +
+                        " was expected");
     ++line_number;
     return line;
   };
@@ -209,10 +220,12 @@ void LammpsDumpReader::scan() {
     ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = m_where + ":" + std::to_string(line_number);
-    if (line.rfind("ITEM:", 0) != 0) throw FormatError(where + ": expected an ITEM: line, got '" + line.substr(0, 40) + "'");
+    if (line.rfind("ITEM:", 0) != 0)
+      throw FormatError(where + ": expected an ITEM: line, got '" + line.substr(0, 40) + "'");
     (void)here;
     if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
-      if (in_frame) throw FormatError(where + ": frame at timestep " + std::to_string(frame.timestep) + " has no ATOMS section");
+      if (in_frame)
+        throw FormatError(where + ": frame at timestep " + std::to_string(frame.timestep) + " has no ATOMS section");
       frame = DumpFrame{};
       in_frame = true;
       frame.timestep = parse_int(next("a timestep"), m_where + ":" + std::to_string(line_number));
@@ -220,15 +233,18 @@ void LammpsDumpReader::scan() {
       frame.time = parse_double(next("a time"), m_where + ":" + std::to_string(line_number));
     } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
       const auto n = parse_int(next("an atom count"), m_where + ":" + std::to_string(line_number));
-      if (n <= 0) throw FormatError(m_where + ":" + std::to_string(line_number) + ": number of atoms " + std::to_string(n));
+      if (n <= 0)
+        throw FormatError(m_where + ":" + std::to_string(line_number) + ": number of atoms " + std::to_string(n));
       frame.n_atoms = static_cast<std::size_t>(n);
     } else if (line.rfind("ITEM: BOX BOUNDS", 0) == 0) {
       split_words(std::string_view(line).substr(16), words);
       bool triclinic = false;
       std::vector<std::string> flags;
       for (auto w : words) {
-        if (w == "xy" || w == "xz" || w == "yz") triclinic = true;
-        else flags.emplace_back(w);
+        if (w == "xy" || w == "xz" || w == "yz")
+          triclinic = true;
+        else
+          flags.emplace_back(w);
       }
       for (int a = 0; a < 3; ++a) {
         const std::string& bounds = next("box bounds");
@@ -238,7 +254,8 @@ void LammpsDumpReader::scan() {
         frame.lo[a] = parse_double(words[0], w);
         frame.hi[a] = parse_double(words[1], w);
         if (triclinic && words.size() > 2 && parse_double(words[2], w) != 0.0)
-          throw FormatError(w + ": triclinic box (tilt " + std::string(words[2]) + "); only orthorhombic boxes are supported");
+          throw FormatError(w + ": triclinic box (tilt " + std::string(words[2]) +
+                            "); only orthorhombic boxes are supported");
         if (!(frame.hi[a] > frame.lo[a])) throw FormatError(w + ": box bounds " + bounds + " have hi ≤ lo");
         frame.periodic[a] = a < static_cast<int>(flags.size()) ? flags[static_cast<std::size_t>(a)] == "pp" : true;
       }
@@ -255,9 +272,10 @@ void LammpsDumpReader::scan() {
         ++line_number;
       }
       if (!m_frames.empty() && frame.n_atoms != m_frames.front().n_atoms)
-        throw FormatError(m_where + ": frame " + std::to_string(m_frames.size()) + " (timestep " + std::to_string(frame.timestep) +
-                          ") has " + std::to_string(frame.n_atoms) + " atoms, the first frame " +
-                          std::to_string(m_frames.front().n_atoms) + "; a fixed set of particles is required");
+        throw FormatError(m_where + ": frame " + std::to_string(m_frames.size()) + " (timestep " +
+                          std::to_string(frame.timestep) + ") has " + std::to_string(frame.n_atoms) +
+                          " atoms, the first frame " + std::to_string(m_frames.front().n_atoms) +
+                          "; a fixed set of particles is required");
       m_frames.push_back(frame);
       in_frame = false;
     } else {
@@ -265,14 +283,17 @@ void LammpsDumpReader::scan() {
       next("a value");
     }
   }
-  if (in_frame) throw FormatError(m_where + ": last frame (timestep " + std::to_string(frame.timestep) + ") is cut before its ATOMS");
+  if (in_frame)
+    throw FormatError(m_where + ": last frame (timestep " + std::to_string(frame.timestep) +
+                      ") is cut before its ATOMS");
   if (m_frames.empty()) throw FormatError(m_where + ": no frame found");
 }
 
 std::size_t LammpsDumpReader::row_of(std::int64_t id, const std::string& where) const {
   if (!m_dense_row.empty()) {
     const auto k = id - m_min_id;
-    if (k >= 0 && static_cast<std::size_t>(k) < m_dense_row.size() && m_dense_row[static_cast<std::size_t>(k)] != SIZE_MAX)
+    if (k >= 0 && static_cast<std::size_t>(k) < m_dense_row.size() &&
+        m_dense_row[static_cast<std::size_t>(k)] != SIZE_MAX)
       return m_dense_row[static_cast<std::size_t>(k)];
   } else {
     auto it = std::lower_bound(m_sorted_ids.begin(), m_sorted_ids.end(), id);
@@ -304,9 +325,11 @@ void LammpsDumpReader::read_frames(std::size_t first, std::size_t count, FieldSe
       const std::string where = m_where + ":" + std::to_string(f.atoms_line + k);
       split_words(line, words);
       if (words.size() != c.count)
-        throw FormatError(where + ": " + std::to_string(words.size()) + " columns, the ATOMS header names " + std::to_string(c.count));
+        throw FormatError(where + ": " + std::to_string(words.size()) + " columns, the ATOMS header names " +
+                          std::to_string(c.count));
       const std::size_t row = c.id >= 0 ? row_of(parse_int(words[static_cast<std::size_t>(c.id)], where), where) : k;
-      if (seen[row]) throw FormatError(where + ": atom id " + std::to_string(m_sorted_ids[row]) + " appears twice in one frame");
+      if (seen[row])
+        throw FormatError(where + ": atom id " + std::to_string(m_sorted_ids[row]) + " appears twice in one frame");
       seen[row] = 1;
       const std::size_t at = t * stride + row * d;
       for (std::size_t a = 0; a < d; ++a) {

@@ -33,8 +33,10 @@ double TrajectoryInfo::species_mass(std::int32_t s) const {
   double m = std::nan("");
   for (std::size_t i = 0; i < species.size() && !mass.empty(); ++i) {
     if (species[i] != s) continue;
-    if (std::isnan(m)) m = mass[i];
-    else if (mass[i] != m) return std::nan("");
+    if (std::isnan(m))
+      m = mass[i];
+    else if (mass[i] != m)
+      return std::nan("");
   }
   return m;
 }
@@ -47,11 +49,13 @@ namespace {
 __attribute__((target_clones("avx2", "default"))) bool any_non_finite(const double* values, std::size_t n) {
   constexpr std::uint64_t exponent = 0x7ff0000000000000ULL;
   std::uint64_t bad = 0;
-  for (std::size_t k = 0; k < n; ++k) bad |= static_cast<std::uint64_t>((std::bit_cast<std::uint64_t>(values[k]) & exponent) == exponent);
+  for (std::size_t k = 0; k < n; ++k)
+    bad |= static_cast<std::uint64_t>((std::bit_cast<std::uint64_t>(values[k]) & exponent) == exponent);
   return bad != 0;
 }
 
-void require_finite(const std::vector<double>& values, const FrameBlock& b, const TrajectoryInfo& info, const char* field) {
+void require_finite(const std::vector<double>& values, const FrameBlock& b, const TrajectoryInfo& info,
+                    const char* field) {
   if (!any_non_finite(values.data(), values.size())) return;
   for (std::size_t k = 0; k < values.size(); ++k) {
     if (std::isfinite(values[k])) continue;
@@ -95,20 +99,22 @@ void TrajectoryReader::read_frames(std::size_t first, std::size_t count, FieldSe
   out.box_edges = std::move(all.box_edges);
 }
 
-FrameBlock TrajectoryReader::read_particles(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
-                                            std::size_t n_particles, FrameBlock recycled) {
+FrameBlock TrajectoryReader::read_particles(std::size_t first, std::size_t count, FieldSet fields,
+                                            std::size_t first_particle, std::size_t n_particles, FrameBlock recycled) {
   if (first_particle > m_info.n_particles || n_particles > m_info.n_particles - first_particle)
     throw InputError(m_info.path.string() + ": particles [" + std::to_string(first_particle) + ", " +
-                     std::to_string(first_particle + n_particles) + ") are past N = " + std::to_string(m_info.n_particles));
+                     std::to_string(first_particle + n_particles) +
+                     ") are past N = " + std::to_string(m_info.n_particles));
   const auto missing = fields & FieldSet(Field::position | Field::image | Field::velocity);
   for (Field f : {Field::position, Field::image, Field::velocity}) {
     if (missing.contains(f) && !m_info.fields.contains(f))
-      throw InputError(m_info.path.string() + ": has no " + FieldSet(f).names() + " (fields present: " +
-                       m_info.fields.names() + ")");
+      throw InputError(m_info.path.string() + ": has no " + FieldSet(f).names() +
+                       " (fields present: " + m_info.fields.names() + ")");
   }
   if (first > m_info.n_frames || count > m_info.n_frames - first)
-    throw InputError(m_info.path.string() + ": frames [" + std::to_string(first) + ", " + std::to_string(first + count) +
-                     ") are past the end (" + std::to_string(m_info.n_frames) + " frames)");
+    throw InputError(m_info.path.string() + ": frames [" + std::to_string(first) + ", " +
+                     std::to_string(first + count) + ") are past the end (" + std::to_string(m_info.n_frames) +
+                     " frames)");
   FrameBlock b = std::move(recycled);
   b.first_frame = first;
   b.n_frames = count;
@@ -127,8 +133,10 @@ FrameBlock TrajectoryReader::read_particles(std::size_t first, std::size_t count
   if (!fields.contains(Field::velocity)) b.velocity.clear();
   b.box_edges.clear();
   if (count > 0) {
-    if (first_particle == 0 && n_particles == m_info.n_particles) read_frames(first, count, fields, b);
-    else read_frames(first, count, fields, first_particle, n_particles, b);
+    if (first_particle == 0 && n_particles == m_info.n_particles)
+      read_frames(first, count, fields, b);
+    else
+      read_frames(first, count, fields, first_particle, n_particles, b);
   }
   if (fields.contains(Field::position)) require_finite(b.position, b, m_info, "position");
   if (fields.contains(Field::velocity)) require_finite(b.velocity, b, m_info, "velocity");
@@ -153,7 +161,8 @@ void assign_species(TrajectoryInfo& info, const std::vector<std::string>& labels
   for (std::size_t i = 0; i < labels.size(); ++i)
     info.species[i] = static_cast<std::int32_t>(std::lower_bound(distinct.begin(), distinct.end(), labels[i],
                                                                  [&](const std::string& a, const std::string& b) {
-                                                                   if (numeric(a) && numeric(b)) return std::stoll(a) < std::stoll(b);
+                                                                   if (numeric(a) && numeric(b))
+                                                                     return std::stoll(a) < std::stoll(b);
                                                                    return a < b;
                                                                  }) -
                                                 distinct.begin());
@@ -194,15 +203,19 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
     for (const auto& [label, m] : options.masses) {
       if (std::find(info.species_names.begin(), info.species_names.end(), label) == info.species_names.end())
         throw InputError("--mass: " + where + " has no species '" + label + "'");
-      if (!(m > 0.0) || !std::isfinite(m)) throw InputError("--mass " + label + "=" + number_text(m) + " is not positive");
+      if (!(m > 0.0) || !std::isfinite(m))
+        throw InputError("--mass " + label + "=" + number_text(m) + " is not positive");
     }
     std::vector<double> mass(info.n_particles, std::nan(""));
     for (std::size_t i = 0; i < info.n_particles; ++i) {
       const auto& label = info.species_names[static_cast<std::size_t>(info.species[i])];
       auto it = options.masses.find(label);
-      if (it != options.masses.end()) mass[i] = it->second;
-      else if (info.has_mass()) mass[i] = info.mass[i];
-      else throw InputError("--mass: no mass given for species '" + label + "' of " + where);
+      if (it != options.masses.end())
+        mass[i] = it->second;
+      else if (info.has_mass())
+        mass[i] = info.mass[i];
+      else
+        throw InputError("--mass: no mass given for species '" + label + "' of " + where);
     }
     info.mass = std::move(mass);
   }
@@ -257,9 +270,14 @@ std::unique_ptr<TrajectoryReader> open_trajectory(const std::filesystem::path& p
       if (!hdf5::is_hdf5(path)) throw FormatError(path.string() + ": not an HDF5 file");
       reader = detail::open_h5md(path, options);
       break;
-    case FileFormat::lammps_dump: reader = detail::open_lammps_dump(path, options); break;
-    case FileFormat::extxyz: reader = detail::open_extxyz(path, options); break;
-    case FileFormat::automatic: break;
+    case FileFormat::lammps_dump:
+      reader = detail::open_lammps_dump(path, options);
+      break;
+    case FileFormat::extxyz:
+      reader = detail::open_extxyz(path, options);
+      break;
+    case FileFormat::automatic:
+      break;
   }
   return reader;
 }

@@ -33,20 +33,24 @@ std::vector<std::string> validate_trajectory(const std::filesystem::path& path) 
 
   hdf5::Handle file = hdf5::open_file(path);
   const hid_t f = file.id();
-  if (info.format_version != "1.1") problems.push_back(w + ": H5MD version " + info.format_version + ", the contract is 1.1");
+  if (info.format_version != "1.1")
+    problems.push_back(w + ": H5MD version " + info.format_version + ", the contract is 1.1");
   if (info.creator.empty()) problems.push_back(w + ": /h5md/creator name is missing");
   if (!hdf5::is_group(f, "/h5md/modules/units")) problems.push_back(w + ": /h5md/modules/units is missing");
-  if (info.particle_group != "/particles/all") problems.push_back(w + ": the particle group is " + info.particle_group + ", not /particles/all");
+  if (info.particle_group != "/particles/all")
+    problems.push_back(w + ": the particle group is " + info.particle_group + ", not /particles/all");
   const std::string g = info.particle_group;
   if (!info.has_time()) problems.push_back(w + ": " + g + " has no time");
   if (!info.box.any_periodic()) problems.push_back(w + ": " + g + "/box is not periodic");
   if (!info.has_mass()) problems.push_back(w + ": " + g + "/mass is missing");
-  if (!hdf5::is_dataset(f, g + "/species")) problems.push_back(w + ": " + g + "/species is missing or not fixed in time");
+  if (!hdf5::is_dataset(f, g + "/species"))
+    problems.push_back(w + ": " + g + "/species is missing or not fixed in time");
   if (!info.fields.contains(Field::position) && !info.fields.contains(Field::velocity))
     problems.push_back(w + ": " + g + " has neither position nor velocity");
   if (info.fields.contains(Field::position) && info.box.any_periodic() && !info.fields.contains(Field::image))
     problems.push_back(w + ": " + g + "/image is missing (positions are wrapped)");
-  if (info.positions == PositionConvention::unwrapped) problems.push_back(w + ": positions are stored unwrapped; the contract stores them wrapped");
+  if (info.positions == PositionConvention::unwrapped)
+    problems.push_back(w + ": positions are stored unwrapped; the contract stores them wrapped");
   for (const char* field : {"position", "image", "velocity"}) {
     const std::string value = g + "/" + field + "/value";
     if (!hdf5::is_dataset(f, value)) continue;

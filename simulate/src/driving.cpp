@@ -5,8 +5,12 @@
 namespace granfd {
 
 Driving::Driving(const Scene& scene, const ParticleState& state)
-    : m_spec(scene.thermostat), m_dimension(scene.dimension), m_species(scene.species),
-      m_coefficients(scene.species.size()), m_mass(state.mass), m_force_x(state.n, 0.0) {}
+    : m_spec(scene.thermostat),
+      m_dimension(scene.dimension),
+      m_species(scene.species),
+      m_coefficients(scene.species.size()),
+      m_mass(state.mass),
+      m_force_x(state.n, 0.0) {}
 
 void Driving::prepare(double h) {
   if (h == m_prepared_h) return;

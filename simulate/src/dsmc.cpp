@@ -39,7 +39,8 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
       m_alpha[p] = scene.alpha[r][s];
       m_cross_section[p] = beta * std::pow(sigma, d - 1);
       // Start from a generous majorant: 5 standard deviations of the relative speed at T0.
-      const double spread = std::sqrt(scene.initial_temperature * (1.0 / scene.species[r].mass + 1.0 / scene.species[s].mass));
+      const double spread =
+          std::sqrt(scene.initial_temperature * (1.0 / scene.species[r].mass + 1.0 / scene.species[s].mass));
       m_g_max[p] = 5.0 * spread;
       const double nr = static_cast<double>(scene.species[r].count) / scene.volume();
       const double ns = static_cast<double>(scene.species[s].count) / scene.volume();
@@ -170,8 +171,10 @@ void Dsmc::collide_in_cell(std::size_t cell) {
           const double phi = 2.0 * std::numbers::pi * m_random.uniform();
           // An orthonormal pair (e1, e2) perpendicular to ĝ.
           double e1[3];
-          if (std::abs(gx) < 0.9) e1[0] = 0.0, e1[1] = gz, e1[2] = -gy;
-          else e1[0] = -gz, e1[1] = 0.0, e1[2] = gx;
+          if (std::abs(gx) < 0.9)
+            e1[0] = 0.0, e1[1] = gz, e1[2] = -gy;
+          else
+            e1[0] = -gz, e1[1] = 0.0, e1[2] = gx;
           const double norm = 1.0 / std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
           for (double& e : e1) e *= norm;
           const double e2[3] = {gy * e1[2] - gz * e1[1], gz * e1[0] - gx * e1[2], gx * e1[1] - gy * e1[0]};

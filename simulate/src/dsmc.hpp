@@ -34,21 +34,21 @@ class Dsmc final : public Integrator {
   double m_dt;
   std::size_t m_species;
   std::size_t m_pairs;
-  std::vector<double> m_alpha;         // per pair
-  std::vector<double> m_cross_section; // β_d σ_rs^{d−1}, per pair
-  std::vector<double> m_g_max;         // per pair
-  std::vector<double> m_g_seen;        // largest g among candidates since the last adaptation
-  std::vector<double> m_remainder;     // per cell and pair
+  std::vector<double> m_alpha;          // per pair
+  std::vector<double> m_cross_section;  // β_d σ_rs^{d−1}, per pair
+  std::vector<double> m_g_max;          // per pair
+  std::vector<double> m_g_seen;         // largest g among candidates since the last adaptation
+  std::vector<double> m_remainder;      // per cell and pair
   bool m_cells;
   std::size_t m_cells_per_axis = 1;
   std::size_t m_n_cells = 1;
   double m_cell_side;
   double m_cell_volume;
   double m_mean_free_path;
-  std::vector<std::uint32_t> m_order;  // particles sorted by (cell, species)
-  std::vector<std::uint32_t> m_start;  // [cell · S + s] → first index into m_order; size n_cells·S + 1
-  std::vector<std::uint32_t> m_key;    // scratch: (cell, species) key per particle
-  std::vector<std::uint32_t> m_cursor; // scratch: insertion point per key
+  std::vector<std::uint32_t> m_order;   // particles sorted by (cell, species)
+  std::vector<std::uint32_t> m_start;   // [cell · S + s] → first index into m_order; size n_cells·S + 1
+  std::vector<std::uint32_t> m_key;     // scratch: (cell, species) key per particle
+  std::vector<std::uint32_t> m_cursor;  // scratch: insertion point per key
   RandomStream m_noise;
   RandomStream m_random;
   std::int64_t m_steps_since_adaptation = 0;

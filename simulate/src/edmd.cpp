@@ -121,7 +121,8 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   const auto overlap = find_overlap(1e-12);
   if (overlap.first < N)
     throw InputError((m_initial_file.empty() ? std::string("edmd") : m_initial_file) + ": particles " +
-                     std::to_string(overlap.first) + " and " + std::to_string(overlap.second) + " overlap in the initial state");
+                     std::to_string(overlap.first) + " and " + std::to_string(overlap.second) +
+                     " overlap in the initial state");
   rebuild();
 }
 

@@ -37,7 +37,7 @@ class Edmd final : public Integrator {
  private:
   struct Event {
     double time;
-    std::uint32_t i, j;          // j = crossing for a cell crossing
+    std::uint32_t i, j;  // j = crossing for a cell crossing
     std::uint32_t count_i, count_j;
     bool operator>(const Event& o) const { return time > o.time; }
   };
@@ -46,10 +46,10 @@ class Edmd final : public Integrator {
   void build_cells();
   void insert(std::size_t i, std::size_t cell);
   void remove(std::size_t i);
-  void move_to(std::size_t i, double t);            // advance particle i's position to time t
-  void predict(std::size_t i);                      // all events of particle i from now
+  void move_to(std::size_t i, double t);  // advance particle i's position to time t
+  void predict(std::size_t i);            // all events of particle i from now
   void push(const Event& e);
-  void rebuild();                                   // forget all events, predict everything
+  void rebuild();  // forget all events, predict everything
   void execute_collision(const Event& e);
   void execute_crossing(const Event& e);
   void execute_kick();
@@ -60,11 +60,12 @@ class Edmd final : public Integrator {
   /// visit(j, r_x, r_y) for every j ≠ i in the 3 × 3 cells around i, with r = r_j(now) − (xi, yi)
   /// by the nearest image.
   template <class F>
-  void for_each_neighbour(std::size_t i, double xi, double yi, F&& visit) const;  ///< time of particle i's next thermostat kick
+  void for_each_neighbour(std::size_t i, double xi, double yi,
+                          F&& visit) const;  ///< time of particle i's next thermostat kick
 
   double m_dt;
-  double m_now = 0.0;        // time since the origin
-  double m_origin = 0.0;     // absolute time of the origin
+  double m_now = 0.0;                // time since the origin
+  double m_origin = 0.0;             // absolute time of the origin
   std::vector<double> m_local_time;  // t_i: the time at which position i is current
   std::vector<std::uint32_t> m_count;
   std::vector<Event> m_heap;
@@ -75,10 +76,10 @@ class Edmd final : public Integrator {
   std::vector<std::size_t> m_cell;
   std::vector<std::uint32_t> m_neighbours;  // 9 cells around each cell
   // Species
-  std::vector<double> m_diameter;       // σ_s
+  std::vector<double> m_diameter;  // σ_s
   std::vector<std::vector<double>> m_alpha;
   // Kicks
-  std::size_t m_next_kick = 0;          // particle of the next kick
+  std::size_t m_next_kick = 0;  // particle of the next kick
   double m_next_kick_time = 0.0;
   bool m_driven = true;
   // Guards
@@ -90,7 +91,7 @@ class Edmd final : public Integrator {
   std::vector<double> m_last_collision;  // absolute-relative time of the last collision (−inf: none)
   std::vector<std::uint32_t> m_recent;   // collisions since the mark
   std::vector<double> m_mark;            // time of the mark
-  std::string m_initial_file;  // the scene's initial_state, for messages
+  std::string m_initial_file;            // the scene's initial_state, for messages
   RandomStream m_noise;
   std::uint64_t m_events = 0, m_kicks = 0;
 };

@@ -2,13 +2,12 @@
 
 #include <cmath>
 
-#include "granfd/formats/unwrap.hpp"
-
 #include "dsmc.hpp"
 #include "edmd.hpp"
 #include "granfd/formats/error.hpp"
-#include "granfd/simulate/driving.hpp"
 #include "granfd/formats/trajectory.hpp"
+#include "granfd/formats/unwrap.hpp"
+#include "granfd/simulate/driving.hpp"
 #include "granfd/simulate/random.hpp"
 
 namespace granfd {
@@ -45,14 +44,16 @@ ParticleState initial_state(const Scene& scene, std::uint64_t realization) {
     const auto& info = reader->info();
     const std::string where = scene.initial_state.string();
     if (info.n_particles != st.n || info.dimension != scene.dimension)
-      throw InputError(where + ": initial_state has N = " + std::to_string(info.n_particles) + ", d = " + std::to_string(info.dimension) +
-                       "; the scene has N = " + std::to_string(st.n) + ", d = " + std::to_string(scene.dimension));
+      throw InputError(where + ": initial_state has N = " + std::to_string(info.n_particles) +
+                       ", d = " + std::to_string(info.dimension) + "; the scene has N = " + std::to_string(st.n) +
+                       ", d = " + std::to_string(scene.dimension));
     if (!info.fields.contains(Field::position)) throw InputError(where + ": initial_state has no positions");
     for (std::size_t a = 0; a < d; ++a)
       if (info.box.edges.size() != d || std::abs(info.box.edges[a] - scene.box) > 1e-9 * scene.box)
         throw InputError(where + ": initial_state's box differs from the scene's side " + number_text(scene.box));
     for (std::size_t i = 0; i < st.n; ++i)
-      if (info.species_names[static_cast<std::size_t>(info.species[i])] != scene.species[static_cast<std::size_t>(st.species[i])].name)
+      if (info.species_names[static_cast<std::size_t>(info.species[i])] !=
+          scene.species[static_cast<std::size_t>(st.species[i])].name)
         throw InputError(where + ": particle " + std::to_string(i) + " is of species " +
                          info.species_names[static_cast<std::size_t>(info.species[i])] + " in initial_state, " +
                          scene.species[static_cast<std::size_t>(st.species[i])].name + " in the scene");
@@ -86,9 +87,12 @@ ParticleState initial_state(const Scene& scene, std::uint64_t realization) {
 
 std::unique_ptr<Integrator> make_integrator(const Scene& scene, ParticleState initial, std::uint64_t realization) {
   switch (scene.method) {
-    case Method::dsmc_homogeneous: return std::make_unique<Dsmc>(scene, std::move(initial), realization, false);
-    case Method::dsmc_cells: return std::make_unique<Dsmc>(scene, std::move(initial), realization, true);
-    case Method::edmd: return std::make_unique<Edmd>(scene, std::move(initial), realization);
+    case Method::dsmc_homogeneous:
+      return std::make_unique<Dsmc>(scene, std::move(initial), realization, false);
+    case Method::dsmc_cells:
+      return std::make_unique<Dsmc>(scene, std::move(initial), realization, true);
+    case Method::edmd:
+      return std::make_unique<Edmd>(scene, std::move(initial), realization);
   }
   throw InputError(scene.source.string() + ": unknown method");
 }

@@ -101,7 +101,8 @@ double RandomStream::normal_tail_or_wedge(std::int32_t hz, std::uint32_t iz) {
     const std::uint64_t u = bits();
     hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(u));
     iz = static_cast<std::uint32_t>(u >> 32U) & 127U;
-    const std::uint32_t magnitude = hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
+    const std::uint32_t magnitude =
+        hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
     if (magnitude < t.kn[iz]) return static_cast<double>(hz) * t.wn[iz];
   }
 }

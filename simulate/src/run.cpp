@@ -70,10 +70,12 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   physics.dimension = scene.dimension;
   physics.number_density = scene.number_density();
   physics.packing_fraction = scene.packing_fraction();
-  for (const auto& sp : scene.species) physics.diameter.push_back(sp.diameter), physics.coupled.push_back(sp.coupled ? 1 : 0);
+  for (const auto& sp : scene.species)
+    physics.diameter.push_back(sp.diameter), physics.coupled.push_back(sp.coupled ? 1 : 0);
   physics.alpha = scene.alpha;
   physics.thermostat = scene.thermostat.kind == ThermostatKind::white_noise ? "white-noise"
-                       : scene.thermostat.kind == ThermostatKind::heat_bath ? "heat-bath" : "none";
+                       : scene.thermostat.kind == ThermostatKind::heat_bath ? "heat-bath"
+                                                                            : "none";
   physics.xi0_squared = scene.thermostat.xi0_squared;
   physics.zeta = scene.thermostat.zeta;
   physics.bath_temperature = scene.thermostat.temperature;
@@ -109,10 +111,10 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
     report(done);
   }
 
-
   const std::int64_t output_every = steps_of(scene.output_interval, scene.dt);
   const std::int64_t observables_every = steps_of(scene.observables_interval, scene.dt);
-  const std::int64_t segment = scene.drag.enabled && scene.drag.segment > 0.0 ? steps_of(scene.drag.segment, scene.dt) : production + 1;
+  const std::int64_t segment =
+      scene.drag.enabled && scene.drag.segment > 0.0 ? steps_of(scene.drag.segment, scene.dt) : production + 1;
   const std::int64_t kick_every = scene.kick.enabled ? steps_of(scene.kick.interval, scene.dt) : 0;
   RandomStream kick_rng(scene.seed, StreamPurpose::kick_signs, realization);
 
@@ -124,7 +126,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   summary.output = output;
   summary.realization = realization;
   summary.fields = config.fields;
-  for (std::int64_t c = 0;; ) {
+  for (std::int64_t c = 0;;) {
     const double t = static_cast<double>(c) * scene.dt;
     if (scene.drag.enabled && c % segment == 0 && c < production) {
       std::vector<std::int8_t> signs;
@@ -143,7 +145,8 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
       const double k_x = 2.0 * std::numbers::pi * scene.kick.mode / scene.box;
       for (std::size_t i = 0; i < state.n; ++i) {
         kick.sign[i] = static_cast<std::int8_t>(kick_rng.sign());
-        state.velocity[i * d + 1] += kick.sign[i] * scene.kick.amplitude * std::cos(k_x * state.position[i * d]) / state.mass[i];
+        state.velocity[i * d + 1] +=
+            kick.sign[i] * scene.kick.amplitude * std::cos(k_x * state.position[i * d]) / state.mass[i];
       }
       engine->velocities_changed();
       writer.append_kick(kick);
@@ -181,7 +184,9 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
     engine->advance(next - c);
     c = next;
     report(equilibration + c);
-    if (state.step != origin + c) throw StateError("engine advanced to step " + std::to_string(state.step) + ", expected " + std::to_string(origin + c));
+    if (state.step != origin + c)
+      throw StateError("engine advanced to step " + std::to_string(state.step) + ", expected " +
+                       std::to_string(origin + c));
   }
   if (scene.drag.enabled) writer.drag_off(production, static_cast<double>(production) * scene.dt);
   writer.close();
@@ -198,7 +203,8 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   summary.energy_injected = end.energy_injected - at_start.energy_injected;
   summary.energy_dissipated = end.energy_dissipated - at_start.energy_dissipated;
   summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary.collisions_per_second = summary.wall_seconds > 0 ? static_cast<double>(all_collisions) / summary.wall_seconds : 0.0;
+  summary.collisions_per_second =
+      summary.wall_seconds > 0 ? static_cast<double>(all_collisions) / summary.wall_seconds : 0.0;
   for (std::size_t s = 0; s < S; ++s) {
     SpeciesSummary sp;
     sp.name = scene.species[s].name;

@@ -1,13 +1,12 @@
 #include "granfd/simulate/scene.hpp"
 
-#include <toml.hpp>
-
 #include <cmath>
 #include <fstream>
 #include <map>
 #include <numbers>
 #include <set>
 #include <sstream>
+#include <toml.hpp>
 
 #include "granfd/formats/error.hpp"
 
@@ -19,11 +18,14 @@ namespace {
 // that the unknown ones can be refused.
 class Table {
  public:
-  Table(const toml::value& v, std::string file, std::string path) : m_v(v), m_file(std::move(file)), m_path(std::move(path)) {
+  Table(const toml::value& v, std::string file, std::string path)
+      : m_v(v), m_file(std::move(file)), m_path(std::move(path)) {
     if (!v.is_table()) throw InputError(m_file + ": " + where() + " is not a table");
   }
   [[nodiscard]] std::string where() const { return m_path.empty() ? "top level" : "[" + m_path + "]"; }
-  [[nodiscard]] std::string key_name(const std::string& key) const { return m_path.empty() ? key : "[" + m_path + "] " + key; }
+  [[nodiscard]] std::string key_name(const std::string& key) const {
+    return m_path.empty() ? key : "[" + m_path + "] " + key;
+  }
   [[nodiscard]] bool has(const std::string& key) const { return m_v.as_table().count(key) > 0; }
   [[nodiscard]] InputError error(const std::string& key, const std::string& what) const {
     return InputError(m_file + ": " + key_name(key) + " " + what);
@@ -39,12 +41,16 @@ class Table {
     }
     const auto& v = get(key);
     double x = 0.0;
-    if (v.is_floating()) x = v.as_floating();
-    else if (v.is_integer()) x = static_cast<double>(v.as_integer());
-    else throw error(key, "= " + toml::format(v) + " is not a number");
+    if (v.is_floating())
+      x = v.as_floating();
+    else if (v.is_integer())
+      x = static_cast<double>(v.as_integer());
+    else
+      throw error(key, "= " + toml::format(v) + " is not a number");
     const bool below = open_lo ? !(x > lo) : !(x >= lo);
     if (below || !(x <= hi) || !std::isfinite(x))
-      throw error(key, "= " + number_text(x) + " is outside " + (open_lo ? "(" : "[") + number_text(lo) + ", " + number_text(hi) + "]");
+      throw error(key, "= " + number_text(x) + " is outside " + (open_lo ? "(" : "[") + number_text(lo) + ", " +
+                           number_text(hi) + "]");
     return x;
   }
   std::int64_t integer(const std::string& key, std::optional<std::int64_t> fallback, std::int64_t lo, std::int64_t hi) {
@@ -55,10 +61,13 @@ class Table {
     const auto& v = get(key);
     if (!v.is_integer()) throw error(key, "= " + toml::format(v) + " is not an integer");
     const auto x = v.as_integer();
-    if (x < lo || x > hi) throw error(key, "= " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    if (x < lo || x > hi)
+      throw error(key,
+                  "= " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return x;
   }
-  std::string string(const std::string& key, std::optional<std::string> fallback, const std::vector<std::string>& allowed = {}) {
+  std::string string(const std::string& key, std::optional<std::string> fallback,
+                     const std::vector<std::string>& allowed = {}) {
     if (!has(key)) {
       if (!fallback) throw error(key, "is missing");
       return *fallback;
@@ -122,9 +131,12 @@ double Scene::packing_fraction() const {
 }
 const char* Scene::method_name() const {
   switch (method) {
-    case Method::dsmc_homogeneous: return "dsmc-homogeneous";
-    case Method::dsmc_cells: return "dsmc-cells";
-    case Method::edmd: return "edmd";
+    case Method::dsmc_homogeneous:
+      return "dsmc-homogeneous";
+    case Method::dsmc_cells:
+      return "dsmc-cells";
+    case Method::edmd:
+      return "edmd";
   }
   return "";
 }
@@ -132,7 +144,8 @@ std::string Scene::thermostat_description() const {
   const auto& t = thermostat;
   std::string com = t.remove_com_velocity ? ", centre-of-mass velocity removed" : "";
   switch (t.kind) {
-    case ThermostatKind::none: return "none";
+    case ThermostatKind::none:
+      return "none";
     case ThermostatKind::white_noise:
       return "white noise, xi0^2 = " + number_text(t.xi0_squared) + ", zeta = " + number_text(t.zeta) + com;
     case ThermostatKind::heat_bath:
@@ -155,7 +168,9 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   s.text = text;
   Table top(root, name, "");
   const auto method = top.string("method", std::nullopt, {"dsmc-homogeneous", "dsmc-cells", "edmd"});
-  s.method = method == "dsmc-homogeneous" ? Method::dsmc_homogeneous : method == "dsmc-cells" ? Method::dsmc_cells : Method::edmd;
+  s.method = method == "dsmc-homogeneous" ? Method::dsmc_homogeneous
+             : method == "dsmc-cells"     ? Method::dsmc_cells
+                                          : Method::edmd;
   s.dimension = static_cast<int>(top.integer("dimension", 2, 2, s.method == Method::edmd ? 2 : 3));
   s.seed = static_cast<std::uint64_t>(top.integer("seed", std::nullopt, 0, INT64_MAX));
   s.realizations = static_cast<std::size_t>(top.integer("realizations", 1, 1, 1000000));
@@ -170,7 +185,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   // Species
   if (!top.has("species")) throw InputError(name + ": [[species]] is missing");
   const auto& list = top.get("species");
-  if (!list.is_array() || list.as_array().empty()) throw InputError(name + ": species must be an array of tables [[species]]");
+  if (!list.is_array() || list.as_array().empty())
+    throw InputError(name + ": species must be an array of tables [[species]]");
   std::set<std::string> names;
   for (std::size_t k = 0; k < list.as_array().size(); ++k) {
     Table t(list.as_array()[k], name, "species." + std::to_string(k + 1));
@@ -234,7 +250,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     const double phi_max = s.method == Method::edmd ? 0.5 : 0.9;
     const double phi = box->number("packing_fraction", std::nullopt, 0.0, phi_max, true);
     double particle_volume = 0.0;
-    for (const auto& sp : s.species) particle_volume += static_cast<double>(sp.count) * ball_volume(s.dimension, 0.5 * sp.diameter);
+    for (const auto& sp : s.species)
+      particle_volume += static_cast<double>(sp.count) * ball_volume(s.dimension, 0.5 * sp.diameter);
     if (particle_volume == 0.0) throw box->error("packing_fraction", "needs species with non-zero diameter");
     s.box = std::pow(particle_volume / phi, 1.0 / s.dimension);
   }
@@ -247,7 +264,9 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   auto th = top.table("thermostat");
   if (!th) throw InputError(name + ": [thermostat] is missing");
   const auto kind = th->string("kind", std::nullopt, {"white-noise", "heat-bath", "none"});
-  s.thermostat.kind = kind == "white-noise" ? ThermostatKind::white_noise : kind == "heat-bath" ? ThermostatKind::heat_bath : ThermostatKind::none;
+  s.thermostat.kind = kind == "white-noise" ? ThermostatKind::white_noise
+                      : kind == "heat-bath" ? ThermostatKind::heat_bath
+                                            : ThermostatKind::none;
   if (s.thermostat.kind == ThermostatKind::white_noise) {
     s.thermostat.xi0_squared = th->number("xi0_squared", std::nullopt, 0.0, 1e12, true);
     s.thermostat.zeta = th->number("zeta", 0.0, 0.0, 1e12);
@@ -288,11 +307,16 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     if (!m.is_array()) throw InputError(name + ": measurements must be an array of strings");
     for (const auto& item : m.as_array()) {
       const std::string w = item.is_string() ? std::string(item.as_string()) : toml::format(item);
-      if (w == "temperature") s.measurements.temperature = true;
-      else if (w == "msd") s.measurements.msd = true;
-      else if (w == "mobility") s.measurements.mobility = true;
-      else if (w == "response") s.measurements.response = true;
-      else throw InputError(name + ": measurements has \"" + w + "\", not one of temperature, msd, mobility, response");
+      if (w == "temperature")
+        s.measurements.temperature = true;
+      else if (w == "msd")
+        s.measurements.msd = true;
+      else if (w == "mobility")
+        s.measurements.mobility = true;
+      else if (w == "response")
+        s.measurements.response = true;
+      else
+        throw InputError(name + ": measurements has \"" + w + "\", not one of temperature, msd, mobility, response");
     }
   } else {
     s.measurements.temperature = true;
@@ -311,7 +335,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
         s.drag.tagged.assign(S, static_cast<std::size_t>(std::max<std::int64_t>(0, tagged.as_integer())));
       } else if (tagged.is_array() && tagged.as_array().size() == S) {
         for (const auto& x : tagged.as_array()) {
-          if (!x.is_integer() || x.as_integer() < 0) throw d->error("tagged", "holds " + toml::format(x) + ", not a count");
+          if (!x.is_integer() || x.as_integer() < 0)
+            throw d->error("tagged", "holds " + toml::format(x) + ", not a count");
           s.drag.tagged.push_back(static_cast<std::size_t>(x.as_integer()));
         }
       } else {
@@ -319,8 +344,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       }
       for (std::size_t k = 0; k < S; ++k)
         if (s.drag.tagged[k] > s.species[k].count)
-          throw d->error("tagged", "asks " + std::to_string(s.drag.tagged[k]) + " particles of species " + s.species[k].name +
-                                       ", which has " + std::to_string(s.species[k].count));
+          throw d->error("tagged", "asks " + std::to_string(s.drag.tagged[k]) + " particles of species " +
+                                       s.species[k].name + ", which has " + std::to_string(s.species[k].count));
       d->refuse_unknown();
     }
     if (auto k = p->table("kick")) {
@@ -334,7 +359,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     p->refuse_unknown();
   }
   if (auto md = top.table("edmd")) {
-    if (s.method != Method::edmd) throw InputError(name + ": [edmd] is given but method is \"" + s.method_name() + "\"");
+    if (s.method != Method::edmd)
+      throw InputError(name + ": [edmd] is given but method is \"" + s.method_name() + "\"");
     s.edmd.tc = md->number("tc", 0.0, 0.0, 1e6);
     s.edmd.max_collision_rate = md->number("max_collision_rate", 0.0, 0.0, 1e18);
     s.edmd.check_interval = md->number("check_interval", 0.0, 0.0, 1e12);
@@ -342,7 +368,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   }
   if (s.method == Method::edmd)
     for (const auto& sp : s.species)
-      if (!(sp.diameter > 0.0)) throw InputError(name + ": species " + sp.name + " has diameter 0, which edmd cannot simulate");
+      if (!(sp.diameter > 0.0))
+        throw InputError(name + ": species " + sp.name + " has diameter 0, which edmd cannot simulate");
   if (s.measurements.mobility && !s.drag.enabled)
     throw InputError(name + ": measurements has \"mobility\" but [perturbation.drag] is missing");
   if (s.measurements.response && !s.kick.enabled)

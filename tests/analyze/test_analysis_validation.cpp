@@ -28,8 +28,10 @@ constexpr int mode = 2;
 std::string ou_scene(std::uint64_t seed, std::size_t n, const std::string& extra, const std::string& time) {
   return "method = \"dsmc-homogeneous\"\nseed = " + std::to_string(seed) + "\n" + extra +
          "\n[box]\nside = 20.0\n[[species]]\nname = \"P\"\ncount = " + std::to_string(n) +
-         "\nmass = 2.0\ndiameter = 0.0\n[restitution]\nall = 1.0\n[thermostat]\nkind = \"heat-bath\"\ntemperature = 0.7\ngamma = 1.0\n"
-         "[time]\n" + time + "\n";
+         "\nmass = 2.0\ndiameter = 0.0\n[restitution]\nall = 1.0\n[thermostat]\nkind = \"heat-bath\"\ntemperature = "
+         "0.7\ngamma = 1.0\n"
+         "[time]\n" +
+         time + "\n";
 }
 
 std::filesystem::path run(const std::string& text, const std::string& name) {
@@ -47,7 +49,8 @@ void expect_curve(const Curve& c, F exact, const char* what, std::size_t stride 
   for (std::size_t k = 0; k < c.value.size(); k += stride) {
     if (!std::isfinite(c.error[k]) || c.error[k] == 0) continue;
     EXPECT_LE(std::abs(c.value[k] - exact(c.lag_time[k])), 4 * c.error[k])
-        << what << " at τ = " << c.lag_time[k] << ": " << c.value[k] << " ± " << c.error[k] << " vs " << exact(c.lag_time[k]);
+        << what << " at τ = " << c.lag_time[k] << ": " << c.value[k] << " ± " << c.error[k] << " vs "
+        << exact(c.lag_time[k]);
     ++checked;
   }
   EXPECT_GT(checked, 3U) << what;
@@ -71,25 +74,31 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckMsdAndTemperature) {
 
 TEST(AnalysisValidation, OrnsteinUhlenbeckMobilityAndEinsteinTemperature) {
   // χ(τ) = (1/γ)(τ − (1 − e^{−aτ})/a) = B(τ)/(2T): the FD relation holds exactly in equilibrium.
-  const auto path = run(ou_scene(2, 400, "measurements = [\"mobility\"]\n[output]\ninterval = 0.5\n[perturbation.drag]\namplitude = 0.05\n"
-                                         "tagged = 400\nsegment = 20.0",
-                                 "dt = 0.1\nequilibration = 20\nproduction = 2000"),
-                        "ou_chi");
+  const auto path =
+      run(ou_scene(2, 400,
+                   "measurements = [\"mobility\"]\n[output]\ninterval = 0.5\n[perturbation.drag]\namplitude = 0.05\n"
+                   "tagged = 400\nsegment = 20.0",
+                   "dt = 0.1\nequilibration = 20\nproduction = 2000"),
+          "ou_chi");
   AnalysisOptions o;
   Ensemble e({path}, o);
   const auto r = compute_mobility(e);
   EXPECT_EQ(r.segments, 100U);
-  expect_curve(r.chi[0], [](double tau) { return (tau - (1.0 - std::exp(-a * tau)) / a) / gamma_; }, "χ(τ)");
-  EXPECT_LE(std::abs(r.mobility[0].value - 1.0 / gamma_), 4 * r.mobility[0].error) << r.mobility[0].value << " ± " << r.mobility[0].error;
+  expect_curve(
+      r.chi[0], [](double tau) { return (tau - (1.0 - std::exp(-a * tau)) / a) / gamma_; }, "χ(τ)");
+  EXPECT_LE(std::abs(r.mobility[0].value - 1.0 / gamma_), 4 * r.mobility[0].error)
+      << r.mobility[0].value << " ± " << r.mobility[0].error;
 }
 
 TEST(AnalysisValidation, OrnsteinUhlenbeckResponseAndCorrelation) {
   // Kick Δv_y = γ_i ξ cos(k x)/m; with Gaussian displacements ⟨cos kΔx⟩ = e^{−k² B/2}:
   //   R(τ) = e^{−aτ} e^{−k² B(τ)/2} / (2m),   C(τ) = (T/m) e^{−aτ} e^{−k² B(τ)/2} = 2T R(τ).
-  const auto path = run(ou_scene(3, 1000, "measurements = [\"response\"]\n[output]\ninterval = 0.2\n[perturbation.kick]\namplitude = 0.02\n"
-                                          "mode = 2\ninterval = 8.0",
-                                  "dt = 0.1\nequilibration = 20\nproduction = 800"),
-                        "ou_rc");
+  const auto path =
+      run(ou_scene(3, 1000,
+                   "measurements = [\"response\"]\n[output]\ninterval = 0.2\n[perturbation.kick]\namplitude = 0.02\n"
+                   "mode = 2\ninterval = 8.0",
+                   "dt = 0.1\nequilibration = 20\nproduction = 800"),
+          "ou_rc");
   AnalysisOptions o;
   o.max_lag = 6.0;
   Ensemble e({path}, o);
@@ -97,8 +106,10 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckResponseAndCorrelation) {
   EXPECT_EQ(r.kicks, 100U);
   const double k = 2.0 * std::numbers::pi * mode / 20.0;
   auto shape = [k](double tau) { return std::exp(-a * tau) * std::exp(-0.5 * k * k * exact_msd(tau)); };
-  expect_curve(r.response[0], [&](double tau) { return shape(tau) / (2 * m); }, "R(τ)");
-  expect_curve(r.correlation[0], [&](double tau) { return T / m * shape(tau); }, "C(τ)");
+  expect_curve(
+      r.response[0], [&](double tau) { return shape(tau) / (2 * m); }, "R(τ)");
+  expect_curve(
+      r.correlation[0], [&](double tau) { return T / m * shape(tau); }, "C(τ)");
   // R(0) = 1/(2m), C(0) = T/m
   EXPECT_LE(std::abs(r.response[0].value[0] - 1.0 / (2 * m)), 4 * r.response[0].error[0]);
   EXPECT_LE(std::abs(r.correlation[0].value[0] - T / m), 4 * r.correlation[0].error[0]);

@@ -94,7 +94,8 @@ TEST(Msd, FftMatchesDirect) {
       ASSERT_EQ(fft.msd[s].value.size(), direct.msd[s].value.size());
       EXPECT_EQ(fft.msd[s].value[0], 0.0);
       for (std::size_t m = 1; m < fft.msd[s].value.size(); ++m)
-        ASSERT_NEAR(fft.msd[s].value[m], direct.msd[s].value[m], 1e-10 * direct.msd[s].value[m]) << "offset " << offset << " lag " << m;
+        ASSERT_NEAR(fft.msd[s].value[m], direct.msd[s].value[m], 1e-10 * direct.msd[s].value[m])
+            << "offset " << offset << " lag " << m;
     }
   }
 }

@@ -22,9 +22,9 @@ TEST(Cli, HelpOnEverySubcommand) {
 }
 
 TEST(Cli, InfoOnEverySample) {
-  for (const char* f : {"lammps-h5md/lammps2d_h5md.h5", "lammps-h5md/lammps2d_h5md_write_dump.h5", "pyh5md/example_for_1.1.h5",
-                        "pyh5md/walk_1d.h5", "lammps/dump.wrapped.lammpstrj", "lammps/dump.unwrapped.lammpstrj",
-                        "ase/lammps2d.extxyz"}) {
+  for (const char* f : {"lammps-h5md/lammps2d_h5md.h5", "lammps-h5md/lammps2d_h5md_write_dump.h5",
+                        "pyh5md/example_for_1.1.h5", "pyh5md/walk_1d.h5", "lammps/dump.wrapped.lammpstrj",
+                        "lammps/dump.unwrapped.lammpstrj", "ase/lammps2d.extxyz"}) {
     const auto r = test::granfd("info " + samples + "/" + f);
     EXPECT_EQ(r.exit_code, 0) << f << r.err;
     EXPECT_NE(r.out.find("particles:"), std::string::npos) << f;
@@ -52,11 +52,13 @@ TEST(Cli, ImportThenValidate) {
   EXPECT_NE(info.out.find("time:        0 … 20, spacing 1"), std::string::npos) << info.out;
 
   const auto h5md = test::temp_path("lammps_h5md.h5").string();
-  const auto r2 = test::granfd("import " + samples + "/lammps-h5md/lammps2d_h5md.h5 -o " + h5md + " --mass 1=0.6667 --mass 2=1.829");
+  const auto r2 = test::granfd("import " + samples + "/lammps-h5md/lammps2d_h5md.h5 -o " + h5md +
+                               " --mass 1=0.6667 --mass 2=1.829");
   ASSERT_EQ(r2.exit_code, 0) << r2.err;
   EXPECT_EQ(test::granfd("validate " + h5md).exit_code, 0);
   const auto xyz = test::temp_path("xyz.h5").string();
-  const auto r3 = test::granfd("import " + samples + "/ase/lammps2d.extxyz -o " + xyz + " --dt 4 --mass H=1.008 --mass He=4.0026");
+  const auto r3 =
+      test::granfd("import " + samples + "/ase/lammps2d.extxyz -o " + xyz + " --dt 4 --mass H=1.008 --mass He=4.0026");
   ASSERT_EQ(r3.exit_code, 0) << r3.err;
   EXPECT_EQ(test::granfd("validate " + xyz).exit_code, 0);
 }
@@ -90,7 +92,8 @@ TEST(Cli, BadInputIsOneLineAndExitThree) {
   std::ofstream(text.string()) << "hello\n";
   for (const auto& p : {empty, text}) {
     for (const char* sub : {"info", "import"}) {
-      const auto r = test::granfd(std::string(sub) + " " + p.string() + (std::string(sub) == "import" ? " -o /tmp/x.h5" : ""));
+      const auto r =
+          test::granfd(std::string(sub) + " " + p.string() + (std::string(sub) == "import" ? " -o /tmp/x.h5" : ""));
       EXPECT_EQ(r.exit_code, 3) << sub << ' ' << p;
       EXPECT_EQ(lines(r.err), 1U) << r.err;
       EXPECT_NE(r.err.find(p.string()), std::string::npos) << r.err;

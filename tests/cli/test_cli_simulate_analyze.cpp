@@ -1,6 +1,5 @@
 // granfd simulate and analyze end to end from the command line.
 #include <gtest/gtest.h>
-
 #include <hdf5.h>
 
 #include <fstream>
@@ -67,13 +66,14 @@ TEST(Cli, SimulateThenAnalyze) {
   ASSERT_EQ(an.exit_code, 0) << an.err;
   EXPECT_NE(an.out.find("Eq. (global) prediction"), std::string::npos) << an.out;
   const std::string j = slurp(json);
-  for (const char* key : {"\"species\"", "\"einstein_temperature\"", "\"rc_temperature\"", "\"series\"", "\"msd_A\"", "\"chi_B\"",
-                          "\"response_global\"", "\"correlation_A\"", "\"einstein_prediction\""})
+  for (const char* key : {"\"species\"", "\"einstein_temperature\"", "\"rc_temperature\"", "\"series\"", "\"msd_A\"",
+                          "\"chi_B\"", "\"response_global\"", "\"correlation_A\"", "\"einstein_prediction\""})
     EXPECT_NE(j.find(key), std::string::npos) << key;
   hid_t f = H5Fopen(results.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
-  for (const char* path : {"/observables/analysis/msd_A/value", "/observables/analysis/chi_B/error", "/observables/analysis/response_A/count",
-                           "/observables/analysis/scalars/temperature_A", "/observables/analysis/scalars/einstein_prediction_global"})
+  for (const char* path : {"/observables/analysis/msd_A/value", "/observables/analysis/chi_B/error",
+                           "/observables/analysis/response_A/count", "/observables/analysis/scalars/temperature_A",
+                           "/observables/analysis/scalars/einstein_prediction_global"})
     EXPECT_GT(H5Lexists(f, path, H5P_DEFAULT), 0) << path;
   H5Fclose(f);
 }
@@ -88,19 +88,22 @@ TEST(Cli, SingleAnalyzersAndTheirErrors) {
     EXPECT_EQ(r.exit_code, 0) << sub << r.err;
   }
   // mobility on a file without drag markers: one line, exit 2
-  const auto lammps = test::granfd("mobility " + std::string(GRANFD_SAMPLES) + "/lammps/dump.unwrapped.lammpstrj --dt 0.001");
+  const auto lammps =
+      test::granfd("mobility " + std::string(GRANFD_SAMPLES) + "/lammps/dump.unwrapped.lammpstrj --dt 0.001");
   EXPECT_EQ(lammps.exit_code, 2);
   EXPECT_NE(lammps.err.find("needs drag markers"), std::string::npos) << lammps.err;
   const auto no_v = test::granfd("temperature " + std::string(GRANFD_SAMPLES) + "/pyh5md/walk_1d.h5");
   EXPECT_EQ(no_v.exit_code, 2);
   EXPECT_NE(no_v.err.find("needs velocity"), std::string::npos) << no_v.err;
   const auto bad_scene = test::temp_path("bad.toml");
-  std::ofstream(bad_scene) << "method = \"dsmc-homogeneous\"\nseed = 1\n[box]\nside = 1\n[[species]]\nname = \"A\"\ncount = 1\nmass = -1\n";
+  std::ofstream(bad_scene)
+      << "method = \"dsmc-homogeneous\"\nseed = 1\n[box]\nside = 1\n[[species]]\nname = \"A\"\ncount = 1\nmass = -1\n";
   const auto bad = test::granfd("simulate " + bad_scene.string() + " -o /tmp/x.h5");
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("[species.1] mass = -1 is outside"), std::string::npos) << bad.err;
   // A foreign file: the MSD of the LAMMPS run, straight from its text dump.
-  const auto msd = test::granfd("msd " + std::string(GRANFD_SAMPLES) + "/lammps/dump.unwrapped.lammpstrj --dt 0.001 --blocks 2");
+  const auto msd =
+      test::granfd("msd " + std::string(GRANFD_SAMPLES) + "/lammps/dump.unwrapped.lammpstrj --dt 0.001 --blocks 2");
   EXPECT_EQ(msd.exit_code, 0) << msd.err;
 }
 

@@ -15,7 +15,9 @@ std::filesystem::path temp_path(const std::string& name) {
   return dir / (std::string(info ? info->test_suite_name() : "x") + "." + (info ? info->name() : "y") + "." + name);
 }
 
-double Synthetic::velocity(std::size_t i, int a) const { return a == 0 ? 0.1 * static_cast<double>(i) + 0.3 : -0.05 * static_cast<double>(i); }
+double Synthetic::velocity(std::size_t i, int a) const {
+  return a == 0 ? 0.1 * static_cast<double>(i) + 0.3 : -0.05 * static_cast<double>(i);
+}
 
 double Synthetic::unwrapped(std::size_t t, std::size_t i, int a) const {
   const double start = 1.0 + 1.3 * static_cast<double>(i) + 0.7 * a;

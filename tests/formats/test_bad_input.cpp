@@ -5,9 +5,9 @@
 
 #include <cmath>
 #include <cstring>
-#include <limits>
 #include <fstream>
 #include <functional>
+#include <limits>
 
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/trajectory.hpp"
@@ -24,7 +24,7 @@ struct Minimal {
   hsize_t frames = 5;
   hsize_t steps = 5;
   hsize_t N = 3;
-  double bad_value = 0.0;          // written at frame 2, particle 1, x, when non-zero
+  double bad_value = 0.0;  // written at frame 2, particle 1, x, when non-zero
   std::vector<double> mass{1.0, 1.0, 2.0};
   bool triclinic = false;
   bool lzf = false;
@@ -41,7 +41,8 @@ void attr_string(hid_t loc, const char* name, const char* value) {
   H5Aclose(a), H5Sclose(space), H5Tclose(type);
 }
 
-void dataset(hid_t loc, const char* name, hid_t type, std::vector<hsize_t> dims, const void* data, hid_t dcpl = H5P_DEFAULT) {
+void dataset(hid_t loc, const char* name, hid_t type, std::vector<hsize_t> dims, const void* data,
+             hid_t dcpl = H5P_DEFAULT) {
   hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr);
   hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
   H5Pset_create_intermediate_group(lcpl, 1);
@@ -82,7 +83,8 @@ void write_minimal(const std::filesystem::path& path, const Minimal& m) {
   if (m.bad_value != 0.0) x[2 * m.N * 2 + 1 * 2 + 0] = m.bad_value;
   std::vector<std::int64_t> step(m.steps);
   std::vector<double> time(m.steps);
-  for (std::size_t t = 0; t < m.steps; ++t) step[t] = static_cast<std::int64_t>(t), time[t] = 0.1 * static_cast<double>(t);
+  for (std::size_t t = 0; t < m.steps; ++t)
+    step[t] = static_cast<std::int64_t>(t), time[t] = 0.1 * static_cast<double>(t);
   hid_t dcpl = H5P_DEFAULT;
   if (m.lzf) {
     dcpl = H5Pcreate(H5P_DATASET_CREATE);
@@ -90,8 +92,10 @@ void write_minimal(const std::filesystem::path& path, const Minimal& m) {
     H5Pset_chunk(dcpl, 3, chunk);
     H5Pset_filter(dcpl, 32000, H5Z_FLAG_OPTIONAL, 0, nullptr);  // lzf, which libhdf5 lacks
   }
-  if (m.position_value) dataset(f, "/particles/all/position/value", H5T_IEEE_F64LE, {m.frames, m.N, 2}, x.data(), dcpl);
-  else H5Gclose(H5Gcreate2(f, "/particles/all/position", lcpl, H5P_DEFAULT, H5P_DEFAULT));
+  if (m.position_value)
+    dataset(f, "/particles/all/position/value", H5T_IEEE_F64LE, {m.frames, m.N, 2}, x.data(), dcpl);
+  else
+    H5Gclose(H5Gcreate2(f, "/particles/all/position", lcpl, H5P_DEFAULT, H5P_DEFAULT));
   if (dcpl != H5P_DEFAULT) H5Pclose(dcpl);
   dataset(f, "/particles/all/position/step", H5T_STD_I64LE, {m.steps}, step.data());
   dataset(f, "/particles/all/position/time", H5T_IEEE_F64LE, {m.steps}, time.data());

@@ -110,7 +110,9 @@ TEST(Samples, LammpsTextDumps) {
   const auto b = unwrapped_positions(*unwrapped, UnwrapMode::automatic);
   ASSERT_EQ(a.size(), b.size());
   // %g keeps 6 significant digits: a printed x is off by at most half a unit of its 6th digit.
-  auto rounding = [](double x) { return 0.5 * std::pow(10.0, std::floor(std::log10(std::max(std::abs(x), 1e-300))) - 5); };
+  auto rounding = [](double x) {
+    return 0.5 * std::pow(10.0, std::floor(std::log10(std::max(std::abs(x), 1e-300))) - 5);
+  };
   const double wrapped_rounding = rounding(39.9999);  // wrapped coordinates lie in [0, 40)
   const std::size_t stride = 800;
   for (std::size_t k = stride; k < a.size(); ++k) {

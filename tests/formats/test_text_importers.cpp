@@ -33,10 +33,18 @@ std::string lammps_dump(const test::Synthetic& s, Coordinates coordinates) {
     o << "ITEM: TIMESTEP\n" << 10 * t << "\nITEM: NUMBER OF ATOMS\n" << s.n_particles << "\n";
     o << "ITEM: BOX BOUNDS pp pp pp\n0 " << s.box << "\n0 " << s.box << "\n-0.5 0.5\n";
     switch (coordinates) {
-      case Coordinates::wrapped_with_images: o << "ITEM: ATOMS vy type x id y z vx ix iy iz\n"; break;
-      case Coordinates::unwrapped_xyz: o << "ITEM: ATOMS id xu yu zu type vx vy\n"; break;
-      case Coordinates::scaled: o << "ITEM: ATOMS xs id ys type\n"; break;
-      case Coordinates::scaled_unwrapped: o << "ITEM: ATOMS type id xsu ysu\n"; break;
+      case Coordinates::wrapped_with_images:
+        o << "ITEM: ATOMS vy type x id y z vx ix iy iz\n";
+        break;
+      case Coordinates::unwrapped_xyz:
+        o << "ITEM: ATOMS id xu yu zu type vx vy\n";
+        break;
+      case Coordinates::scaled:
+        o << "ITEM: ATOMS xs id ys type\n";
+        break;
+      case Coordinates::scaled_unwrapped:
+        o << "ITEM: ATOMS type id xsu ysu\n";
+        break;
     }
     for (std::size_t r = 0; r < s.n_particles; ++r) {
       const std::size_t i = (3 * r + t) % s.n_particles;  // a different row order in every frame
@@ -88,7 +96,8 @@ void expect_synthetic_displacements(const test::Synthetic& s, const std::vector<
 
 TEST(LammpsDump, EveryCoordinateLayoutGivesTheSameTrajectory) {
   const test::Synthetic s;
-  for (auto layout : {Coordinates::wrapped_with_images, Coordinates::unwrapped_xyz, Coordinates::scaled, Coordinates::scaled_unwrapped}) {
+  for (auto layout : {Coordinates::wrapped_with_images, Coordinates::unwrapped_xyz, Coordinates::scaled,
+                      Coordinates::scaled_unwrapped}) {
     const auto path = test::temp_path("layout" + std::to_string(static_cast<int>(layout)) + ".lammpstrj");
     std::ofstream(path) << lammps_dump(s, layout);
     auto reader = open_trajectory(path);
@@ -123,7 +132,9 @@ TEST(LammpsDump, ChangingAtomCountIsRefused) {
   test::Synthetic s;
   s.n_frames = 2;
   std::string text = lammps_dump(s, Coordinates::scaled);
-  text += "ITEM: TIMESTEP\n99\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 1\nITEM: ATOMS xs id ys type\n0.5 100 0.5 2\n";
+  text +=
+      "ITEM: TIMESTEP\n99\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n0 1\nITEM: ATOMS xs id ys "
+      "type\n0.5 100 0.5 2\n";
   const auto path = test::temp_path("count.lammpstrj");
   std::ofstream(path) << text;
   try {
@@ -145,12 +156,13 @@ TEST(Extxyz, PropertiesAndLatticeAreRead) {
   const test::Synthetic s;
   std::ostringstream o;
   for (std::size_t t = 0; t < s.n_frames; ++t) {
-    o << s.n_particles << "\nLattice=\"" << s.box << " 0 0 0 " << s.box << " 0 0 0 1\" Properties=species:S:1:pos:R:3:masses:R:1:momenta:R:3 "
+    o << s.n_particles << "\nLattice=\"" << s.box << " 0 0 0 " << s.box
+      << " 0 0 0 1\" Properties=species:S:1:pos:R:3:masses:R:1:momenta:R:3 "
       << "pbc=\"T T F\" time=" << g17(s.dt * static_cast<double>(t)) << " step=" << 10 * t << "\n";
     for (std::size_t i = 0; i < s.n_particles; ++i) {
       const double m = i % 3 == 0 ? 3.0 : 1.0;
-      o << (i % 3 == 0 ? "B" : "A") << ' ' << g17(s.unwrapped(t, i, 0)) << ' ' << g17(s.unwrapped(t, i, 1)) << " 0 " << g17(m) << ' '
-        << g17(m * s.velocity(i, 0)) << ' ' << g17(m * s.velocity(i, 1)) << " 0\n";
+      o << (i % 3 == 0 ? "B" : "A") << ' ' << g17(s.unwrapped(t, i, 0)) << ' ' << g17(s.unwrapped(t, i, 1)) << " 0 "
+        << g17(m) << ' ' << g17(m * s.velocity(i, 0)) << ' ' << g17(m * s.velocity(i, 1)) << " 0\n";
     }
   }
   const auto path = test::temp_path("synthetic.extxyz");
@@ -204,7 +216,8 @@ TEST(Import, LammpsDumpToTheContractLosesNothing) {
     const auto a = unwrapped(*source);
     const auto b = unwrapped(*copy);
     ASSERT_EQ(a.size(), b.size());
-    for (std::size_t k = 0; k < a.size(); ++k) ASSERT_NEAR(a[k], b[k], 4 * std::numeric_limits<double>::epsilon() * (s.box + std::abs(a[k]))) << k;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      ASSERT_NEAR(a[k], b[k], 4 * std::numeric_limits<double>::epsilon() * (s.box + std::abs(a[k]))) << k;
   }
 }
 

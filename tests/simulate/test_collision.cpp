@@ -62,7 +62,8 @@ TEST(Collision, FollowsThePaperRuleForParticleI) {
 }
 
 TEST(Random, NormalMomentsAndReproducibility) {
-  RandomStream a(1, StreamPurpose::thermostat, 0), b(1, StreamPurpose::thermostat, 0), c(1, StreamPurpose::thermostat, 1);
+  RandomStream a(1, StreamPurpose::thermostat, 0), b(1, StreamPurpose::thermostat, 0),
+      c(1, StreamPurpose::thermostat, 1);
   const int n = 2000000;
   double m1 = 0, m2 = 0, m4 = 0;
   bool same = true, differs = false;

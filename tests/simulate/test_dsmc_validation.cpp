@@ -10,27 +10,28 @@
 #include <numbers>
 
 #include "../formats/synthetic.hpp"
-#include "observables.hpp"
 #include "granfd/formats/estimate.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
+#include "observables.hpp"
 
 namespace granfd {
 
 namespace {
 
 // |estimate − exact| ≤ k σ (STYLE: EXPECT_WITHIN_SIGMA).
-#define EXPECT_WITHIN_SIGMA(estimate, exact, k)                                                               \
-  EXPECT_LE(std::abs((estimate).value - (exact)), (k) * (estimate).error)                                      \
+#define EXPECT_WITHIN_SIGMA(estimate, exact, k)                           \
+  EXPECT_LE(std::abs((estimate).value - (exact)), (k) * (estimate).error) \
       << "estimate " << (estimate).value << " ± " << (estimate).error << ", exact " << (exact)
 
 std::string mixture(const std::string& method, double m2, const std::string& alpha, const std::string& thermostat,
                     double density, std::size_t n1, std::size_t n2, double diameter, const std::string& time,
                     const std::string& extra = "") {
   return "method = \"" + method + "\"\nseed = 11\n" + extra + "\n[box]\nnumber_density = " + std::to_string(density) +
-         "\n[[species]]\nname = \"A\"\ncount = " + std::to_string(n1) + "\nmass = 1.0\ndiameter = " + std::to_string(diameter) +
+         "\n[[species]]\nname = \"A\"\ncount = " + std::to_string(n1) +
+         "\nmass = 1.0\ndiameter = " + std::to_string(diameter) +
          "\n[[species]]\nname = \"B\"\ncount = " + std::to_string(n2) + "\nmass = " + std::to_string(m2) +
          "\ndiameter = " + std::to_string(diameter) + "\n[restitution]\n" + alpha + "\n[thermostat]\n" + thermostat +
          "\n[time]\n" + time + "\n";
@@ -49,9 +50,10 @@ TEST(DsmcValidation, ElasticMixtureUnderAHeatBathIsInEquipartition) {
   // Elastic collisions and the exact Ornstein–Uhlenbeck bath both keep the Maxwellian at T_b,
   // so T_1 = T_2 = T_b for any dt.
   for (const char* method : {"dsmc-homogeneous", "dsmc-cells"}) {
-    const auto s = run(mixture(method, 3.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.5\ngamma = 0.2", 0.2, 400, 400,
-                               1.0, "dt = 0.05\nequilibration = 60\nproduction = 400", "[output]\ninterval = 0.5"),
-                       std::string("equipartition_") + method);
+    const auto s =
+        run(mixture(method, 3.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.5\ngamma = 0.2", 0.2, 400, 400,
+                    1.0, "dt = 0.05\nequilibration = 60\nproduction = 400", "[output]\ninterval = 0.5"),
+            std::string("equipartition_") + method);
     for (const auto& sp : s.species) {
       EXPECT_WITHIN_SIGMA(sp.temperature, 1.5, 4) << method << " " << sp.name;
       std::cout << method << " T_" << sp.name << " = " << sp.temperature.value << " ± " << sp.temperature.error << '\n';
@@ -63,9 +65,10 @@ TEST(DsmcValidation, FreeParticleUnderTheBathIsAnExactOrnsteinUhlenbeckProcess) 
   // Point particles (σ = 0) never collide: each is an OU particle, m dv = −γ v dt + √(2γT_b) dW.
   // Exact: T = T_b; per axis ⟨Δx²(τ)⟩ = 2 (T_b/m)/a² (aτ − 1 + e^{−aτ}), a = γ/m.
   const double m = 2.0, gamma = 1.0, T = 0.7, a = gamma / m;
-  const std::string text = mixture("dsmc-homogeneous", m, "all = 0.5", "kind = \"heat-bath\"\ntemperature = 0.7\ngamma = 1.0", 0.01,
-                                   1, 1500, 0.0, "dt = 0.1\nequilibration = 20\nproduction = 60",
-                                   "measurements = [\"temperature\", \"msd\"]\n[output]\ninterval = 0.5");
+  const std::string text =
+      mixture("dsmc-homogeneous", m, "all = 0.5", "kind = \"heat-bath\"\ntemperature = 0.7\ngamma = 1.0", 0.01, 1, 1500,
+              0.0, "dt = 0.1\nequilibration = 20\nproduction = 60",
+              "measurements = [\"temperature\", \"msd\"]\n[output]\ninterval = 0.5");
   const auto summary = run(text, "ou");
   EXPECT_WITHIN_SIGMA(summary.species[1].temperature, T, 4);
   EXPECT_EQ(summary.collisions, 0U);
@@ -106,9 +109,10 @@ TEST(DsmcValidation, ElasticCollisionFrequencyIsTheBoltzmannValue) {
   // One species (B has a single point particle), elastic, held at T_b by a weak bath:
   // ν = 2 n σ √(π T / m) (d = 2, Boltzmann, molecular chaos).
   const double n = 0.05, T = 1.0;
-  const auto s = run(mixture("dsmc-homogeneous", 1.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 0.05", n,
-                             2000, 1, 1.0, "dt = 0.02\nequilibration = 2\nproduction = 100", "[output]\ninterval = 0.5"),
-                     "frequency");
+  const auto s =
+      run(mixture("dsmc-homogeneous", 1.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 0.05", n,
+                  2000, 1, 1.0, "dt = 0.02\nequilibration = 2\nproduction = 100", "[output]\ninterval = 0.5"),
+          "frequency");
   const double exact = 2.0 * n * 1.0 * std::sqrt(std::numbers::pi * T / 1.0) * 2000.0 / 2001.0;
   const Estimate nu = test::collision_frequency(s.output, 2001);
   EXPECT_WITHIN_SIGMA(nu, exact, 4);
@@ -119,8 +123,8 @@ TEST(DsmcValidation, WhiteNoiseTemperatureRatioIsIndependentOfNoiseAndDensity) {
   // With pure random kicks every rate scales together: T_2/T_1 depends only on α_rs, masses, x_s.
   auto ratio = [](double xi0_squared, double density, const std::string& name) {
     const auto s = run(mixture("dsmc-homogeneous", 3.0, "AA = 0.3\nAB = 0.5\nBB = 0.7",
-                               "kind = \"white-noise\"\nxi0_squared = " + std::to_string(xi0_squared), density, 500, 500, 1.0,
-                               "dt = 0.02\nequilibration = 40\nproduction = 400", "[output]\ninterval = 0.4"),
+                               "kind = \"white-noise\"\nxi0_squared = " + std::to_string(xi0_squared), density, 500,
+                               500, 1.0, "dt = 0.02\nequilibration = 40\nproduction = 400", "[output]\ninterval = 0.4"),
                        name);
     const auto& t1 = s.species[0].temperature;
     const auto& t2 = s.species[1].temperature;
@@ -134,8 +138,9 @@ TEST(DsmcValidation, WhiteNoiseTemperatureRatioIsIndependentOfNoiseAndDensity) {
 }
 
 TEST(DsmcValidation, SameSeedGivesTheSameFileAndRealizationsDiffer) {
-  const std::string text = mixture("dsmc-cells", 2.0, "all = 0.8", "kind = \"white-noise\"\nxi0_squared = 0.1", 0.2, 50, 50, 1.0,
-                                   "dt = 0.05\nequilibration = 1\nproduction = 5", "measurements = [\"msd\", \"temperature\"]");
+  const std::string text =
+      mixture("dsmc-cells", 2.0, "all = 0.8", "kind = \"white-noise\"\nxi0_squared = 0.1", 0.2, 50, 50, 1.0,
+              "dt = 0.05\nequilibration = 1\nproduction = 5", "measurements = [\"msd\", \"temperature\"]");
   const Scene scene = parse_scene(text, "repro");
   const auto a = run_realization(scene, 0, test::temp_path("a.h5"));
   const auto b = run_realization(scene, 0, test::temp_path("b.h5"));
@@ -153,8 +158,8 @@ TEST(DsmcValidation, SameSeedGivesTheSameFileAndRealizationsDiffer) {
 }
 
 TEST(DsmcValidation, TemperatureOnlySceneWritesNoPositions) {
-  const auto s = run(mixture("dsmc-homogeneous", 2.0, "all = 0.8", "kind = \"white-noise\"\nxi0_squared = 0.1", 0.2, 20, 20, 1.0,
-                             "dt = 0.05\nproduction = 1", "measurements = [\"temperature\"]"),
+  const auto s = run(mixture("dsmc-homogeneous", 2.0, "all = 0.8", "kind = \"white-noise\"\nxi0_squared = 0.1", 0.2, 20,
+                             20, 1.0, "dt = 0.05\nproduction = 1", "measurements = [\"temperature\"]"),
                      "temperature_only");
   auto reader = open_trajectory(s.output);
   EXPECT_EQ(reader->info().fields, FieldSet(Field::velocity));

@@ -8,26 +8,25 @@
 
 #include "../../simulate/src/edmd.hpp"
 #include "../formats/synthetic.hpp"
-#include "observables.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/estimate.hpp"
 #include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
+#include "observables.hpp"
 
 namespace granfd {
 
 namespace {
 
-std::string md_scene(double phi, std::size_t n1, std::size_t n2, double m2, const std::string& alpha, const std::string& thermostat,
-                     const std::string& time, const std::string& extra = "") {
+std::string md_scene(double phi, std::size_t n1, std::size_t n2, double m2, const std::string& alpha,
+                     const std::string& thermostat, const std::string& time, const std::string& extra = "") {
   return "method = \"edmd\"\nseed = 17\n" + extra + "\n[box]\npacking_fraction = " + std::to_string(phi) +
-         "\n[[species]]\nname = \"A\"\ncount = " + std::to_string(n1) + "\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = " +
-         std::to_string(n2) + "\nmass = " + std::to_string(m2) + "\n[restitution]\n" + alpha + "\n[thermostat]\n" + thermostat +
-         "\n[time]\n" + time + "\n";
+         "\n[[species]]\nname = \"A\"\ncount = " + std::to_string(n1) +
+         "\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = " + std::to_string(n2) + "\nmass = " + std::to_string(m2) +
+         "\n[restitution]\n" + alpha + "\n[thermostat]\n" + thermostat + "\n[time]\n" + time + "\n";
 }
-
 
 }  // namespace
 
@@ -36,8 +35,9 @@ TEST(EdmdValidation, ElasticCollisionFrequencyIsEnskogWithHendersonContactValue)
   // ν = 2nσχ√(πT/m) with the contact value χ; Henderson's χ = (1 − 7φ/16)/(1 − φ)² is within
   // 10⁻³ of it at φ = 0.1 (Henderson, Mol. Phys. 30, 971 (1975)). One disk of B (σ = 1 as A).
   const double phi = 0.1;
-  const std::string text = md_scene(phi, 1999, 1, 1.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 0.1",
-                                    "dt = 0.2\nequilibration = 20\nproduction = 200", "[output]\ninterval = 1.0");
+  const std::string text =
+      md_scene(phi, 1999, 1, 1.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 0.1",
+               "dt = 0.2\nequilibration = 20\nproduction = 200", "[output]\ninterval = 1.0");
   const Scene scene = parse_scene(text, "enskog");
   const auto s = run_realization(scene, 0, test::temp_path("enskog.h5"));
   const double n = scene.number_density();
@@ -54,25 +54,29 @@ TEST(EdmdValidation, ElasticCollisionFrequencyIsEnskogWithHendersonContactValue)
 }
 
 TEST(EdmdValidation, ElasticMixtureUnderAHeatBathIsInEquipartition) {
-  const auto s = run_realization(parse_scene(md_scene(0.2, 600, 600, 4.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 2.0\ngamma = 0.5",
-                                                      "dt = 0.1\nequilibration = 10\nproduction = 200", "[output]\ninterval = 0.5"),
-                                             "md_equipartition"),
-                                 0, test::temp_path("md_equipartition.h5"));
+  const auto s = run_realization(
+      parse_scene(md_scene(0.2, 600, 600, 4.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 2.0\ngamma = 0.5",
+                           "dt = 0.1\nequilibration = 10\nproduction = 200", "[output]\ninterval = 0.5"),
+                  "md_equipartition"),
+      0, test::temp_path("md_equipartition.h5"));
   for (const auto& sp : s.species)
-    EXPECT_LE(std::abs(sp.temperature.value - 2.0), 4 * sp.temperature.error) << sp.name << " " << sp.temperature.value << " ± " << sp.temperature.error;
+    EXPECT_LE(std::abs(sp.temperature.value - 2.0), 4 * sp.temperature.error)
+        << sp.name << " " << sp.temperature.value << " ± " << sp.temperature.error;
 }
 
 TEST(EdmdValidation, DiluteMixtureTemperatureRatioEqualsHomogeneousDsmc) {
   // At φ = 0.01 molecular chaos holds and MD must give the Boltzmann (DSMC) ratio T_B/T_A.
   const std::string white = "kind = \"white-noise\"\nxi0_squared = 1.0";
-  const auto md = run_realization(parse_scene(md_scene(0.01, 1000, 1000, 3.0, "AA = 0.7\nAB = 0.8\nBB = 0.9", white,
-                                                       "dt = 0.5\nequilibration = 200\nproduction = 800", "[output]\ninterval = 5.0"),
-                                              "md_dilute"),
-                                  0, test::temp_path("md_dilute.h5"));
-  const std::string dsmc_text = "method = \"dsmc-homogeneous\"\nseed = 5\n[output]\ninterval = 0.5\n[box]\nnumber_density = 0.1\n"
-                                "[[species]]\nname = \"A\"\ncount = 2000\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = 2000\nmass = 3.0\n"
-                                "[restitution]\nAA = 0.7\nAB = 0.8\nBB = 0.9\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.01\n"
-                                "[time]\ndt = 0.05\nequilibration = 100\nproduction = 500\n";
+  const auto md = run_realization(
+      parse_scene(md_scene(0.01, 1000, 1000, 3.0, "AA = 0.7\nAB = 0.8\nBB = 0.9", white,
+                           "dt = 0.5\nequilibration = 200\nproduction = 800", "[output]\ninterval = 5.0"),
+                  "md_dilute"),
+      0, test::temp_path("md_dilute.h5"));
+  const std::string dsmc_text =
+      "method = \"dsmc-homogeneous\"\nseed = 5\n[output]\ninterval = 0.5\n[box]\nnumber_density = 0.1\n"
+      "[[species]]\nname = \"A\"\ncount = 2000\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = 2000\nmass = 3.0\n"
+      "[restitution]\nAA = 0.7\nAB = 0.8\nBB = 0.9\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.01\n"
+      "[time]\ndt = 0.05\nequilibration = 100\nproduction = 500\n";
   const auto dsmc = run_realization(parse_scene(dsmc_text, "dsmc_dilute"), 0, test::temp_path("dsmc_dilute.h5"));
   auto ratio = [](const RunSummary& s) {
     const auto& a = s.species[0].temperature;
@@ -81,14 +85,16 @@ TEST(EdmdValidation, DiluteMixtureTemperatureRatioEqualsHomogeneousDsmc) {
     return Estimate{r, r * std::hypot(a.error / a.value, b.error / b.value)};
   };
   const Estimate r_md = ratio(md), r_dsmc = ratio(dsmc);
-  std::cout << "T_B/T_A: MD " << r_md.value << " ± " << r_md.error << ", DSMC " << r_dsmc.value << " ± " << r_dsmc.error << '\n';
+  std::cout << "T_B/T_A: MD " << r_md.value << " ± " << r_md.error << ", DSMC " << r_dsmc.value << " ± " << r_dsmc.error
+            << '\n';
   EXPECT_LE(std::abs(r_md.value - r_dsmc.value), 4 * std::hypot(r_md.error, r_dsmc.error))
       << "MD " << r_md.value << " ± " << r_md.error << ", DSMC " << r_dsmc.value << " ± " << r_dsmc.error;
 }
 
 TEST(EdmdValidation, SameSeedSameTrajectoryAndNoOverlaps) {
-  const std::string text = md_scene(0.3, 200, 200, 2.0, "all = 0.8", "kind = \"white-noise\"\nxi0_squared = 0.5",
-                                    "dt = 0.05\nequilibration = 2\nproduction = 10", "measurements = [\"msd\", \"temperature\"]");
+  const std::string text =
+      md_scene(0.3, 200, 200, 2.0, "all = 0.8", "kind = \"white-noise\"\nxi0_squared = 0.5",
+               "dt = 0.05\nequilibration = 2\nproduction = 10", "measurements = [\"msd\", \"temperature\"]");
   const Scene scene = parse_scene(text, "md_repro");
   const auto a = run_realization(scene, 0, test::temp_path("a.h5"));
   const auto b = run_realization(scene, 0, test::temp_path("b.h5"));
@@ -127,8 +133,9 @@ TEST(EdmdValidation, StronglyInelasticDenseRunEnds) {
 }
 
 TEST(EdmdValidation, OverlappingPlacementIsRefused) {
-  EXPECT_THROW((void)parse_scene(md_scene(0.6, 10, 10, 1.0, "all = 1", "kind = \"none\"", "dt = 0.1\nproduction = 1"), "dense"),
-               InputError);
+  EXPECT_THROW(
+      (void)parse_scene(md_scene(0.6, 10, 10, 1.0, "all = 1", "kind = \"none\"", "dt = 0.1\nproduction = 1"), "dense"),
+      InputError);
 }
 
 namespace {
@@ -153,7 +160,8 @@ std::filesystem::path grid_file(const std::string& name, bool overlap) {
 }
 std::string grid_scene(const std::filesystem::path& file) {
   return "method = \"edmd\"\nseed = 2\nmeasurements = [\"msd\", \"temperature\"]\ninitial_state = \"" + file.string() +
-         "\"\n[box]\nside = 20.0\n[[species]]\nname = \"A\"\ncount = 10\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = 10\nmass = 2.0\n"
+         "\"\n[box]\nside = 20.0\n[[species]]\nname = \"A\"\ncount = 10\nmass = 1.0\n[[species]]\nname = \"B\"\ncount "
+         "= 10\nmass = 2.0\n"
          "[restitution]\nall = 1.0\n[thermostat]\nkind = \"none\"\n[time]\ndt = 0.1\nproduction = 1.0\n";
 }
 }  // namespace

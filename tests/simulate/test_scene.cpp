@@ -62,16 +62,23 @@ TEST(Scene, ParsesAValidScene) {
 
 TEST(Scene, RefusesBadValuesNamingFileKeyAndValue) {
   EXPECT_EQ(error_of(replace(base, "AB = 0.8", "AB = 1.3")), "s.toml: [restitution] AB = 1.3 is outside [0, 1]");
-  EXPECT_EQ(error_of(replace(base, "mass = 2.0", "mass = -2.0")), "s.toml: [species.2] mass = -2 is outside (0, 1e+12]");
+  EXPECT_EQ(error_of(replace(base, "mass = 2.0", "mass = -2.0")),
+            "s.toml: [species.2] mass = -2 is outside (0, 1e+12]");
   EXPECT_EQ(error_of(replace(base, "mass = 2.0", "mass = 0")), "s.toml: [species.2] mass = 0 is outside (0, 1e+12]");
   EXPECT_EQ(error_of(replace(base, "dt = 0.01", "dt = 0.01\nfoo = 1")), "s.toml: [time] foo is not a known key");
   EXPECT_EQ(error_of(replace(base, "seed = 3", "seed = 3\nsed = 4")), "s.toml: sed is not a known key");
   EXPECT_EQ(error_of(replace(base, "BB = 0.7\n", "")), "s.toml: [restitution] B-B is missing (or give all = α)");
-  EXPECT_NE(error_of(replace(base, "\"white-noise\"", "\"hot\"")).find("kind = \"hot\" is not one of white-noise, heat-bath, none"), std::string::npos);
-  EXPECT_NE(error_of(replace(base, "production = 1.0", "production = 1.005")).find("not a multiple of dt"), std::string::npos);
-  EXPECT_NE(error_of(replace(base, "number_density = 0.1", "side = 10\nnumber_density = 0.1")).find("exactly one of"), std::string::npos);
+  EXPECT_NE(error_of(replace(base, "\"white-noise\"", "\"hot\""))
+                .find("kind = \"hot\" is not one of white-noise, heat-bath, none"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(base, "production = 1.0", "production = 1.005")).find("not a multiple of dt"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(base, "number_density = 0.1", "side = 10\nnumber_density = 0.1")).find("exactly one of"),
+            std::string::npos);
   EXPECT_NE(error_of(base + "measurements = [\"mobility\"]\n").find("not a known key"), std::string::npos);
-  EXPECT_NE(error_of("seed = 1\nmethod = \"dsmc-homogeneous\"\nmeasurements = [\"mobility\"]\n" + base.substr(base.find("[box]"))).find("[perturbation.drag] is missing"),
+  EXPECT_NE(error_of("seed = 1\nmethod = \"dsmc-homogeneous\"\nmeasurements = [\"mobility\"]\n" +
+                     base.substr(base.find("[box]")))
+                .find("[perturbation.drag] is missing"),
             std::string::npos);
   EXPECT_NE(error_of("x = [").find("TOML syntax error"), std::string::npos);
 }

@@ -22,7 +22,7 @@ struct AnalysisOptions {
   std::optional<double> fit_begin, fit_end;        ///< lag window of the D and μ fits (default: automatic)
   bool direct = false;                             ///< MSD and C by the direct O(T·τ_max) sum, not FFT
   std::size_t threads = 1;
-  std::size_t blocks = 8;                          ///< time blocks, for error bars from a single file
+  std::size_t blocks = 8;                               ///< time blocks, for error bars from a single file
   std::size_t memory_budget = std::size_t{192} << 20U;  ///< bytes of per-particle time series held at once
 };
 
@@ -46,9 +46,9 @@ class Ensemble {
   [[nodiscard]] int dimension() const { return m_dimension; }
   [[nodiscard]] std::size_t n_species() const { return m_names.size(); }
   [[nodiscard]] const std::string& species_name(std::size_t s) const { return m_names[s]; }
-  [[nodiscard]] std::size_t count(std::size_t s) const { return m_counts[s]; }   ///< N_s (per file)
-  [[nodiscard]] double fraction(std::size_t s) const;                            ///< x_s = N_s/N
-  [[nodiscard]] double mass(std::size_t s) const { return m_masses[s]; }       ///< m_s, NaN when unknown
+  [[nodiscard]] std::size_t count(std::size_t s) const { return m_counts[s]; }  ///< N_s (per file)
+  [[nodiscard]] double fraction(std::size_t s) const;                           ///< x_s = N_s/N
+  [[nodiscard]] double mass(std::size_t s) const { return m_masses[s]; }        ///< m_s, NaN when unknown
   /// Frames [first, last) of file k inside the time window.
   [[nodiscard]] std::pair<std::size_t, std::size_t> frames(std::size_t k) const { return m_frames[k]; }
   /// The frame spacing Δt when it is uniform in every file (same Δt), else nullopt.

@@ -27,10 +27,10 @@ struct TemperatureResult {
 [[nodiscard]] TemperatureResult compute_temperature(Ensemble& ensemble);
 
 struct DiffusionResult {
-  std::vector<Curve> msd;          ///< B_s(τ)
-  Curve global_msd;                ///< B = Σ x_s B_s
-  std::vector<Estimate> diffusion; ///< D_s (standard convention)
-  Estimate global_diffusion;       ///< D = Σ x_s D_s
+  std::vector<Curve> msd;           ///< B_s(τ)
+  Curve global_msd;                 ///< B = Σ x_s B_s
+  std::vector<Estimate> diffusion;  ///< D_s (standard convention)
+  Estimate global_diffusion;        ///< D = Σ x_s D_s
   double fit_begin = 0, fit_end = 0;
   std::string method;
 };
@@ -53,9 +53,9 @@ struct ResponseResult {
   Curve global_response, global_correlation;
   std::vector<Estimate> rc_temperature;  ///< T from R_s = C_s / (2T), fitted where C_s > C_s(0)/10
   Estimate global_rc_temperature;
-  Estimate global_rc_curvature;    ///< b/a of R = aC + bC² times C(0): 0 for a straight line
+  Estimate global_rc_curvature;  ///< b/a of R = aC + bC² times C(0): 0 for a straight line
   std::size_t kicks = 0;
-  int mode = 1;                    ///< n_k
+  int mode = 1;  ///< n_k
   std::string method;
 };
 [[nodiscard]] ResponseResult compute_response(Ensemble& ensemble);
@@ -68,7 +68,8 @@ struct LineFit {
 [[nodiscard]] LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, double x0, double x1);
 /// factor × the slope of each sample curve over lags in [begin, end], then mean ± standard
 /// error over the samples (which are independent: files, blocks, segments).
-[[nodiscard]] Estimate slope_over_samples(const CurveSamples& samples, double lag_step, double begin, double end, double factor);
+[[nodiscard]] Estimate slope_over_samples(const CurveSamples& samples, double lag_step, double begin, double end,
+                                          double factor);
 /// The automatic fit window of a curve growing like τ^1 at long times: from the first lag where
 /// the local exponent d ln f / d ln τ stays below 1.1, to the last lag.
 [[nodiscard]] std::pair<double, double> diffusive_window(const Curve& curve);

@@ -24,7 +24,8 @@ struct SpeciesReport {
   std::size_t count = 0;
   double mass = 0;
   double fraction = 0;
-  std::optional<Estimate> temperature, diffusion, mobility, einstein_temperature, einstein_ratio, rc_temperature, rc_ratio;
+  std::optional<Estimate> temperature, diffusion, mobility, einstein_temperature, einstein_ratio, rc_temperature,
+      rc_ratio;
   std::optional<double> theory_temperature;  ///< Gaussian kinetic theory (kinetic_theory.hpp), for simulated runs
 };
 
@@ -48,6 +49,7 @@ struct AnalysisReport {
 [[nodiscard]] AnalysisReport analyze(Ensemble& ensemble, ObservableSet wanted, bool strict);
 
 /// f(x) with its error by linear propagation of independent errors on x (numerical derivatives).
-[[nodiscard]] Estimate propagate(const std::vector<Estimate>& x, const std::function<double(const std::vector<double>&)>& f);
+[[nodiscard]] Estimate propagate(const std::vector<Estimate>& x,
+                                 const std::function<double(const std::vector<double>&)>& f);
 
 }  // namespace granfd

@@ -6,9 +6,9 @@
 namespace granfd {
 
 struct Box {
-  int dimension = 0;             ///< d
-  std::vector<double> edges;     ///< L_a, a = 0…d-1; empty when no axis is periodic
-  std::vector<bool> periodic;    ///< per axis
+  int dimension = 0;           ///< d
+  std::vector<double> edges;   ///< L_a, a = 0…d-1; empty when no axis is periodic
+  std::vector<bool> periodic;  ///< per axis
 
   [[nodiscard]] bool any_periodic() const {
     for (bool p : periodic) {

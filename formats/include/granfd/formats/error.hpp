@@ -13,9 +13,9 @@ namespace granfd {
 /// Process exit codes of the `granfd` command line.
 enum class ExitCode : int {
   ok = 0,
-  bad_usage = 2,    ///< bad command-line option or parameter (InputError)
-  bad_file = 3,     ///< bad or unsupported input file (FormatError)
-  failed_run = 4,   ///< a run or analysis that failed on valid input (StateError)
+  bad_usage = 2,   ///< bad command-line option or parameter (InputError)
+  bad_file = 3,    ///< bad or unsupported input file (FormatError)
+  failed_run = 4,  ///< a run or analysis that failed on valid input (StateError)
 };
 
 /// Base of all granfd errors.

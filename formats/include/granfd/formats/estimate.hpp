@@ -17,9 +17,9 @@ struct Estimate {
 
 struct BlockingResult {
   Estimate mean;
-  std::size_t block_size = 1;      ///< samples per block at the chosen level
-  std::size_t blocks = 0;          ///< number of blocks at that level
-  bool plateau = false;            ///< false: too few samples to reach the criterion; the error is a lower bound
+  std::size_t block_size = 1;  ///< samples per block at the chosen level
+  std::size_t blocks = 0;      ///< number of blocks at that level
+  bool plateau = false;        ///< false: too few samples to reach the criterion; the error is a lower bound
 };
 
 /// Mean of a time series with its blocking standard error. Needs ≥ 2 samples (else error = NaN).

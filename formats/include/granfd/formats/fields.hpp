@@ -16,9 +16,7 @@ class FieldSet {
  public:
   constexpr FieldSet() = default;
   constexpr FieldSet(Field f) : m_bits(static_cast<std::uint8_t>(f)) {}  // NOLINT: implicit by design
-  [[nodiscard]] constexpr bool contains(Field f) const {
-    return (m_bits & static_cast<std::uint8_t>(f)) != 0;
-  }
+  [[nodiscard]] constexpr bool contains(Field f) const { return (m_bits & static_cast<std::uint8_t>(f)) != 0; }
   [[nodiscard]] constexpr bool empty() const { return m_bits == 0; }
   constexpr FieldSet& operator|=(FieldSet o) {
     m_bits = static_cast<std::uint8_t>(m_bits | o.m_bits);

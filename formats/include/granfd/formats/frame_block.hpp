@@ -11,11 +11,11 @@
 namespace granfd {
 
 struct FrameBlock {
-  std::size_t first_frame = 0;   ///< index of the block's first frame in the trajectory
+  std::size_t first_frame = 0;  ///< index of the block's first frame in the trajectory
   std::size_t n_frames = 0;
-  std::size_t n_particles = 0;   ///< N
-  int dimension = 0;             ///< d
-  FieldSet fields;               ///< the fields filled below
+  std::size_t n_particles = 0;  ///< N
+  int dimension = 0;            ///< d
+  FieldSet fields;              ///< the fields filled below
 
   std::vector<std::int64_t> step;   ///< [frame]
   std::vector<double> time;         ///< [frame]; empty when the file has no time and no dt was given
@@ -35,8 +35,7 @@ struct FrameBlock {
     return {velocity.data() + frame * frame_stride(), frame_stride()};
   }
   [[nodiscard]] std::span<const double> box_edges_of(std::size_t frame) const {
-    return {box_edges.data() + frame * static_cast<std::size_t>(dimension),
-            static_cast<std::size_t>(dimension)};
+    return {box_edges.data() + frame * static_cast<std::size_t>(dimension), static_cast<std::size_t>(dimension)};
   }
 };
 

@@ -26,27 +26,27 @@ struct ObservableSpec {
 
 struct H5mdWriterConfig {
   std::string author = "granfd";
-  std::size_t n_particles = 0;          ///< N
-  int dimension = 2;                    ///< d
-  std::vector<double> box_edges;        ///< L_a; empty when no axis is periodic
-  std::vector<bool> periodic;           ///< per axis; empty = all periodic
-  std::vector<std::int32_t> species;    ///< s_i ∈ [0, n_species), [N]
-  std::vector<std::string> species_names;  ///< name of each species
-  std::vector<double> mass;             ///< m_i, [N]
+  std::size_t n_particles = 0;                                         ///< N
+  int dimension = 2;                                                   ///< d
+  std::vector<double> box_edges;                                       ///< L_a; empty when no axis is periodic
+  std::vector<bool> periodic;                                          ///< per axis; empty = all periodic
+  std::vector<std::int32_t> species;                                   ///< s_i ∈ [0, n_species), [N]
+  std::vector<std::string> species_names;                              ///< name of each species
+  std::vector<double> mass;                                            ///< m_i, [N]
   FieldSet fields = Field::position | Field::image | Field::velocity;  ///< per-frame fields
-  std::size_t block_frames = 0;         ///< frames per write block and chunk; 0 = about 1 MiB
+  std::size_t block_frames = 0;  ///< frames per write block and chunk; 0 = about 1 MiB
   std::vector<ObservableSpec> observables;
-  bool drag = false;                    ///< declare the drag markers (tagged set below)
+  bool drag = false;  ///< declare the drag markers (tagged set below)
   std::vector<std::int64_t> drag_tagged;
-  std::vector<double> drag_force;       ///< [d]
-  bool kicks = false;                   ///< declare the kick markers
+  std::vector<double> drag_force;  ///< [d]
+  bool kicks = false;              ///< declare the kick markers
   // /parameters/granfd
   std::string scene_text;
   std::uint64_t seed = 0;
   std::string method;
   std::string thermostat;
-  std::string imported_from;            ///< `granfd import`: the source file, format and creator
-  std::optional<RunParameters> physics; ///< /parameters/granfd/physics (simulated runs)
+  std::string imported_from;             ///< `granfd import`: the source file, format and creator
+  std::optional<RunParameters> physics;  ///< /parameters/granfd/physics (simulated runs)
 };
 
 class H5mdWriter {
@@ -61,8 +61,7 @@ class H5mdWriter {
   void append_frame(std::int64_t step, double time, std::span<const double> position,
                     std::span<const std::int32_t> image, std::span<const double> velocity);
   /// Appends one sample of a declared observable.
-  void append_observable(std::size_t observable, std::int64_t step, double time,
-                         std::span<const double> values);
+  void append_observable(std::size_t observable, std::int64_t step, double time, std::span<const double> values);
   /// Records a drag segment switched on (signs γ_i for the tagged particles).
   void drag_on(std::int64_t step, double time, std::span<const std::int8_t> sign);
   /// Records the end of the drag segment that is on.

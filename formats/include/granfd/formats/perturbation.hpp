@@ -12,7 +12,7 @@ namespace granfd {
 struct DragSegment {
   std::int64_t step_on = 0;
   double time_on = 0.0;
-  std::int64_t step_off = -1;   ///< -1 while the segment is still on (the run ended with it)
+  std::int64_t step_off = -1;  ///< -1 while the segment is still on (the run ended with it)
   double time_off = 0.0;
   std::vector<std::int8_t> sign;  ///< γ_i per tagged particle, in the order of DragMarkers::tagged
 };
@@ -27,10 +27,10 @@ struct DragMarkers {
 /// One impulsive staggered kick at t_k: v_y,i += γ_i ξ cos(k_x x_i) / m_i, k_x = 2π n_k / L_x.
 struct Kick {
   std::int64_t step = 0;
-  double time = 0.0;               ///< t_k
-  double amplitude = 0.0;          ///< ξ
-  std::int32_t mode = 1;           ///< n_k
-  std::vector<std::int8_t> sign;   ///< γ_i for every particle, [N]
+  double time = 0.0;              ///< t_k
+  double amplitude = 0.0;         ///< ξ
+  std::int32_t mode = 1;          ///< n_k
+  std::vector<std::int8_t> sign;  ///< γ_i for every particle, [N]
 };
 
 /// The kicks of a run, with the axis kicked (y = 1) and the axis of the wave vector (x = 0).

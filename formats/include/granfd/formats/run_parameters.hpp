@@ -8,15 +8,15 @@
 namespace granfd {
 
 struct RunParameters {
-  std::string method;                      ///< dsmc-homogeneous, dsmc-cells, edmd
+  std::string method;  ///< dsmc-homogeneous, dsmc-cells, edmd
   int dimension = 2;
-  double number_density = 0;               ///< n = N / L^d
-  double packing_fraction = 0;             ///< φ
-  std::vector<double> diameter;            ///< σ_s
-  std::vector<int> coupled;                ///< 1 when species s is driven
-  std::vector<std::vector<double>> alpha;  ///< α_rs
-  std::string thermostat;                  ///< white-noise, heat-bath, none
-  double xi0_squared = 0, zeta = 0;        ///< white noise
+  double number_density = 0;                    ///< n = N / L^d
+  double packing_fraction = 0;                  ///< φ
+  std::vector<double> diameter;                 ///< σ_s
+  std::vector<int> coupled;                     ///< 1 when species s is driven
+  std::vector<std::vector<double>> alpha;       ///< α_rs
+  std::string thermostat;                       ///< white-noise, heat-bath, none
+  double xi0_squared = 0, zeta = 0;             ///< white noise
   double bath_temperature = 0, bath_gamma = 0;  ///< heat bath
 };
 

@@ -28,25 +28,25 @@ enum class PositionConvention {
 /// Everything about a trajectory that is fixed in time, read once at open.
 struct TrajectoryInfo {
   std::filesystem::path path;
-  std::string format;            ///< "H5MD", "LAMMPS dump", "extended XYZ"
-  std::string format_version;    ///< "1.1" for H5MD, "" otherwise
-  std::string creator;           ///< program that wrote the file, when known
+  std::string format;          ///< "H5MD", "LAMMPS dump", "extended XYZ"
+  std::string format_version;  ///< "1.1" for H5MD, "" otherwise
+  std::string creator;         ///< program that wrote the file, when known
   std::string creator_version;
   std::string author;
-  std::string particle_group;    ///< "/particles/all" (H5MD), "" for text formats
+  std::string particle_group;                ///< "/particles/all" (H5MD), "" for text formats
   std::vector<std::string> particle_groups;  ///< all particle groups found (H5MD)
 
-  std::size_t n_particles = 0;   ///< N
-  int dimension = 0;             ///< d (the extent of position/value, see docs/file-format.md)
-  std::size_t n_frames = 0;      ///< T
-  Box box;                       ///< the box of the first frame
-  bool box_varies = false;       ///< edges differ between frames
+  std::size_t n_particles = 0;  ///< N
+  int dimension = 0;            ///< d (the extent of position/value, see docs/file-format.md)
+  std::size_t n_frames = 0;     ///< T
+  Box box;                      ///< the box of the first frame
+  bool box_varies = false;      ///< edges differ between frames
 
-  std::vector<std::int64_t> step;   ///< [T]
-  std::vector<double> time;         ///< [T]; empty when the file has no time and no dt was given
-  bool time_from_dt = false;        ///< time = step · dt from the command line
+  std::vector<std::int64_t> step;  ///< [T]
+  std::vector<double> time;        ///< [T]; empty when the file has no time and no dt was given
+  bool time_from_dt = false;       ///< time = step · dt from the command line
 
-  FieldSet fields;                  ///< per-frame fields present in the file
+  FieldSet fields;  ///< per-frame fields present in the file
   PositionConvention positions = PositionConvention::wrapped;
 
   /// Species: index s of each particle into species_names / species_mass.
@@ -56,9 +56,9 @@ struct TrajectoryInfo {
   std::vector<std::int64_t> id;            ///< particle ids; empty when the file has none
 
   PerturbationMarkers markers;
-  std::string scene_text;            ///< /parameters/granfd/scene (our files)
-  std::optional<std::uint64_t> seed; ///< /parameters/granfd/seed (our files)
-  std::string method;                ///< /parameters/granfd/method (our files)
+  std::string scene_text;                ///< /parameters/granfd/scene (our files)
+  std::optional<std::uint64_t> seed;     ///< /parameters/granfd/seed (our files)
+  std::string method;                    ///< /parameters/granfd/method (our files)
   std::optional<RunParameters> physics;  ///< /parameters/granfd/physics (simulated runs)
 
   std::vector<std::string> warnings;  ///< things the reader guessed or fixed, one line each
@@ -78,11 +78,11 @@ enum class FileFormat { automatic, h5md, lammps_dump, extxyz };
 /// Options that fill what a file leaves out. All optional.
 struct ReaderOptions {
   FileFormat format = FileFormat::automatic;
-  std::optional<double> dt;                   ///< time = step · dt when the file has no time
-  std::map<std::string, double> masses;       ///< species label → mass, for files without mass
+  std::optional<double> dt;                        ///< time = step · dt when the file has no time
+  std::map<std::string, double> masses;            ///< species label → mass, for files without mass
   std::map<std::string, std::string> species_map;  ///< file label → species name (merges labels)
-  std::string particle_group;                 ///< H5MD group name; "" = the only / the "all" group
-  std::optional<int> dimension;               ///< text formats: d, instead of guessing 2 from a flat z
+  std::string particle_group;                      ///< H5MD group name; "" = the only / the "all" group
+  std::optional<int> dimension;                    ///< text formats: d, instead of guessing 2 from a flat z
 };
 
 /// Streams a trajectory in blocks of frames. Implementations read only the fields asked for.
@@ -100,8 +100,9 @@ class TrajectoryReader {
   [[nodiscard]] FrameBlock read(std::size_t first, std::size_t count, FieldSet fields, FrameBlock recycled = {});
   /// The same for particles [first_particle, first_particle + n_particles) only: what a batch of
   /// per-particle time series needs, without reading the other particles (H5MD: a hyperslab).
-  [[nodiscard]] FrameBlock read_particles(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
-                                          std::size_t n_particles, FrameBlock recycled = {});
+  [[nodiscard]] FrameBlock read_particles(std::size_t first, std::size_t count, FieldSet fields,
+                                          std::size_t first_particle, std::size_t n_particles,
+                                          FrameBlock recycled = {});
   /// A block length (frames) that matches the file's storage, for streaming loops.
   [[nodiscard]] virtual std::size_t preferred_block_frames() const;
 

@@ -27,13 +27,13 @@ struct RunSummary {
   std::size_t realization = 0;
   std::size_t frames = 0;
   FieldSet fields;
-  std::string engine;                       ///< the engine's own description
-  std::uint64_t collisions = 0;             ///< during production
+  std::string engine;            ///< the engine's own description
+  std::uint64_t collisions = 0;  ///< during production
   std::vector<std::uint64_t> pair_collisions;
-  double wall_seconds = 0.0;                ///< equilibration + production
-  double collisions_per_second = 0.0;       ///< all collisions / wall time
-  double energy_injected = 0.0;             ///< during production
-  double energy_dissipated = 0.0;           ///< during production
+  double wall_seconds = 0.0;           ///< equilibration + production
+  double collisions_per_second = 0.0;  ///< all collisions / wall time
+  double energy_injected = 0.0;        ///< during production
+  double energy_dissipated = 0.0;      ///< during production
   std::vector<SpeciesSummary> species;
 };
 

@@ -27,18 +27,18 @@ struct SpeciesSpec {
 
 struct ThermostatSpec {
   ThermostatKind kind = ThermostatKind::white_noise;
-  double xi0_squared = 1.0;  ///< ξ0², white noise
-  double zeta = 0.0;         ///< ζ, white noise (0: pure random kicks)
-  double temperature = 1.0;  ///< T_b, heat bath
-  double gamma = 1.0;        ///< γ, heat bath
+  double xi0_squared = 1.0;          ///< ξ0², white noise
+  double zeta = 0.0;                 ///< ζ, white noise (0: pure random kicks)
+  double temperature = 1.0;          ///< T_b, heat bath
+  double gamma = 1.0;                ///< γ, heat bath
   bool remove_com_velocity = false;  ///< subtract the centre-of-mass velocity after each step
 };
 
 struct DragSpec {
   bool enabled = false;
-  double amplitude = 0.0;          ///< ξ: force ξ e_x · γ_i on each tagged particle
-  std::vector<std::size_t> tagged; ///< tagged particles per species (count), in species order
-  double segment = 0.0;            ///< duration of one segment (fresh signs each); 0 = one segment
+  double amplitude = 0.0;           ///< ξ: force ξ e_x · γ_i on each tagged particle
+  std::vector<std::size_t> tagged;  ///< tagged particles per species (count), in species order
+  double segment = 0.0;             ///< duration of one segment (fresh signs each); 0 = one segment
 };
 
 struct KickSpec {
@@ -50,9 +50,11 @@ struct KickSpec {
 
 /// Event-driven MD options ([edmd]).
 struct EdmdSpec {
-  double tc = 0.0;                  ///< TC model (Luding & McNamara 1998): α = 1 for a particle within t_c of its last collision; 0 = off
-  double max_collision_rate = 0.0;  ///< collisions per particle per unit time above which the run stops (inelastic collapse); 0 = automatic
-  double check_interval = 0.0;      ///< time between full overlap checks; 0 = at every output frame
+  double tc =
+      0.0;  ///< TC model (Luding & McNamara 1998): α = 1 for a particle within t_c of its last collision; 0 = off
+  double max_collision_rate =
+      0.0;  ///< collisions per particle per unit time above which the run stops (inelastic collapse); 0 = automatic
+  double check_interval = 0.0;  ///< time between full overlap checks; 0 = at every output frame
 };
 
 struct Measurements {
@@ -71,14 +73,14 @@ struct Scene {
   std::vector<std::vector<double>> alpha;  ///< α_rs, symmetric, in [0, 1]
   double box = 0.0;                        ///< L (square / cubic box), derived from φ or n if given so
   ThermostatSpec thermostat;
-  double dt = 0.01;               ///< time step (DSMC) or thermostat kick interval (MD)
-  double equilibration = 0.0;     ///< time run before production starts (nothing written)
-  double production = 1.0;        ///< time written
-  double output_interval = 0.1;   ///< time between frames
+  double dt = 0.01;                   ///< time step (DSMC) or thermostat kick interval (MD)
+  double equilibration = 0.0;         ///< time run before production starts (nothing written)
+  double production = 1.0;            ///< time written
+  double output_interval = 0.1;       ///< time between frames
   double observables_interval = 0.1;  ///< time between /observables samples
   double initial_temperature = 1.0;
   std::filesystem::path initial_state;  ///< a trajectory whose last frame starts the run ("" = random)
-  double cell_size = 0.0;         ///< dsmc-cells: cell side (0 = automatic, half the mean free path)
+  double cell_size = 0.0;               ///< dsmc-cells: cell side (0 = automatic, half the mean free path)
   Measurements measurements;
   DragSpec drag;
   KickSpec kick;
