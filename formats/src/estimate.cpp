@@ -35,7 +35,8 @@ BlockingResult blocking_mean(std::span<const double> samples) {
     for (std::size_t k = 0; k < next.size(); ++k) next[k] = 0.5 * (level[2 * k] + level[2 * k + 1]);
     level.swap(next);
   }
-  const double se0 = se[0];
+  if (se.empty()) return r;  // not reached: n ≥ 2 gives one level
+  const double se0 = se.front();
   std::size_t chosen = se.size() - 1;
   r.plateau = false;
   for (std::size_t k = 0; k < se.size(); ++k) {

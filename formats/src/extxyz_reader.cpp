@@ -102,6 +102,7 @@ class ExtxyzReader final : public TrajectoryReader {
 
  private:
   void scan();
+  using TrajectoryReader::read_frames;  // the particle-range read: the base's slicing default
   void read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) override;
 
   std::string m_where;

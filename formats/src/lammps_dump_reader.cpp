@@ -81,6 +81,7 @@ class LammpsDumpReader final : public TrajectoryReader {
 
  private:
   void scan();
+  using TrajectoryReader::read_frames;  // the particle-range read: the base's slicing default
   void read_frames(std::size_t first, std::size_t count, FieldSet fields, FrameBlock& out) override;
   std::size_t row_of(std::int64_t id, const std::string& where) const;
 

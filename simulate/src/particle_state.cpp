@@ -22,10 +22,10 @@ void ParticleState::wrap(std::size_t i) {
   const auto d = static_cast<std::size_t>(dimension);
   for (std::size_t a = 0; a < d; ++a) {
     double& x = position[i * d + a];
-    std::int32_t& n = image[i * d + a];
-    while (x >= box) x -= box, ++n;
-    while (x < 0.0) x += box, --n;
-    if (x >= box) x = 0.0, ++n;  // x = −tiny + L rounded up to L
+    std::int32_t& crossings = image[i * d + a];
+    while (x >= box) x -= box, ++crossings;
+    while (x < 0.0) x += box, --crossings;
+    if (x >= box) x = 0.0, ++crossings;  // x = −tiny + L rounded up to L
   }
 }
 
