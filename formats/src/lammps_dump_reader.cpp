@@ -216,14 +216,12 @@ void LammpsDumpReader::scan() {
   DumpFrame frame;
   bool in_frame = false;
   while (true) {
-    const std::streamoff here = m_in.tellg();
     if (!std::getline(m_in, line)) break;
     ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = m_where + ":" + std::to_string(line_number);
     if (line.rfind("ITEM:", 0) != 0)
       throw FormatError(where + ": expected an ITEM: line, got '" + line.substr(0, 40) + "'");
-    (void)here;
     if (line.rfind("ITEM: TIMESTEP", 0) == 0) {
       if (in_frame)
         throw FormatError(where + ": frame at timestep " + std::to_string(frame.timestep) + " has no ATOMS section");
