@@ -13,6 +13,7 @@
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/results_writer.hpp"
 #include "json.hpp"
+#include "plots.hpp"
 #include "reader_options.hpp"
 
 namespace granfd::cli {
@@ -24,6 +25,7 @@ struct AnalyzeOptions {
   std::string observables;
   std::string json;
   std::string results;
+  std::string plot;
   std::string window;
   std::string fit;
   double max_lag = 0;
@@ -216,6 +218,7 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   const auto curves = curves_of(report, ensemble);
   print_table(report);
   if (!o.json.empty()) write_json(o.json, report, curves, files);
+  if (!o.plot.empty()) write_plots(o.plot, report);
   if (!o.results.empty()) {
     std::vector<ResultScalar> scalars;
     auto add = [&](const std::string& name, const std::optional<Estimate>& e) {
@@ -249,6 +252,7 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
                     "comma list of temperature, msd, mobility, response (default: what the input allows)");
   cmd->add_option("--json", options->json, "write the results as JSON (README: JSON schema)");
   cmd->add_option("-o,--output", options->results, "write the curves and numbers as H5MD observables/analysis/<name>");
+  cmd->add_option("--plot", options->plot, "write PNG plots (chi vs B, 2mR vs mC, B(t)) and their gnuplot scripts to this folder");
   cmd->add_option("--window", options->window, "a:b time window of the steady part (either side may be empty)");
   cmd->add_option("--max-lag", options->max_lag, "longest lag time of the curves (default: half a block)");
   cmd->add_option("--fit", options->fit, "a:b lag window of the D and mu fits (default: automatic, reported)");

@@ -69,6 +69,17 @@ TEST(Cli, SimulateThenAnalyze) {
   for (const char* key : {"\"species\"", "\"einstein_temperature\"", "\"rc_temperature\"", "\"series\"", "\"msd_A\"",
                           "\"chi_B\"", "\"response_global\"", "\"correlation_A\"", "\"einstein_prediction\""})
     EXPECT_NE(j.find(key), std::string::npos) << key;
+  // --plot: PNG files rendered by gnuplot, with their data and scripts.
+  const auto plots = test::temp_path("plots");
+  const auto pl = test::granfd("analyze " + out.string() + " --plot " + plots.string());
+  ASSERT_EQ(pl.exit_code, 0) << pl.err;
+  for (const char* name : {"msd.png", "einstein.png", "response.png"}) {
+    std::ifstream png(plots / name, std::ios::binary);
+    char magic[4] = {};
+    png.read(magic, 4);
+    EXPECT_EQ(std::string(magic + 1, 3), "PNG") << name;
+    EXPECT_TRUE(std::filesystem::exists(plots / (std::string(name).substr(0, std::string(name).size() - 4) + ".gp"))) << name;
+  }
   hid_t f = H5Fopen(results.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   ASSERT_GE(f, 0);
   for (const char* path : {"/observables/analysis/msd_A/value", "/observables/analysis/chi_B/error",
