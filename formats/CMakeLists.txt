@@ -9,7 +9,8 @@ add_library(granfd_formats
   src/import.cpp
   src/validate.cpp
   src/estimate.cpp
-  src/results_writer.cpp)
+  src/results_writer.cpp
+  src/peculiar_temperature.cpp)
 add_library(granfd::formats ALIAS granfd_formats)
 target_include_directories(granfd_formats PUBLIC include PRIVATE src)
 target_include_directories(granfd_formats SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})

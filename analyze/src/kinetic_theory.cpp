@@ -3,6 +3,8 @@
 #include <cmath>
 #include <numbers>
 
+#include "granfd/formats/peculiar_temperature.hpp"
+
 namespace granfd {
 
 namespace {
@@ -55,27 +57,11 @@ std::optional<std::vector<double>> gaussian_temperatures(const KineticTheoryInpu
       const auto g = balance(up, in, chi);
       for (std::size_t r = 0; r < S; ++r) J[r * S + c] = (g[r] - f[r]) / h;
     }
-    // Solve J Δ = f by Gaussian elimination with partial pivoting.
-    std::vector<double> b = f;
-    for (std::size_t c = 0; c < S; ++c) {
-      std::size_t pivot = c;
-      for (std::size_t r = c + 1; r < S; ++r)
-        if (std::abs(J[r * S + c]) > std::abs(J[pivot * S + c])) pivot = r;
-      if (J[pivot * S + c] == 0.0) return std::nullopt;
-      for (std::size_t k = 0; k < S; ++k) std::swap(J[c * S + k], J[pivot * S + k]);
-      std::swap(b[c], b[pivot]);
-      for (std::size_t r = c + 1; r < S; ++r) {
-        const double factor = J[r * S + c] / J[c * S + c];
-        for (std::size_t k = c; k < S; ++k) J[r * S + k] -= factor * J[c * S + k];
-        b[r] -= factor * b[c];
-      }
-    }
-    std::vector<double> delta(S);
-    for (std::size_t c = S; c-- > 0;) {
-      double x = b[c];
-      for (std::size_t k = c + 1; k < S; ++k) x -= J[c * S + k] * delta[k];
-      delta[c] = x / J[c * S + c];
-    }
+    const auto inverse = invert_small_matrix(std::move(J), S);
+    if (!inverse) return std::nullopt;
+    std::vector<double> delta(S, 0.0);
+    for (std::size_t r = 0; r < S; ++r)
+      for (std::size_t c = 0; c < S; ++c) delta[r] += (*inverse)[r * S + c] * f[c];
     double change = 0;
     for (std::size_t s = 0; s < S; ++s) {
       // Damped: temperatures stay positive.

@@ -1,46 +1,9 @@
 #include <cmath>
 
 #include "granfd/analyze/observables.hpp"
+#include "granfd/formats/peculiar_temperature.hpp"
 
 namespace granfd {
-
-namespace {
-
-// Subtracting the frame's centre-of-mass velocity V removes d degrees of freedom shared by all
-// species: for Gaussian velocities E[(1/dN_s) Σ_{i∈s} m_i |v_i − V|²] = Σ_r A_sr T_r with
-//   A_sr = δ_sr (1 − 2 m_s/M) + m_s N_r m_r / M²,  M = Σ_r N_r m_r,
-// so T = A⁻¹ · (the raw estimates): unbiased for any N (the raw ones are low by about 1/N).
-std::vector<double> inverse_bias(const Ensemble& ens) {
-  const std::size_t S = ens.n_species();
-  double M = 0;
-  for (std::size_t r = 0; r < S; ++r) M += static_cast<double>(ens.count(r)) * ens.mass(r);
-  std::vector<double> A(S * S), inverse(S * S, 0.0);
-  for (std::size_t s = 0; s < S; ++s) {
-    for (std::size_t r = 0; r < S; ++r)
-      A[s * S + r] = (s == r ? 1.0 - 2.0 * ens.mass(s) / M : 0.0) +
-                     ens.mass(s) * static_cast<double>(ens.count(r)) * ens.mass(r) / (M * M);
-    inverse[s * S + s] = 1.0;
-  }
-  // Gauss–Jordan with partial pivoting (S is small).
-  for (std::size_t c = 0; c < S; ++c) {
-    std::size_t pivot = c;
-    for (std::size_t r = c + 1; r < S; ++r)
-      if (std::abs(A[r * S + c]) > std::abs(A[pivot * S + c])) pivot = r;
-    for (std::size_t k = 0; k < S; ++k)
-      std::swap(A[c * S + k], A[pivot * S + k]), std::swap(inverse[c * S + k], inverse[pivot * S + k]);
-    const double p = A[c * S + c];
-    for (std::size_t k = 0; k < S; ++k) A[c * S + k] /= p, inverse[c * S + k] /= p;
-    for (std::size_t r = 0; r < S; ++r) {
-      if (r == c) continue;
-      const double f = A[r * S + c];
-      for (std::size_t k = 0; k < S; ++k)
-        A[r * S + k] -= f * A[c * S + k], inverse[r * S + k] -= f * inverse[c * S + k];
-    }
-  }
-  return inverse;
-}
-
-}  // namespace
 
 TemperatureResult compute_temperature(Ensemble& ens) {
   ens.require(Field::velocity, "the temperature");
@@ -50,7 +13,10 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   std::vector<std::vector<double>> file_means(S + 1);
   TemperatureResult result;
   std::vector<BlockingResult> last(S + 1);
-  const std::vector<double> unbias = inverse_bias(ens);
+  std::vector<std::size_t> counts;
+  std::vector<double> masses;
+  for (std::size_t s = 0; s < S; ++s) counts.push_back(ens.count(s)), masses.push_back(ens.mass(s));
+  const std::vector<double> unbias = peculiar_temperature_correction(counts, masses);
   std::vector<double> raw(S);
   for (std::size_t k = 0; k < ens.size(); ++k) {
     auto& reader = ens.reader(k);

@@ -276,25 +276,25 @@ void Edmd::execute_collision(const Event& e) {
   double* vj = m_state.velocity.data() + 2 * j;
   const auto si = static_cast<std::size_t>(m_state.species[i]), sj = static_cast<std::size_t>(m_state.species[j]);
   double alpha = m_alpha[si][sj];
-  const double absolute = m_now;
-  if (m_tc > 0 && (absolute - m_last_collision[i] < m_tc || absolute - m_last_collision[j] < m_tc)) alpha = 1.0;
+  const double now = m_now;  // relative to the origin, like every stored time
+  if (m_tc > 0 && (now - m_last_collision[i] < m_tc || now - m_last_collision[j] < m_tc)) alpha = 1.0;
   if (n[0] * (vi[0] - vj[0]) + n[1] * (vi[1] - vj[1]) > 0)
     m_counters.energy_dissipated += collide({vi, 2}, {vj, 2}, m_state.mass[i], m_state.mass[j], alpha, {n, 2});
   ++m_counters.collisions[pair_index(si, sj, m_diameter.size())];
-  m_last_collision[i] = m_last_collision[j] = absolute;
+  m_last_collision[i] = m_last_collision[j] = now;
   for (std::size_t p : {i, j}) {
     if (++m_recent[p] == collapse_window) {
-      const double span = absolute - m_mark[p];
+      const double span = now - m_mark[p];
       if (m_tc == 0 && span < static_cast<double>(collapse_window) / m_max_rate) {
         std::ostringstream o;
         o << "edmd: inelastic collapse: particle " << p << " (last with " << (p == i ? j : i) << ") collided "
           << collapse_window << " times in " << number_text(span)
-          << " time units at t = " << number_text(m_origin + absolute)
+          << " time units at t = " << number_text(m_origin + now)
           << "; set [edmd] tc > 0 for the TC model, or raise max_collision_rate";
         throw StateError(o.str());
       }
       m_recent[p] = 0;
-      m_mark[p] = absolute;
+      m_mark[p] = now;
     }
   }
   ++m_count[i], ++m_count[j];

@@ -7,6 +7,7 @@
 
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/h5md_writer.hpp"
+#include "granfd/formats/peculiar_temperature.hpp"
 #include "granfd/simulate/driving.hpp"
 #include "granfd/simulate/integrator.hpp"
 #include "granfd/simulate/random.hpp"
@@ -121,7 +122,15 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   const std::int64_t origin = state.step;  // production steps and times are counted from here
   const EngineCounters at_start = engine->counters();
   std::vector<std::vector<double>> temperatures(S);
-  std::vector<double> kinetic(S), temperature(S), counts(P), balance(2);
+  // With the centre-of-mass velocity removed, raw kinetic temperatures are low by about 1/N.
+  std::vector<double> unbias;
+  if (scene.thermostat.remove_com_velocity && state.n > 1) {
+    std::vector<std::size_t> counts;
+    std::vector<double> masses;
+    for (const auto& sp : scene.species) counts.push_back(sp.count), masses.push_back(sp.mass);
+    unbias = peculiar_temperature_correction(counts, masses);
+  }
+  std::vector<double> kinetic(S), temperature(S), raw(S), counts(P), balance(2);
   RunSummary summary;
   summary.output = output;
   summary.realization = realization;
@@ -159,7 +168,14 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
       const EngineCounters& now = engine->counters();
       for (std::size_t s = 0; s < S; ++s) {
         kinetic[s] = state.kinetic_energy(s);
-        temperature[s] = state.temperature(s);
+        raw[s] = state.temperature(s);
+      }
+      for (std::size_t s = 0; s < S; ++s) {
+        temperature[s] = raw[s];
+        if (!unbias.empty()) {
+          temperature[s] = 0;
+          for (std::size_t r = 0; r < S; ++r) temperature[s] += unbias[s * S + r] * raw[r];
+        }
         temperatures[s].push_back(temperature[s]);
       }
       for (std::size_t p = 0; p < P; ++p) counts[p] = static_cast<double>(now.collisions[p] - at_start.collisions[p]);

@@ -1,0 +1,32 @@
+// The correction of temperatures measured relative to the centre of mass.
+#include <gtest/gtest.h>
+
+#include "granfd/formats/peculiar_temperature.hpp"
+
+namespace granfd {
+
+TEST(PeculiarTemperature, OneSpeciesLosesOneShareOfDegreesOfFreedom) {
+  // One species of N: E[raw] = (1 − 1/N) T, so the correction is N/(N − 1).
+  const auto c = peculiar_temperature_correction({10}, {2.0});
+  ASSERT_EQ(c.size(), 1U);
+  EXPECT_DOUBLE_EQ(c[0], 10.0 / 9.0);
+}
+
+TEST(PeculiarTemperature, InverseOfTheBiasMatrix) {
+  const std::vector<std::size_t> N{5, 3};
+  const std::vector<double> m{1.0, 4.0};
+  const auto c = peculiar_temperature_correction(N, m);
+  const double M = 5 * 1.0 + 3 * 4.0;
+  double A[4];
+  for (int s = 0; s < 2; ++s)
+    for (int r = 0; r < 2; ++r) A[2 * s + r] = (s == r ? 1 - 2 * m[s] / M : 0.0) + m[s] * static_cast<double>(N[r]) * m[r] / (M * M);
+  for (int s = 0; s < 2; ++s)
+    for (int r = 0; r < 2; ++r) {
+      double product = 0;
+      for (int k = 0; k < 2; ++k) product += c[2 * s + k] * A[2 * k + r];
+      EXPECT_NEAR(product, s == r ? 1.0 : 0.0, 1e-14);
+    }
+  EXPECT_FALSE(invert_small_matrix({0.0, 0.0, 0.0, 0.0}, 2).has_value());
+}
+
+}  // namespace granfd
