@@ -95,10 +95,10 @@ void read_granfd(benchmark::State& state, granfd::FieldSet fields, double bytes_
   Frames f(8 * 2 * N);
   write_granfd(N, T, f);
   double checksum = 0.0;
+  granfd::FrameBlock b;  // recycled across passes, like the plain reader's buffers
   for (auto _ : state) {
     auto reader = granfd::open_trajectory(granfd_file);
     const std::size_t block = reader->preferred_block_frames();
-    granfd::FrameBlock b;
     for (std::size_t first = 0; first < T; first += block) {
       b = reader->read(first, std::min(block, T - first), fields, std::move(b));
       checksum += b.position.empty() ? b.velocity[0] : b.position[0];
