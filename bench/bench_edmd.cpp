@@ -23,7 +23,7 @@ void BM_Edmd(benchmark::State& state) {
   engine.advance(20);  // towards the steady state
   std::uint64_t c0 = 0;
   for (auto c : engine.counters().collisions) c0 += c;
-  const auto e0 = engine.events(), k0 = engine.kicks();
+  const auto e0 = engine.events(), k0 = engine.kicks(), s0 = engine.stale_events();
   for (auto _ : state) engine.advance(1);
   std::uint64_t c1 = 0;
   for (auto c : engine.counters().collisions) c1 += c;
@@ -31,6 +31,8 @@ void BM_Edmd(benchmark::State& state) {
   state.counters["collisions/s"] = benchmark::Counter(collisions, benchmark::Counter::kIsRate);
   state.counters["kicks/s"] = benchmark::Counter(static_cast<double>(engine.kicks() - k0), benchmark::Counter::kIsRate);
   state.counters["events/collision"] = static_cast<double>(engine.events() - e0) / collisions;
+  state.counters["kicks/collision"] = static_cast<double>(engine.kicks() - k0) / collisions;
+  state.counters["stale/collision"] = static_cast<double>(engine.stale_events() - s0) / collisions;
   state.counters["collisions/particle/step"] =
       collisions / static_cast<double>(N) / static_cast<double>(state.iterations());
   state.counters["peak_MiB"] = granfd::bench::peak_rss_mib();
@@ -38,6 +40,6 @@ void BM_Edmd(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Edmd)->Arg(5000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Edmd)->Arg(1000)->Arg(5000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 BENCHMARK_MAIN();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <sstream>
 
@@ -21,6 +22,15 @@ inline double nearest(double r, double L) {
 }
 constexpr std::uint32_t collapse_window = 64;  // collisions per particle between rate checks
 constexpr double rebase_after = 1e3;           // rebase the time origin after this many dt
+constexpr double sort_interval = 10.0;         // re-sort the disks by cell after this many dt
+
+// Interleaves the bits of (x, y): the cell's key along the Z-order (Morton) curve.
+std::uint64_t morton(std::uint32_t x, std::uint32_t y) {
+  std::uint64_t key = 0;
+  for (unsigned b = 0; b < 32; ++b)
+    key |= ((static_cast<std::uint64_t>(x) >> b & 1U) << (2 * b)) | ((static_cast<std::uint64_t>(y) >> b & 1U) << (2 * b + 1));
+  return key;
+}
 }  // namespace
 
 void place_without_overlap(ParticleState& st, const std::vector<double>& diameter, RandomStream& rng) {
@@ -90,16 +100,19 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
       m_check_interval(scene.edmd.check_interval),
       m_noise(scene.seed, StreamPurpose::thermostat, realization) {
   if (m_state.dimension != 2) throw InputError("edmd: dimension must be 2");
+  if (scene.species.size() > UINT16_MAX) throw InputError("edmd: more than 65535 species");
   m_driving = std::make_unique<Driving>(scene, m_state);
-  for (const auto& sp : scene.species) m_diameter.push_back(sp.diameter);
-  m_alpha = scene.alpha;
+  std::vector<double> diameter;
+  for (const auto& sp : scene.species) diameter.push_back(sp.diameter), m_radius.push_back(0.5 * sp.diameter);
   const std::size_t N = m_state.n, S = scene.species.size();
+  m_n_species = S;
+  m_alpha.resize(S * S);
+  for (std::size_t r = 0; r < S; ++r)
+    for (std::size_t s = 0; s < S; ++s) m_alpha[r * S + s] = scene.alpha[r][s];
   RandomStream placement(scene.seed, StreamPurpose::initial_state, realization + 0x5eed);
   m_initial_file = scene.initial_state.string();
-  if (scene.initial_state.empty()) place_without_overlap(m_state, m_diameter, placement);
+  if (scene.initial_state.empty()) place_without_overlap(m_state, diameter, placement);
   std::fill(m_state.image.begin(), m_state.image.end(), 0);
-  m_local_time.assign(N, 0.0);
-  m_count.assign(N, 0);
   m_last_collision.assign(N, -INFINITY);
   m_recent.assign(N, 0);
   m_mark.assign(N, 0.0);
@@ -108,7 +121,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   // temperature (2nσχ√(πT/m) with the Henderson contact value).
   double m_mean = 0, sigma_mean = 0;
   for (std::size_t i = 0; i < N; ++i)
-    m_mean += m_state.mass[i], sigma_mean += m_diameter[static_cast<std::size_t>(m_state.species[i])];
+    m_mean += m_state.mass[i], sigma_mean += diameter[static_cast<std::size_t>(m_state.species[i])];
   m_mean /= static_cast<double>(N), sigma_mean /= static_cast<double>(N);
   const double phi = scene.packing_fraction(), n = scene.number_density();
   const double chi = (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi));
@@ -116,8 +129,26 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   m_max_rate = scene.edmd.max_collision_rate > 0 ? scene.edmd.max_collision_rate : 1e6 * enskog;
   m_driven = !m_driving->idle();
   m_next_kick = 0;
-  m_next_kick_time = 0.5 * m_dt / static_cast<double>(N);
+
+  m_disk.resize(N);
+  m_id.resize(N);
+  m_slot.resize(N);
+  for (std::size_t i = 0; i < N; ++i) {
+    Disk& d = m_disk[i];
+    d.x = m_state.position[2 * i], d.y = m_state.position[2 * i + 1];
+    d.vx = m_state.velocity[2 * i], d.vy = m_state.velocity[2 * i + 1];
+    d.t = 0.0;
+    d.kick_time = m_driven ? (static_cast<double>(i) + 0.5) * m_dt / static_cast<double>(N) : INFINITY;
+    d.species = static_cast<std::uint16_t>(m_state.species[i]);
+    d.unused = 0;
+    d.spare = 0;
+    d.count = 0;
+    m_id[i] = m_slot[i] = static_cast<std::uint32_t>(i);
+  }
+  m_predicted.assign(N, Predicted{INFINITY, INFINITY, nobody, 0});
+  m_tree.reset(N);
   build_cells();
+  sort_by_cell();
   const auto overlap = find_overlap(1e-12);
   if (overlap.first < N)
     throw InputError((m_initial_file.empty() ? std::string("edmd") : m_initial_file) + ": particles " +
@@ -126,246 +157,382 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   rebuild();
 }
 
-double Edmd::sigma(std::size_t i, std::size_t j) const {
-  return 0.5 * (m_diameter[static_cast<std::size_t>(m_state.species[i])] +
-                m_diameter[static_cast<std::size_t>(m_state.species[j])]);
-}
-
 void Edmd::build_cells() {
   double largest = 0;
-  for (double s : m_diameter) largest = std::max(largest, s);
+  for (const double r : m_radius) largest = std::max(largest, 2.0 * r);
   // Cells no smaller than a diameter, and about one particle per cell: smaller cells mean more
   // crossing events, larger ones more pairs to predict per event (measured: bench_edmd).
   const double n = static_cast<double>(m_state.n) / (m_state.box * m_state.box);
-  const double side = std::max(largest, 1.0 / std::sqrt(n));
+  double smallest = INFINITY;
+  for (const double r : m_radius) smallest = std::min(smallest, 2.0 * r);
+  // At most 2.4 smallest diameters, so that a cell's member list fits one cache line (below).
+  const double side = std::max({largest, std::min(1.0 / std::sqrt(n), 2.4 * smallest),
+                                m_state.box / static_cast<double>(UINT16_MAX)});
   m_cells_per_axis = static_cast<std::size_t>(m_state.box / side);
   if (m_cells_per_axis < 3)
     throw InputError("edmd: the box side " + number_text(m_state.box) + " is below three diameters");
   m_cell_side = m_state.box / static_cast<double>(m_cells_per_axis);
-  m_head.assign(m_cells_per_axis * m_cells_per_axis, -1);
-  // The 3 × 3 neighbourhood of every cell, periodic, computed once.
   const std::size_t n_c = m_cells_per_axis;
-  m_neighbours.resize(9 * n_c * n_c);
+  // Non-overlapping disks of diameter ≥ σ_min centred in a cell of side a lie inside a square of
+  // side a + σ_min, so a cell holds at most (a + σ_min)² / (π σ_min² / 4) of them: the capacity
+  // of its member list, which is then never exceeded while no disks overlap.
+  const double bound = (m_cell_side + smallest) * (m_cell_side + smallest) / (std::numbers::pi * smallest * smallest / 4);
+  const auto capacity = static_cast<std::size_t>(bound);
+  m_cell_stride = (capacity + 1 + 15) / 16 * 16;  // count + members, whole cache lines
+  m_cell_members.assign(n_c * n_c * m_cell_stride, 0);
+  m_candidates.resize(9 * m_cell_stride + 4);
+  m_scratch.resize(m_candidates.size());
+  // Ranks of the cells along the Z-order curve (dense, as n_c need not be a power of two).
+  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n_c * n_c);
   for (std::size_t cy = 0; cy < n_c; ++cy)
     for (std::size_t cx = 0; cx < n_c; ++cx)
-      for (std::size_t dy = 0; dy < 3; ++dy)
-        for (std::size_t dx = 0; dx < 3; ++dx)
-          m_neighbours[9 * (cy * n_c + cx) + 3 * dy + dx] =
-              static_cast<std::uint32_t>(((cy + n_c + dy - 1) % n_c) * n_c + (cx + n_c + dx - 1) % n_c);
-  m_next.assign(m_state.n, -1);
-  m_prev.assign(m_state.n, -1);
-  m_cell.assign(m_state.n, 0);
-  for (std::size_t i = 0; i < m_state.n; ++i) {
-    const auto cx = std::min(m_cells_per_axis - 1, static_cast<std::size_t>(m_state.position[2 * i] / m_cell_side));
-    const auto cy = std::min(m_cells_per_axis - 1, static_cast<std::size_t>(m_state.position[2 * i + 1] / m_cell_side));
-    insert(i, cy * m_cells_per_axis + cx);
+      keys[cy * n_c + cx] = {morton(static_cast<std::uint32_t>(cx), static_cast<std::uint32_t>(cy)),
+                             static_cast<std::uint32_t>(cy * n_c + cx)};
+  std::sort(keys.begin(), keys.end());
+  m_z_order.resize(n_c * n_c);
+  for (std::size_t r = 0; r < keys.size(); ++r) m_z_order[keys[r].second] = static_cast<std::uint32_t>(r);
+  for (std::size_t p = 0; p < m_disk.size(); ++p) {
+    Disk& d = m_disk[p];
+    d.cx = static_cast<std::uint16_t>(std::min(n_c - 1, static_cast<std::size_t>(d.x / m_cell_side)));
+    d.cy = static_cast<std::uint16_t>(std::min(n_c - 1, static_cast<std::size_t>(d.y / m_cell_side)));
+    insert(p);
   }
 }
 
-void Edmd::insert(std::size_t i, std::size_t cell) {
-  m_cell[i] = cell;
-  m_prev[i] = -1;
-  m_next[i] = m_head[cell];
-  if (m_head[cell] >= 0) m_prev[static_cast<std::size_t>(m_head[cell])] = static_cast<std::int64_t>(i);
-  m_head[cell] = static_cast<std::int64_t>(i);
+void Edmd::insert(std::size_t p) {
+  const Disk& d = m_disk[p];
+  std::uint32_t* cell = m_cell_members.data() + (std::size_t{d.cy} * m_cells_per_axis + d.cx) * m_cell_stride;
+  if (cell[0] + 1 == m_cell_stride)
+    throw StateError("edmd: cell (" + std::to_string(d.cx) + ", " + std::to_string(d.cy) + ") is full at t = " +
+                     number_text(m_origin + m_now) + " entering particle " + std::to_string(m_id[p]) +
+                     ": disks overlap (a missed collision: please report)");
+  cell[1 + cell[0]++] = static_cast<std::uint32_t>(p);
 }
 
-void Edmd::remove(std::size_t i) {
-  if (m_prev[i] >= 0)
-    m_next[static_cast<std::size_t>(m_prev[i])] = m_next[i];
-  else
-    m_head[m_cell[i]] = m_next[i];
-  if (m_next[i] >= 0) m_prev[static_cast<std::size_t>(m_next[i])] = m_prev[i];
+void Edmd::remove(std::size_t p) {
+  const Disk& d = m_disk[p];
+  std::uint32_t* cell = m_cell_members.data() + (std::size_t{d.cy} * m_cells_per_axis + d.cx) * m_cell_stride;
+  std::uint32_t k = 1;
+  while (cell[k] != p) ++k;
+  cell[k] = cell[cell[0]--];  // the last member takes the place
 }
 
-void Edmd::move_to(std::size_t i, double t) {
-  const double h = t - m_local_time[i];
-  m_state.position[2 * i] += m_state.velocity[2 * i] * h;
-  m_state.position[2 * i + 1] += m_state.velocity[2 * i + 1] * h;
-  m_local_time[i] = t;
+void Edmd::sort_by_cell() {
+  // Counting sort of the disks by the Z-order rank of their cell; the events stored per disk
+  // move with them (partners renamed), so nothing is predicted again.
+  const std::size_t N = m_disk.size(), cells = m_cells_per_axis * m_cells_per_axis;
+  std::vector<std::uint32_t> start(cells + 1, 0);
+  auto rank = [&](const Disk& d) { return m_z_order[std::size_t{d.cy} * m_cells_per_axis + d.cx]; };
+  for (const Disk& d : m_disk) ++start[rank(d) + 1];
+  for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
+  std::vector<std::uint32_t> to(N);  // new place of disk p
+  for (std::size_t p = 0; p < N; ++p) to[p] = start[rank(m_disk[p])]++;
+  std::vector<Disk> disk(N);
+  std::vector<Predicted> predicted(N);
+  std::vector<double> time(N);
+  for (std::size_t p = 0; p < N; ++p) {
+    disk[to[p]] = m_disk[p];
+    Predicted e = m_predicted[p];
+    if (e.partner != nobody) e.partner = to[e.partner];
+    predicted[to[p]] = e;
+    time[to[p]] = m_tree.time(p);
+    m_slot[m_id[p]] = to[p];
+  }
+  m_disk = std::move(disk);
+  m_predicted = std::move(predicted);
+  for (std::size_t id = 0; id < N; ++id) m_id[m_slot[id]] = static_cast<std::uint32_t>(id);
+  for (std::size_t p = 0; p < N; ++p) m_tree.set_without_replay(p, time[p]);
+  m_tree.rebuild();
+  // Cell lists in increasing disk order.
+  std::fill(m_cell_members.begin(), m_cell_members.end(), 0);
+  for (std::size_t p = 0; p < N; ++p) insert(p);
 }
 
-void Edmd::push(const Event& e) {
-  m_heap.push_back(e);
-  std::push_heap(m_heap.begin(), m_heap.end(), std::greater<>{});
+void Edmd::move_to(Disk& d, double t) {
+  const double h = t - d.t;
+  d.x += d.vx * h;
+  d.y += d.vy * h;
+  d.t = t;
+}
+
+void Edmd::neighbourhood(const Disk& d, std::uint32_t rows[3], std::uint32_t columns[3]) const {
+  const auto n_c = static_cast<std::uint32_t>(m_cells_per_axis);
+  columns[0] = d.cx == 0 ? n_c - 1 : d.cx - 1U, columns[1] = d.cx, columns[2] = d.cx + 1U == n_c ? 0 : d.cx + 1U;
+  rows[0] = d.cy == 0 ? n_c - 1 : d.cy - 1U, rows[1] = d.cy, rows[2] = d.cy + 1U == n_c ? 0 : d.cy + 1U;
 }
 
 template <class F>
-void Edmd::for_each_neighbour(std::size_t i, double xi, double yi, F&& visit) const {
+void Edmd::for_each_neighbour(std::size_t p, double x, double y, F&& visit) const {
   const double L = m_state.box;
-  const std::uint32_t* cells = m_neighbours.data() + 9 * m_cell[i];
-  for (std::size_t k = 0; k < 9; ++k) {
-    for (std::int64_t jj = m_head[cells[k]]; jj >= 0; jj = m_next[static_cast<std::size_t>(jj)]) {
-      const auto j = static_cast<std::size_t>(jj);
-      if (j == i) continue;
-      const double rx = m_state.position[2 * j] + m_state.velocity[2 * j] * (m_now - m_local_time[j]) - xi;
-      const double ry = m_state.position[2 * j + 1] + m_state.velocity[2 * j + 1] * (m_now - m_local_time[j]) - yi;
-      visit(j, nearest(rx, L), nearest(ry, L));
-    }
-  }
-}
-
-double Edmd::next_kick_of(std::size_t i) const {
-  if (!m_driven) return INFINITY;
-  const std::size_t N = m_state.n;
-  const std::size_t ahead = (i + N - m_next_kick) % N;  // kicks before particle i's own
-  return m_next_kick_time + static_cast<double>(ahead) * m_dt / static_cast<double>(N);
-}
-
-void Edmd::predict(std::size_t i) {
-  // An event after the next kick of i (or of its partner) is stale before it happens: the kick
-  // re-predicts. Not pushing it keeps the heap small (thermostat kicks outnumber collisions).
-  const double horizon_i = next_kick_of(i);
-  const double* vi = m_state.velocity.data() + 2 * i;
-  // Position of i now (it may be behind: positions are advanced lazily).
-  const double xi = m_state.position[2 * i] + vi[0] * (m_now - m_local_time[i]);
-  const double yi = m_state.position[2 * i + 1] + vi[1] * (m_now - m_local_time[i]);
-  for_each_neighbour(i, xi, yi, [&](std::size_t j, double rx, double ry) {
-    const double* vj = m_state.velocity.data() + 2 * j;
-    const double ux = vj[0] - vi[0], uy = vj[1] - vi[1];
-    const double b = rx * ux + ry * uy;  // r·v, < 0 when approaching
-    if (b >= 0) return;
-    const double s = sigma(i, j);
-    const double r2 = rx * rx + ry * ry, u2 = ux * ux + uy * uy;
-    const double gap = r2 - s * s;
-    double t;
-    if (gap <= 0) {
-      t = 0;  // overlapping by round-off and approaching: collide now
-    } else {
-      const double disc = b * b - u2 * gap;
-      if (disc <= 0) return;
-      t = gap / (-b + std::sqrt(disc));  // the stable root of u²t² + 2bt + gap = 0
-    }
-    if (m_now + t > horizon_i || m_now + t > next_kick_of(j)) return;
-    push({m_now + t, static_cast<std::uint32_t>(i), static_cast<std::uint32_t>(j), m_count[i], m_count[j]});
-  });
   const std::size_t n_c = m_cells_per_axis;
-  const std::size_t cx = m_cell[i] % n_c, cy = m_cell[i] / n_c;
-  // Cell crossing: the first axis whose cell wall is reached.
-  double t_cross = INFINITY;
-  for (int a = 0; a < 2; ++a) {
-    const double x = a == 0 ? xi : yi;
-    const double v = vi[a];
-    const std::size_t c = a == 0 ? cx : cy;
-    if (v > 0)
-      t_cross = std::min(t_cross, (m_cell_side * static_cast<double>(c + 1) - x) / v);
-    else if (v < 0)
-      t_cross = std::min(t_cross, (m_cell_side * static_cast<double>(c) - x) / v);
+  std::uint32_t rows[3], columns[3];
+  neighbourhood(m_disk[p], rows, columns);
+  for (std::size_t row : rows)
+    for (std::size_t column : columns)
+      for (const std::uint32_t q : members(row * n_c + column)) {
+        if (q == p) continue;
+        const Disk& e = m_disk[q];
+        const double h = m_now - e.t;
+        visit(q, nearest(e.x + e.vx * h - x, L), nearest(e.y + e.vy * h - y, L));
+      }
+}
+
+void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, const std::uint32_t* columns,
+                std::size_t n_columns) {
+  // Branch-free on purpose: whether a pair approaches is a coin toss, and mispredicted branches
+  // (cell occupancies, approach tests, the running minimum) were most of this loop's cost
+  // (valgrind --branch-sim: 18 mispredictions per scan before).
+  std::uint32_t* candidate = m_candidates.data();
+  std::size_t n = 0;
+  const std::size_t n_c = m_cells_per_axis;
+  for (std::size_t r = 0; r < n_rows; ++r)
+    for (std::size_t c = 0; c < n_columns; ++c) {
+      const std::uint32_t* cell = m_cell_members.data() + (rows[r] * n_c + columns[c]) * m_cell_stride;
+      const std::uint32_t count = cell[0];
+      std::memcpy(candidate + n, cell + 1, 4 * sizeof(std::uint32_t));  // most cells hold ≤ 4
+      if (count > 4) [[unlikely]]
+        std::memcpy(candidate + n + 4, cell + 5, (count - 4) * sizeof(std::uint32_t));
+      n += count;
+    }
+  const Disk& a = m_disk[p];
+  const double L = m_state.box, half = 0.5 * L;
+  const double h = m_now - a.t;  // positions are advanced lazily
+  const double x = a.x + a.vx * h, y = a.y + a.vy * h, r_a = radius(a);
+  // Gather (one disk record each), then time every candidate in a loop without branches that
+  // the compiler vectorises, then take the minimum.
+  Candidates& c = m_scratch;
+  for (std::size_t k = 0; k < n; ++k) {
+    const Disk& b = m_disk[candidate[k]];
+    const double hb = m_now - b.t;
+    c.rx[k] = b.x + b.vx * hb - x, c.ry[k] = b.y + b.vy * hb - y;
+    c.ux[k] = b.vx - a.vx, c.uy[k] = b.vy - a.vy;
+    c.s[k] = r_a + radius(b);
+    c.horizon[k] = candidate[k] == p ? -INFINITY : b.kick_time;  // p itself never meets
   }
-  if (std::isfinite(t_cross) && m_now + t_cross <= horizon_i)
-    push({m_now + std::max(0.0, t_cross), static_cast<std::uint32_t>(i), crossing, m_count[i], 0});
+  const double now = m_now;
+  double* __restrict t_of = c.t.data();
+  const double *__restrict rx_of = c.rx.data(), *__restrict ry_of = c.ry.data(), *__restrict ux_of = c.ux.data(),
+                          *__restrict uy_of = c.uy.data(), *__restrict s_of = c.s.data(),
+                          *__restrict horizon_of = c.horizon.data();
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k) {
+    double rx = rx_of[k], ry = ry_of[k];
+    rx = rx > half ? rx - L : rx, rx = rx < -half ? rx + L : rx;  // nearest image
+    ry = ry > half ? ry - L : ry, ry = ry < -half ? ry + L : ry;
+    const double ux = ux_of[k], uy = uy_of[k];
+    const double approach = rx * ux + ry * uy;  // r·u, < 0 when approaching
+    const double gap = rx * rx + ry * ry - s_of[k] * s_of[k];
+    const double disc = approach * approach - (ux * ux + uy * uy) * gap;
+    // The stable root of u²t² + 2(r·u)t + gap = 0. It is ≤ 0 for a pair overlapping by round-off
+    // and approaching, which then collides now.
+    const double root = gap / (-approach + std::sqrt(disc > 0 ? disc : 0.0));
+    const double t = now + (root > 0 ? root : 0.0);
+    const bool meets = (approach < 0) & ((gap <= 0) | (disc > 0));
+    // A collision after the partner's next kick is not stored: that kick re-predicts it.
+    t_of[k] = meets & (t <= horizon_of[k]) ? t : INFINITY;
+  }
+  double best = m_predicted[p].pair_time;
+  std::size_t best_k = n;
+  for (std::size_t k = 0; k < n; ++k)
+    if (c.t[k] < best) best = c.t[k], best_k = k;
+  if (best_k < n) {
+    const std::uint32_t q = candidate[best_k];
+    m_predicted[p].pair_time = best;
+    m_predicted[p].partner = q;
+    m_predicted[p].partner_count = m_disk[q].count;
+  }
+}
+
+void Edmd::next_crossing(std::size_t p) {
+  const Disk& a = m_disk[p];
+  const double h = m_now - a.t;
+  const double x = a.x + a.vx * h, y = a.y + a.vy * h;
+  // The first axis whose cell wall is reached.
+  double t = INFINITY;
+  if (a.vx > 0)
+    t = (m_cell_side * static_cast<double>(a.cx + 1) - x) / a.vx;
+  else if (a.vx < 0)
+    t = (m_cell_side * static_cast<double>(a.cx) - x) / a.vx;
+  if (a.vy > 0)
+    t = std::min(t, (m_cell_side * static_cast<double>(a.cy + 1) - y) / a.vy);
+  else if (a.vy < 0)
+    t = std::min(t, (m_cell_side * static_cast<double>(a.cy) - y) / a.vy);
+  m_predicted[p].cross_time = m_now + std::max(0.0, t);
+}
+
+void Edmd::predict(std::size_t p) {
+  std::uint32_t rows[3], columns[3];
+  neighbourhood(m_disk[p], rows, columns);
+  m_predicted[p] = {INFINITY, INFINITY, nobody, 0};
+  scan(p, rows, 3, columns, 3);
+  next_crossing(p);
+}
+
+void Edmd::predict_after_crossing(std::size_t p, int axis, int step) {
+  const Disk& a = m_disk[p];
+  const auto n_c = static_cast<std::uint32_t>(m_cells_per_axis);
+  auto shifted = [n_c](std::uint32_t c, int by) {
+    return by > 0 ? (c + 1U == n_c ? 0 : c + 1U) : by < 0 ? (c == 0 ? n_c - 1 : c - 1U) : c;
+  };
+  const std::uint32_t around_x[3] = {shifted(a.cx, -1), a.cx, shifted(a.cx, 1)};
+  const std::uint32_t around_y[3] = {shifted(a.cy, -1), a.cy, shifted(a.cy, 1)};
+  if (axis == 0) {
+    const std::uint32_t column = shifted(a.cx, step);
+    scan(p, around_y, 3, &column, 1);
+  } else {
+    const std::uint32_t row = shifted(a.cy, step);
+    scan(p, &row, 1, around_x, 3);
+  }
+  next_crossing(p);
+}
+
+double Edmd::event_time(std::size_t p) const {
+  const Predicted& e = m_predicted[p];
+  const double t = std::min(e.pair_time, e.cross_time);
+  // Nothing is stored past the particle's own next kick: the kick re-predicts.
+  return t <= m_disk[p].kick_time ? t : INFINITY;
 }
 
 void Edmd::rebuild() {
-  m_heap.clear();
-  for (std::size_t i = 0; i < m_state.n; ++i) ++m_count[i];
-  for (std::size_t i = 0; i < m_state.n; ++i) predict(i);
+  for (std::size_t p = 0; p < m_disk.size(); ++p) {
+    predict(p);
+    m_tree.set_without_replay(p, event_time(p));
+  }
+  m_tree.rebuild();
 }
 
-void Edmd::execute_collision(const Event& e) {
-  const std::size_t i = e.i, j = e.j;
-  move_to(i, e.time);
-  move_to(j, e.time);
+void Edmd::check_collapse(std::size_t p, std::size_t q, double now) {
+  for (const std::size_t id : {m_id[p], m_id[q]}) {
+    if (++m_recent[id] < collapse_window) continue;
+    const double span = now - m_mark[id];
+    if (m_tc == 0 && span < static_cast<double>(collapse_window) / m_max_rate) {
+      std::ostringstream o;
+      o << "edmd: inelastic collapse: particle " << id << " (last with " << (id == m_id[p] ? m_id[q] : m_id[p])
+        << ") collided " << collapse_window << " times in " << number_text(span)
+        << " time units at t = " << number_text(m_origin + now)
+        << "; set [edmd] tc > 0 for the TC model, or raise max_collision_rate";
+      throw StateError(o.str());
+    }
+    m_recent[id] = 0;
+    m_mark[id] = now;
+  }
+}
+
+void Edmd::execute_collision(std::size_t p, std::size_t q) {
+  Disk& a = m_disk[p];
+  Disk& b = m_disk[q];
+  move_to(a, m_now);
+  move_to(b, m_now);
   const double L = m_state.box;
-  double rx = m_state.position[2 * j] - m_state.position[2 * i];
-  double ry = m_state.position[2 * j + 1] - m_state.position[2 * i + 1];
-  rx -= L * std::nearbyint(rx / L), ry -= L * std::nearbyint(ry / L);
+  const double rx = nearest(b.x - a.x, L), ry = nearest(b.y - a.y, L);
   const double r = std::sqrt(rx * rx + ry * ry);
   const double n[2] = {rx / r, ry / r};
-  double* vi = m_state.velocity.data() + 2 * i;
-  double* vj = m_state.velocity.data() + 2 * j;
+  const std::size_t i = m_id[p], j = m_id[q];
   const auto si = static_cast<std::size_t>(m_state.species[i]), sj = static_cast<std::size_t>(m_state.species[j]);
-  double alpha = m_alpha[si][sj];
+  double alpha = m_alpha[si * m_n_species + sj];
   const double now = m_now;  // relative to the origin, like every stored time
   if (m_tc > 0 && (now - m_last_collision[i] < m_tc || now - m_last_collision[j] < m_tc)) alpha = 1.0;
-  if (n[0] * (vi[0] - vj[0]) + n[1] * (vi[1] - vj[1]) > 0)
-    m_counters.energy_dissipated += collide({vi, 2}, {vj, 2}, m_state.mass[i], m_state.mass[j], alpha, {n, 2});
-  ++m_counters.collisions[pair_index(si, sj, m_diameter.size())];
+  if (n[0] * (a.vx - b.vx) + n[1] * (a.vy - b.vy) > 0)
+    m_counters.energy_dissipated +=
+        collide({&a.vx, 2}, {&b.vx, 2}, m_state.mass[i], m_state.mass[j], alpha, {n, 2});
+  ++m_counters.collisions[pair_index(si, sj, m_n_species)];
   m_last_collision[i] = m_last_collision[j] = now;
-  for (std::size_t p : {i, j}) {
-    if (++m_recent[p] == collapse_window) {
-      const double span = now - m_mark[p];
-      if (m_tc == 0 && span < static_cast<double>(collapse_window) / m_max_rate) {
-        std::ostringstream o;
-        o << "edmd: inelastic collapse: particle " << p << " (last with " << (p == i ? j : i) << ") collided "
-          << collapse_window << " times in " << number_text(span)
-          << " time units at t = " << number_text(m_origin + now)
-          << "; set [edmd] tc > 0 for the TC model, or raise max_collision_rate";
-        throw StateError(o.str());
-      }
-      m_recent[p] = 0;
-      m_mark[p] = now;
-    }
-  }
-  ++m_count[i], ++m_count[j];
-  predict(i);
-  predict(j);
+  check_collapse(p, q, now);
+  ++a.count, ++b.count;
+#ifndef NDEBUG
+  check_overlaps_near(p);
+  check_overlaps_near(q);
+#endif
+  predict(p);
+  predict(q);
+  schedule(p);
+  schedule(q);
 }
 
-void Edmd::execute_crossing(const Event& e) {
-  const std::size_t i = e.i;
-  move_to(i, e.time);
+void Edmd::check_overlaps_near(std::size_t p) const {
+  const Disk& a = m_disk[p];
+  const double h = m_now - a.t;
+  for_each_neighbour(p, a.x + a.vx * h, a.y + a.vy * h, [&](std::size_t q, double rx, double ry) {
+    const double s = (radius(a) + radius(m_disk[q])) * (1.0 - 1e-9);
+    if (rx * rx + ry * ry < s * s)
+      throw StateError("edmd: particles " + std::to_string(m_id[p]) + " and " + std::to_string(m_id[q]) +
+                       " overlap at t = " + number_text(m_origin + m_now) + " (a missed collision: please report)");
+  });
+}
+
+void Edmd::execute_crossing(std::size_t p) {
+  Disk& d = m_disk[p];
+  move_to(d, m_now);
   const std::size_t n_c = m_cells_per_axis;
-  std::size_t cx = m_cell[i] % n_c, cy = m_cell[i] / n_c;
-  const double* v = m_state.velocity.data() + 2 * i;
-  double* x = m_state.position.data() + 2 * i;
   // Which wall: the axis whose wall is nearest in time.
-  const double tx = v[0] > 0   ? (m_cell_side * static_cast<double>(cx + 1) - x[0]) / v[0]
-                    : v[0] < 0 ? (m_cell_side * static_cast<double>(cx) - x[0]) / v[0]
+  const double tx = d.vx > 0   ? (m_cell_side * static_cast<double>(d.cx + 1) - d.x) / d.vx
+                    : d.vx < 0 ? (m_cell_side * static_cast<double>(d.cx) - d.x) / d.vx
                                : INFINITY;
-  const double ty = v[1] > 0   ? (m_cell_side * static_cast<double>(cy + 1) - x[1]) / v[1]
-                    : v[1] < 0 ? (m_cell_side * static_cast<double>(cy) - x[1]) / v[1]
+  const double ty = d.vy > 0   ? (m_cell_side * static_cast<double>(d.cy + 1) - d.y) / d.vy
+                    : d.vy < 0 ? (m_cell_side * static_cast<double>(d.cy) - d.y) / d.vy
                                : INFINITY;
   const int axis = std::abs(tx) <= std::abs(ty) ? 0 : 1;
-  std::size_t& c = axis == 0 ? cx : cy;
+  remove(p);
+  std::uint16_t& c = axis == 0 ? d.cx : d.cy;
+  double& x = axis == 0 ? d.x : d.y;
+  const double v = axis == 0 ? d.vx : d.vy;
+  std::int32_t& image = m_state.image[2 * m_id[p] + static_cast<std::size_t>(axis)];
   const double L = m_state.box;
-  if (v[axis] > 0) {
-    if (++c == n_c) c = 0, x[axis] -= L, ++m_state.image[2 * i + static_cast<std::size_t>(axis)];
+  if (v > 0) {
+    if (++c == n_c) c = 0, x -= L, ++image;
   } else {
-    if (c == 0) c = n_c, x[axis] += L, --m_state.image[2 * i + static_cast<std::size_t>(axis)];
+    if (c == 0) c = static_cast<std::uint16_t>(n_c), x += L, --image;
     --c;
   }
-  remove(i);
-  insert(i, cy * n_c + cx);
-  ++m_count[i];  // the crossing is consumed; pair events of i stay valid only if re-predicted
-  predict(i);
+  insert(p);
+  predict_after_crossing(p, axis, v > 0 ? 1 : -1);
+  schedule(p);  // the velocity is unchanged: events of others with p stay valid
 }
 
 void Edmd::execute_kick() {
-  const std::size_t i = m_next_kick;
-  move_to(i, m_next_kick_time);
-  m_counters.energy_injected += m_driving->kick(m_state, i, m_dt, m_noise);
+  const std::size_t id = m_next_kick, p = m_slot[id];
+  Disk& d = m_disk[p];
+  move_to(d, d.kick_time);
+  // The one kick of Driving acts on the state's velocity row of the particle.
+  double* v = m_state.velocity.data() + 2 * id;
+  v[0] = d.vx, v[1] = d.vy;
+  m_counters.energy_injected += m_driving->kick(m_state, id, m_dt, m_noise);
+  d.vx = v[0], d.vy = v[1];
   ++m_kicks;
-  ++m_count[i];
-  // The schedule moves on first, so that i's horizon is its next kick, dt later.
+  ++d.count;
+  d.kick_time += m_dt;  // before predicting: the new horizon is this particle's next kick
   if (++m_next_kick == m_state.n) m_next_kick = 0;
-  m_next_kick_time += m_dt / static_cast<double>(m_state.n);
-  predict(i);
+  predict(p);
+  schedule(p);
 }
 
 void Edmd::synchronise(double t) {
   const double L = m_state.box;
-  for (std::size_t i = 0; i < m_state.n; ++i) {
-    move_to(i, t);
+  for (std::size_t p = 0; p < m_disk.size(); ++p) {
+    Disk& d = m_disk[p];
+    move_to(d, t);
+    const std::size_t id = m_id[p];
+    double* x[2] = {&d.x, &d.y};
     for (std::size_t a = 0; a < 2; ++a) {
-      double& x = m_state.position[2 * i + a];
+      double& r = *x[a];
       // Within the cell up to round-off; fold exactly into [0, L) for the output.
-      if (x >= L)
-        x -= L, ++m_state.image[2 * i + a];
-      else if (x < 0)
-        x += L, --m_state.image[2 * i + a];
-      if (x >= L) x = std::nextafter(L, 0.0);
+      if (r >= L)
+        r -= L, ++m_state.image[2 * id + a];
+      else if (r < 0)
+        r += L, --m_state.image[2 * id + a];
+      if (r >= L) r = std::nextafter(L, 0.0);
+      m_state.position[2 * id + a] = r;
     }
+    m_state.velocity[2 * id] = d.vx, m_state.velocity[2 * id + 1] = d.vy;
   }
 }
 
 void Edmd::rebase() {
   const double shift = m_now;
-  for (auto& e : m_heap) e.time -= shift;  // a uniform shift keeps the heap order
-  for (auto& t : m_local_time) t -= shift;
+  m_tree.shift(shift);  // a uniform shift keeps the tree's order
+  for (Disk& d : m_disk) d.t -= shift, d.kick_time -= shift;
   for (auto& t : m_last_collision) t -= shift;
   for (auto& t : m_mark) t -= shift;
-  m_next_kick_time -= shift;
   m_origin += shift;
   m_now = 0;
 }
@@ -373,30 +540,27 @@ void Edmd::rebase() {
 void Edmd::advance(std::int64_t steps) {
   const double target = m_now + static_cast<double>(steps) * m_dt;
   for (;;) {
-    while (!m_heap.empty()) {  // drop stale events
-      const Event& top = m_heap.front();
-      if (top.count_i == m_count[top.i] && (top.j == crossing || top.count_j == m_count[top.j])) break;
-      std::pop_heap(m_heap.begin(), m_heap.end(), std::greater<>{});
-      m_heap.pop_back();
-    }
-    const double t_event = m_heap.empty() ? INFINITY : m_heap.front().time;
-    const double t_kick = m_driven ? m_next_kick_time : INFINITY;
-    const double t_next = std::min(t_event, t_kick);
+    const EventTree::Node& top = m_tree.earliest();
+    const double t_kick = m_driven ? m_disk[m_slot[m_next_kick]].kick_time : INFINITY;
+    const double t_next = std::min(top.time, t_kick);
     if (t_next > target) break;
     m_now = t_next;
     ++m_events;
-    if (t_kick <= t_event) {
+    if (t_kick <= top.time) {
       execute_kick();
       continue;
     }
-    const Event e = m_heap.front();
-    std::pop_heap(m_heap.begin(), m_heap.end(), std::greater<>{});
-    m_heap.pop_back();
-    if (e.j == crossing)
-      execute_crossing(e);
-    else
-      execute_collision(e);
-    if (m_heap.size() > 64 * m_state.n + 1024) rebuild();
+    const std::size_t p = top.slot;
+    const Predicted& e = m_predicted[p];
+    if (e.cross_time <= e.pair_time) {
+      execute_crossing(p);
+    } else if (m_disk[e.partner].count != e.partner_count) {
+      ++m_stale;  // the partner changed course since: predict p again
+      predict(p);
+      schedule(p);
+    } else {
+      execute_collision(p, e.partner);
+    }
   }
   m_now = target;
   synchronise(target);
@@ -410,11 +574,17 @@ void Edmd::advance(std::int64_t steps) {
       throw StateError("edmd: particles " + std::to_string(overlap.first) + " and " + std::to_string(overlap.second) +
                        " overlap at t = " + number_text(m_origin + m_now) + " (a missed collision: please report)");
   }
+  m_since_sort += static_cast<double>(steps) * m_dt;
+  if (m_since_sort >= sort_interval * m_dt) {
+    sort_by_cell();
+    m_since_sort = 0;
+  }
   m_since_com += static_cast<double>(steps) * m_dt;
   if (m_since_com >= 10 * m_dt) {  // the centre-of-mass removal, at most every 10 dt: it re-predicts all
     const double removed = m_driving->remove_com_velocity(m_state);
     if (removed != 0.0) {
       m_counters.energy_injected += removed;
+      load_velocities();
       rebuild();
     }
     m_since_com = 0;
@@ -422,18 +592,28 @@ void Edmd::advance(std::int64_t steps) {
   if (m_now > rebase_after * m_dt) rebase();
 }
 
-void Edmd::velocities_changed() { rebuild(); }
+void Edmd::load_velocities() {
+  for (std::size_t p = 0; p < m_disk.size(); ++p) {
+    m_disk[p].vx = m_state.velocity[2 * m_id[p]];
+    m_disk[p].vy = m_state.velocity[2 * m_id[p] + 1];
+  }
+}
+
+void Edmd::velocities_changed() {
+  load_velocities();
+  rebuild();
+}
 
 std::pair<std::size_t, std::size_t> Edmd::find_overlap(double tolerance) const {
-  for (std::size_t i = 0; i < m_state.n; ++i) {
-    const double xi = m_state.position[2 * i] + m_state.velocity[2 * i] * (m_now - m_local_time[i]);
-    const double yi = m_state.position[2 * i + 1] + m_state.velocity[2 * i + 1] * (m_now - m_local_time[i]);
+  for (std::size_t p = 0; p < m_disk.size(); ++p) {
+    const Disk& a = m_disk[p];
+    const double h = m_now - a.t;
     std::size_t found = m_state.n;
-    for_each_neighbour(i, xi, yi, [&](std::size_t j, double rx, double ry) {
-      const double s = sigma(i, j) * (1.0 - tolerance);
-      if (j > i && rx * rx + ry * ry < s * s && found == m_state.n) found = j;
+    for_each_neighbour(p, a.x + a.vx * h, a.y + a.vy * h, [&](std::size_t q, double rx, double ry) {
+      const double s = (radius(a) + radius(m_disk[q])) * (1.0 - tolerance);
+      if (q > p && rx * rx + ry * ry < s * s && found == m_state.n) found = q;
     });
-    if (found < m_state.n) return {i, found};
+    if (found < m_state.n) return std::minmax<std::size_t>(m_id[p], m_id[found]);
   }
   return {m_state.n, m_state.n};
 }
@@ -443,7 +623,8 @@ std::string Edmd::describe() const {
   for (auto c : m_counters.collisions) collisions += c;
   std::ostringstream o;
   o << "event-driven MD, " << m_cells_per_axis << "x" << m_cells_per_axis << " cells of side "
-    << number_text(m_cell_side) << ", " << m_events << " events (" << m_kicks << " thermostat kicks), "
+    << number_text(m_cell_side) << ", " << m_events << " events (" << m_kicks << " thermostat kicks, " << m_stale
+    << " stale predictions renewed), "
     << (collisions ? number_text(static_cast<double>(m_events) / static_cast<double>(collisions)) : std::string("-"))
     << " events per collision" << (m_tc > 0 ? ", TC model t_c = " + number_text(m_tc) : std::string());
   return o.str();

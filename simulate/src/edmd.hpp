@@ -1,22 +1,37 @@
 #pragma once
 // Event-driven molecular dynamics of inelastic hard disks (d = 2) in a periodic square box.
 // Exact free flight between events; events are pair collisions (the shared collision rule),
-// cell crossings and thermostat kicks. Predict / execute as in DynamO (getEvent / runEvent):
-// after a particle's velocity changes, its events are predicted afresh and pushed on a binary
-// heap; stale ones are recognised by per-particle event counters when popped (lazy
-// invalidation), so an event costs O(log heap). Thermostat kicks are per particle, staggered over
-// the interval dt (particle i at phase (i + ½)dt/N), so one kick re-predicts one particle; their
-// schedule is a cyclic index, not heap entries.
+// cell crossings and thermostat kicks.
+//
+// Calendar: every particle keeps only its earliest predicted event (a collision with a named
+// partner, or its next cell crossing), and a tournament tree over the particles gives the
+// earliest of all (EventTree). After a particle's velocity changes its event is predicted afresh
+// over the 3 × 3 cells around it; an event whose partner has changed velocity since the
+// prediction (per-particle velocity-change counters) is stale when it comes up, and its owner is
+// simply predicted again. Every pair is still found in time: when i is predicted, its stored time
+// is at most its time to meet any neighbour j, and that stays true until i is predicted again.
+// Thermostat kicks are per particle, staggered over the interval dt (particle i at phase
+// (i + ½)dt/N), so one kick re-predicts one particle; their schedule is a cyclic index, not tree
+// entries. An event later than the next kick of either particle is not stored: the kick
+// re-predicts.
+//
+// Memory layout: the particles' hot data (position, velocity, local time, radius, counter, cell
+// link) in one 64-byte record each, and the records sorted by cell along a Z-order curve every
+// `sort_interval` dt, so that a particle's neighbours are near it in memory (the N = 10⁶ case).
+// Particle identities (the output order) are kept in a separate map.
+//
 // Numerical guards: a pair found overlapping and approaching collides at once (never a negative
-// time, never a missed collision); an overlap check of all pairs every `check_interval`;
-// inelastic collapse (a particle colliding faster than max_collision_rate) stops the run with a
-// StateError naming the particles and the time, unless the TC model is on (α = 1 for a particle
-// within t_c of its last collision; Luding & McNamara, Gran. Matter 1, 113 (1998)).
-// Times are kept relative to a recent origin, rebased now and then, so positions and times keep
-// full precision over very long runs.
+// time, never a missed collision); an overlap check of all pairs every `check_interval`, and of the
+// colliding pair's neighbourhood after every collision in debug builds; inelastic collapse (a
+// particle colliding faster than max_collision_rate) stops the run with a StateError naming the
+// particles and the time, unless the TC model is on (α = 1 for a particle within t_c of its last
+// collision; Luding & McNamara, Gran. Matter 1, 113 (1998)). Times are kept relative to a recent
+// origin, rebased now and then, so positions and times keep full precision over long runs.
 #include <cstdint>
+#include <span>
 #include <vector>
 
+#include "event_tree.hpp"
 #include "granfd/simulate/integrator.hpp"
 #include "granfd/simulate/random.hpp"
 
@@ -29,58 +44,100 @@ class Edmd final : public Integrator {
   void velocities_changed() override;
   [[nodiscard]] std::string describe() const override;
 
-  /// The first overlapping pair (i, j) with |r_ij| < σ_ij (1 − tolerance), or (N, N).
+  /// The first overlapping pair (i, j) (particle identities) with |r_ij| < σ_ij (1 − tolerance),
+  /// or (N, N).
   [[nodiscard]] std::pair<std::size_t, std::size_t> find_overlap(double tolerance) const;
+  /// Events executed: collisions, crossings, kicks and re-predictions of stale events.
   [[nodiscard]] std::uint64_t events() const { return m_events; }
   [[nodiscard]] std::uint64_t kicks() const { return m_kicks; }
+  [[nodiscard]] std::uint64_t stale_events() const { return m_stale; }
 
  private:
-  struct Event {
-    double time;
-    std::uint32_t i, j;  // j = crossing for a cell crossing
-    std::uint32_t count_i, count_j;
-    bool operator>(const Event& o) const { return time > o.time; }
+  struct alignas(64) Disk {
+    double x, y;              // position at the local time t (may be off the box by round-off)
+    double vx, vy;            // velocity
+    double t;                 // local time
+    double kick_time;         // time of the next thermostat kick (∞: not driven)
+    std::uint32_t count;      // velocity changes so far: a partner's stored count tells a stale event
+    std::uint32_t spare;
+    std::uint16_t cx, cy;     // cell
+    std::uint16_t species;
+    std::uint16_t unused;
   };
-  static constexpr std::uint32_t crossing = UINT32_MAX;
+  static_assert(sizeof(Disk) == 64);
+  struct Predicted {  // a particle's earliest pair event and its next cell crossing
+    double pair_time;   // ∞: none before the next kick
+    double cross_time;  // ∞: none before the next kick
+    std::uint32_t partner;
+    std::uint32_t partner_count;
+  };
+  static constexpr std::uint32_t nobody = UINT32_MAX;
 
   void build_cells();
-  void insert(std::size_t i, std::size_t cell);
-  void remove(std::size_t i);
-  void move_to(std::size_t i, double t);  // advance particle i's position to time t
-  void predict(std::size_t i);            // all events of particle i from now
-  void push(const Event& e);
-  void rebuild();  // forget all events, predict everything
-  void execute_collision(const Event& e);
-  void execute_crossing(const Event& e);
+  void insert(std::size_t p);
+  void remove(std::size_t p);
+  static void move_to(Disk& d, double t);  // advance a disk's position to time t
+  /// Predicts disk p's events afresh from now, over the 3 × 3 cells around it.
+  void predict(std::size_t p);
+  /// After p crossed into a new cell along `axis` in direction `step` (±1): scans only the three
+  /// cells that entered its neighbourhood; its stored pair event stays (its velocity is unchanged).
+  void predict_after_crossing(std::size_t p, int axis, int step);
+  /// The earliest collision of p with the disks of the given cells (rows × columns), merged
+  /// into m_predicted[p].
+  void scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, const std::uint32_t* columns,
+            std::size_t n_columns);
+  void next_crossing(std::size_t p);
+  [[nodiscard]] double event_time(std::size_t p) const;  // the earlier of the two, ∞ past the kick
+  void schedule(std::size_t p) { m_tree.set(p, event_time(p)); }
+  void rebuild();          // predict every disk afresh
+  void load_velocities();  // the state's velocities into the disks
+  void sort_by_cell();
+  void execute_collision(std::size_t p, std::size_t q);
+  void execute_crossing(std::size_t p);
   void execute_kick();
+  void check_collapse(std::size_t p, std::size_t q, double now);
+  void check_overlaps_near(std::size_t p) const;
   void synchronise(double t);
   void rebase();
-  [[nodiscard]] double sigma(std::size_t i, std::size_t j) const;
-  [[nodiscard]] double next_kick_of(std::size_t i) const;
-  /// visit(j, r_x, r_y) for every j ≠ i in the 3 × 3 cells around i, with r = r_j(now) − (xi, yi)
+  [[nodiscard]] double radius(const Disk& d) const { return m_radius[d.species]; }
+  [[nodiscard]] std::span<const std::uint32_t> members(std::size_t cell) const {
+    const std::uint32_t* c = m_cell_members.data() + cell * m_cell_stride;
+    return {c + 1, c[0]};
+  }
+  /// The rows and columns of the 3 × 3 cells around a disk's cell, periodic.
+  void neighbourhood(const Disk& d, std::uint32_t rows[3], std::uint32_t columns[3]) const;
+  /// visit(q, r_x, r_y) for every disk q ≠ p in the 3 × 3 cells around p, with r = r_q(now) − (x, y)
   /// by the nearest image.
   template <class F>
-  void for_each_neighbour(std::size_t i, double xi, double yi,
-                          F&& visit) const;  ///< time of particle i's next thermostat kick
+  void for_each_neighbour(std::size_t p, double x, double y, F&& visit) const;
 
   double m_dt;
-  double m_now = 0.0;                // time since the origin
-  double m_origin = 0.0;             // absolute time of the origin
-  std::vector<double> m_local_time;  // t_i: the time at which position i is current
-  std::vector<std::uint32_t> m_count;
-  std::vector<Event> m_heap;
+  double m_now = 0.0;     // time since the origin
+  double m_origin = 0.0;  // absolute time of the origin
+  std::vector<Disk> m_disk;              // in cell order
+  std::vector<std::uint32_t> m_id;       // particle identity of disk p
+  std::vector<std::uint32_t> m_slot;     // disk of particle id
+  std::vector<Predicted> m_predicted;    // per disk
+  EventTree m_tree;                      // per disk
   // Cells
   std::size_t m_cells_per_axis = 1;
   double m_cell_side = 0.0;
-  std::vector<std::int64_t> m_head, m_next, m_prev;  // doubly linked lists per cell
-  std::vector<std::size_t> m_cell;
-  std::vector<std::uint32_t> m_neighbours;  // 9 cells around each cell
+  std::size_t m_cell_stride = 16;             // per cell: member count, then the members
+  std::vector<std::uint32_t> m_cell_members;  // [cell][m_cell_stride]
+  std::vector<std::uint32_t> m_candidates;    // scratch of scan(): the members of 3 × 3 cells
+  struct Candidates {                         // scratch of scan(): their separations and times
+    std::vector<double> rx, ry, ux, uy, s, horizon, t;
+    void resize(std::size_t n) {
+      for (auto* v : {&rx, &ry, &ux, &uy, &s, &horizon, &t}) v->resize(n);
+    }
+  } m_scratch;
+  std::vector<std::uint32_t> m_z_order;  // rank of each cell along the Z-order curve
   // Species
-  std::vector<double> m_diameter;  // σ_s
-  std::vector<std::vector<double>> m_alpha;
-  // Kicks
-  std::size_t m_next_kick = 0;  // particle of the next kick
-  double m_next_kick_time = 0.0;
+  std::size_t m_n_species = 1;
+  std::vector<double> m_radius;  // σ_s / 2
+  std::vector<double> m_alpha;   // [S][S]
+  // Kicks: particle identities in turn, each at its disk's kick_time
+  std::size_t m_next_kick = 0;  // particle identity of the next kick
   bool m_driven = true;
   // Guards
   double m_tc;
@@ -88,12 +145,13 @@ class Edmd final : public Integrator {
   double m_check_interval;
   double m_since_check = 0.0;
   double m_since_com = 0.0;
-  std::vector<double> m_last_collision;  // absolute-relative time of the last collision (−inf: none)
+  double m_since_sort = 0.0;
+  std::vector<double> m_last_collision;  // per particle identity, relative to the origin (−∞: none)
   std::vector<std::uint32_t> m_recent;   // collisions since the mark
   std::vector<double> m_mark;            // time of the mark
   std::string m_initial_file;            // the scene's initial_state, for messages
   RandomStream m_noise;
-  std::uint64_t m_events = 0, m_kicks = 0;
+  std::uint64_t m_events = 0, m_kicks = 0, m_stale = 0;
 };
 
 /// Random non-overlapping positions (random sequential addition; a hexagonal lattice with random
