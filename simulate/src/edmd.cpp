@@ -145,7 +145,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
     d.count = 0;
     m_id[i] = m_slot[i] = static_cast<std::uint32_t>(i);
   }
-  m_predicted.assign(N, Predicted{INFINITY, INFINITY, nobody, 0});
+  m_predicted.assign(N, Predicted{});
   m_tree.reset(N);
   build_cells();
   sort_by_cell();
@@ -347,23 +347,21 @@ void Edmd::next_crossing(std::size_t p) {
   const Disk& a = m_disk[p];
   const double h = m_now - a.t;
   const double x = a.x + a.vx * h, y = a.y + a.vy * h;
-  // The first axis whose cell wall is reached.
-  double t = INFINITY;
-  if (a.vx > 0)
-    t = (m_cell_side * static_cast<double>(a.cx + 1) - x) / a.vx;
-  else if (a.vx < 0)
-    t = (m_cell_side * static_cast<double>(a.cx) - x) / a.vx;
-  if (a.vy > 0)
-    t = std::min(t, (m_cell_side * static_cast<double>(a.cy + 1) - y) / a.vy);
-  else if (a.vy < 0)
-    t = std::min(t, (m_cell_side * static_cast<double>(a.cy) - y) / a.vy);
-  m_predicted[p].cross_time = m_now + std::max(0.0, t);
+  // The wall ahead on each axis, and the first one reached.
+  const double wall_x = m_cell_side * static_cast<double>(a.cx + (a.vx > 0 ? 1 : 0));
+  const double wall_y = m_cell_side * static_cast<double>(a.cy + (a.vy > 0 ? 1 : 0));
+  const double tx = a.vx != 0 ? (wall_x - x) / a.vx : INFINITY;
+  const double ty = a.vy != 0 ? (wall_y - y) / a.vy : INFINITY;
+  Predicted& e = m_predicted[p];
+  e.cross_axis = ty < tx ? 1 : 0;
+  e.cross_step = (e.cross_axis == 0 ? a.vx : a.vy) > 0 ? 1 : -1;
+  e.cross_time = m_now + std::max(0.0, std::min(tx, ty));
 }
 
 void Edmd::predict(std::size_t p) {
   std::uint32_t rows[3], columns[3];
   neighbourhood(m_disk[p], rows, columns);
-  m_predicted[p] = {INFINITY, INFINITY, nobody, 0};
+  m_predicted[p] = Predicted{};
   scan(p, rows, 3, columns, 3);
   next_crossing(p);
 }
@@ -463,29 +461,21 @@ void Edmd::check_overlaps_near(std::size_t p) const {
 void Edmd::execute_crossing(std::size_t p) {
   Disk& d = m_disk[p];
   move_to(d, m_now);
-  const std::size_t n_c = m_cells_per_axis;
-  // Which wall: the axis whose wall is nearest in time.
-  const double tx = d.vx > 0   ? (m_cell_side * static_cast<double>(d.cx + 1) - d.x) / d.vx
-                    : d.vx < 0 ? (m_cell_side * static_cast<double>(d.cx) - d.x) / d.vx
-                               : INFINITY;
-  const double ty = d.vy > 0   ? (m_cell_side * static_cast<double>(d.cy + 1) - d.y) / d.vy
-                    : d.vy < 0 ? (m_cell_side * static_cast<double>(d.cy) - d.y) / d.vy
-                               : INFINITY;
-  const int axis = std::abs(tx) <= std::abs(ty) ? 0 : 1;
+  const int axis = m_predicted[p].cross_axis, step = m_predicted[p].cross_step;  // as predicted
   remove(p);
+  const auto n_c = static_cast<std::uint16_t>(m_cells_per_axis);
   std::uint16_t& c = axis == 0 ? d.cx : d.cy;
   double& x = axis == 0 ? d.x : d.y;
-  const double v = axis == 0 ? d.vx : d.vy;
   std::int32_t& image = m_state.image[2 * m_id[p] + static_cast<std::size_t>(axis)];
   const double L = m_state.box;
-  if (v > 0) {
+  if (step > 0) {
     if (++c == n_c) c = 0, x -= L, ++image;
   } else {
-    if (c == 0) c = static_cast<std::uint16_t>(n_c), x += L, --image;
+    if (c == 0) c = n_c, x += L, --image;
     --c;
   }
   insert(p);
-  predict_after_crossing(p, axis, v > 0 ? 1 : -1);
+  predict_after_crossing(p, axis, step);
   schedule(p);  // the velocity is unchanged: events of others with p stay valid
 }
 

@@ -65,14 +65,15 @@ class Edmd final : public Integrator {
     std::uint16_t unused;
   };
   static_assert(sizeof(Disk) == 64);
-  struct Predicted {  // a particle's earliest pair event and its next cell crossing
-    double pair_time;   // ∞: none before the next kick
-    double cross_time;  // ∞: none before the next kick
-    std::uint32_t partner;
-    std::uint32_t partner_count;
-  };
   static constexpr std::uint32_t nobody = UINT32_MAX;
-
+  struct Predicted {  // a particle's earliest pair event and its next cell crossing
+    double pair_time = INFINITY;  // ∞: none before the next kick
+    double cross_time = INFINITY;
+    std::uint32_t partner = nobody;
+    std::uint32_t partner_count = 0;
+    std::int8_t cross_axis = 0;  // the wall crossed: axis and direction (±1)
+    std::int8_t cross_step = 1;
+  };
   void build_cells();
   void insert(std::size_t p);
   void remove(std::size_t p);

@@ -34,16 +34,17 @@ class EventTree {
   [[nodiscard]] const Node& earliest() const { return m_nodes[1]; }
   [[nodiscard]] double time(std::size_t slot) const { return m_nodes[m_leaves + slot].time; }
 
-  /// Sets one slot's time and re-plays its path to the root.
+  /// Sets one slot's time and re-plays its path to the root, each match a select without a
+  /// branch, stopping where the winner does not change (measured with bench_edmd: both faster
+  /// than a branch per match, and than always re-playing to the root).
   void set(std::size_t slot, double time) {
     std::size_t k = m_leaves + slot;
     m_nodes[k].time = time;
     while (k > 1) {
       k >>= 1U;
-      const Node& a = m_nodes[2 * k];
-      const Node& b = m_nodes[2 * k + 1];
-      const Node& winner = b.time < a.time ? b : a;
-      if (m_nodes[k].slot == winner.slot && m_nodes[k].time == winner.time) return;  // nothing above changes
+      const std::size_t left = 2 * k;
+      const Node winner = m_nodes[left + (m_nodes[left + 1].time < m_nodes[left].time ? 1 : 0)];
+      if (winner.slot == m_nodes[k].slot && winner.time == m_nodes[k].time) return;  // nothing above changes
       m_nodes[k] = winner;
     }
   }
