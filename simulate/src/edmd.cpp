@@ -165,8 +165,9 @@ void Edmd::build_cells() {
   const double n = static_cast<double>(m_state.n) / (m_state.box * m_state.box);
   double smallest = INFINITY;
   for (const double r : m_radius) smallest = std::min(smallest, 2.0 * r);
-  // At most 2.4 smallest diameters, so that a cell's member list fits one cache line (below).
-  const double side = std::max({largest, std::min(1.0 / std::sqrt(n), 2.4 * smallest),
+  // At most 3 smallest diameters, so that a cell's member list fits two cache lines (below);
+  // measured at φ = 0.1 against caps of 2 and 2.4 diameters and against 1.3 disks per cell.
+  const double side = std::max({largest, std::min(1.0 / std::sqrt(n), 3.0 * smallest),
                                 m_state.box / static_cast<double>(UINT16_MAX)});
   m_cells_per_axis = static_cast<std::size_t>(m_state.box / side);
   if (m_cells_per_axis < 3)
