@@ -175,13 +175,15 @@ void Edmd::build_cells() {
   m_cell_side = m_state.box / static_cast<double>(m_cells_per_axis);
   const std::size_t n_c = m_cells_per_axis;
   // Non-overlapping disks of diameter ≥ σ_min centred in a cell of side a lie inside a square of
-  // side a + σ_min, so a cell holds at most (a + σ_min)² / (π σ_min² / 4) of them: the capacity
-  // of its member list, which is then never exceeded while no disks overlap.
+  // side a + σ_min, so a cell holds at most (a + σ_min)² / (π σ_min² / 4) of them. Member lists
+  // start at one cache line (15 members, far above the mean occupancy of about one) and grow
+  // by whole lines up to that bound when a cell fills (grow_cells), so the lists take half
+  // the memory of lists sized for the bound, which dense clusters alone approach.
   const double bound = (m_cell_side + smallest) * (m_cell_side + smallest) / (std::numbers::pi * smallest * smallest / 4);
-  const auto capacity = static_cast<std::size_t>(bound);
-  m_cell_stride = (capacity + 1 + 15) / 16 * 16;  // count + members, whole cache lines
+  m_cell_capacity_bound = static_cast<std::size_t>(bound);
+  m_cell_stride = std::min<std::size_t>(16, (m_cell_capacity_bound + 1 + 15) / 16 * 16);
   m_cell_members.assign(n_c * n_c * m_cell_stride, 0);
-  m_candidates.resize(9 * m_cell_stride + 4);
+  m_candidates.resize(9 * (m_cell_capacity_bound + 1) + 4);
   m_scratch.resize(m_candidates.size());
   // Ranks of the cells along the Z-order curve (dense, as n_c need not be a power of two).
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n_c * n_c);
@@ -202,12 +204,26 @@ void Edmd::build_cells() {
 
 void Edmd::insert(std::size_t p) {
   const Disk& d = m_disk[p];
-  std::uint32_t* cell = m_cell_members.data() + (std::size_t{d.cy} * m_cells_per_axis + d.cx) * m_cell_stride;
-  if (cell[0] + 1 == m_cell_stride)
-    throw StateError("edmd: cell (" + std::to_string(d.cx) + ", " + std::to_string(d.cy) + ") is full at t = " +
-                     number_text(m_origin + m_now) + " entering particle " + std::to_string(m_id[p]) +
-                     ": disks overlap (a missed collision: please report)");
+  const std::size_t cell_index = std::size_t{d.cy} * m_cells_per_axis + d.cx;
+  if (m_cell_members[cell_index * m_cell_stride] + 1 == m_cell_stride) {
+    if (m_cell_stride > m_cell_capacity_bound)
+      throw StateError("edmd: cell (" + std::to_string(d.cx) + ", " + std::to_string(d.cy) + ") is full at t = " +
+                       number_text(m_origin + m_now) + " entering particle " + std::to_string(m_id[p]) +
+                       ": disks overlap (a missed collision: please report)");
+    grow_cells();
+  }
+  std::uint32_t* cell = m_cell_members.data() + cell_index * m_cell_stride;
   cell[1 + cell[0]++] = static_cast<std::uint32_t>(p);
+}
+
+void Edmd::grow_cells() {
+  const std::size_t stride = m_cell_stride + 16, cells = m_cells_per_axis * m_cells_per_axis;
+  std::vector<std::uint32_t> grown(cells * stride, 0);
+  for (std::size_t c = 0; c < cells; ++c)
+    std::copy_n(m_cell_members.begin() + static_cast<std::ptrdiff_t>(c * m_cell_stride), m_cell_stride,
+                grown.begin() + static_cast<std::ptrdiff_t>(c * stride));
+  m_cell_members = std::move(grown);
+  m_cell_stride = stride;
 }
 
 void Edmd::remove(std::size_t p) {

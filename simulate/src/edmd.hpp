@@ -76,6 +76,7 @@ class Edmd final : public Integrator {
   };
   void build_cells();
   void insert(std::size_t p);
+  void grow_cells();  // member lists one cache line longer
   void remove(std::size_t p);
   static void move_to(Disk& d, double t);  // advance a disk's position to time t
   /// Predicts disk p's events afresh from now, over the 3 × 3 cells around it.
@@ -124,6 +125,7 @@ class Edmd final : public Integrator {
   std::size_t m_cells_per_axis = 1;
   double m_cell_side = 0.0;
   std::size_t m_cell_stride = 16;             // per cell: member count, then the members
+  std::size_t m_cell_capacity_bound = 15;     // the most disks a cell can hold without overlaps
   std::vector<std::uint32_t> m_cell_members;  // [cell][m_cell_stride]
   std::vector<std::uint32_t> m_candidates;    // scratch of scan(): the members of 3 × 3 cells
   struct Candidates {                         // scratch of scan(): their separations and times

@@ -184,3 +184,38 @@ TEST(EdmdValidation, InitialStateFromAFileAndOverlapsRefusedNamingThePair) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(EdmdValidation, CrowdedCellGrowsItsMemberList) {
+  // 25 small disks (σ = 1) packed at spacing 1.01 inside one cell, which a large disk (σ = 6)
+  // makes 6 wide: more than the 15 members a cell list starts with. The run must go on.
+  H5mdWriterConfig c;
+  c.n_particles = 26;
+  c.dimension = 2;
+  c.box_edges = {60.0, 60.0};
+  c.species_names = {"A", "B"};
+  for (int i = 0; i < 26; ++i) c.species.push_back(i < 25 ? 0 : 1), c.mass.push_back(1.0);
+  c.fields = Field::position | Field::image | Field::velocity;
+  const auto path = test::temp_path("crowded.h5");
+  {
+    H5mdWriter w(path, c);
+    std::vector<double> x(52), v(52);
+    std::vector<std::int32_t> n(52, 0);
+    for (int i = 0; i < 25; ++i) {
+      x[2 * i] = 1.0 + 1.01 * (i % 5), x[2 * i + 1] = 1.0 + 1.01 * (i / 5);
+      v[2 * i] = 0.1 * std::cos(i), v[2 * i + 1] = 0.1 * std::sin(i);
+    }
+    x[50] = x[51] = 40.0;
+    w.append_frame(0, 0.0, x, n, v);
+  }
+  const std::string text =
+      "method = \"edmd\"\nseed = 2\nmeasurements = [\"temperature\"]\ninitial_state = \"" + path.string() +
+      "\"\n[box]\nside = 60.0\n[[species]]\nname = \"A\"\ncount = 25\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = "
+      "1\nmass = 1.0\ndiameter = 6.0\n[restitution]\nall = 1.0\n[thermostat]\nkind = \"none\"\n[time]\ndt = 0.5\n"
+      "production = 20.0\n";
+  const auto s = run_realization(parse_scene(text, "crowded"), 0, test::temp_path("crowded_run.h5"));
+  EXPECT_GT(s.collisions, 0U);
+}
+
+}  // namespace granfd
