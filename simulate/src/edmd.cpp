@@ -294,7 +294,9 @@ void Edmd::for_each_neighbour(std::size_t p, double x, double y, F&& visit) cons
       }
 }
 
-void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, const std::uint32_t* columns,
+// An AVX2 clone beside the portable one, dispatched at load time: 4 pairs per vector instead of
+// 2 (bench_edmd, N = 5000: 9 % faster, three interleaved runs each).
+__attribute__((target_clones("avx2", "default"))) void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, const std::uint32_t* columns,
                 std::size_t n_columns) {
   // Branch-free on purpose: whether a pair approaches is a coin toss, and mispredicted branches
   // (cell occupancies, approach tests, the running minimum) were most of this loop's cost
