@@ -3,6 +3,8 @@
 //   bench_dsmc --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 
+#include <chrono>
+
 #include "dsmc.hpp"
 #include "granfd/simulate/driving.hpp"
 #include "granfd/simulate/integrator.hpp"
@@ -26,6 +28,8 @@ const std::string heat_bath = "kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 
 
 // The collision phase in the steady state: the driving runs between phases (untimed), so the
 // gas neither cools nor heats; the counter is accepted collisions per second of collision phase.
+// Timed by hand around the phase alone: PauseTiming/ResumeTiming cost about as much as the
+// 110 collisions of one phase.
 void collision_phase(benchmark::State& state, const std::string& method) {
   const auto s = scene(method, white_noise);
   granfd::Dsmc engine(s, granfd::initial_state(s, 0), 0, method == "dsmc-cells");
@@ -33,15 +37,18 @@ void collision_phase(benchmark::State& state, const std::string& method) {
   granfd::RandomStream noise(9, granfd::StreamPurpose::thermostat, 0);
   std::uint64_t before = 0;
   for (auto n : engine.counters().collisions) before += n;
+  double seconds = 0.0;
   for (auto _ : state) {
-    state.PauseTiming();
     engine.driving().free_flight(engine.state(), s.dt, noise);
-    state.ResumeTiming();
+    const auto start = std::chrono::steady_clock::now();
     engine.collision_phase();
+    const std::chrono::duration<double> phase = std::chrono::steady_clock::now() - start;
+    state.SetIterationTime(phase.count());
+    seconds += phase.count();
   }
   std::uint64_t after = 0;
   for (auto n : engine.counters().collisions) after += n;
-  state.counters["collisions/s"] = benchmark::Counter(static_cast<double>(after - before), benchmark::Counter::kIsRate);
+  state.counters["collisions/s"] = static_cast<double>(after - before) / seconds;
   state.counters["collisions/step"] = static_cast<double>(after - before) / static_cast<double>(state.iterations());
   state.counters["peak_MiB"] = granfd::bench::peak_rss_mib();
 }
@@ -66,8 +73,8 @@ void BM_FreeFlightHeatBath(benchmark::State& state) { free_flight(state, heat_ba
 
 }  // namespace
 
-BENCHMARK(BM_CollisionPhaseHomogeneous);
-BENCHMARK(BM_CollisionPhaseCells);
+BENCHMARK(BM_CollisionPhaseHomogeneous)->UseManualTime();
+BENCHMARK(BM_CollisionPhaseCells)->UseManualTime();
 BENCHMARK(BM_FreeFlightWhiteNoise);
 BENCHMARK(BM_FreeFlightHeatBath);
 
