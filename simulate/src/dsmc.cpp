@@ -60,10 +60,16 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
   m_cell_volume = std::pow(m_cell_side, d);
   m_remainder.assign(m_n_cells * m_pairs, 0.0);
   m_order.resize(m_state.n);
-  m_key.resize(m_state.n);
-  m_start.assign(m_n_cells * m_species + 1, 0);
+  m_cell_of.resize(m_state.n);
+  m_count_in_cell.assign(m_n_cells, 0);
+  m_slot_of_cell.assign(m_n_cells, 0);
+  m_busy.reserve(m_state.n / 2 + 1);
+  m_start.reserve(m_species * (m_state.n / 2 + 1) + 1);
+  m_cursor.reserve(m_start.capacity());
   if (!m_cells) {
     for (std::size_t i = 0; i < m_state.n; ++i) m_order[i] = static_cast<std::uint32_t>(i);
+    m_busy.assign(1, 0);
+    m_start.resize(m_species + 1);
     for (std::size_t s = 0; s <= m_species; ++s) m_start[s] = static_cast<std::uint32_t>(m_state.species_begin[s]);
   }
   m_counters.collisions.assign(m_pairs, 0);
@@ -82,10 +88,13 @@ std::string Dsmc::describe() const {
 }
 
 void Dsmc::sort_into_cells() {
-  // Counting sort of the particles by (cell, species): two passes over N, no allocation.
+  // Cells hold fewer particles than a mean free path squared, often under one, so only the
+  // cells with two or more are listed (m_busy, in cell order) and sorted by species; a pass
+  // over every cell would cost more than the collisions (bench_dsmc). Three passes over N and
+  // one over the busy cells; no allocation (capacities reserved).
   const auto d = static_cast<std::size_t>(m_state.dimension);
   const double inverse = 1.0 / m_cell_side;
-  std::fill(m_start.begin(), m_start.end(), 0);
+  m_busy.clear();
   for (std::size_t i = 0; i < m_state.n; ++i) {
     std::size_t cell = 0;
     for (std::size_t a = d; a-- > 0;) {
@@ -93,28 +102,42 @@ void Dsmc::sort_into_cells() {
       if (c >= m_cells_per_axis) c = m_cells_per_axis - 1;
       cell = cell * m_cells_per_axis + c;
     }
-    const auto key = static_cast<std::uint32_t>(cell * m_species + static_cast<std::size_t>(m_state.species[i]));
-    m_key[i] = key;
-    ++m_start[key + 1];
+    m_cell_of[i] = static_cast<std::uint32_t>(cell);
+    if (++m_count_in_cell[cell] == 2) m_busy.push_back(static_cast<std::uint32_t>(cell));
+  }
+  std::sort(m_busy.begin(), m_busy.end());
+  m_start.assign(m_busy.size() * m_species + 1, 0);
+  for (std::size_t b = 0; b < m_busy.size(); ++b) m_slot_of_cell[m_busy[b]] = static_cast<std::uint32_t>(b);
+  for (std::size_t i = 0; i < m_state.n; ++i) {
+    const std::uint32_t cell = m_cell_of[i];
+    if (m_count_in_cell[cell] >= 2)
+      ++m_start[m_slot_of_cell[cell] * m_species + static_cast<std::size_t>(m_state.species[i]) + 1];
   }
   for (std::size_t k = 1; k < m_start.size(); ++k) m_start[k] += m_start[k - 1];
   m_cursor.assign(m_start.begin(), m_start.end() - 1);
-  for (std::size_t i = 0; i < m_state.n; ++i) m_order[m_cursor[m_key[i]]++] = static_cast<std::uint32_t>(i);
+  for (std::size_t i = 0; i < m_state.n; ++i) {
+    const std::uint32_t cell = m_cell_of[i];
+    if (m_count_in_cell[cell] >= 2)
+      m_order[m_cursor[m_slot_of_cell[cell] * m_species + static_cast<std::size_t>(m_state.species[i])]++] =
+          static_cast<std::uint32_t>(i);
+  }
+  for (std::size_t i = 0; i < m_state.n; ++i) m_count_in_cell[m_cell_of[i]] = 0;
 }
 
-void Dsmc::collide_in_cell(std::size_t cell) {
+void Dsmc::collide_in_cell(std::size_t slot) {
+  const std::size_t cell = m_busy[slot];
   const auto d = static_cast<std::size_t>(m_state.dimension);
   double* velocity = m_state.velocity.data();
   const double* mass = m_state.mass.data();
   for (std::size_t r = 0; r < m_species; ++r) {
-    const std::uint32_t* list_r = m_order.data() + m_start[cell * m_species + r];
-    const std::size_t n_r = m_start[cell * m_species + r + 1] - m_start[cell * m_species + r];
+    const std::uint32_t* list_r = m_order.data() + m_start[slot * m_species + r];
+    const std::size_t n_r = m_start[slot * m_species + r + 1] - m_start[slot * m_species + r];
     if (n_r == 0) continue;
     for (std::size_t s = r; s < m_species; ++s) {
       const std::size_t p = pair_index(r, s, m_species);
       if (m_cross_section[p] == 0.0) continue;
-      const std::uint32_t* list_s = m_order.data() + m_start[cell * m_species + s];
-      const std::size_t n_s = m_start[cell * m_species + s + 1] - m_start[cell * m_species + s];
+      const std::uint32_t* list_s = m_order.data() + m_start[slot * m_species + s];
+      const std::size_t n_s = m_start[slot * m_species + s + 1] - m_start[slot * m_species + s];
       const double pairs = r == s ? 0.5 * static_cast<double>(n_r) * static_cast<double>(n_r - 1)
                                   : static_cast<double>(n_r) * static_cast<double>(n_s);
       if (pairs <= 0.0) continue;
@@ -200,7 +223,7 @@ void Dsmc::adapt_majorants() {
 
 void Dsmc::collision_phase() {
   if (m_cells) sort_into_cells();
-  for (std::size_t c = 0; c < m_n_cells; ++c) collide_in_cell(c);
+  for (std::size_t b = 0; b < m_busy.size(); ++b) collide_in_cell(b);
 }
 
 void Dsmc::advance(std::int64_t steps) {

@@ -28,7 +28,7 @@ class Dsmc final : public Integrator {
 
  private:
   void sort_into_cells();
-  void collide_in_cell(std::size_t cell);
+  void collide_in_cell(std::size_t slot);  // the cell m_busy[slot]
   void adapt_majorants();
 
   double m_dt;
@@ -45,10 +45,13 @@ class Dsmc final : public Integrator {
   double m_cell_side;
   double m_cell_volume;
   double m_mean_free_path;
-  std::vector<std::uint32_t> m_order;   // particles sorted by (cell, species)
-  std::vector<std::uint32_t> m_start;   // [cell · S + s] → first index into m_order; size n_cells·S + 1
-  std::vector<std::uint32_t> m_key;     // scratch: (cell, species) key per particle
-  std::vector<std::uint32_t> m_cursor;  // scratch: insertion point per key
+  std::vector<std::uint32_t> m_busy;           // the cells holding two or more particles, in order
+  std::vector<std::uint32_t> m_order;          // their particles, by (busy cell, species)
+  std::vector<std::uint32_t> m_start;          // [slot · S + s] → first index into m_order; size busy·S + 1
+  std::vector<std::uint32_t> m_cell_of;        // scratch: cell of each particle
+  std::vector<std::uint32_t> m_count_in_cell;  // scratch: particles per cell (zero between sorts)
+  std::vector<std::uint32_t> m_slot_of_cell;   // scratch: index in m_busy of a busy cell
+  std::vector<std::uint32_t> m_cursor;         // scratch: insertion point per (slot, species)
   RandomStream m_noise;
   RandomStream m_random;
   std::int64_t m_steps_since_adaptation = 0;
