@@ -3,9 +3,9 @@
 // Exact free flight between events; events are pair collisions (the shared collision rule),
 // cell crossings and thermostat kicks.
 //
-// Calendar: every particle keeps only its earliest predicted event (a collision with a named
-// partner, or its next cell crossing), and a tournament tree over the particles gives the
-// earliest of all (EventTree). After a particle's velocity changes its event is predicted afresh
+// Calendar: every particle keeps only its earliest predicted pair collision (with a named
+// partner) and its next cell crossing, and a tournament tree over the particles gives the
+// earliest event of all (EventTree). After a particle's velocity changes its event is predicted afresh
 // over the 3 × 3 cells around it; an event whose partner has changed velocity since the
 // prediction (per-particle velocity-change counters) is stale when it comes up, and its owner is
 // simply predicted again. Every pair is still found in time: when i is predicted, its stored time
@@ -15,10 +15,13 @@
 // entries. An event later than the next kick of either particle is not stored: the kick
 // re-predicts.
 //
-// Memory layout: the particles' hot data (position, velocity, local time, radius, counter, cell
-// link) in one 64-byte record each, and the records sorted by cell along a Z-order curve every
-// `sort_interval` dt, so that a particle's neighbours are near it in memory (the N = 10⁶ case).
-// Particle identities (the output order) are kept in a separate map.
+// Memory layout: the particles' hot data (position, velocity, local time, next kick time,
+// counter, cell, species) in one 64-byte record each, the records sorted by cell along a
+// Z-order curve every `sort_interval` dt so that a particle's neighbours are near it in memory
+// (the N = 10⁵, 10⁶ cases); particle identities (the output order) are kept in a separate map.
+// Cells are about one particle wide (at most three smallest diameters), each a member list of
+// one cache line, grown when a cell fills up to the most disks it can hold without overlaps.
+// After a crossing only the three cells that entered the neighbourhood are scanned.
 //
 // Numerical guards: a pair found overlapping and approaching collides at once (never a negative
 // time, never a missed collision); an overlap check of all pairs every `check_interval`, and of the
