@@ -540,6 +540,7 @@ void Edmd::rebase() {
   const double shift = m_now;
   m_tree.shift(shift);  // a uniform shift keeps the tree's order
   for (Disk& d : m_disk) d.t -= shift, d.kick_time -= shift;
+  for (Predicted& e : m_predicted) e.pair_time -= shift, e.cross_time -= shift;  // a crossing merges with the stored pair time
   for (auto& t : m_last_collision) t -= shift;
   for (auto& t : m_mark) t -= shift;
   m_origin += shift;

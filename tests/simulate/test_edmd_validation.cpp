@@ -219,3 +219,24 @@ TEST(EdmdValidation, CrowdedCellGrowsItsMemberList) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(EdmdValidation, NoMissedCollisionAcrossTimeOriginRebases) {
+  // Undriven elastic disks (no kicks re-predict anything) run past several rebases of the time
+  // origin (every 10³ dt); the engine's overlap check at every output frame fails the run on
+  // any missed collision, and energy is conserved.
+  const std::string text = md_scene(0.3, 200, 200, 2.0, "all = 1.0", "kind = \"none\"",
+                                    "dt = 0.01\nequilibration = 0\nproduction = 35", "[output]\ninterval = 0.05");
+  const Scene scene = parse_scene(text, "rebase");
+  Edmd engine(scene, initial_state(scene, 0), 0);
+  double e0 = 0;
+  for (std::size_t s = 0; s < 2; ++s) e0 += engine.state().kinetic_energy(s);
+  for (int frame = 0; frame < 700; ++frame) engine.advance(5);
+  double e1 = 0;
+  for (std::size_t s = 0; s < 2; ++s) e1 += engine.state().kinetic_energy(s);
+  EXPECT_NEAR(e1, e0, 1e-9 * e0);
+  EXPECT_EQ(engine.find_overlap(1e-9).first, engine.state().n);
+}
+
+}  // namespace granfd
