@@ -113,6 +113,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   m_initial_file = scene.initial_state.string();
   if (scene.initial_state.empty()) place_without_overlap(m_state, diameter, placement);
   std::fill(m_state.image.begin(), m_state.image.end(), 0);
+  m_image.assign(2 * N, 0);
   m_last_collision.assign(N, -INFINITY);
   m_recent.assign(N, 0);
   m_mark.assign(N, 0.0);
@@ -485,7 +486,7 @@ void Edmd::execute_crossing(std::size_t p) {
   const auto n_c = static_cast<std::uint16_t>(m_cells_per_axis);
   std::uint16_t& c = axis == 0 ? d.cx : d.cy;
   double& x = axis == 0 ? d.x : d.y;
-  std::int32_t& image = m_state.image[2 * m_id[p] + static_cast<std::size_t>(axis)];
+  std::int32_t& image = m_image[2 * m_id[p] + static_cast<std::size_t>(axis)];
   const double L = m_state.box;
   if (step > 0) {
     if (++c == n_c) c = 0, x -= L, ++image;
@@ -521,16 +522,19 @@ void Edmd::synchronise(double t) {
     Disk& d = m_disk[p];
     move_to(d, t);
     const std::size_t id = m_id[p];
-    double* x[2] = {&d.x, &d.y};
+    const double x[2] = {d.x, d.y};
     for (std::size_t a = 0; a < 2; ++a) {
-      double& r = *x[a];
-      // Within the cell up to round-off; fold exactly into [0, L) for the output.
+      // Within its cell up to round-off, so possibly a hair outside [0, L) at a periodic wall
+      // whose crossing is due: folded for the output only, so that the disk stays with its cell.
+      double r = x[a];
+      std::int32_t fold = 0;
       if (r >= L)
-        r -= L, ++m_state.image[2 * id + a];
+        r -= L, fold = 1;
       else if (r < 0)
-        r += L, --m_state.image[2 * id + a];
+        r += L, fold = -1;
       if (r >= L) r = std::nextafter(L, 0.0);
       m_state.position[2 * id + a] = r;
+      m_state.image[2 * id + a] = m_image[2 * id + a] + fold;
     }
     m_state.velocity[2 * id] = d.vx, m_state.velocity[2 * id + 1] = d.vy;
   }

@@ -122,6 +122,7 @@ class Edmd final : public Integrator {
   std::vector<Disk> m_disk;              // in cell order
   std::vector<std::uint32_t> m_id;       // particle identity of disk p
   std::vector<std::uint32_t> m_slot;     // disk of particle id
+  std::vector<std::int32_t> m_image;     // [id][axis]: periodic walls crossed (the state's image adds the output fold)
   std::vector<Predicted> m_predicted;    // per disk
   EventTree m_tree;                      // per disk
   // Cells
