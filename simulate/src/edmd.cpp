@@ -206,13 +206,17 @@ void Edmd::build_cells() {
 void Edmd::insert(std::size_t p) {
   const Disk& d = m_disk[p];
   const std::size_t cell_index = std::size_t{d.cy} * m_cells_per_axis + d.cx;
-  if (m_cell_members[cell_index * m_cell_stride] + 1 == m_cell_stride) {
-    if (m_cell_stride > m_cell_capacity_bound)
-      throw StateError("edmd: cell (" + std::to_string(d.cx) + ", " + std::to_string(d.cy) + ") is full at t = " +
-                       number_text(m_origin + m_now) + " entering particle " + std::to_string(m_id[p]) +
-                       ": disks overlap (a missed collision: please report)");
-    grow_cells();
-  }
+  const std::uint32_t count = m_cell_members[cell_index * m_cell_stride];
+  if (count >= m_cell_capacity_bound && m_events == 0)
+    throw InputError((m_initial_file.empty() ? std::string("edmd") : m_initial_file) + ": more disks in cell (" +
+                     std::to_string(d.cx) + ", " + std::to_string(d.cy) +
+                     ") than fit without overlaps: the initial state overlaps (particle " + std::to_string(m_id[p]) + ")");
+  if (count >= m_cell_capacity_bound)
+    throw StateError("edmd: cell (" + std::to_string(d.cx) + ", " + std::to_string(d.cy) + ") already holds " +
+                     std::to_string(count) + " disks, the most it can without overlaps, at t = " +
+                     number_text(m_origin + m_now) + " entering particle " + std::to_string(m_id[p]) +
+                     " (a missed collision: please report)");
+  if (count + 1 == m_cell_stride) grow_cells();
   std::uint32_t* cell = m_cell_members.data() + cell_index * m_cell_stride;
   cell[1 + cell[0]++] = static_cast<std::uint32_t>(p);
 }

@@ -240,3 +240,39 @@ TEST(EdmdValidation, NoMissedCollisionAcrossTimeOriginRebases) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(EdmdValidation, InitialStateWithDisksPiledInOneCellIsRefused) {
+  // 30 disks on nearly the same spot: more than any cell can hold without overlaps, so the
+  // cell lists refuse them before the pair check runs; the message names the file.
+  H5mdWriterConfig c;
+  c.n_particles = 30;
+  c.dimension = 2;
+  c.box_edges = {40.0, 40.0};
+  c.species_names = {"A"};
+  c.species.assign(30, 0);
+  c.mass.assign(30, 1.0);
+  c.fields = Field::position | Field::image | Field::velocity;
+  const auto path = test::temp_path("piled.h5");
+  {
+    H5mdWriter w(path, c);
+    std::vector<double> x(60), v(60, 0.0);
+    std::vector<std::int32_t> n(60, 0);
+    for (int i = 0; i < 30; ++i) x[2 * i] = 5.0 + 0.01 * i, x[2 * i + 1] = 5.0;
+    w.append_frame(0, 0.0, x, n, v);
+  }
+  const std::string text = "method = \"edmd\"\nseed = 2\nmeasurements = [\"temperature\"]\ninitial_state = \"" +
+                           path.string() +
+                           "\"\n[box]\nside = 40.0\n[[species]]\nname = \"A\"\ncount = 30\nmass = 1.0\n"
+                           "[restitution]\nall = 1.0\n[thermostat]\nkind = \"none\"\n[time]\ndt = 0.5\nproduction = 1.0\n";
+  try {
+    (void)run_realization(parse_scene(text, "piled"), 0, test::temp_path("piled_run.h5"));
+    FAIL() << "a piled-up initial state was accepted";
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find("piled.h5"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("overlap"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace granfd
