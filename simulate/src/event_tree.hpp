@@ -1,13 +1,14 @@
 #pragma once
-// A complete binary tournament tree over N slots, each holding one time: the earliest slot is
-// at the root, and changing one slot's time re-plays only its path to the root, O(log N), with
-// an early stop where the winner does not change. The event calendar of the event-driven MD
-// keeps one event per particle in it (the particle's earliest), so the calendar never grows
-// with stale events and its memory is fixed: 2P nodes of 16 bytes, P the power of two ≥ N
-// (Marín, Risso & Cordero, J. Comput. Phys. 109, 306 (1993); Isobe, Int. J. Mod. Phys. C 10,
-// 1281 (1999)).
+// A tournament tree over N slots, each holding one time, with eight-way matches: the earliest
+// slot is at the root, and changing one slot's time re-plays only its path to the root,
+// log₈ N matches of eight contiguous times (one cache line), with an early stop where the
+// winner does not change. The event calendar of the event-driven MD keeps one event per
+// particle in it (the particle's earliest), so the calendar never grows with stale events and
+// its memory is fixed, about 8N·(1 + 1/7) bytes of times plus the winners' slots
+// (one event per particle: Marín, Risso & Cordero, J. Comput. Phys. 109, 306 (1993); Isobe,
+// Int. J. Mod. Phys. C 10, 1281 (1999)). Eight-way rather than two-way: 5 levels instead of 13
+// at N = 5000 (bench_edmd).
 #include <algorithm>
-#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -20,55 +21,85 @@ class EventTree {
     double time = INFINITY;
     std::uint32_t slot = 0;
   };
+  static constexpr std::size_t ways = 8;
 
   explicit EventTree(std::size_t n = 0) { reset(n); }
 
   void reset(std::size_t n) {
-    m_leaves = std::bit_ceil(std::max<std::size_t>(n, 1));
-    m_nodes.assign(2 * m_leaves, Node{});
-    for (std::size_t k = 0; k < m_leaves; ++k) m_nodes[m_leaves + k].slot = static_cast<std::uint32_t>(k);
+    m_levels.clear();
+    std::size_t width = std::max<std::size_t>(n, 1);
+    // Level 0 holds the slots' times; level k + 1 the winners of eight-way matches of level k.
+    for (;;) {
+      Level level;
+      const std::size_t padded = (width + ways - 1) / ways * ways;
+      level.time.assign(padded, INFINITY);
+      level.slot.assign(padded, 0);
+      for (std::size_t k = 0; k < padded; ++k) level.slot[k] = static_cast<std::uint32_t>(k < width ? k : 0);
+      m_levels.push_back(std::move(level));
+      if (width == 1) break;
+      width = padded / ways;
+    }
     rebuild();
   }
 
   /// The earliest slot and its time (time = ∞ when every slot is empty).
-  [[nodiscard]] const Node& earliest() const { return m_nodes[1]; }
-  [[nodiscard]] double time(std::size_t slot) const { return m_nodes[m_leaves + slot].time; }
+  [[nodiscard]] Node earliest() const { return {m_levels.back().time[0], m_levels.back().slot[0]}; }
+  [[nodiscard]] double time(std::size_t slot) const { return m_levels[0].time[slot]; }
 
-  /// Sets one slot's time and re-plays its path to the root, each match a select without a
-  /// branch, stopping where the winner does not change (measured with bench_edmd: both faster
-  /// than a branch per match, and than always re-playing to the root).
+  /// Sets one slot's time and re-plays its path to the root.
   void set(std::size_t slot, double time) {
-    std::size_t k = m_leaves + slot;
-    m_nodes[k].time = time;
-    while (k > 1) {
-      k >>= 1U;
-      const std::size_t left = 2 * k;
-      const Node winner = m_nodes[left + (m_nodes[left + 1].time < m_nodes[left].time ? 1 : 0)];
-      if (winner.slot == m_nodes[k].slot && winner.time == m_nodes[k].time) return;  // nothing above changes
-      m_nodes[k] = winner;
+    m_levels[0].time[slot] = time;
+    std::size_t k = slot;
+    for (std::size_t l = 0; l + 1 < m_levels.size(); ++l) {
+      const std::size_t group = k / ways;
+      const Node winner = match(m_levels[l], group);
+      Level& up = m_levels[l + 1];
+      if (up.time[group] == winner.time && up.slot[group] == winner.slot) return;  // nothing above changes
+      up.time[group] = winner.time;
+      up.slot[group] = winner.slot;
+      k = group;
     }
   }
 
   /// Sets a slot's time without re-playing; call rebuild() after a batch of these.
-  void set_without_replay(std::size_t slot, double time) { m_nodes[m_leaves + slot].time = time; }
+  void set_without_replay(std::size_t slot, double time) { m_levels[0].time[slot] = time; }
 
-  /// Re-plays the whole tree, O(P).
+  /// Re-plays the whole tree, O(N).
   void rebuild() {
-    for (std::size_t k = m_leaves - 1; k >= 1; --k) {
-      const Node& a = m_nodes[2 * k];
-      const Node& b = m_nodes[2 * k + 1];
-      m_nodes[k] = b.time < a.time ? b : a;
+    for (std::size_t l = 0; l + 1 < m_levels.size(); ++l) {
+      Level& up = m_levels[l + 1];
+      for (std::size_t g = 0; g < m_levels[l].time.size() / ways; ++g) {
+        const Node winner = match(m_levels[l], g);
+        up.time[g] = winner.time;
+        up.slot[g] = winner.slot;
+      }
     }
   }
 
   /// Subtracts `shift` from every time (a uniform shift keeps every match's winner).
   void shift(double shift) {
-    for (auto& node : m_nodes) node.time -= shift;
+    for (auto& level : m_levels)
+      for (double& t : level.time) t -= shift;
   }
 
  private:
-  std::size_t m_leaves = 1;  // P
-  std::vector<Node> m_nodes;  // [1, 2P): node k has children 2k and 2k + 1; leaves at P + slot
+  struct Level {
+    std::vector<double> time;          // padded to a multiple of 8 with ∞
+    std::vector<std::uint32_t> slot;   // the slot each entry stands for
+  };
+  /// The earliest of entries [8g, 8g + 8) of a level (the first of equal times), without branches.
+  static Node match(const Level& level, std::size_t group) {
+    const double* t = level.time.data() + group * ways;
+    std::size_t best = 0;
+    double best_time = t[0];
+    for (std::size_t k = 1; k < ways; ++k) {
+      const bool earlier = t[k] < best_time;
+      best_time = earlier ? t[k] : best_time;
+      best = earlier ? k : best;
+    }
+    return {best_time, level.slot[group * ways + best]};
+  }
+  std::vector<Level> m_levels;  // leaves first, the root last
 };
 
 }  // namespace granfd
