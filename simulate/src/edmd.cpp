@@ -139,7 +139,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
     d.x = m_state.position[2 * i], d.y = m_state.position[2 * i + 1];
     d.vx = m_state.velocity[2 * i], d.vy = m_state.velocity[2 * i + 1];
     d.t = 0.0;
-    d.kick_time = m_driven ? (static_cast<double>(i) + 0.5) * m_dt / static_cast<double>(N) : INFINITY;
+    d.kick_time = INFINITY;  // schedule_kicks, once sorted
     d.species = static_cast<std::uint16_t>(m_state.species[i]);
     d.unused = 0;
     d.spare = 0;
@@ -150,6 +150,8 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   m_tree.reset(N);
   build_cells();
   sort_by_cell();
+  m_kick_interval.assign(N, 0.0);
+  schedule_kicks();  // the last "kick" of every particle at t = 0
   const auto overlap = find_overlap(1e-12);
   if (overlap.first < N)
     throw InputError((m_initial_file.empty() ? std::string("edmd") : m_initial_file) + ": particles " +
@@ -240,8 +242,8 @@ void Edmd::remove(std::size_t p) {
 }
 
 void Edmd::sort_by_cell() {
-  // Counting sort of the disks by the Z-order rank of their cell; the events stored per disk
-  // move with them (partners renamed), so nothing is predicted again.
+  // Counting sort of the disks by the Z-order rank of their cell. Stored events name disks, so
+  // the caller predicts everything afresh (rebuild).
   const std::size_t N = m_disk.size(), cells = m_cells_per_axis * m_cells_per_axis;
   std::vector<std::uint32_t> start(cells + 1, 0);
   auto rank = [&](const Disk& d) { return m_z_order[std::size_t{d.cy} * m_cells_per_axis + d.cx]; };
@@ -250,24 +252,35 @@ void Edmd::sort_by_cell() {
   std::vector<std::uint32_t> to(N);  // new place of disk p
   for (std::size_t p = 0; p < N; ++p) to[p] = start[rank(m_disk[p])]++;
   std::vector<Disk> disk(N);
-  std::vector<Predicted> predicted(N);
-  std::vector<double> time(N);
+  std::vector<double> interval(m_kick_interval.size());
   for (std::size_t p = 0; p < N; ++p) {
     disk[to[p]] = m_disk[p];
-    Predicted e = m_predicted[p];
-    if (e.partner != nobody) e.partner = to[e.partner];
-    predicted[to[p]] = e;
-    time[to[p]] = m_tree.time(p);
+    if (!interval.empty()) interval[to[p]] = m_kick_interval[p];
     m_slot[m_id[p]] = to[p];
   }
   m_disk = std::move(disk);
-  m_predicted = std::move(predicted);
+  m_kick_interval = std::move(interval);
   for (std::size_t id = 0; id < N; ++id) m_id[m_slot[id]] = static_cast<std::uint32_t>(id);
-  for (std::size_t p = 0; p < N; ++p) m_tree.set_without_replay(p, time[p]);
-  m_tree.rebuild();
   // Cell lists in increasing disk order.
   std::fill(m_cell_members.begin(), m_cell_members.end(), 0);
   for (std::size_t p = 0; p < N; ++p) insert(p);
+}
+
+void Edmd::schedule_kicks() {
+  // Kicks in memory order, disk p at phase (p + ½)dt/N after now, so that consecutive kicks
+  // touch neighbouring memory (in identity order each kick was a cache miss at N = 10⁶). The
+  // first interval runs from the disk's last kick, between 0 and 2 dt; the driving integrates
+  // the kick over exactly that interval. Stored events were pruned at the old kick times: the
+  // caller predicts everything afresh.
+  if (!m_driven) return;
+  const std::size_t N = m_disk.size();
+  for (std::size_t p = 0; p < N; ++p) {
+    Disk& d = m_disk[p];
+    const double last_kick = std::isfinite(d.kick_time) ? d.kick_time - m_kick_interval[p] : m_now;
+    d.kick_time = m_now + (static_cast<double>(p) + 0.5) * m_dt / static_cast<double>(N);
+    m_kick_interval[p] = d.kick_time - last_kick;
+  }
+  m_next_kick = 0;
 }
 
 void Edmd::move_to(Disk& d, double t) {
@@ -504,17 +517,18 @@ void Edmd::execute_crossing(std::size_t p) {
 }
 
 void Edmd::execute_kick() {
-  const std::size_t id = m_next_kick, p = m_slot[id];
+  const std::size_t p = m_next_kick, id = m_id[p];
   Disk& d = m_disk[p];
   move_to(d, d.kick_time);
   // The one kick of Driving acts on the state's velocity row of the particle.
   double* v = m_state.velocity.data() + 2 * id;
   v[0] = d.vx, v[1] = d.vy;
-  m_counters.energy_injected += m_driving->kick(m_state, id, m_dt, m_noise);
+  m_counters.energy_injected += m_driving->kick(m_state, id, m_kick_interval[p], m_noise);
   d.vx = v[0], d.vy = v[1];
   ++m_kicks;
   ++d.count;
   d.kick_time += m_dt;  // before predicting: the new horizon is this particle's next kick
+  m_kick_interval[p] = m_dt;
   if (++m_next_kick == m_state.n) m_next_kick = 0;
   predict(p);
   schedule(p);
@@ -559,7 +573,7 @@ void Edmd::advance(std::int64_t steps) {
   const double target = m_now + static_cast<double>(steps) * m_dt;
   for (;;) {
     const EventTree::Node& top = m_tree.earliest();
-    const double t_kick = m_driven ? m_disk[m_slot[m_next_kick]].kick_time : INFINITY;
+    const double t_kick = m_driven ? m_disk[m_next_kick].kick_time : INFINITY;
     const double t_next = std::min(top.time, t_kick);
     if (t_next > target) break;
     m_now = t_next;
@@ -592,9 +606,12 @@ void Edmd::advance(std::int64_t steps) {
       throw StateError("edmd: particles " + std::to_string(overlap.first) + " and " + std::to_string(overlap.second) +
                        " overlap at t = " + number_text(m_origin + m_now) + " (a missed collision: please report)");
   }
+  bool predict_all = false;
   m_since_sort += static_cast<double>(steps) * m_dt;
   if (m_since_sort >= sort_interval * m_dt) {
     sort_by_cell();
+    schedule_kicks();
+    predict_all = true;
     m_since_sort = 0;
   }
   m_since_com += static_cast<double>(steps) * m_dt;
@@ -603,10 +620,11 @@ void Edmd::advance(std::int64_t steps) {
     if (removed != 0.0) {
       m_counters.energy_injected += removed;
       load_velocities();
-      rebuild();
+      predict_all = true;
     }
     m_since_com = 0;
   }
+  if (predict_all) rebuild();
   if (m_now > rebase_after * m_dt) rebase();
 }
 

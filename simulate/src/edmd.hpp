@@ -10,9 +10,9 @@
 // prediction (per-particle velocity-change counters) is stale when it comes up, and its owner is
 // simply predicted again. Every pair is still found in time: when i is predicted, its stored time
 // is at most its time to meet any neighbour j, and that stays true until i is predicted again.
-// Thermostat kicks are per particle, staggered over the interval dt (particle i at phase
-// (i + ½)dt/N), so one kick re-predicts one particle; their schedule is a cyclic index, not tree
-// entries. An event later than the next kick of either particle is not stored: the kick
+// Thermostat kicks are per particle, staggered over the interval dt (disk p at phase
+// (p + ½)dt/N, in memory order, re-phased after every sort), so one kick re-predicts one
+// particle; their schedule is a cyclic index, not tree entries. An event later than the next kick of either particle is not stored: the kick
 // re-predicts.
 //
 // Memory layout: the particles' hot data (position, velocity, local time, next kick time,
@@ -97,6 +97,7 @@ class Edmd final : public Integrator {
   void rebuild();          // predict every disk afresh
   void load_velocities();  // the state's velocities into the disks
   void sort_by_cell();
+  void schedule_kicks();  // the next kick of every disk, in memory order from now
   void execute_collision(std::size_t p, std::size_t q);
   void execute_crossing(std::size_t p);
   void execute_kick();
@@ -143,8 +144,9 @@ class Edmd final : public Integrator {
   std::size_t m_n_species = 1;
   std::vector<double> m_radius;  // σ_s / 2
   std::vector<double> m_alpha;   // [S][S]
-  // Kicks: particle identities in turn, each at its disk's kick_time
-  std::size_t m_next_kick = 0;  // particle identity of the next kick
+  // Kicks: disks in memory order, each at its kick_time
+  std::size_t m_next_kick = 0;          // disk of the next kick
+  std::vector<double> m_kick_interval;  // per disk: time since its last kick, at its next
   bool m_driven = true;
   // Guards
   double m_tc;
