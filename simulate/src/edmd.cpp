@@ -14,11 +14,11 @@ namespace granfd {
 
 namespace {
 // Nearest periodic image of a separation that is within one box length (neighbour cells):
-// two compares instead of nearbyint, which is a libm call without -ffast-math.
+// two selects instead of nearbyint, which is a libm call without -ffast-math; branch-free, so
+// the pair scan vectorises with it.
 inline double nearest(double r, double L) {
-  if (r > 0.5 * L) return r - L;
-  if (r < -0.5 * L) return r + L;
-  return r;
+  r = r > 0.5 * L ? r - L : r;
+  return r < -0.5 * L ? r + L : r;
 }
 constexpr std::uint32_t collapse_window = 64;  // collisions per particle between rate checks
 constexpr double rebase_after = 1e3;           // rebase the time origin after this many dt
@@ -332,7 +332,7 @@ __attribute__((target_clones("avx2", "default"))) void Edmd::scan(std::size_t p,
       n += count;
     }
   const Disk& a = m_disk[p];
-  const double L = m_state.box, half = 0.5 * L;
+  const double L = m_state.box;
   const double h = m_now - a.t;  // positions are advanced lazily
   const double x = a.x + a.vx * h, y = a.y + a.vy * h, r_a = radius(a);
   // Gather (one disk record each), then time every candidate in a loop without branches that
@@ -353,9 +353,7 @@ __attribute__((target_clones("avx2", "default"))) void Edmd::scan(std::size_t p,
                           *__restrict horizon_of = c.horizon.data();
 #pragma omp simd
   for (std::size_t k = 0; k < n; ++k) {
-    double rx = rx_of[k], ry = ry_of[k];
-    rx = rx > half ? rx - L : rx, rx = rx < -half ? rx + L : rx;  // nearest image
-    ry = ry > half ? ry - L : ry, ry = ry < -half ? ry + L : ry;
+    const double rx = nearest(rx_of[k], L), ry = nearest(ry_of[k], L);
     const double ux = ux_of[k], uy = uy_of[k];
     const double approach = rx * ux + ry * uy;  // r·u, < 0 when approaching
     const double gap = rx * rx + ry * ry - s_of[k] * s_of[k];
