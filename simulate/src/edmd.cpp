@@ -128,7 +128,8 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   const double chi = (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi));
   const double enskog = 2.0 * n * sigma_mean * chi * std::sqrt(std::numbers::pi * scene.initial_temperature / m_mean);
   m_max_rate = scene.edmd.max_collision_rate > 0 ? scene.edmd.max_collision_rate : 1e6 * enskog;
-  m_driven = !m_driving->idle();
+  // The drag acts through the kicks too: a scene with a drag kicks even without a thermostat.
+  m_driven = !m_driving->idle() || scene.drag.enabled;
   m_next_kick = 0;
 
   m_disk.resize(N);

@@ -276,3 +276,18 @@ TEST(EdmdValidation, InitialStateWithDisksPiledInOneCellIsRefused) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(EdmdValidation, DragActsWithoutAThermostat) {
+  // Elastic disks, no thermostat, a strong drag on 50 tagged disks of A: the drag's impulses
+  // come with the kicks, so the kicks must run although nothing else drives the gas. Energy
+  // then rises (it is conserved without the drag).
+  const std::string text = md_scene(0.05, 100, 100, 1.0, "all = 1.0", "kind = \"none\"",
+                                    "dt = 0.1\nequilibration = 0\nproduction = 20",
+                                    "[perturbation.drag]\namplitude = 2.0\ntagged = [50, 0]\n");
+  const auto s = run_realization(parse_scene(text, "drag_no_bath"), 0, test::temp_path("drag_no_bath.h5"));
+  EXPECT_GT(s.energy_injected, 1.0) << "the drag did not act";
+}
+
+}  // namespace granfd
