@@ -6,6 +6,7 @@
 
 #include "granfd/analyze/correlator.hpp"
 #include "granfd/formats/error.hpp"
+#include "huge_page_allocator.hpp"
 
 namespace granfd::detail {
 
@@ -22,17 +23,21 @@ struct Partial {
   std::vector<std::vector<double>> direct;   // [s][m]: Σ_t of the lag-m product (direct mode)
 };
 
+using SeriesBuffer = std::vector<double, HugePageAllocator<double>>;
+
 // The series of particles [p0, p0 + np) over the sample's frames, [particle][component][t]:
 // displacements from each particle's first position (so no precision is lost far from the
 // origin), or v_y cos(kx), v_y sin(kx).
 void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind, double wave_number,
-                 Unwrapper& unwrapper, bool from_start, std::size_t p0, std::size_t np, std::vector<double>& series) {
+                 Unwrapper& unwrapper, bool from_start, std::size_t p0, std::size_t np, SeriesBuffer& series) {
   const auto d = static_cast<std::size_t>(reader.info().dimension);
   const std::size_t T = sample.last - sample.first;
   const std::size_t components = kind == SeriesKind::displacement ? d : 2;
   const FieldSet read_fields =
       kind == SeriesKind::displacement ? unwrapper.required_fields() : (Field::position | Field::velocity);
-  series.assign(np * components * T, 0.0);  // [particle][component][t]
+  // [particle][component][t]; every element is written below, so the buffer of the previous
+  // batch is reused as it is (zeroing it cost as much as the FFTs: bench_msd, perf).
+  series.resize(np * components * T);
   FrameBlock block;
   const std::size_t chunk = reader.preferred_block_frames();
   for (std::size_t first = from_start ? 0 : sample.first; first < sample.last; first += chunk) {
@@ -136,7 +141,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
         p.direct.assign(S, std::vector<double>(L + 1, 0.0));
       }
     }
-    std::vector<double> series;
+    SeriesBuffer series;
     for (std::size_t p0 = 0; p0 < N; p0 += budget_particles) {
       const std::size_t np = std::min(budget_particles, N - p0);
       if (from_start && p0 > 0) unwrapper = Unwrapper(info, options.unwrap);
