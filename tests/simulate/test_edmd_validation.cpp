@@ -28,6 +28,26 @@ std::string md_scene(double phi, std::size_t n1, std::size_t n2, double m2, cons
          "\n[restitution]\n" + alpha + "\n[thermostat]\n" + thermostat + "\n[time]\n" + time + "\n";
 }
 
+// A one-frame trajectory for `initial_state`: box side L, species per particle (0, 1, …),
+// positions and velocities [N][2].
+std::filesystem::path initial_state_file(const std::string& name, double L, const std::vector<std::string>& species_names,
+                                         const std::vector<std::int32_t>& species, const std::vector<double>& mass,
+                                         const std::vector<double>& x, const std::vector<double>& v) {
+  H5mdWriterConfig c;
+  c.n_particles = species.size();
+  c.dimension = 2;
+  c.box_edges = {L, L};
+  c.species_names = species_names;
+  c.species = species;
+  c.mass = mass;
+  c.fields = Field::position | Field::image | Field::velocity;
+  const auto path = test::temp_path(name);
+  H5mdWriter w(path, c);
+  const std::vector<std::int32_t> images(x.size(), 0);
+  w.append_frame(0, 0.0, x, images, v);
+  return path;
+}
+
 }  // namespace
 
 TEST(EdmdValidation, ElasticCollisionFrequencyIsEnskogWithHendersonContactValue) {
@@ -142,21 +162,12 @@ namespace {
 // 20 disks (A: 0–9, B: 10–19) on a grid of spacing 2 in a box of side 20; `overlap` moves
 // particle 7 to 0.5 from particle 3.
 std::filesystem::path grid_file(const std::string& name, bool overlap) {
-  H5mdWriterConfig c;
-  c.n_particles = 20;
-  c.dimension = 2;
-  c.box_edges = {20.0, 20.0};
-  c.species_names = {"A", "B"};
-  for (int i = 0; i < 20; ++i) c.species.push_back(i < 10 ? 0 : 1), c.mass.push_back(i < 10 ? 1.0 : 2.0);
-  c.fields = Field::position | Field::image | Field::velocity;
-  const auto path = test::temp_path(name);
-  H5mdWriter w(path, c);
-  std::vector<double> x(40), v(40, 0.1);
-  std::vector<std::int32_t> n(40, 0);
+  std::vector<std::int32_t> species;
+  std::vector<double> mass, x(40), v(40, 0.1);
+  for (int i = 0; i < 20; ++i) species.push_back(i < 10 ? 0 : 1), mass.push_back(i < 10 ? 1.0 : 2.0);
   for (int i = 0; i < 20; ++i) x[2 * i] = 1.0 + 2.0 * (i % 5), x[2 * i + 1] = 1.0 + 4.0 * (i / 5);
   if (overlap) x[14] = x[6] + 0.5, x[15] = x[7];
-  w.append_frame(0, 0.0, x, n, v);
-  return path;
+  return initial_state_file(name, 20.0, {"A", "B"}, species, mass, x, v);
 }
 std::string grid_scene(const std::filesystem::path& file) {
   return "method = \"edmd\"\nseed = 2\nmeasurements = [\"msd\", \"temperature\"]\ninitial_state = \"" + file.string() +
@@ -183,32 +194,18 @@ TEST(EdmdValidation, InitialStateFromAFileAndOverlapsRefusedNamingThePair) {
   }
 }
 
-}  // namespace granfd
-
-namespace granfd {
-
 TEST(EdmdValidation, CrowdedCellGrowsItsMemberList) {
   // 25 small disks (σ = 1) packed at spacing 1.01 inside one cell, which a large disk (σ = 6)
   // makes 6 wide: more than the 15 members a cell list starts with. The run must go on.
-  H5mdWriterConfig c;
-  c.n_particles = 26;
-  c.dimension = 2;
-  c.box_edges = {60.0, 60.0};
-  c.species_names = {"A", "B"};
-  for (int i = 0; i < 26; ++i) c.species.push_back(i < 25 ? 0 : 1), c.mass.push_back(1.0);
-  c.fields = Field::position | Field::image | Field::velocity;
-  const auto path = test::temp_path("crowded.h5");
-  {
-    H5mdWriter w(path, c);
-    std::vector<double> x(52), v(52);
-    std::vector<std::int32_t> n(52, 0);
-    for (int i = 0; i < 25; ++i) {
-      x[2 * i] = 1.0 + 1.01 * (i % 5), x[2 * i + 1] = 1.0 + 1.01 * (i / 5);
-      v[2 * i] = 0.1 * std::cos(i), v[2 * i + 1] = 0.1 * std::sin(i);
-    }
-    x[50] = x[51] = 40.0;
-    w.append_frame(0, 0.0, x, n, v);
+  std::vector<std::int32_t> species;
+  std::vector<double> x(52), v(52);
+  for (int i = 0; i < 26; ++i) species.push_back(i < 25 ? 0 : 1);
+  for (int i = 0; i < 25; ++i) {
+    x[2 * i] = 1.0 + 1.01 * (i % 5), x[2 * i + 1] = 1.0 + 1.01 * (i / 5);
+    v[2 * i] = 0.1 * std::cos(i), v[2 * i + 1] = 0.1 * std::sin(i);
   }
+  x[50] = x[51] = 40.0;
+  const auto path = initial_state_file("crowded.h5", 60.0, {"A", "B"}, species, std::vector<double>(26, 1.0), x, v);
   const std::string text =
       "method = \"edmd\"\nseed = 2\nmeasurements = [\"temperature\"]\ninitial_state = \"" + path.string() +
       "\"\n[box]\nside = 60.0\n[[species]]\nname = \"A\"\ncount = 25\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = "
@@ -217,10 +214,6 @@ TEST(EdmdValidation, CrowdedCellGrowsItsMemberList) {
   const auto s = run_realization(parse_scene(text, "crowded"), 0, test::temp_path("crowded_run.h5"));
   EXPECT_GT(s.collisions, 0U);
 }
-
-}  // namespace granfd
-
-namespace granfd {
 
 TEST(EdmdValidation, NoMissedCollisionAcrossTimeOriginRebases) {
   // Undriven elastic disks (no kicks re-predict anything) run past several rebases of the time
@@ -239,29 +232,13 @@ TEST(EdmdValidation, NoMissedCollisionAcrossTimeOriginRebases) {
   EXPECT_EQ(engine.find_overlap(1e-9).first, engine.state().n);
 }
 
-}  // namespace granfd
-
-namespace granfd {
-
 TEST(EdmdValidation, InitialStateWithDisksPiledInOneCellIsRefused) {
   // 30 disks on nearly the same spot: more than any cell can hold without overlaps, so the
   // cell lists refuse them before the pair check runs; the message names the file.
-  H5mdWriterConfig c;
-  c.n_particles = 30;
-  c.dimension = 2;
-  c.box_edges = {40.0, 40.0};
-  c.species_names = {"A"};
-  c.species.assign(30, 0);
-  c.mass.assign(30, 1.0);
-  c.fields = Field::position | Field::image | Field::velocity;
-  const auto path = test::temp_path("piled.h5");
-  {
-    H5mdWriter w(path, c);
-    std::vector<double> x(60), v(60, 0.0);
-    std::vector<std::int32_t> n(60, 0);
-    for (int i = 0; i < 30; ++i) x[2 * i] = 5.0 + 0.01 * i, x[2 * i + 1] = 5.0;
-    w.append_frame(0, 0.0, x, n, v);
-  }
+  std::vector<double> x(60), v(60, 0.0);
+  for (int i = 0; i < 30; ++i) x[2 * i] = 5.0 + 0.01 * i, x[2 * i + 1] = 5.0;
+  const auto path = initial_state_file("piled.h5", 40.0, {"A"}, std::vector<std::int32_t>(30, 0),
+                                       std::vector<double>(30, 1.0), x, v);
   const std::string text = "method = \"edmd\"\nseed = 2\nmeasurements = [\"temperature\"]\ninitial_state = \"" +
                            path.string() +
                            "\"\n[box]\nside = 40.0\n[[species]]\nname = \"A\"\ncount = 30\nmass = 1.0\n"
@@ -274,10 +251,6 @@ TEST(EdmdValidation, InitialStateWithDisksPiledInOneCellIsRefused) {
     EXPECT_NE(std::string(e.what()).find("overlap"), std::string::npos) << e.what();
   }
 }
-
-}  // namespace granfd
-
-namespace granfd {
 
 TEST(EdmdValidation, DragActsWithoutAThermostat) {
   // Elastic disks, no thermostat, a strong drag on 50 tagged disks of A: the drag's impulses
