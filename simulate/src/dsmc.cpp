@@ -149,16 +149,34 @@ void Dsmc::collide_in_cell(std::size_t slot) {
       double g_max = m_g_max[p];
       double g2_seen = m_g_seen[p] * m_g_seen[p];
       const double alpha = m_alpha[p];
+      // Three draws per candidate, made beforehand in one batch (fill_bits): the two indices
+      // (Lemire's multiply-shift on 64 bits) and the acceptance uniform, so that the loop does
+      // not wait on the generator. An accepted candidate recycles its uniform for σ̂: given
+      // u g_max < g, u g_max / g is uniform in [0, 1) and independent of everything else.
+      if (m_bits.size() < 3 * candidates) m_bits.resize(3 * candidates);
+      m_random.fill_bits({m_bits.data(), 3 * candidates});
+      // The pairs first, their velocities prefetched a few candidates ahead: the loop would
+      // otherwise wait on a cache miss per candidate, which a mispredicted acceptance cancels.
+      std::uint64_t* bits = m_bits.data();
       for (std::uint64_t k = 0; k < candidates; ++k) {
-        std::size_t a_index = m_random.below(n_r);
+        const std::size_t a_index = RandomStream::below(bits[3 * k], n_r);
         std::size_t b_index;
         if (r == s) {
-          b_index = m_random.below(n_r - 1);
-          if (b_index >= a_index) ++b_index;
+          b_index = RandomStream::below(bits[3 * k + 1], n_r - 1);
+          b_index += b_index >= a_index ? 1 : 0;
         } else {
-          b_index = m_random.below(n_s);
+          b_index = RandomStream::below(bits[3 * k + 1], n_s);
         }
-        const std::size_t i = list_r[a_index], j = list_s[b_index];
+        bits[3 * k] = list_r[a_index], bits[3 * k + 1] = list_s[b_index];
+      }
+      constexpr std::uint64_t ahead = 6;
+      for (std::uint64_t k = 0; k < candidates; ++k) {
+        if (k + ahead < candidates) {
+          __builtin_prefetch(velocity + bits[3 * (k + ahead)] * d, 1);
+          __builtin_prefetch(velocity + bits[3 * (k + ahead) + 1] * d, 1);
+        }
+        const double u = static_cast<double>(bits[3 * k + 2] >> 11U) * 0x1.0p-53;
+        const std::size_t i = bits[3 * k], j = bits[3 * k + 1];
         double* vi = velocity + i * d;
         double* vj = velocity + j * d;
         double g[3], g2 = 0.0;
@@ -168,12 +186,13 @@ void Dsmc::collide_in_cell(std::size_t slot) {
         }
         // Squared comparisons: the square root only for the accepted candidates.
         g2_seen = std::max(g2_seen, g2);
-        if (g2 > g_max * g_max) {
+        const double ug = u * g_max;
+        const bool exceeded = g2 > g_max * g_max;
+        if (exceeded) {
           ++m_counters.majorant_exceeded;
           g_max = majorant_margin * std::sqrt(g2);
-        } else {
-          const double u = m_random.uniform() * g_max;
-          if (u * u >= g2) continue;
+        } else if (ug * ug >= g2) {
+          continue;
         }
         if (g2 == 0.0) continue;
         const double g_norm = std::sqrt(g2);
@@ -181,15 +200,18 @@ void Dsmc::collide_in_cell(std::size_t slot) {
         // cos θ = √u (d = 3).
         double sigma_hat[3];
         const double inverse_g = 1.0 / g_norm;
+        // A uniform for σ̂: u itself when the test was skipped; else ug/g, capped below 1 against
+        // the rounding of ug² < g² versus ug < g.
+        const double fresh = exceeded ? u : std::min(ug * inverse_g, 0x1.fffffffffffffp-1);
         if (d == 2) {
-          const double sine = 2.0 * m_random.uniform() - 1.0;
+          const double sine = 2.0 * fresh - 1.0;
           const double cosine = std::sqrt(1.0 - sine * sine);
           const double gx = g[0] * inverse_g, gy = g[1] * inverse_g;
           sigma_hat[0] = cosine * gx - sine * gy;
           sigma_hat[1] = cosine * gy + sine * gx;
         } else {
           const double gx = g[0] * inverse_g, gy = g[1] * inverse_g, gz = g[2] * inverse_g;
-          const double cosine = std::sqrt(m_random.uniform());
+          const double cosine = std::sqrt(fresh);
           const double sine = std::sqrt(1.0 - cosine * cosine);
           const double phi = 2.0 * std::numbers::pi * m_random.uniform();
           // An orthonormal pair (e1, e2) perpendicular to ĝ.

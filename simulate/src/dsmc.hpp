@@ -54,6 +54,7 @@ class Dsmc final : public Integrator {
   std::vector<std::uint32_t> m_cursor;         // scratch: insertion point per (slot, species)
   RandomStream m_noise;
   RandomStream m_random;
+  std::vector<std::uint64_t> m_bits;  // scratch: the draws of one (cell, pair) batch of candidates
   std::int64_t m_steps_since_adaptation = 0;
 };
 

@@ -1,27 +1,36 @@
 #include "granfd/simulate/random.hpp"
 
+#include <algorithm>
+#include <bit>
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
+
 namespace granfd {
 
 namespace detail {
 
-// Ziggurat tables for the standard normal (Marsaglia & Tsang 2000, 128 layers).
+// Ziggurat tables for the standard normal (Marsaglia & Tsang 2000), 256 layers: r = x_255 and
+// v, the area of each layer, are those of the 256-layer normal ziggurat.
 ZigguratTables::ZigguratTables() {
+  constexpr std::size_t top = layers - 1;
   const double m1 = 2147483648.0;
-  double dn = 3.442619855899, tn = dn;
-  const double vn = 9.91256303526217e-3;
+  double dn = 3.6541528853610088, tn = dn;
+  const double vn = 4.92867323399e-3;
   const double q = vn / std::exp(-0.5 * dn * dn);
   kn[0] = static_cast<std::uint32_t>((dn / q) * m1);
   kn[1] = 0;
   wn[0] = q / m1;
-  wn[127] = dn / m1;
+  wn[top] = dn / m1;
   fn[0] = 1.0;
-  fn[127] = std::exp(-0.5 * dn * dn);
-  for (int i = 126; i >= 1; --i) {
+  fn[top] = std::exp(-0.5 * dn * dn);
+  for (std::size_t i = top - 1; i >= 1; --i) {
     dn = std::sqrt(-2.0 * std::log(vn / dn + std::exp(-0.5 * dn * dn)));
-    kn[static_cast<std::size_t>(i + 1)] = static_cast<std::uint32_t>((dn / tn) * m1);
+    kn[i + 1] = static_cast<std::uint32_t>((dn / tn) * m1);
     tn = dn;
-    fn[static_cast<std::size_t>(i)] = std::exp(-0.5 * dn * dn);
-    wn[static_cast<std::size_t>(i)] = dn / m1;
+    fn[i] = std::exp(-0.5 * dn * dn);
+    wn[i] = dn / m1;
   }
 }
 
@@ -40,7 +49,7 @@ std::uint64_t splitmix64(std::uint64_t& x) {
 
 const detail::ZigguratTables& tables() { return detail::ziggurat; }
 
-constexpr double tail_start = 3.442620;
+constexpr double tail_start = 3.6541528853610088;  // r, where the tail begins
 
 }  // namespace
 
@@ -51,36 +60,99 @@ RandomStream::RandomStream(std::uint64_t seed, StreamPurpose purpose, std::uint6
   for (auto& s : m_s) s = splitmix64(x);
 }
 
-void RandomStream::fill_normals(std::span<double> out) {
-  if (!m_lanes_seeded) {
-    std::uint64_t x = bits();
-    for (auto& word : m_lanes)
-      for (auto& lane : word) lane = splitmix64(x);
-    m_lanes_seeded = true;
-  }
-  auto& s0 = m_lanes[0];
-  auto& s1 = m_lanes[1];
-  auto& s2 = m_lanes[2];
-  auto& s3 = m_lanes[3];
-  const auto& t = tables();
-  std::size_t k = 0;
-  std::uint64_t u[4];
-  while (k < out.size()) {
-    for (int l = 0; l < 4; ++l) {  // four xoshiro256++ steps side by side
-      u[l] = rotl(s0[l] + s3[l], 23) + s0[l];
-      const std::uint64_t tt = s1[l] << 17U;
-      s2[l] ^= s0[l];
-      s3[l] ^= s1[l];
-      s1[l] ^= s2[l];
-      s0[l] ^= s3[l];
-      s2[l] ^= tt;
-      s3[l] = rotl(s3[l], 45);
+void RandomStream::seed_lanes() {
+  std::uint64_t x = bits();
+  for (auto& word : m_lanes)
+    for (auto& lane : word) lane = splitmix64(x);
+  m_lanes_seeded = true;
+}
+
+// The eight sub-streams step together: lane l of group g gives out[8g + l]; the last group's
+// unused lanes are drawn and dropped. Both paths compute exactly the same numbers.
+struct Lanes {
+  static void portable(RandomStream& r, std::span<std::uint64_t> out) {
+    auto& [s0, s1, s2, s3] = r.m_lanes;
+    std::uint64_t u[RandomStream::lanes];
+    for (std::size_t k = 0; k < out.size(); k += RandomStream::lanes) {
+      for (std::size_t l = 0; l < RandomStream::lanes; ++l) {
+        u[l] = RandomStream::rotl(s0[l] + s3[l], 23) + s0[l];
+        const std::uint64_t tt = s1[l] << 17U;
+        s2[l] ^= s0[l];
+        s3[l] ^= s1[l];
+        s1[l] ^= s2[l];
+        s0[l] ^= s3[l];
+        s2[l] ^= tt;
+        s3[l] = RandomStream::rotl(s3[l], 45);
+      }
+      std::copy_n(u, std::min(RandomStream::lanes, out.size() - k), out.begin() + static_cast<std::ptrdiff_t>(k));
     }
-    for (int l = 0; l < 4 && k < out.size(); ++l, ++k) {
-      const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(u[l]));
-      const auto iz = static_cast<std::uint32_t>(u[l] >> 32U) & 127U;
+  }
+
+#if defined(__x86_64__) && defined(__GNUC__)
+  // The eight lanes in one AVX-512 register (64-bit rotates are one instruction there).
+  // GCC 12 warns inside its own AVX-512 headers (their _mm512_undefined_* placeholders).
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+  __attribute__((target("avx512f"))) static void avx512(RandomStream& r, std::span<std::uint64_t> out) {
+    auto& lane = r.m_lanes;
+    __m512i s0 = _mm512_loadu_si512(lane[0].data()), s1 = _mm512_loadu_si512(lane[1].data()),
+            s2 = _mm512_loadu_si512(lane[2].data()), s3 = _mm512_loadu_si512(lane[3].data());
+    for (std::size_t k = 0; k < out.size(); k += RandomStream::lanes) {
+      const __m512i u = _mm512_add_epi64(_mm512_rol_epi64(_mm512_add_epi64(s0, s3), 23), s0);
+      const __m512i tt = _mm512_slli_epi64(s1, 17);
+      s2 = _mm512_xor_si512(s2, s0);
+      s3 = _mm512_xor_si512(s3, s1);
+      s1 = _mm512_xor_si512(s1, s2);
+      s0 = _mm512_xor_si512(s0, s3);
+      s2 = _mm512_xor_si512(s2, tt);
+      s3 = _mm512_rol_epi64(s3, 45);
+      const std::size_t left = out.size() - k;
+      const auto valid = static_cast<__mmask8>(left >= RandomStream::lanes ? 0xFFU : (1U << left) - 1U);
+      _mm512_mask_storeu_epi64(out.data() + k, valid, u);
+    }
+    _mm512_storeu_si512(lane[0].data(), s0), _mm512_storeu_si512(lane[1].data(), s1);
+    _mm512_storeu_si512(lane[2].data(), s2), _mm512_storeu_si512(lane[3].data(), s3);
+  }
+#pragma GCC diagnostic pop
+  static bool has_avx512() {
+    static const bool has = __builtin_cpu_supports("avx512f");
+    return has;
+  }
+#else
+  static void avx512(RandomStream& r, std::span<std::uint64_t> out) { portable(r, out); }
+  static bool has_avx512() { return false; }
+#endif
+};
+
+void RandomStream::fill_bits(std::span<std::uint64_t> out) {
+  if (!m_lanes_seeded) seed_lanes();
+  if (m_portable_only || !Lanes::has_avx512())
+    Lanes::portable(*this, out);
+  else
+    Lanes::avx512(*this, out);
+}
+
+void RandomStream::fill_normals(std::span<double> out) {
+  // Through a buffer of draws in L1, a multiple of the lanes so that chunking changes nothing;
+  // a draw off the ziggurat's fast path is finished at once, in index order, from the main stream.
+  constexpr std::size_t chunk = 512;
+  static_assert(chunk % lanes == 0);
+  std::uint64_t draws[chunk];
+  const auto& t = tables();
+  constexpr auto mask = detail::ZigguratTables::layers - 1;
+  for (std::size_t first = 0; first < out.size(); first += chunk) {
+    const std::size_t n = std::min(chunk, out.size() - first);
+    fill_bits({draws, n});
+    double* o = out.data() + first;
+    for (std::size_t k = 0; k < n; ++k) {
+      const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(draws[k]));
+      const auto iz = static_cast<std::uint32_t>(draws[k] >> 32U) & mask;
       const auto magnitude = static_cast<std::uint32_t>(hz < 0 ? -static_cast<std::int64_t>(hz) : hz);
-      out[k] = magnitude < t.kn[iz] ? static_cast<double>(hz) * t.wn[iz] : normal_tail_or_wedge(hz, iz);
+      // hz as a double by its bits, 2⁵² + 2³¹ + hz exactly, minus 2⁵² + 2³¹: the cvtsi2sd a cast
+      // compiles to merges into its register and chained every iteration to the previous one.
+      const double value = std::bit_cast<double>(0x4330000000000000ULL | (static_cast<std::uint32_t>(hz) ^ 0x80000000U)) -
+                           (0x1.0p52 + 0x1.0p31);
+      o[k] = magnitude < t.kn[iz] ? value * t.wn[iz] : normal_tail_or_wedge(hz, iz);
     }
   }
 }
@@ -100,7 +172,7 @@ double RandomStream::normal_tail_or_wedge(std::int32_t hz, std::uint32_t iz) {
     if (t.fn[iz] + uniform() * (t.fn[iz - 1] - t.fn[iz]) < std::exp(-0.5 * x * x)) return x;
     const std::uint64_t u = bits();
     hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(u));
-    iz = static_cast<std::uint32_t>(u >> 32U) & 127U;
+    iz = static_cast<std::uint32_t>(u >> 32U) & (detail::ZigguratTables::layers - 1);
     const std::uint32_t magnitude =
         hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
     if (magnitude < t.kn[iz]) return static_cast<double>(hz) * t.wn[iz];

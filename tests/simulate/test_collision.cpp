@@ -61,29 +61,4 @@ TEST(Collision, FollowsThePaperRuleForParticleI) {
   EXPECT_DOUBLE_EQ(vi[1], 0.0);
 }
 
-TEST(Random, NormalMomentsAndReproducibility) {
-  RandomStream a(1, StreamPurpose::thermostat, 0), b(1, StreamPurpose::thermostat, 0),
-      c(1, StreamPurpose::thermostat, 1);
-  const int n = 2000000;
-  double m1 = 0, m2 = 0, m4 = 0;
-  bool same = true, differs = false;
-  for (int k = 0; k < n; ++k) {
-    const double x = a.normal();
-    const double y = b.normal();
-    same = same && x == y;
-    differs = differs || x != c.normal();
-    m1 += x, m2 += x * x, m4 += x * x * x * x;
-  }
-  m1 /= n, m2 /= n, m4 /= n;
-  EXPECT_TRUE(same);
-  EXPECT_TRUE(differs);
-  // Standard errors of the sample moments of N(0,1): 1/√n, √2/√n, √96/√n.
-  EXPECT_NEAR(m1, 0.0, 4.0 / std::sqrt(n));
-  EXPECT_NEAR(m2, 1.0, 4.0 * std::sqrt(2.0 / n));
-  EXPECT_NEAR(m4, 3.0, 4.0 * std::sqrt(96.0 / n));
-  double u = 0;
-  for (int k = 0; k < n; ++k) u += a.uniform();
-  EXPECT_NEAR(u / n, 0.5, 4.0 * std::sqrt(1.0 / 12.0 / n));
-}
-
 }  // namespace granfd

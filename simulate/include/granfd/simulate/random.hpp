@@ -2,7 +2,7 @@
 // Random streams, one per purpose: the numbers a run draws depend on (seed, purpose, realization),
 // never on the order in which other parts of the code draw theirs (HOOMD's habit). Generator:
 // xoshiro256++ (Blackman & Vigna 2019), seeded through splitmix64; normals by the ziggurat of
-// Marsaglia & Tsang, J. Stat. Softw. 5(8) (2000), 128 layers. Portable: the same seed gives the same
+// Marsaglia & Tsang, J. Stat. Softw. 5(8) (2000), 256 layers. Portable: the same seed gives the same
 // numbers with every compiler and standard library (std::normal_distribution does not).
 #include <array>
 #include <cmath>
@@ -12,11 +12,13 @@
 namespace granfd {
 
 namespace detail {
-/// Ziggurat tables (random.cpp), built at load time.
+/// Ziggurat tables (random.cpp), built at load time. 256 layers rather than Marsaglia & Tsang's
+/// 128: the slow path (wedge or tail, with an exp) is taken by 0.6 % of the draws instead of 1.2 %.
 struct ZigguratTables {
-  std::array<std::uint32_t, 128> kn{};
-  std::array<double, 128> wn{};
-  std::array<double, 128> fn{};
+  static constexpr std::uint32_t layers = 256;
+  std::array<std::uint32_t, layers> kn{};
+  std::array<double, layers> wn{};
+  std::array<double, layers> fn{};
   ZigguratTables();
 };
 extern const ZigguratTables ziggurat;
@@ -49,24 +51,31 @@ class RandomStream {
   }
   /// Uniform in [0, 1), 53 random bits.
   double uniform() { return static_cast<double>(bits() >> 11U) * 0x1.0p-53; }
-  /// Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; bias below 2⁻³² for n < 2³²).
-  std::uint64_t below(std::uint64_t n) {
+  /// Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; bias below n·2⁻⁶⁴).
+  std::uint64_t below(std::uint64_t n) { return below(bits(), n); }
+  /// The same from 64 given random bits (draws made in a batch by fill_bits).
+  static std::uint64_t below(std::uint64_t random_bits, std::uint64_t n) {
     __extension__ using u128 = unsigned __int128;  // GCC and Clang; the high half of a 64×64 product
-    return static_cast<std::uint64_t>((static_cast<u128>(bits()) * n) >> 64U);
+    return static_cast<std::uint64_t>((static_cast<u128>(random_bits) * n) >> 64U);
   }
   /// +1 or −1 with equal probability.
   int sign() { return (bits() >> 63U) != 0 ? 1 : -1; }
-  /// Fills `out` with standard normals, drawn from four interleaved sub-streams (seeded from this
-  /// one) so that the draws do not wait on each other: several times the rate of normal() in a
-  /// loop. Deterministic: the same stream state gives the same numbers.
+  /// Fills `out` with 64-bit draws from eight interleaved sub-streams (seeded from this one),
+  /// stepped together, in one AVX-512 register where the processor has it: several times the
+  /// rate of bits() in a loop. Portable: the same stream state gives the same numbers on every
+  /// processor (the vector path computes exactly what the portable one does).
+  void fill_bits(std::span<std::uint64_t> out);
+  /// Fills `out` with standard normals by the ziggurat, from fill_bits' draws (one each).
   void fill_normals(std::span<double> out);
+  /// Never take the vector path (tests compare the two).
+  void use_portable_path_only() { m_portable_only = true; }
 
-  /// Standard normal N(0, 1). The fast path (98.8 % of draws) is inline: one 64-bit draw, the
+  /// Standard normal N(0, 1). The fast path (99.4 % of draws) is inline: one 64-bit draw, the
   /// layer index from other bits than the value (Doornik 2005: the original reuses them).
   double normal() {
     const std::uint64_t u = bits();
     const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(u));
-    const auto iz = static_cast<std::uint32_t>(u >> 32U) & 127U;
+    const auto iz = static_cast<std::uint32_t>(u >> 32U) & (detail::ZigguratTables::layers - 1);
     const auto magnitude = static_cast<std::uint32_t>(hz < 0 ? -static_cast<std::int64_t>(hz) : hz);
     if (magnitude < detail::ziggurat.kn[iz]) return static_cast<double>(hz) * detail::ziggurat.wn[iz];
     return normal_tail_or_wedge(hz, iz);
@@ -74,8 +83,12 @@ class RandomStream {
 
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
-  std::array<std::array<std::uint64_t, 4>, 4> m_lanes{};  // fill_normals' sub-streams, [state word][lane]
+  static constexpr std::size_t lanes = 8;
+  std::array<std::array<std::uint64_t, lanes>, 4> m_lanes{};  // fill_normals' sub-streams, [state word][lane]
   bool m_lanes_seeded = false;
+  bool m_portable_only = false;
+  void seed_lanes();
+  friend struct Lanes;
   double normal_tail_or_wedge(std::int32_t hz, std::uint32_t iz);
   std::array<std::uint64_t, 4> m_s{};
 };
