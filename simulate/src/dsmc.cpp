@@ -155,8 +155,8 @@ void Dsmc::collide_in_cell(std::size_t slot) {
       // u g_max < g, u g_max / g is uniform in [0, 1) and independent of everything else.
       if (m_bits.size() < 3 * candidates) m_bits.resize(3 * candidates);
       m_random.fill_bits({m_bits.data(), 3 * candidates});
-      // The pairs first, their velocities prefetched a few candidates ahead: the loop would
-      // otherwise wait on a cache miss per candidate, which a mispredicted acceptance cancels.
+      // The pairs first, their velocities prefetched as they are drawn: the loop would otherwise
+      // wait on a cache miss per candidate, which a mispredicted acceptance cancels.
       std::uint64_t* bits = m_bits.data();
       for (std::uint64_t k = 0; k < candidates; ++k) {
         const std::size_t a_index = RandomStream::below(bits[3 * k], n_r);
@@ -168,13 +168,10 @@ void Dsmc::collide_in_cell(std::size_t slot) {
           b_index = RandomStream::below(bits[3 * k + 1], n_s);
         }
         bits[3 * k] = list_r[a_index], bits[3 * k + 1] = list_s[b_index];
+        __builtin_prefetch(velocity + bits[3 * k] * d, 1);
+        __builtin_prefetch(velocity + bits[3 * k + 1] * d, 1);
       }
-      constexpr std::uint64_t ahead = 6;
       for (std::uint64_t k = 0; k < candidates; ++k) {
-        if (k + ahead < candidates) {
-          __builtin_prefetch(velocity + bits[3 * (k + ahead)] * d, 1);
-          __builtin_prefetch(velocity + bits[3 * (k + ahead) + 1] * d, 1);
-        }
         const double u = static_cast<double>(bits[3 * k + 2] >> 11U) * 0x1.0p-53;
         const std::size_t i = bits[3 * k], j = bits[3 * k + 1];
         double* vi = velocity + i * d;

@@ -13,7 +13,8 @@ namespace granfd {
 
 namespace detail {
 /// Ziggurat tables (random.cpp), built at load time. 256 layers rather than Marsaglia & Tsang's
-/// 128: the slow path (wedge or tail, with an exp) is taken by 0.6 % of the draws instead of 1.2 %.
+/// 128: the slow path (wedge or tail, with an exp) is taken by 1.5 % of the draws instead of
+/// 2.8 % (all of the top layer's among them).
 struct ZigguratTables {
   static constexpr std::uint32_t layers = 256;
   std::array<std::uint32_t, layers> kn{};
@@ -70,7 +71,7 @@ class RandomStream {
   /// Never take the vector path (tests compare the two).
   void use_portable_path_only() { m_portable_only = true; }
 
-  /// Standard normal N(0, 1). The fast path (99.4 % of draws) is inline: one 64-bit draw, the
+  /// Standard normal N(0, 1). The fast path (98.5 % of draws) is inline: one 64-bit draw, the
   /// layer index from other bits than the value (Doornik 2005: the original reuses them).
   double normal() {
     const std::uint64_t u = bits();
