@@ -115,7 +115,10 @@ struct Lanes {
   }
 #pragma GCC diagnostic pop
   static bool has_avx512() {
-    static const bool has = __builtin_cpu_supports("avx512f");
+    static const bool has = [] {
+      __builtin_cpu_init();  // in case the first draw runs in a static constructor
+      return __builtin_cpu_supports("avx512f") != 0;
+    }();
     return has;
   }
 #else
