@@ -2,6 +2,7 @@
 // batched draws against the portable one.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <vector>
 

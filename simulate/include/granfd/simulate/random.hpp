@@ -85,7 +85,7 @@ class RandomStream {
  private:
   static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
   static constexpr std::size_t lanes = 8;
-  std::array<std::array<std::uint64_t, lanes>, 4> m_lanes{};  // fill_normals' sub-streams, [state word][lane]
+  std::array<std::array<std::uint64_t, lanes>, 4> m_lanes{};  // fill_bits' sub-streams, [state word][lane]
   bool m_lanes_seeded = false;
   bool m_portable_only = false;
   void seed_lanes();
