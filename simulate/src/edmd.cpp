@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <numbers>
 #include <sstream>
@@ -9,6 +10,10 @@
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/collision.hpp"
 #include "granfd/simulate/driving.hpp"
+
+#if defined(__x86_64__) && defined(__GNUC__)
+#include <immintrin.h>
+#endif
 
 namespace granfd {
 
@@ -100,6 +105,10 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
       m_check_interval(scene.edmd.check_interval),
       m_noise(scene.seed, StreamPurpose::thermostat, realization) {
   if (m_state.dimension != 2) throw InputError("edmd: dimension must be 2");
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();
+  m_has_avx2 = __builtin_cpu_supports("avx2") != 0;
+#endif
   if (scene.species.size() > UINT16_MAX) throw InputError("edmd: more than 65535 species");
   m_driving = std::make_unique<Driving>(scene, m_state);
   std::vector<double> diameter;
@@ -141,9 +150,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
     d.vx = m_state.velocity[2 * i], d.vy = m_state.velocity[2 * i + 1];
     d.t = 0.0;
     d.kick_time = INFINITY;  // schedule_kicks, once sorted
-    d.species = static_cast<std::uint16_t>(m_state.species[i]);
-    d.unused = 0;
-    d.spare = 0;
+    d.radius = m_radius[static_cast<std::size_t>(m_state.species[i])];
     d.count = 0;
     m_id[i] = m_slot[i] = static_cast<std::uint32_t>(i);
   }
@@ -187,8 +194,7 @@ void Edmd::build_cells() {
   m_cell_capacity_bound = static_cast<std::size_t>(bound);
   m_cell_stride = std::min<std::size_t>(16, (m_cell_capacity_bound + 1 + 15) / 16 * 16);
   m_cell_members.assign(n_c * n_c * m_cell_stride, 0);
-  m_candidates.resize(9 * (m_cell_capacity_bound + 1) + 4);
-  m_scratch.resize(m_candidates.size());
+  m_candidates.resize(9 * (m_cell_capacity_bound + 1) + 4);  // + the padding to a multiple of 4
   // Ranks of the cells along the Z-order curve (dense, as n_c need not be a power of two).
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n_c * n_c);
   for (std::size_t cy = 0; cy < n_c; ++cy)
@@ -313,9 +319,7 @@ void Edmd::for_each_neighbour(std::size_t p, double x, double y, F&& visit) cons
       }
 }
 
-// An AVX2 clone beside the portable one, dispatched at load time: 4 pairs per vector instead of
-// 2 (bench_edmd, N = 5000: 9 % faster, three interleaved runs each).
-__attribute__((target_clones("avx2", "default"))) void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, const std::uint32_t* columns,
+void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, const std::uint32_t* columns,
                 std::size_t n_columns) {
   // Branch-free on purpose: whether a pair approaches is a coin toss, and mispredicted branches
   // (cell occupancies, approach tests, the running minimum) were most of this loop's cost
@@ -323,41 +327,43 @@ __attribute__((target_clones("avx2", "default"))) void Edmd::scan(std::size_t p,
   std::uint32_t* candidate = m_candidates.data();
   std::size_t n = 0;
   const std::size_t n_c = m_cells_per_axis;
-  for (std::size_t r = 0; r < n_rows; ++r)
+  for (std::size_t r = 0; r < n_rows; ++r) {
+    const std::uint32_t* row = m_cell_members.data() + rows[r] * n_c * m_cell_stride;
     for (std::size_t c = 0; c < n_columns; ++c) {
-      const std::uint32_t* cell = m_cell_members.data() + (rows[r] * n_c + columns[c]) * m_cell_stride;
+      const std::uint32_t* cell = row + columns[c] * m_cell_stride;
       const std::uint32_t count = cell[0];
       std::memcpy(candidate + n, cell + 1, 4 * sizeof(std::uint32_t));  // most cells hold ≤ 4
       if (count > 4) [[unlikely]]
         std::memcpy(candidate + n + 4, cell + 5, (count - 4) * sizeof(std::uint32_t));
       n += count;
     }
-  const Disk& a = m_disk[p];
-  const double L = m_state.box;
-  const double h = m_now - a.t;  // positions are advanced lazily
-  const double x = a.x + a.vx * h, y = a.y + a.vy * h, r_a = radius(a);
-  // Gather (one disk record each), then time every candidate in a loop without branches that
-  // the compiler vectorises, then take the minimum.
-  Candidates& c = m_scratch;
-  for (std::size_t k = 0; k < n; ++k) {
-    const Disk& b = m_disk[candidate[k]];
-    const double hb = m_now - b.t;
-    c.rx[k] = b.x + b.vx * hb - x, c.ry[k] = b.y + b.vy * hb - y;
-    c.ux[k] = b.vx - a.vx, c.uy[k] = b.vy - a.vy;
-    c.s[k] = r_a + radius(b);
-    c.horizon[k] = candidate[k] == p ? -INFINITY : b.kick_time;  // p itself never meets
   }
-  const double now = m_now;
-  double* __restrict t_of = c.t.data();
-  const double *__restrict rx_of = c.rx.data(), *__restrict ry_of = c.ry.data(), *__restrict ux_of = c.ux.data(),
-                          *__restrict uy_of = c.uy.data(), *__restrict s_of = c.s.data(),
-                          *__restrict horizon_of = c.horizon.data();
-#pragma omp simd
+  const auto self = static_cast<std::uint32_t>(p);
+  for (std::size_t k = n; k < n + 4; ++k) candidate[k] = self;  // p never meets itself
+  const Earliest e = m_has_avx2 && !m_portable_only ? earliest_avx2(p, n) : earliest_portable(p, n);
+  if (e.time < m_predicted[p].pair_time) {
+    const std::uint32_t q = candidate[e.k];
+    m_predicted[p].pair_time = e.time;
+    m_predicted[p].partner = q;
+    m_predicted[p].partner_count = m_disk[q].count;
+  }
+}
+
+Edmd::Earliest Edmd::earliest_portable(std::size_t p, std::size_t n) const {
+  const Disk& a = m_disk[p];
+  const double L = m_state.box, now = m_now;
+  const double h = now - a.t;  // positions are advanced lazily
+  const double x = a.x + a.vx * h, y = a.y + a.vy * h;
+  Earliest best;
   for (std::size_t k = 0; k < n; ++k) {
-    const double rx = nearest(rx_of[k], L), ry = nearest(ry_of[k], L);
-    const double ux = ux_of[k], uy = uy_of[k];
+    const std::uint32_t q = m_candidates[k];
+    const Disk& b = m_disk[q];
+    const double hb = now - b.t;
+    const double rx = nearest(b.x + b.vx * hb - x, L), ry = nearest(b.y + b.vy * hb - y, L);
+    const double ux = b.vx - a.vx, uy = b.vy - a.vy;
+    const double s = a.radius + b.radius;
     const double approach = rx * ux + ry * uy;  // r·u, < 0 when approaching
-    const double gap = rx * rx + ry * ry - s_of[k] * s_of[k];
+    const double gap = rx * rx + ry * ry - s * s;
     const double disc = approach * approach - (ux * ux + uy * uy) * gap;
     // The stable root of u²t² + 2(r·u)t + gap = 0. It is ≤ 0 for a pair overlapping by round-off
     // and approaching, which then collides now.
@@ -365,32 +371,118 @@ __attribute__((target_clones("avx2", "default"))) void Edmd::scan(std::size_t p,
     const double t = now + (root > 0 ? root : 0.0);
     const bool meets = (approach < 0) & ((gap <= 0) | (disc > 0));
     // A collision after the partner's next kick is not stored: that kick re-predicts it.
-    t_of[k] = meets & (t <= horizon_of[k]) ? t : INFINITY;
+    const double horizon = q == p ? -INFINITY : b.kick_time;
+    const double t_k = meets & (t <= horizon) ? t : INFINITY;
+    best.k = t_k < best.time ? k : best.k;
+    best.time = t_k < best.time ? t_k : best.time;
   }
-  double best = m_predicted[p].pair_time;
-  std::size_t best_k = n;
-  for (std::size_t k = 0; k < n; ++k)
-    if (c.t[k] < best) best = c.t[k], best_k = k;
-  if (best_k < n) {
-    const std::uint32_t q = candidate[best_k];
-    m_predicted[p].pair_time = best;
-    m_predicted[p].partner = q;
-    m_predicted[p].partner_count = m_disk[q].count;
-  }
+  return best;
 }
+
+#if defined(__x86_64__) && defined(__GNUC__)
+namespace {
+// nearest() on four separations.
+__attribute__((target("avx2"))) inline __m256d nearest_image(__m256d r, __m256d box, __m256d half_box,
+                                                             __m256d minus_half_box) {
+  r = _mm256_blendv_pd(r, _mm256_sub_pd(r, box), _mm256_cmp_pd(r, half_box, _CMP_GT_OQ));
+  return _mm256_blendv_pd(r, _mm256_add_pd(r, box), _mm256_cmp_pd(r, minus_half_box, _CMP_LT_OQ));
+}
+// Fields f and f + 1 of four records d0..d3: loaded as (d0, d2) and (d1, d3) halves and unpacked.
+__attribute__((target("avx2"))) inline void fields(const double* d0, const double* d1, const double* d2,
+                                                   const double* d3, std::size_t f, __m256d& first,
+                                                   __m256d& second) {
+  const __m256d even = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(d0 + f)), _mm_loadu_pd(d2 + f), 1);
+  const __m256d odd = _mm256_insertf128_pd(_mm256_castpd128_pd256(_mm_loadu_pd(d1 + f)), _mm_loadu_pd(d3 + f), 1);
+  first = _mm256_unpacklo_pd(even, odd);
+  second = _mm256_unpackhi_pd(even, odd);
+}
+}  // namespace
+
+// The same arithmetic as earliest_portable, four candidates at a time: each pair of fields of
+// four disk records is loaded as two 256-bit halves and unpacked, two instructions for four
+// values (a 4 × 4 transpose).
+__attribute__((target("avx2"))) Edmd::Earliest Edmd::earliest_avx2(std::size_t p, std::size_t n) const {
+  static_assert(offsetof(Disk, vx) == 16 && offsetof(Disk, t) == 32 && offsetof(Disk, radius) == 48);
+  const Disk& a = m_disk[p];
+  const double L = m_state.box, now_scalar = m_now;
+  const double h = now_scalar - a.t;
+  const __m256d now = _mm256_set1_pd(now_scalar), box = _mm256_set1_pd(L), half_box = _mm256_set1_pd(0.5 * L);
+  const __m256d minus_half_box = _mm256_set1_pd(-0.5 * L), zero = _mm256_setzero_pd(), minus_zero = _mm256_set1_pd(-0.0);
+  const __m256d infinity = _mm256_set1_pd(INFINITY), minus_infinity = _mm256_set1_pd(-INFINITY);
+  const __m256d x = _mm256_set1_pd(a.x + a.vx * h), y = _mm256_set1_pd(a.y + a.vy * h);
+  const __m256d vx_a = _mm256_set1_pd(a.vx), vy_a = _mm256_set1_pd(a.vy), r_a = _mm256_set1_pd(a.radius);
+  const __m128i self = _mm_set1_epi32(static_cast<int>(p));
+  const double* base = &m_disk.data()->x;
+  __m256d best_time = infinity, best_k = zero, k_of_lane = _mm256_setr_pd(0, 1, 2, 3);
+  const __m256d four = _mm256_set1_pd(4.0);
+  for (std::size_t k = 0; k < n; k += 4) {
+    const __m128i q = _mm_loadu_si128(reinterpret_cast<const __m128i*>(m_candidates.data() + k));
+    const double* d0 = base + 8 * static_cast<std::size_t>(m_candidates[k]);
+    const double* d1 = base + 8 * static_cast<std::size_t>(m_candidates[k + 1]);
+    const double* d2 = base + 8 * static_cast<std::size_t>(m_candidates[k + 2]);
+    const double* d3 = base + 8 * static_cast<std::size_t>(m_candidates[k + 3]);
+    __m256d bx, by, bvx, bvy, bt, kick, r_b, unused;
+    fields(d0, d1, d2, d3, 0, bx, by);
+    fields(d0, d1, d2, d3, 2, bvx, bvy);
+    fields(d0, d1, d2, d3, 4, bt, kick);
+    fields(d0, d1, d2, d3, 6, r_b, unused);
+    const __m256d hb = _mm256_sub_pd(now, bt);
+    const __m256d rx = nearest_image(_mm256_sub_pd(_mm256_add_pd(bx, _mm256_mul_pd(bvx, hb)), x), box, half_box, minus_half_box);
+    const __m256d ry = nearest_image(_mm256_sub_pd(_mm256_add_pd(by, _mm256_mul_pd(bvy, hb)), y), box, half_box, minus_half_box);
+    const __m256d ux = _mm256_sub_pd(bvx, vx_a), uy = _mm256_sub_pd(bvy, vy_a);
+    const __m256d s = _mm256_add_pd(r_a, r_b);
+    const __m256d approach = _mm256_add_pd(_mm256_mul_pd(rx, ux), _mm256_mul_pd(ry, uy));
+    const __m256d gap = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)), _mm256_mul_pd(s, s));
+    const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(approach, approach),
+                                       _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(ux, ux), _mm256_mul_pd(uy, uy)), gap));
+    const __m256d disc_positive = _mm256_cmp_pd(disc, zero, _CMP_GT_OQ);
+    const __m256d root = _mm256_div_pd(
+        gap, _mm256_add_pd(_mm256_xor_pd(approach, minus_zero), _mm256_sqrt_pd(_mm256_and_pd(disc, disc_positive))));
+    const __m256d t = _mm256_add_pd(now, _mm256_and_pd(root, _mm256_cmp_pd(root, zero, _CMP_GT_OQ)));
+    const __m256d meets = _mm256_and_pd(_mm256_cmp_pd(approach, zero, _CMP_LT_OQ),
+                                        _mm256_or_pd(_mm256_cmp_pd(gap, zero, _CMP_LE_OQ), disc_positive));
+    const __m256d is_self = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_cmpeq_epi32(q, self)));
+    const __m256d horizon = _mm256_blendv_pd(kick, minus_infinity, is_self);
+    const __m256d valid = _mm256_and_pd(meets, _mm256_cmp_pd(t, horizon, _CMP_LE_OQ));
+    const __m256d t_k = _mm256_blendv_pd(infinity, t, valid);
+    const __m256d earlier = _mm256_cmp_pd(t_k, best_time, _CMP_LT_OQ);
+    best_time = _mm256_blendv_pd(best_time, t_k, earlier);
+    best_k = _mm256_blendv_pd(best_k, k_of_lane, earlier);
+    k_of_lane = _mm256_add_pd(k_of_lane, four);
+  }
+  // Lane l holds the first earliest of candidates l, l + 4, …: the earliest of the lanes, the
+  // first of equal times.
+  alignas(32) double time[4], at[4];
+  _mm256_store_pd(time, best_time);
+  _mm256_store_pd(at, best_k);
+  Earliest best;
+  for (std::size_t l = 0; l < 4; ++l)
+    if (time[l] < best.time || (time[l] == best.time && at[l] < static_cast<double>(best.k)))
+      best.time = time[l], best.k = static_cast<std::size_t>(at[l]);
+  return best;
+}
+#else
+Edmd::Earliest Edmd::earliest_avx2(std::size_t p, std::size_t n) const { return earliest_portable(p, n); }
+#endif
 
 void Edmd::next_crossing(std::size_t p) {
   const Disk& a = m_disk[p];
   const double h = m_now - a.t;
   const double x = a.x + a.vx * h, y = a.y + a.vy * h;
-  // The wall ahead on each axis, and the first one reached.
-  const double wall_x = m_cell_side * static_cast<double>(a.cx + (a.vx > 0 ? 1 : 0));
-  const double wall_y = m_cell_side * static_cast<double>(a.cy + (a.vy > 0 ? 1 : 0));
-  const double tx = a.vx != 0 ? (wall_x - x) / a.vx : INFINITY;
-  const double ty = a.vy != 0 ? (wall_y - y) / a.vy : INFINITY;
+  // The wall ahead on each axis, and the first one reached; without branches, as the signs of
+  // the velocity are coin tosses.
+  const unsigned right = a.vx > 0, up = a.vy > 0;
+  const double wall_x = m_cell_side * static_cast<double>(a.cx + right);
+  const double wall_y = m_cell_side * static_cast<double>(a.cy + up);
+  const double to_wall_x = (wall_x - x) / a.vx, to_wall_y = (wall_y - y) / a.vy;
+  const double tx = std::abs(a.vx) > 0 ? to_wall_x : INFINITY;  // not "!= 0": that compiles to a branch
+  const double ty = std::abs(a.vy) > 0 ? to_wall_y : INFINITY;
   Predicted& e = m_predicted[p];
-  e.cross_axis = ty < tx ? 1 : 0;
-  e.cross_step = (e.cross_axis == 0 ? a.vx : a.vy) > 0 ? 1 : -1;
+  const unsigned along_y = ty < tx;
+  e.cross_axis = static_cast<std::int8_t>(along_y);
+  // The step's sign by bits: as a select GCC branches on ty < tx, a coin toss.
+  const unsigned sign = (up & along_y) | (right & (along_y ^ 1U));
+  e.cross_step = static_cast<std::int8_t>(2 * static_cast<int>(sign) - 1);
   e.cross_time = m_now + std::max(0.0, std::min(tx, ty));
 }
 
@@ -487,7 +579,7 @@ void Edmd::check_overlaps_near(std::size_t p) const {
   const Disk& a = m_disk[p];
   const double h = m_now - a.t;
   for_each_neighbour(p, a.x + a.vx * h, a.y + a.vy * h, [&](std::size_t q, double rx, double ry) {
-    const double s = (radius(a) + radius(m_disk[q])) * (1.0 - 1e-9);
+    const double s = (a.radius + m_disk[q].radius) * (1.0 - 1e-9);
     if (rx * rx + ry * ry < s * s)
       throw StateError("edmd: particles " + std::to_string(m_id[p]) + " and " + std::to_string(m_id[q]) +
                        " overlap at t = " + number_text(m_origin + m_now) + " (a missed collision: please report)");
@@ -645,7 +737,7 @@ std::pair<std::size_t, std::size_t> Edmd::find_overlap(double tolerance) const {
     const double h = m_now - a.t;
     std::size_t found = m_state.n;
     for_each_neighbour(p, a.x + a.vx * h, a.y + a.vy * h, [&](std::size_t q, double rx, double ry) {
-      const double s = (radius(a) + radius(m_disk[q])) * (1.0 - tolerance);
+      const double s = (a.radius + m_disk[q].radius) * (1.0 - tolerance);
       if (q > p && rx * rx + ry * ry < s * s && found == m_state.n) found = q;
     });
     if (found < m_state.n) return std::minmax<std::size_t>(m_id[p], m_id[found]);

@@ -16,7 +16,7 @@
 // re-predicts.
 //
 // Memory layout: the particles' hot data (position, velocity, local time, next kick time,
-// counter, cell, species) in one 64-byte record each, the records sorted by cell along a
+// radius, counter, cell) in one 64-byte record each, the records sorted by cell along a
 // Z-order curve every `sort_interval` dt so that a particle's neighbours are near it in memory
 // (the N = 10⁵, 10⁶ cases); particle identities (the output order) are kept in a separate map.
 // Cells are about one particle wide (at most three smallest diameters), each a member list of
@@ -54,6 +54,9 @@ class Edmd final : public Integrator {
   [[nodiscard]] std::uint64_t events() const { return m_events; }
   [[nodiscard]] std::uint64_t kicks() const { return m_kicks; }
   [[nodiscard]] std::uint64_t stale_events() const { return m_stale; }
+  /// Times the pairs without AVX2 even where the processor has it (for the test that the two
+  /// paths give the same trajectory).
+  void use_portable_path_only() { m_portable_only = true; }
 
  private:
   struct alignas(64) Disk {
@@ -61,11 +64,9 @@ class Edmd final : public Integrator {
     double vx, vy;            // velocity
     double t;                 // local time
     double kick_time;         // time of the next thermostat kick (∞: not driven)
+    double radius;            // σ_s / 2 of its species
     std::uint32_t count;      // velocity changes so far: a partner's stored count tells a stale event
-    std::uint32_t spare;
     std::uint16_t cx, cy;     // cell
-    std::uint16_t species;
-    std::uint16_t unused;
   };
   static_assert(sizeof(Disk) == 64);
   static constexpr std::uint32_t nobody = UINT32_MAX;
@@ -91,6 +92,16 @@ class Edmd final : public Integrator {
   /// into m_predicted[p].
   void scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, const std::uint32_t* columns,
             std::size_t n_columns);
+  struct Earliest {
+    double time = INFINITY;
+    std::size_t k = 0;  // position in the candidate list
+  };
+  /// The earliest collision of p with candidates [0, n) of m_candidates (padded with p up to a
+  /// multiple of four), the first of equal times; ∞ past a partner's next kick. Two
+  /// implementations of the same arithmetic in the same order, so with the same result: four
+  /// candidates per AVX2 instruction, and the portable one.
+  [[nodiscard]] Earliest earliest_portable(std::size_t p, std::size_t n) const;
+  [[nodiscard]] Earliest earliest_avx2(std::size_t p, std::size_t n) const;
   void next_crossing(std::size_t p);
   [[nodiscard]] double event_time(std::size_t p) const;  // the earlier of the two, ∞ past the kick
   void schedule(std::size_t p) { m_tree.set(p, event_time(p)); }
@@ -105,7 +116,6 @@ class Edmd final : public Integrator {
   void check_overlaps_near(std::size_t p) const;
   void synchronise(double t);
   void rebase();
-  [[nodiscard]] double radius(const Disk& d) const { return m_radius[d.species]; }
   [[nodiscard]] std::span<const std::uint32_t> members(std::size_t cell) const {
     const std::uint32_t* c = m_cell_members.data() + cell * m_cell_stride;
     return {c + 1, c[0]};
@@ -133,12 +143,6 @@ class Edmd final : public Integrator {
   std::size_t m_cell_capacity_bound = 15;     // the most disks a cell can hold without overlaps
   std::vector<std::uint32_t> m_cell_members;  // [cell][m_cell_stride]
   std::vector<std::uint32_t> m_candidates;    // scratch of scan(): the members of 3 × 3 cells
-  struct Candidates {                         // scratch of scan(): their separations and times
-    std::vector<double> rx, ry, ux, uy, s, horizon, t;
-    void resize(std::size_t n) {
-      for (auto* v : {&rx, &ry, &ux, &uy, &s, &horizon, &t}) v->resize(n);
-    }
-  } m_scratch;
   std::vector<std::uint32_t> m_z_order;  // rank of each cell along the Z-order curve
   // Species
   std::size_t m_n_species = 1;
@@ -161,6 +165,8 @@ class Edmd final : public Integrator {
   std::string m_initial_file;            // the scene's initial_state, for messages
   RandomStream m_noise;
   std::uint64_t m_events = 0, m_kicks = 0, m_stale = 0;
+  bool m_portable_only = false;
+  bool m_has_avx2 = false;
 };
 
 /// Random non-overlapping positions (random sequential addition; a hexagonal lattice with random

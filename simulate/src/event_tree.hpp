@@ -9,6 +9,7 @@
 // Int. J. Mod. Phys. C 10, 1281 (1999)). Eight-way rather than two-way: 5 levels instead of 13
 // at N = 5000 (bench_edmd).
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <cstdint>
 #include <vector>
@@ -87,17 +88,16 @@ class EventTree {
     std::vector<double> time;          // padded to a multiple of 8 with ∞
     std::vector<std::uint32_t> slot;   // the slot each entry stands for
   };
-  /// The earliest of entries [8g, 8g + 8) of a level (the first of equal times), without branches.
+  /// The earliest of entries [8g, 8g + 8) of a level (the first of equal times), without
+  /// branches: which entry wins is a coin toss, and a branch per entry was the most
+  /// mispredicted branch of the event-driven MD (valgrind --branch-sim).
   static Node match(const Level& level, std::size_t group) {
     const double* t = level.time.data() + group * ways;
-    std::size_t best = 0;
     double best_time = t[0];
-    for (std::size_t k = 1; k < ways; ++k) {
-      const bool earlier = t[k] < best_time;
-      best_time = earlier ? t[k] : best_time;
-      best = earlier ? k : best;
-    }
-    return {best_time, level.slot[group * ways + best]};
+    for (std::size_t k = 1; k < ways; ++k) best_time = std::min(best_time, t[k]);
+    unsigned equal = 0;  // entries at the earliest time, as bits
+    for (std::size_t k = 0; k < ways; ++k) equal |= static_cast<unsigned>(t[k] == best_time) << k;
+    return {best_time, level.slot[group * ways + static_cast<std::size_t>(std::countr_zero(equal))]};
   }
   std::vector<Level> m_levels;  // leaves first, the root last
 };

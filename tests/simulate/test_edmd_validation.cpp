@@ -137,6 +137,28 @@ TEST(EdmdValidation, SameSeedSameTrajectoryAndNoOverlaps) {
   }
 }
 
+// The AVX2 pair timing computes what the portable one does, in the same order: the same
+// trajectory to the last bit (skipped where the processor has no AVX2).
+TEST(EdmdValidation, VectorAndPortablePairTimingGiveTheSameTrajectory) {
+#if defined(__x86_64__) && defined(__GNUC__)
+  __builtin_cpu_init();
+  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this processor";
+#else
+  GTEST_SKIP() << "no vector path on this processor";
+#endif
+  const Scene scene = parse_scene(md_scene(0.25, 300, 300, 3.0, "all = 0.9", "kind = \"white-noise\"\nxi0_squared = 0.2",
+                                           "dt = 0.1\nproduction = 100"),
+                                  "md_paths");
+  Edmd vector(scene, initial_state(scene, 0), 0), portable(scene, initial_state(scene, 0), 0);
+  portable.use_portable_path_only();
+  vector.advance(100);
+  portable.advance(100);
+  EXPECT_GT(vector.counters().collisions[0] + vector.counters().collisions[1] + vector.counters().collisions[2], 2000U);
+  EXPECT_EQ(vector.events(), portable.events());
+  EXPECT_EQ(vector.state().position, portable.state().position);
+  EXPECT_EQ(vector.state().velocity, portable.state().velocity);
+}
+
 TEST(EdmdValidation, StronglyInelasticDenseRunEnds) {
   // α = 0.3, φ = 0.3: must end, either normally or with a one-line collapse message.
   const std::string text = md_scene(0.3, 250, 250, 1.0, "all = 0.3", "kind = \"white-noise\"\nxi0_squared = 0.1",
