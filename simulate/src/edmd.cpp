@@ -194,7 +194,7 @@ void Edmd::build_cells() {
   m_cell_capacity_bound = static_cast<std::size_t>(bound);
   m_cell_stride = std::min<std::size_t>(16, (m_cell_capacity_bound + 1 + 15) / 16 * 16);
   m_cell_members.assign(n_c * n_c * m_cell_stride, 0);
-  m_candidates.resize(9 * (m_cell_capacity_bound + 1) + 4);  // + the padding to a multiple of 4
+  m_candidates.resize(std::max<std::size_t>(9 * (m_cell_capacity_bound + 1) + 4, 12));  // + the padding (scan)
   // Ranks of the cells along the Z-order curve (dense, as n_c need not be a power of two).
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n_c * n_c);
   for (std::size_t cy = 0; cy < n_c; ++cy)
@@ -338,9 +338,12 @@ void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, co
       n += count;
     }
   }
+  // Padded with p (which never meets itself) to a multiple of four. (Padding full scans to 12
+  // so that the loops run a predictable number of times was 4 % slower: bench_edmd.)
+  const std::size_t slots = (n + 3) / 4 * 4;
   const auto self = static_cast<std::uint32_t>(p);
-  for (std::size_t k = n; k < n + 4; ++k) candidate[k] = self;  // p never meets itself
-  const Earliest e = m_has_avx2 && !m_portable_only ? earliest_avx2(p, n) : earliest_portable(p, n);
+  for (std::size_t k = n; k < slots; ++k) candidate[k] = self;
+  const Earliest e = m_has_avx2 && !m_portable_only ? earliest_avx2(p, slots) : earliest_portable(p, slots);
   if (e.time < m_predicted[p].pair_time) {
     const std::uint32_t q = candidate[e.k];
     m_predicted[p].pair_time = e.time;
@@ -396,6 +399,11 @@ __attribute__((target("avx2"))) inline void fields(const double* d0, const doubl
   first = _mm256_unpacklo_pd(even, odd);
   second = _mm256_unpackhi_pd(even, odd);
 }
+// The least of four values, in every lane.
+__attribute__((target("avx2"))) inline __m256d all_lanes_min(__m256d v) {
+  v = _mm256_min_pd(v, _mm256_permute_pd(v, 0b0101));
+  return _mm256_min_pd(v, _mm256_permute2f128_pd(v, v, 1));
+}
 }  // namespace
 
 // The same arithmetic as earliest_portable, four candidates at a time: each pair of fields of
@@ -450,16 +458,11 @@ __attribute__((target("avx2"))) Edmd::Earliest Edmd::earliest_avx2(std::size_t p
     best_k = _mm256_blendv_pd(best_k, k_of_lane, earlier);
     k_of_lane = _mm256_add_pd(k_of_lane, four);
   }
-  // Lane l holds the first earliest of candidates l, l + 4, …: the earliest of the lanes, the
-  // first of equal times.
-  alignas(32) double time[4], at[4];
-  _mm256_store_pd(time, best_time);
-  _mm256_store_pd(at, best_k);
-  Earliest best;
-  for (std::size_t l = 0; l < 4; ++l)
-    if (time[l] < best.time || (time[l] == best.time && at[l] < static_cast<double>(best.k)))
-      best.time = time[l], best.k = static_cast<std::size_t>(at[l]);
-  return best;
+  // Lane l holds the first earliest of candidates l, l + 4, …: the earliest of the lanes, and
+  // the first of equal times, by two rounds of lane swaps (no branches).
+  const __m256d earliest = all_lanes_min(best_time);
+  const __m256d first = all_lanes_min(_mm256_blendv_pd(infinity, best_k, _mm256_cmp_pd(best_time, earliest, _CMP_EQ_OQ)));
+  return {_mm256_cvtsd_f64(earliest), static_cast<std::size_t>(_mm256_cvtsd_f64(first))};
 }
 #else
 Edmd::Earliest Edmd::earliest_avx2(std::size_t p, std::size_t n) const { return earliest_portable(p, n); }
@@ -516,7 +519,7 @@ double Edmd::event_time(std::size_t p) const {
   const Predicted& e = m_predicted[p];
   const double t = std::min(e.pair_time, e.cross_time);
   // Nothing is stored past the particle's own next kick: the kick re-predicts.
-  return t <= m_disk[p].kick_time ? t : INFINITY;
+  return t > m_disk[p].kick_time ? INFINITY : t;
 }
 
 void Edmd::rebuild() {

@@ -96,8 +96,8 @@ class Edmd final : public Integrator {
     double time = INFINITY;
     std::size_t k = 0;  // position in the candidate list
   };
-  /// The earliest collision of p with candidates [0, n) of m_candidates (padded with p up to a
-  /// multiple of four), the first of equal times; ∞ past a partner's next kick. Two
+  /// The earliest collision of p with candidates [0, n) of m_candidates (n a multiple of four,
+  /// padded with p), the first of equal times; ∞ past a partner's next kick. Two
   /// implementations of the same arithmetic in the same order, so with the same result: four
   /// candidates per AVX2 instruction, and the portable one.
   [[nodiscard]] Earliest earliest_portable(std::size_t p, std::size_t n) const;

@@ -22,7 +22,7 @@ class EventTree {
     double time = INFINITY;
     std::uint32_t slot = 0;
   };
-  static constexpr std::size_t ways = 8;
+  static constexpr std::size_t ways = 8;  // match() is written out for eight
 
   explicit EventTree(std::size_t n = 0) { reset(n); }
 
@@ -93,8 +93,9 @@ class EventTree {
   /// mispredicted branch of the event-driven MD (valgrind --branch-sim).
   static Node match(const Level& level, std::size_t group) {
     const double* t = level.time.data() + group * ways;
-    double best_time = t[0];
-    for (std::size_t k = 1; k < ways; ++k) best_time = std::min(best_time, t[k]);
+    // Pairwise, so that the chain of dependent minima is three long, not seven.
+    const double best_time = std::min(std::min(std::min(t[0], t[1]), std::min(t[2], t[3])),
+                                      std::min(std::min(t[4], t[5]), std::min(t[6], t[7])));
     unsigned equal = 0;  // entries at the earliest time, as bits
     for (std::size_t k = 0; k < ways; ++k) equal |= static_cast<unsigned>(t[k] == best_time) << k;
     return {best_time, level.slot[group * ways + static_cast<std::size_t>(std::countr_zero(equal))]};
