@@ -174,13 +174,12 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& noise)
   return injected;
 }
 
-double Driving::kick(ParticleState& state, std::size_t i, double h, RandomStream& noise) {
+double Driving::kick(std::span<double> v, std::size_t i, std::size_t species, double mass, double h,
+                     RandomStream& noise) {
   prepare(h);
-  const auto d = static_cast<std::size_t>(m_dimension);
-  const Coefficients& c = m_coefficients[static_cast<std::size_t>(state.species[i])];
-  double* v = state.velocity.data() + i * d;
+  const Coefficients& c = m_coefficients[species];
   double before = 0, after = 0;
-  for (std::size_t a = 0; a < d; ++a) {
+  for (std::size_t a = 0; a < v.size(); ++a) {
     const double f = a == 0 && m_drag ? m_force_x[i] : 0.0;
     before += v[a] * v[a];
     if (!c.coupled) {
@@ -193,7 +192,7 @@ double Driving::kick(ParticleState& state, std::size_t i, double h, RandomStream
     }
     after += v[a] * v[a];
   }
-  return 0.5 * state.mass[i] * (after - before);
+  return 0.5 * mass * (after - before);
 }
 
 bool Driving::idle() const {

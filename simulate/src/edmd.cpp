@@ -122,10 +122,6 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   m_initial_file = scene.initial_state.string();
   if (scene.initial_state.empty()) place_without_overlap(m_state, diameter, placement);
   std::fill(m_state.image.begin(), m_state.image.end(), 0);
-  m_image.assign(2 * N, 0);
-  m_last_collision.assign(N, -INFINITY);
-  m_recent.assign(N, 0);
-  m_mark.assign(N, 0.0);
   m_counters.collisions.assign(S * (S + 1) / 2, 0);
   // The automatic collapse bound: 10⁶ times the Enskog collision frequency at the initial
   // temperature (2nσχ√(πT/m) with the Henderson contact value).
@@ -142,6 +138,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   m_next_kick = 0;
 
   m_disk.resize(N);
+  m_book.resize(N);
   m_id.resize(N);
   m_slot.resize(N);
   for (std::size_t i = 0; i < N; ++i) {
@@ -152,13 +149,19 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
     d.kick_time = INFINITY;  // schedule_kicks, once sorted
     d.radius = m_radius[static_cast<std::size_t>(m_state.species[i])];
     d.count = 0;
+    m_book[i] = Bookkeeping{.mass = m_state.mass[i],
+                            .kick_interval = 0.0,
+                            .last_collision = -INFINITY,
+                            .mark = 0.0,
+                            .image = {0, 0},
+                            .recent = 0,
+                            .species = static_cast<std::uint32_t>(m_state.species[i])};
     m_id[i] = m_slot[i] = static_cast<std::uint32_t>(i);
   }
   m_predicted.assign(N, Predicted{});
   m_tree.reset(N);
   build_cells();
   sort_by_cell();
-  m_kick_interval.assign(N, 0.0);
   schedule_kicks();  // the last "kick" of every particle at t = 0
   const auto overlap = find_overlap(1e-12);
   if (overlap.first < N)
@@ -259,14 +262,14 @@ void Edmd::sort_by_cell() {
   std::vector<std::uint32_t> to(N);  // new place of disk p
   for (std::size_t p = 0; p < N; ++p) to[p] = start[rank(m_disk[p])]++;
   std::vector<Disk> disk(N);
-  std::vector<double> interval(m_kick_interval.size());
+  std::vector<Bookkeeping> book(N);
   for (std::size_t p = 0; p < N; ++p) {
     disk[to[p]] = m_disk[p];
-    if (!interval.empty()) interval[to[p]] = m_kick_interval[p];
+    book[to[p]] = m_book[p];
     m_slot[m_id[p]] = to[p];
   }
   m_disk = std::move(disk);
-  m_kick_interval = std::move(interval);
+  m_book = std::move(book);
   for (std::size_t id = 0; id < N; ++id) m_id[m_slot[id]] = static_cast<std::uint32_t>(id);
   // Cell lists in increasing disk order.
   std::fill(m_cell_members.begin(), m_cell_members.end(), 0);
@@ -283,9 +286,9 @@ void Edmd::schedule_kicks() {
   const std::size_t N = m_disk.size();
   for (std::size_t p = 0; p < N; ++p) {
     Disk& d = m_disk[p];
-    const double last_kick = std::isfinite(d.kick_time) ? d.kick_time - m_kick_interval[p] : m_now;
+    const double last_kick = std::isfinite(d.kick_time) ? d.kick_time - m_book[p].kick_interval : m_now;
     d.kick_time = m_now + (static_cast<double>(p) + 0.5) * m_dt / static_cast<double>(N);
-    m_kick_interval[p] = d.kick_time - last_kick;
+    m_book[p].kick_interval = d.kick_time - last_kick;
   }
   m_next_kick = 0;
 }
@@ -531,19 +534,20 @@ void Edmd::rebuild() {
 }
 
 void Edmd::check_collapse(std::size_t p, std::size_t q, double now) {
-  for (const std::size_t id : {m_id[p], m_id[q]}) {
-    if (++m_recent[id] < collapse_window) continue;
-    const double span = now - m_mark[id];
+  for (const std::size_t k : {p, q}) {
+    Bookkeeping& b = m_book[k];
+    if (++b.recent < collapse_window) continue;
+    const double span = now - b.mark;
     if (m_tc == 0 && span < static_cast<double>(collapse_window) / m_max_rate) {
       std::ostringstream o;
-      o << "edmd: inelastic collapse: particle " << id << " (last with " << (id == m_id[p] ? m_id[q] : m_id[p])
+      o << "edmd: inelastic collapse: particle " << m_id[k] << " (last with " << m_id[k == p ? q : p]
         << ") collided " << collapse_window << " times in " << number_text(span)
         << " time units at t = " << number_text(m_origin + now)
         << "; set [edmd] tc > 0 for the TC model, or raise max_collision_rate";
       throw StateError(o.str());
     }
-    m_recent[id] = 0;
-    m_mark[id] = now;
+    b.recent = 0;
+    b.mark = now;
   }
 }
 
@@ -556,16 +560,15 @@ void Edmd::execute_collision(std::size_t p, std::size_t q) {
   const double rx = nearest(b.x - a.x, L), ry = nearest(b.y - a.y, L);
   const double r = std::sqrt(rx * rx + ry * ry);
   const double n[2] = {rx / r, ry / r};
-  const std::size_t i = m_id[p], j = m_id[q];
-  const auto si = static_cast<std::size_t>(m_state.species[i]), sj = static_cast<std::size_t>(m_state.species[j]);
+  Bookkeeping &book_a = m_book[p], &book_b = m_book[q];
+  const std::size_t si = book_a.species, sj = book_b.species;
   double alpha = m_alpha[si * m_n_species + sj];
   const double now = m_now;  // relative to the origin, like every stored time
-  if (m_tc > 0 && (now - m_last_collision[i] < m_tc || now - m_last_collision[j] < m_tc)) alpha = 1.0;
+  if (m_tc > 0 && (now - book_a.last_collision < m_tc || now - book_b.last_collision < m_tc)) alpha = 1.0;
   if (n[0] * (a.vx - b.vx) + n[1] * (a.vy - b.vy) > 0)
-    m_counters.energy_dissipated +=
-        collide({&a.vx, 2}, {&b.vx, 2}, m_state.mass[i], m_state.mass[j], alpha, {n, 2});
+    m_counters.energy_dissipated += collide({&a.vx, 2}, {&b.vx, 2}, book_a.mass, book_b.mass, alpha, {n, 2});
   ++m_counters.collisions[pair_index(si, sj, m_n_species)];
-  m_last_collision[i] = m_last_collision[j] = now;
+  book_a.last_collision = book_b.last_collision = now;
   check_collapse(p, q, now);
   ++a.count, ++b.count;
 #ifndef NDEBUG
@@ -597,7 +600,7 @@ void Edmd::execute_crossing(std::size_t p) {
   const auto n_c = static_cast<std::uint16_t>(m_cells_per_axis);
   std::uint16_t& c = axis == 0 ? d.cx : d.cy;
   double& x = axis == 0 ? d.x : d.y;
-  std::int32_t& image = m_image[2 * m_id[p] + static_cast<std::size_t>(axis)];
+  std::int32_t& image = m_book[p].image[axis];
   const double L = m_state.box;
   if (step > 0) {
     if (++c == n_c) c = 0, x -= L, ++image;
@@ -611,18 +614,16 @@ void Edmd::execute_crossing(std::size_t p) {
 }
 
 void Edmd::execute_kick() {
-  const std::size_t p = m_next_kick, id = m_id[p];
+  const std::size_t p = m_next_kick;
   Disk& d = m_disk[p];
+  Bookkeeping& book = m_book[p];
   move_to(d, d.kick_time);
-  // The one kick of Driving acts on the state's velocity row of the particle.
-  double* v = m_state.velocity.data() + 2 * id;
-  v[0] = d.vx, v[1] = d.vy;
-  m_counters.energy_injected += m_driving->kick(m_state, id, m_kick_interval[p], m_noise);
-  d.vx = v[0], d.vy = v[1];
+  m_counters.energy_injected +=
+      m_driving->kick({&d.vx, 2}, m_id[p], book.species, book.mass, book.kick_interval, m_noise);
   ++m_kicks;
   ++d.count;
   d.kick_time += m_dt;  // before predicting: the new horizon is this particle's next kick
-  m_kick_interval[p] = m_dt;
+  book.kick_interval = m_dt;
   if (++m_next_kick == m_state.n) m_next_kick = 0;
   predict(p);
   schedule(p);
@@ -646,7 +647,7 @@ void Edmd::synchronise(double t) {
         r += L, fold = -1;
       if (r >= L) r = std::nextafter(L, 0.0);
       m_state.position[2 * id + a] = r;
-      m_state.image[2 * id + a] = m_image[2 * id + a] + fold;
+      m_state.image[2 * id + a] = m_book[p].image[a] + fold;
     }
     m_state.velocity[2 * id] = d.vx, m_state.velocity[2 * id + 1] = d.vy;
   }
@@ -657,8 +658,7 @@ void Edmd::rebase() {
   m_tree.shift(shift);  // a uniform shift keeps the tree's order
   for (Disk& d : m_disk) d.t -= shift, d.kick_time -= shift;
   for (Predicted& e : m_predicted) e.pair_time -= shift, e.cross_time -= shift;  // a crossing merges with the stored pair time
-  for (auto& t : m_last_collision) t -= shift;
-  for (auto& t : m_mark) t -= shift;
+  for (Bookkeeping& b : m_book) b.last_collision -= shift, b.mark -= shift;
   m_origin += shift;
   m_now = 0;
 }

@@ -69,6 +69,16 @@ class Edmd final : public Integrator {
     std::uint16_t cx, cy;     // cell
   };
   static_assert(sizeof(Disk) == 64);
+  struct Bookkeeping {  // per disk, in the disks' order too: what collisions, kicks and crossings
+                        // touch besides the record (in identity order each was a cache miss at N = 10⁵)
+    double mass;
+    double kick_interval;   // time since its last kick, at its next
+    double last_collision;  // relative to the origin (−∞: none)
+    double mark;            // time of the collapse mark
+    std::int32_t image[2];  // periodic walls crossed (the state's image adds the output fold)
+    std::uint32_t recent;   // collisions since the mark
+    std::uint32_t species;
+  };
   static constexpr std::uint32_t nobody = UINT32_MAX;
   struct Predicted {  // a particle's earliest pair event and its next cell crossing
     double pair_time = INFINITY;  // ∞: none before the next kick
@@ -133,7 +143,7 @@ class Edmd final : public Integrator {
   std::vector<Disk> m_disk;              // in cell order
   std::vector<std::uint32_t> m_id;       // particle identity of disk p
   std::vector<std::uint32_t> m_slot;     // disk of particle id
-  std::vector<std::int32_t> m_image;     // [id][axis]: periodic walls crossed (the state's image adds the output fold)
+  std::vector<Bookkeeping> m_book;       // per disk
   std::vector<Predicted> m_predicted;    // per disk
   EventTree m_tree;                      // per disk
   // Cells
@@ -150,7 +160,6 @@ class Edmd final : public Integrator {
   std::vector<double> m_alpha;   // [S][S]
   // Kicks: disks in memory order, each at its kick_time
   std::size_t m_next_kick = 0;          // disk of the next kick
-  std::vector<double> m_kick_interval;  // per disk: time since its last kick, at its next
   bool m_driven = true;
   // Guards
   double m_tc;
@@ -159,9 +168,6 @@ class Edmd final : public Integrator {
   double m_since_check = 0.0;
   double m_since_com = 0.0;
   double m_since_sort = 0.0;
-  std::vector<double> m_last_collision;  // per particle identity, relative to the origin (−∞: none)
-  std::vector<std::uint32_t> m_recent;   // collisions since the mark
-  std::vector<double> m_mark;            // time of the mark
   std::string m_initial_file;            // the scene's initial_state, for messages
   RandomStream m_noise;
   std::uint64_t m_events = 0, m_kicks = 0, m_stale = 0;

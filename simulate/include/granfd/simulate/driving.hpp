@@ -26,10 +26,12 @@ class Driving {
 
   /// Advances every particle over h; returns the kinetic energy the driving added (may be < 0).
   double free_flight(ParticleState& state, double h, RandomStream& noise);
-  /// Event-driven MD: the driving of particle i over the interval h as one impulsive kick at its
-  /// end, v' = v∞ + (v − v∞) e^{−ah} + ξ_v (the exact velocity marginal of the process above;
-  /// positions fly ballistically between kicks). Returns the kinetic energy added.
-  double kick(ParticleState& state, std::size_t i, double h, RandomStream& noise);
+  /// Event-driven MD: the driving of particle i (of the given species and mass, velocity v) over
+  /// the interval h as one impulsive kick at its end, v' = v∞ + (v − v∞) e^{−ah} + ξ_v (the exact
+  /// velocity marginal of the process above; positions fly ballistically between kicks). The
+  /// engine passes the velocity it keeps itself, so that a kick touches no per-particle array in
+  /// identity order (cache misses at N = 10⁵, 10⁶). Returns the kinetic energy added.
+  double kick(std::span<double> v, std::size_t i, std::size_t species, double mass, double h, RandomStream& noise);
   /// True when no species is driven and no drag acts: kicks would change nothing.
   [[nodiscard]] bool idle() const;
   /// Removes the centre-of-mass velocity if the scene asks for it; returns the energy removed.
