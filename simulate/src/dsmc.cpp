@@ -149,31 +149,35 @@ void Dsmc::collide_in_cell(std::size_t slot) {
       double g_max = m_g_max[p];
       double g2_seen = m_g_seen[p] * m_g_seen[p];
       const double alpha = m_alpha[p];
-      // Three draws per candidate, made beforehand in one batch (fill_bits): the two indices
-      // (Lemire's multiply-shift on 64 bits) and the acceptance uniform, so that the loop does
-      // not wait on the generator. An accepted candidate recycles its uniform for σ̂: given
-      // u g_max < g, u g_max / g is uniform in [0, 1) and independent of everything else.
-      if (m_bits.size() < 3 * candidates) m_bits.resize(3 * candidates);
-      m_random.fill_bits({m_bits.data(), 3 * candidates});
+      // Four draws per candidate, made beforehand in one batch (fill_bits): the two indices
+      // (Lemire's multiply-shift on 64 bits), the acceptance uniform and the uniform for σ̂, so
+      // that the loop does not wait on the generator. (Recycling the acceptance uniform for σ̂,
+      // u g_max / g given u g_max < g, saves a draw but puts a square root and a division on
+      // the path of every accepted pair: bench_dsmc.)
+      constexpr std::size_t draws = 4;
+      if (m_bits.size() < draws * candidates) m_bits.resize(draws * candidates);
+      m_random.fill_bits({m_bits.data(), draws * candidates});
       // The pairs first, their velocities prefetched as they are drawn: the loop would otherwise
       // wait on a cache miss per candidate, which a mispredicted acceptance cancels.
       std::uint64_t* bits = m_bits.data();
       for (std::uint64_t k = 0; k < candidates; ++k) {
-        const std::size_t a_index = RandomStream::below(bits[3 * k], n_r);
+        std::uint64_t* draw = bits + draws * k;
+        const std::size_t a_index = RandomStream::below(draw[0], n_r);
         std::size_t b_index;
         if (r == s) {
-          b_index = RandomStream::below(bits[3 * k + 1], n_r - 1);
+          b_index = RandomStream::below(draw[1], n_r - 1);
           b_index += b_index >= a_index ? 1 : 0;
         } else {
-          b_index = RandomStream::below(bits[3 * k + 1], n_s);
+          b_index = RandomStream::below(draw[1], n_s);
         }
-        bits[3 * k] = list_r[a_index], bits[3 * k + 1] = list_s[b_index];
-        __builtin_prefetch(velocity + bits[3 * k] * d, 1);
-        __builtin_prefetch(velocity + bits[3 * k + 1] * d, 1);
+        draw[0] = list_r[a_index], draw[1] = list_s[b_index];
+        __builtin_prefetch(velocity + draw[0] * d, 1);
+        __builtin_prefetch(velocity + draw[1] * d, 1);
       }
       for (std::uint64_t k = 0; k < candidates; ++k) {
-        const double u = static_cast<double>(bits[3 * k + 2] >> 11U) * 0x1.0p-53;
-        const std::size_t i = bits[3 * k], j = bits[3 * k + 1];
+        const std::uint64_t* draw = bits + draws * k;
+        const double u = static_cast<double>(draw[2] >> 11U) * 0x1.0p-53;
+        const std::size_t i = draw[0], j = draw[1];
         double* vi = velocity + i * d;
         double* vj = velocity + j * d;
         double g[3], g2 = 0.0;
@@ -181,7 +185,7 @@ void Dsmc::collide_in_cell(std::size_t slot) {
           g[a] = vi[a] - vj[a];
           g2 += g[a] * g[a];
         }
-        // Squared comparisons: the square root only for the accepted candidates.
+        // Squared comparisons: no square root unless the majorant is exceeded.
         g2_seen = std::max(g2_seen, g2);
         const double ug = u * g_max;
         const bool exceeded = g2 > g_max * g_max;
@@ -192,23 +196,20 @@ void Dsmc::collide_in_cell(std::size_t slot) {
           continue;
         }
         if (g2 == 0.0) continue;
-        const double g_norm = std::sqrt(g2);
         // σ̂ from the kernel Θ(σ̂·ĝ)(σ̂·ĝ): at angle θ from ĝ with sin θ uniform in [−1, 1] (d = 2),
-        // cos θ = √u (d = 3).
-        double sigma_hat[3];
-        const double inverse_g = 1.0 / g_norm;
-        // A uniform for σ̂: u itself when the test was skipped; else ug/g, capped below 1 against
-        // the rounding of ug² < g² versus ug < g.
-        const double fresh = exceeded ? u : std::min(ug * inverse_g, 0x1.fffffffffffffp-1);
+        // cos θ = √u (d = 3), u its own uniform.
+        const double u_sigma = static_cast<double>(draw[3] >> 11U) * 0x1.0p-53;
         if (d == 2) {
-          const double sine = 2.0 * fresh - 1.0;
+          // Along n = |g| σ̂ = cos θ g + sin θ g⊥ (|n|² = g²): no square root of g² is needed.
+          const double sine = 2.0 * u_sigma - 1.0;
           const double cosine = std::sqrt(1.0 - sine * sine);
-          const double gx = g[0] * inverse_g, gy = g[1] * inverse_g;
-          sigma_hat[0] = cosine * gx - sine * gy;
-          sigma_hat[1] = cosine * gy + sine * gx;
+          const double n[2] = {cosine * g[0] - sine * g[1], cosine * g[1] + sine * g[0]};
+          m_counters.energy_dissipated += collide_along({vi, d}, {vj, d}, mass[i], mass[j], alpha, {n, d}, g2);
         } else {
+          double sigma_hat[3];
+          const double inverse_g = 1.0 / std::sqrt(g2);
           const double gx = g[0] * inverse_g, gy = g[1] * inverse_g, gz = g[2] * inverse_g;
-          const double cosine = std::sqrt(fresh);
+          const double cosine = std::sqrt(u_sigma);
           const double sine = std::sqrt(1.0 - cosine * cosine);
           const double phi = 2.0 * std::numbers::pi * m_random.uniform();
           // An orthonormal pair (e1, e2) perpendicular to ĝ.
@@ -223,8 +224,8 @@ void Dsmc::collide_in_cell(std::size_t slot) {
           const double c = std::cos(phi), sn = std::sin(phi);
           const double gh[3] = {gx, gy, gz};
           for (int a = 0; a < 3; ++a) sigma_hat[a] = cosine * gh[a] + sine * (c * e1[a] + sn * e2[a]);
+          m_counters.energy_dissipated += collide({vi, d}, {vj, d}, mass[i], mass[j], alpha, {sigma_hat, d});
         }
-        m_counters.energy_dissipated += collide({vi, d}, {vj, d}, mass[i], mass[j], alpha, {sigma_hat, d});
         ++m_counters.collisions[p];
       }
       m_g_max[p] = g_max;

@@ -8,18 +8,27 @@
 
 namespace granfd {
 
-/// Applies the collision to v_i and v_j (d components each) and returns ΔE ≥ 0.
+/// Applies the collision to v_i and v_j (d components each) along σ̂ = n/|n|, given n and its
+/// squared length n² (so that a caller holding an unnormalised direction needs no square root),
+/// and returns ΔE ≥ 0.
+inline double collide_along(std::span<double> vi, std::span<double> vj, double mi, double mj, double alpha,
+                            std::span<const double> n, double n2) {
+  double g_n = 0.0;  // n·v_ij = |n| σ̂·v_ij
+  for (std::size_t a = 0; a < vi.size(); ++a) g_n += n[a] * (vi[a] - vj[a]);
+  const double inverse_total = 1.0 / (mi + mj);
+  const double p = (1.0 + alpha) * g_n * inverse_total / n2;  // momentum transfer / (m_i m_j |n|)
+  for (std::size_t a = 0; a < vi.size(); ++a) {
+    vi[a] -= mj * p * n[a];
+    vj[a] += mi * p * n[a];
+  }
+  return 0.5 * (1.0 - alpha * alpha) * mi * mj * inverse_total * g_n * g_n / n2;
+}
+
+/// Applies the collision to v_i and v_j (d components each) along the unit vector σ̂ and
+/// returns ΔE ≥ 0 (bit for bit collide_along with n² = 1).
 inline double collide(std::span<double> vi, std::span<double> vj, double mi, double mj, double alpha,
                       std::span<const double> sigma_hat) {
-  double g_n = 0.0;  // σ̂·v_ij
-  for (std::size_t a = 0; a < vi.size(); ++a) g_n += sigma_hat[a] * (vi[a] - vj[a]);
-  const double inverse_total = 1.0 / (mi + mj);
-  const double p = (1.0 + alpha) * g_n * inverse_total;  // momentum transfer / (m_i m_j)
-  for (std::size_t a = 0; a < vi.size(); ++a) {
-    vi[a] -= mj * p * sigma_hat[a];
-    vj[a] += mi * p * sigma_hat[a];
-  }
-  return 0.5 * (1.0 - alpha * alpha) * mi * mj * inverse_total * g_n * g_n;
+  return collide_along(vi, vj, mi, mj, alpha, sigma_hat, 1.0);
 }
 
 }  // namespace granfd
