@@ -370,13 +370,20 @@ Edmd::Earliest Edmd::earliest_portable(std::size_t p, std::size_t n) const {
     const double s = a.radius + b.radius;
     const double approach = rx * ux + ry * uy;  // r·u, < 0 when approaching
     const double gap = rx * rx + ry * ry - s * s;
-    const double disc = approach * approach - (ux * ux + uy * uy) * gap;
+    const double u2 = ux * ux + uy * uy;
+    const double disc = approach * approach - u2 * gap;
+    // Whether the pair can meet before the first of the two next kicks (a collision after the
+    // partner's kick is not stored, as that kick re-predicts it; one after p's own is not
+    // scheduled), without the square root: with f(t) = u²t² + 2(r·u)t + gap and f(0) = gap > 0,
+    // the first root is before H if f(H) ≤ 0 or if the minimum of f, at −(r·u)/u², is.
+    const double H = std::min(b.kick_time, a.kick_time) - now;
+    const double u2H = u2 * H;
+    const bool soon = ((u2H + (approach + approach)) * H + gap <= 0) | (-approach <= u2H);
+    const bool meets = (approach < 0) & ((gap <= 0) | ((disc > 0) & soon));
     // The stable root of u²t² + 2(r·u)t + gap = 0. It is ≤ 0 for a pair overlapping by round-off
     // and approaching, which then collides now.
     const double root = gap / (-approach + std::sqrt(disc > 0 ? disc : 0.0));
     const double t = now + (root > 0 ? root : 0.0);
-    const bool meets = (approach < 0) & ((gap <= 0) | (disc > 0));
-    // A collision after the partner's next kick is not stored: that kick re-predicts it.
     const double horizon = q == p ? -INFINITY : b.kick_time;
     const double t_k = meets & (t <= horizon) ? t : INFINITY;
     best.k = t_k < best.time ? k : best.k;
@@ -422,6 +429,7 @@ __attribute__((target("avx2"))) Edmd::Earliest Edmd::earliest_avx2(std::size_t p
   const __m256d infinity = _mm256_set1_pd(INFINITY), minus_infinity = _mm256_set1_pd(-INFINITY);
   const __m256d x = _mm256_set1_pd(a.x + a.vx * h), y = _mm256_set1_pd(a.y + a.vy * h);
   const __m256d vx_a = _mm256_set1_pd(a.vx), vy_a = _mm256_set1_pd(a.vy), r_a = _mm256_set1_pd(a.radius);
+  const __m256d kick_a = _mm256_set1_pd(a.kick_time);
   const __m128i self = _mm_set1_epi32(static_cast<int>(p));
   const double* base = &m_disk.data()->x;
   __m256d best_time = infinity, best_k = zero, k_of_lane = _mm256_setr_pd(0, 1, 2, 3);
@@ -444,14 +452,24 @@ __attribute__((target("avx2"))) Edmd::Earliest Edmd::earliest_avx2(std::size_t p
     const __m256d s = _mm256_add_pd(r_a, r_b);
     const __m256d approach = _mm256_add_pd(_mm256_mul_pd(rx, ux), _mm256_mul_pd(ry, uy));
     const __m256d gap = _mm256_sub_pd(_mm256_add_pd(_mm256_mul_pd(rx, rx), _mm256_mul_pd(ry, ry)), _mm256_mul_pd(s, s));
-    const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(approach, approach),
-                                       _mm256_mul_pd(_mm256_add_pd(_mm256_mul_pd(ux, ux), _mm256_mul_pd(uy, uy)), gap));
+    const __m256d u2 = _mm256_add_pd(_mm256_mul_pd(ux, ux), _mm256_mul_pd(uy, uy));
+    const __m256d disc = _mm256_sub_pd(_mm256_mul_pd(approach, approach), _mm256_mul_pd(u2, gap));
     const __m256d disc_positive = _mm256_cmp_pd(disc, zero, _CMP_GT_OQ);
+    const __m256d H = _mm256_sub_pd(_mm256_min_pd(kick, kick_a), now);
+    const __m256d u2H = _mm256_mul_pd(u2, H);
+    const __m256d f_H = _mm256_add_pd(_mm256_mul_pd(_mm256_add_pd(u2H, _mm256_add_pd(approach, approach)), H), gap);
+    const __m256d soon = _mm256_or_pd(_mm256_cmp_pd(f_H, zero, _CMP_LE_OQ),
+                                      _mm256_cmp_pd(_mm256_xor_pd(approach, minus_zero), u2H, _CMP_LE_OQ));
+    const __m256d meets = _mm256_and_pd(
+        _mm256_cmp_pd(approach, zero, _CMP_LT_OQ),
+        _mm256_or_pd(_mm256_cmp_pd(gap, zero, _CMP_LE_OQ), _mm256_and_pd(disc_positive, soon)));
+    if (_mm256_movemask_pd(meets) == 0) {  // mostly: the square root and the division skipped
+      k_of_lane = _mm256_add_pd(k_of_lane, four);
+      continue;
+    }
     const __m256d root = _mm256_div_pd(
         gap, _mm256_add_pd(_mm256_xor_pd(approach, minus_zero), _mm256_sqrt_pd(_mm256_and_pd(disc, disc_positive))));
     const __m256d t = _mm256_add_pd(now, _mm256_and_pd(root, _mm256_cmp_pd(root, zero, _CMP_GT_OQ)));
-    const __m256d meets = _mm256_and_pd(_mm256_cmp_pd(approach, zero, _CMP_LT_OQ),
-                                        _mm256_or_pd(_mm256_cmp_pd(gap, zero, _CMP_LE_OQ), disc_positive));
     const __m256d is_self = _mm256_castsi256_pd(_mm256_cvtepi32_epi64(_mm_cmpeq_epi32(q, self)));
     const __m256d horizon = _mm256_blendv_pd(kick, minus_infinity, is_self);
     const __m256d valid = _mm256_and_pd(meets, _mm256_cmp_pd(t, horizon, _CMP_LE_OQ));
