@@ -345,7 +345,7 @@ void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, co
   // so that the loops run a predictable number of times was 4 % slower: bench_edmd.)
   const std::size_t slots = (n + 3) / 4 * 4;
   const auto self = static_cast<std::uint32_t>(p);
-  for (std::size_t k = n; k < slots; ++k) candidate[k] = self;
+  for (std::size_t k = 0; k < 4; ++k) candidate[n + k] = self;  // four, not up to `slots`: a fixed count is no branch
   const Earliest e = m_has_avx2 && !m_portable_only ? earliest_avx2(p, slots) : earliest_portable(p, slots);
   if (e.time < m_predicted[p].pair_time) {
     const std::uint32_t q = candidate[e.k];
@@ -615,17 +615,20 @@ void Edmd::execute_crossing(std::size_t p) {
   move_to(d, m_now);
   const int axis = m_predicted[p].cross_axis, step = m_predicted[p].cross_step;  // as predicted
   remove(p);
-  const auto n_c = static_cast<std::uint16_t>(m_cells_per_axis);
-  std::uint16_t& c = axis == 0 ? d.cx : d.cy;
-  double& x = axis == 0 ? d.x : d.y;
-  std::int32_t& image = m_book[p].image[axis];
-  const double L = m_state.box;
-  if (step > 0) {
-    if (++c == n_c) c = 0, x -= L, ++image;
-  } else {
-    if (c == 0) c = n_c, x += L, --image;
-    --c;
-  }
+  // Without branches (axis and direction are coin tosses): the new cell along the axis, and
+  // wrap = ±1 when it passes a periodic wall, which moves the position by ∓L (exactly as
+  // x ∓ L; a zero shift leaves the other coordinate as it is).
+  const auto n_c = static_cast<int>(m_cells_per_axis);
+  const bool along_y = axis != 0;
+  const int cell = (along_y ? d.cy : d.cx) + step;
+  const int wrap = static_cast<int>(cell >= n_c) - static_cast<int>(cell < 0);
+  const auto new_cell = static_cast<std::uint16_t>(cell - wrap * n_c);
+  d.cx = along_y ? d.cx : new_cell;
+  d.cy = along_y ? new_cell : d.cy;
+  const double shift = static_cast<double>(wrap) * m_state.box;
+  d.x -= static_cast<double>(!along_y) * shift;
+  d.y -= static_cast<double>(along_y) * shift;
+  m_book[p].image[axis] += wrap;
   insert(p);
   predict_after_crossing(p, axis, step);
   schedule(p);  // the velocity is unchanged: events of others with p stay valid
