@@ -197,7 +197,7 @@ void Edmd::build_cells() {
   m_cell_capacity_bound = static_cast<std::size_t>(bound);
   m_cell_stride = std::min<std::size_t>(16, (m_cell_capacity_bound + 1 + 15) / 16 * 16);
   m_cell_members.assign(n_c * n_c * m_cell_stride, 0);
-  m_candidates.resize(std::max<std::size_t>(9 * (m_cell_capacity_bound + 1) + 4, 12));  // + the padding (scan)
+  m_candidates.resize(9 * (m_cell_capacity_bound + 1) + 4);  // + the padding of four (scan)
   // Ranks of the cells along the Z-order curve (dense, as n_c need not be a power of two).
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n_c * n_c);
   for (std::size_t cy = 0; cy < n_c; ++cy)
