@@ -36,6 +36,21 @@ ZigguratTables::ZigguratTables() {
 
 const ZigguratTables ziggurat;
 
+bool wedge_accepts(const ZigguratTables& t, std::uint32_t iz, double ax, double y) {
+  const double x_hi = t.wn[iz] * 0x1.0p31, x_lo = iz == 1 ? 0.0 : t.wn[iz - 1] * 0x1.0p31;
+  const double f_hi = t.fn[iz], f_lo = t.fn[iz - 1];
+  const double chord = f_lo + (f_hi - f_lo) * (ax - x_lo) / (x_hi - x_lo);
+  const double tangent_lo = f_lo * (1.0 - x_lo * (ax - x_lo));
+  if (x_hi <= 1.0) {
+    if (y < chord) return true;
+    if (y >= tangent_lo) return false;
+  } else if (x_lo >= 1.0) {
+    if (y >= chord) return false;
+    if (y < std::max(tangent_lo, f_hi * (1.0 - x_hi * (ax - x_hi)))) return true;
+  }
+  return y < std::exp(-0.5 * ax * ax);
+}
+
 }  // namespace detail
 
 namespace {
@@ -160,6 +175,7 @@ void RandomStream::fill_normals(std::span<double> out) {
   }
 }
 
+
 double RandomStream::normal_tail_or_wedge(std::int32_t hz, std::uint32_t iz) {
   const auto& t = tables();
   for (;;) {
@@ -172,7 +188,7 @@ double RandomStream::normal_tail_or_wedge(std::int32_t hz, std::uint32_t iz) {
       } while (y + y < x * x);
       return hz > 0 ? tail_start + x : -tail_start - x;
     }
-    if (t.fn[iz] + uniform() * (t.fn[iz - 1] - t.fn[iz]) < std::exp(-0.5 * x * x)) return x;
+    if (detail::wedge_accepts(t, iz, std::abs(x), t.fn[iz] + uniform() * (t.fn[iz - 1] - t.fn[iz]))) return x;
     const std::uint64_t u = bits();
     hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(u));
     iz = static_cast<std::uint32_t>(u >> 32U) & (detail::ZigguratTables::layers - 1);

@@ -64,6 +64,25 @@ TEST(Random, BatchedDrawsAreTheSameOnTheVectorAndThePortablePath) {
   }
 }
 
+// The squeeze of the ziggurat's wedges decides every point as the exact test y < e^{−x²/2}
+// does, in every layer, the ends of the wedge included (where chord, tangent and curve meet).
+TEST(Random, WedgeSqueezeDecidesAsTheExactTest) {
+  const auto& t = detail::ziggurat;
+  RandomStream r(3, StreamPurpose::collisions, 0);
+  std::size_t points = 0, differ = 0;
+  for (std::uint32_t iz = 1; iz < detail::ZigguratTables::layers; ++iz) {
+    const double x_hi = t.wn[iz] * 0x1.0p31, x_lo = iz == 1 ? 0.0 : t.wn[iz - 1] * 0x1.0p31;
+    for (int k = 0; k < 20000; ++k) {
+      // Uniform over the wedge's box, and a tenth of the points at its ends.
+      const double ax = k % 10 == 0 ? (k % 20 == 0 ? x_lo : x_hi) : x_lo + r.uniform() * (x_hi - x_lo);
+      const double y = t.fn[iz] + r.uniform() * (t.fn[iz - 1] - t.fn[iz]);
+      differ += detail::wedge_accepts(t, iz, ax, y) != (y < std::exp(-0.5 * ax * ax)) ? 1 : 0;
+      ++points;
+    }
+  }
+  EXPECT_EQ(differ, 0U) << "of " << points << " points";
+}
+
 TEST(Random, BatchedNormalsFollowTheNormalDistribution) {
   // χ² of the counts in 40 bins of width 0.2 over [−4, 4) and the two tails beyond, against the
   // exact probabilities, and the fraction beyond the ziggurat's base layer r = 3.6541528853610088

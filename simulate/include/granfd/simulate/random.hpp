@@ -23,6 +23,12 @@ struct ZigguratTables {
   ZigguratTables();
 };
 extern const ZigguratTables ziggurat;
+/// Whether the point (|x|, y) of the wedge of layer iz ≥ 1 (|x| in [x_{iz−1}, x_{iz}], y in
+/// [f(x_{iz}), f(x_{iz−1})]) lies below f(x) = e^{−x²/2}. Most points are told without the exp
+/// by a squeeze: f is concave for |x| < 1, where the chord lies below it and the tangent at
+/// x_{iz−1} above, and convex beyond, where the chord lies above it and the tangents below (the
+/// exp was half of the slow path's time, bench_dsmc).
+bool wedge_accepts(const ZigguratTables& t, std::uint32_t iz, double ax, double y);
 }  // namespace detail
 
 /// What a stream is used for; each purpose has its own stream.
