@@ -11,13 +11,13 @@ namespace granfd {
 
 namespace detail {
 
-// Ziggurat tables for the standard normal (Marsaglia & Tsang 2000), 256 layers: r = x_255 and
-// v, the area of each layer, are those of the 256-layer normal ziggurat.
+// Ziggurat tables for the standard normal (Marsaglia & Tsang 2000): x_top = r, each layer of
+// area v.
 ZigguratTables::ZigguratTables() {
   constexpr std::size_t top = layers - 1;
   const double m1 = 2147483648.0;
-  double dn = 3.6541528853610088, tn = dn;
-  const double vn = 4.92867323399e-3;
+  double dn = r, tn = dn;
+  const double vn = v;
   const double q = vn / std::exp(-0.5 * dn * dn);
   kn[0] = static_cast<std::uint32_t>((dn / q) * m1);
   kn[1] = 0;
@@ -64,7 +64,7 @@ std::uint64_t splitmix64(std::uint64_t& x) {
 
 const detail::ZigguratTables& tables() { return detail::ziggurat; }
 
-constexpr double tail_start = 3.6541528853610088;  // r, where the tail begins
+constexpr double tail_start = detail::ZigguratTables::r;  // where the tail begins
 
 }  // namespace
 

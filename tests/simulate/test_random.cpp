@@ -85,8 +85,8 @@ TEST(Random, WedgeSqueezeDecidesAsTheExactTest) {
 
 TEST(Random, BatchedNormalsFollowTheNormalDistribution) {
   // χ² of the counts in 40 bins of width 0.2 over [−4, 4) and the two tails beyond, against the
-  // exact probabilities, and the fraction beyond the ziggurat's base layer r = 3.6541528853610088
-  // (the tail algorithm) against erfc(r/√2).
+  // exact probabilities, and the fraction beyond the ziggurat's base layer r (the tail
+  // algorithm) against erfc(r/√2).
   RandomStream rng(5, StreamPurpose::thermostat, 0);
   const std::size_t n = 4000000;
   std::vector<double> x(n);
@@ -94,7 +94,7 @@ TEST(Random, BatchedNormalsFollowTheNormalDistribution) {
   const int bins = 40;
   std::vector<double> count(bins + 2, 0.0);
   double beyond_r = 0;
-  const double r = 3.6541528853610088;
+  const double r = detail::ZigguratTables::r;
   for (const double v : x) {
     const int b = v < -4.0 ? 0 : v >= 4.0 ? bins + 1 : 1 + std::min(bins - 1, static_cast<int>((v + 4.0) / 0.2));
     count[static_cast<std::size_t>(b)] += 1;

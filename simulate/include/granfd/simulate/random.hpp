@@ -2,7 +2,7 @@
 // Random streams, one per purpose: the numbers a run draws depend on (seed, purpose, realization),
 // never on the order in which other parts of the code draw theirs (HOOMD's habit). Generator:
 // xoshiro256++ (Blackman & Vigna 2019), seeded through splitmix64; normals by the ziggurat of
-// Marsaglia & Tsang, J. Stat. Softw. 5(8) (2000), 256 layers. Portable: the same seed gives the same
+// Marsaglia & Tsang, J. Stat. Softw. 5(8) (2000), 512 layers. Portable: the same seed gives the same
 // numbers with every compiler and standard library (std::normal_distribution does not).
 #include <array>
 #include <cmath>
@@ -12,11 +12,16 @@
 namespace granfd {
 
 namespace detail {
-/// Ziggurat tables (random.cpp), built at load time. 256 layers rather than Marsaglia & Tsang's
-/// 128: the slow path (wedge or tail, with an exp) is taken by 1.5 % of the draws instead of
-/// 2.8 % (all of the top layer's among them).
+/// Ziggurat tables (random.cpp), built at load time. 512 layers rather than Marsaglia & Tsang's
+/// 128: the slow path (wedge or tail, a mispredicted branch and often an exp) is taken by 0.75 %
+/// of the draws instead of 2.8 % (all of the top layer's among them).
 struct ZigguratTables {
-  static constexpr std::uint32_t layers = 256;
+  static constexpr std::uint32_t layers = 512;
+  /// x of the base layer's edge, where the tail begins, and the area of every layer: r solved
+  /// (bisection in double precision) so that the 512 layers of equal area v = r f(r) + ∫_r^∞ f
+  /// close at the top, f(x) = e^{−x²/2}; the top layer's area is then v to 2·10⁻¹².
+  static constexpr double r = 3.852046150368391;
+  static constexpr double v = 2.456766351541357e-3;
   std::array<std::uint32_t, layers> kn{};
   std::array<double, layers> wn{};
   std::array<double, layers> fn{};
