@@ -77,8 +77,8 @@ inline void wrap(double& x, std::int32_t& n, double L) {
 
 // The exact Ornstein–Uhlenbeck step of components [0, n) of a coupled species without drag:
 // v ← e^{−ah} v + sv N1, x ← x + v (1 − e^{−ah})/a + cx N1 + sx N2 (a = 0: e^{−ah} = 1,
-// (1 − e^{−ah})/a = h, the same arithmetic), with normals[2k], normals[2k + 1] the N1, N2 of
-// component k. Returns Σ (v'² − v²). Written so that it vectorises: the wrap is branch-free for
+// (1 − e^{−ah})/a = h, the same arithmetic), with normals[k], normals[n + k] the N1, N2 of
+// component k (two blocks, so that the loads are contiguous). Returns Σ (v'² − v²). Written so that it vectorises: the wrap is branch-free for
 // one box length each way (a rare larger excursion is flagged and finished by wrap()); each
 // component's v'² − v² replaces its N1 in `normals` and is summed afterwards in four fixed
 // partial sums, so the numbers do not depend on the vector width of the clone that runs (and
@@ -89,7 +89,7 @@ __attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_step
   int outside = 0;
 #pragma omp simd reduction(| : outside)
   for (std::size_t k = 0; k < n; ++k) {
-    const double n1 = normals[2 * k], n2 = normals[2 * k + 1];
+    const double n1 = normals[k], n2 = normals[n + k];
     const double v0 = v[k];
     const double v1 = v0 * decay + sv * n1;
     const double r = x[k] + (v0 * drift + cx * n1 + sx * n2);
@@ -99,7 +99,7 @@ __attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_step
     outside |= (folded >= L) | (folded < 0.0);
     x[k] = folded;
     v[k] = v1;
-    normals[2 * k] = v1 * v1 - v0 * v0;
+    normals[k] = v1 * v1 - v0 * v0;
   }
   if (outside != 0) [[unlikely]]
     for (std::size_t k = 0; k < n; ++k)
@@ -107,8 +107,8 @@ __attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_step
   double de[4] = {0, 0, 0, 0};
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4)
-    for (std::size_t j = 0; j < 4; ++j) de[j] += normals[2 * (k + j)];
-  for (std::size_t j = 0; k + j < n; ++j) de[j] += normals[2 * (k + j)];
+    for (std::size_t j = 0; j < 4; ++j) de[j] += normals[k + j];
+  for (std::size_t j = 0; k + j < n; ++j) de[j] += normals[k + j];
   return (de[0] + de[1]) + (de[2] + de[3]);
 }
 
@@ -132,7 +132,8 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& noise)
       m_normals.resize(2 * (end - begin));
       noise.fill_normals(m_normals);
     }
-    const double* normals = m_normals.data() - 2 * begin;  // normals[2k], normals[2k + 1] for component k
+    const std::size_t count = end - begin;
+    const double* normals = m_normals.data() - begin;  // normals[k], normals[count + k] for component k
     if (c.coupled && !m_drag) {
       // The common case: the vectorised step.
       const double de = ornstein_uhlenbeck_step(x + begin, v + begin, image + begin, m_normals.data(),
@@ -142,7 +143,7 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& noise)
     } else if (c.coupled) {
       for (std::size_t k = begin; k < end; ++k) {
         const double f = force(k);
-        const double n1 = normals[2 * k], n2 = normals[2 * k + 1];
+        const double n1 = normals[k], n2 = normals[count + k];
         const double v0 = v[k];
         double mean_v, dx;
         if (c.a == 0.0) {
