@@ -1,5 +1,6 @@
 #include "granfd/simulate/driving.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace granfd {
@@ -78,32 +79,34 @@ inline void wrap(double& x, std::int32_t& n, double L) {
 // The exact Ornstein–Uhlenbeck step of components [0, n) of a coupled species without drag:
 // v ← e^{−ah} v + sv N1, x ← x + v (1 − e^{−ah})/a + cx N1 + sx N2 (a = 0: e^{−ah} = 1,
 // (1 − e^{−ah})/a = h, the same arithmetic), with normals[k], normals[n + k] the N1, N2 of
-// component k (two blocks, so that the loads are contiguous). Returns Σ (v'² − v²). Written so that it vectorises: the wrap is branch-free for
-// one box length each way (a rare larger excursion is flagged and finished by wrap()); each
-// component's v'² − v² replaces its N1 in `normals` and is summed afterwards in four fixed
-// partial sums, so the numbers do not depend on the vector width of the clone that runs (and
-// neither clone has FMA).
+// component k (two blocks, so that the loads are contiguous). Returns Σ (v'² − v²). Written so
+// that it vectorises: in blocks of 64 components, the positions are stored unwrapped and a block
+// in which one left [0, L) (about one in fifty at N = 5000) is wrapped afterwards by wrap(), so
+// that the images are touched only then; each component's v'² − v² replaces its N1 in `normals`
+// and is summed afterwards in four fixed partial sums, so the numbers do not depend on the
+// vector width of the clone that runs (and neither clone has FMA).
 __attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_step(
     double* __restrict x, double* __restrict v, std::int32_t* __restrict image, double* __restrict normals,
     std::size_t n, double decay, double drift, double sv, double cx, double sx, double L) {
-  int outside = 0;
+  constexpr std::size_t block = 64;
+  for (std::size_t first = 0; first < n; first += block) {
+    const std::size_t last = std::min(n, first + block);
+    int outside = 0;
 #pragma omp simd reduction(| : outside)
-  for (std::size_t k = 0; k < n; ++k) {
-    const double n1 = normals[k], n2 = normals[n + k];
-    const double v0 = v[k];
-    const double v1 = v0 * decay + sv * n1;
-    const double r = x[k] + (v0 * drift + cx * n1 + sx * n2);
-    const int above = r >= L, below = r < 0.0;
-    const double folded = r - (above ? L : 0.0) + (below ? L : 0.0);
-    image[k] += above - below;
-    outside |= (folded >= L) | (folded < 0.0);
-    x[k] = folded;
-    v[k] = v1;
-    normals[k] = v1 * v1 - v0 * v0;
+    for (std::size_t k = first; k < last; ++k) {
+      const double n1 = normals[k], n2 = normals[n + k];
+      const double v0 = v[k];
+      const double v1 = v0 * decay + sv * n1;
+      const double r = x[k] + (v0 * drift + cx * n1 + sx * n2);
+      outside |= (r >= L) | (r < 0.0);
+      x[k] = r;
+      v[k] = v1;
+      normals[k] = v1 * v1 - v0 * v0;
+    }
+    if (outside != 0) [[unlikely]]
+      for (std::size_t k = first; k < last; ++k)
+        if (x[k] >= L || x[k] < 0.0) wrap(x[k], image[k], L);
   }
-  if (outside != 0) [[unlikely]]
-    for (std::size_t k = 0; k < n; ++k)
-      if (x[k] >= L || x[k] < 0.0) wrap(x[k], image[k], L);
   double de[4] = {0, 0, 0, 0};
   std::size_t k = 0;
   for (; k + 4 <= n; k += 4)
