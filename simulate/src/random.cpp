@@ -19,7 +19,7 @@ ZigguratTables::ZigguratTables() {
   double dn = r, tn = dn;
   const double vn = v;
   const double q = vn / std::exp(-0.5 * dn * dn);
-  kn[0] = static_cast<std::uint32_t>((dn / q) * m1);
+  kn[0] = std::floor((dn / q) * m1);
   kn[1] = 0;
   wn[0] = q / m1;
   wn[top] = dn / m1;
@@ -27,7 +27,7 @@ ZigguratTables::ZigguratTables() {
   fn[top] = std::exp(-0.5 * dn * dn);
   for (std::size_t i = top - 1; i >= 1; --i) {
     dn = std::sqrt(-2.0 * std::log(vn / dn + std::exp(-0.5 * dn * dn)));
-    kn[i + 1] = static_cast<std::uint32_t>((dn / tn) * m1);
+    kn[i + 1] = std::floor((dn / tn) * m1);
     tn = dn;
     fn[i] = std::exp(-0.5 * dn * dn);
     wn[i] = dn / m1;
@@ -165,12 +165,12 @@ void RandomStream::fill_normals(std::span<double> out) {
     for (std::size_t k = 0; k < n; ++k) {
       const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(draws[k]));
       const auto iz = static_cast<std::uint32_t>(draws[k] >> 32U) & mask;
-      const auto magnitude = static_cast<std::uint32_t>(hz < 0 ? -static_cast<std::int64_t>(hz) : hz);
       // hz as a double by its bits, 2⁵² + 2³¹ + hz exactly, minus 2⁵² + 2³¹: the cvtsi2sd a cast
       // compiles to merges into its register and chained every iteration to the previous one.
+      // Its magnitude is compared as a double too (exactly, both are integers below 2³²).
       const double value = std::bit_cast<double>(0x4330000000000000ULL | (static_cast<std::uint32_t>(hz) ^ 0x80000000U)) -
                            (0x1.0p52 + 0x1.0p31);
-      o[k] = magnitude < t.kn[iz] ? value * t.wn[iz] : normal_tail_or_wedge(hz, iz);
+      o[k] = std::abs(value) < t.kn[iz] ? value * t.wn[iz] : normal_tail_or_wedge(hz, iz);
     }
   }
 }
@@ -192,9 +192,8 @@ double RandomStream::normal_tail_or_wedge(std::int32_t hz, std::uint32_t iz) {
     const std::uint64_t u = bits();
     hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(u));
     iz = static_cast<std::uint32_t>(u >> 32U) & (detail::ZigguratTables::layers - 1);
-    const std::uint32_t magnitude =
-        hz < 0 ? static_cast<std::uint32_t>(-static_cast<std::int64_t>(hz)) : static_cast<std::uint32_t>(hz);
-    if (magnitude < t.kn[iz]) return static_cast<double>(hz) * t.wn[iz];
+    const auto value = static_cast<double>(hz);
+    if (std::abs(value) < t.kn[iz]) return value * t.wn[iz];
   }
 }
 

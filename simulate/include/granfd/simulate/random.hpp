@@ -22,7 +22,7 @@ struct ZigguratTables {
   /// close at the top, f(x) = e^{−x²/2}; the top layer's area is then v to 2·10⁻¹².
   static constexpr double r = 3.852046150368391;
   static constexpr double v = 2.456766351541357e-3;
-  std::array<std::uint32_t, layers> kn{};
+  std::array<double, layers> kn{};  // 2³¹ x_{i−1}/x_i, rounded down: an integer, compared as a double
   std::array<double, layers> wn{};
   std::array<double, layers> fn{};
   ZigguratTables();
@@ -88,8 +88,8 @@ class RandomStream {
     const std::uint64_t u = bits();
     const auto hz = static_cast<std::int32_t>(static_cast<std::uint32_t>(u));
     const auto iz = static_cast<std::uint32_t>(u >> 32U) & (detail::ZigguratTables::layers - 1);
-    const auto magnitude = static_cast<std::uint32_t>(hz < 0 ? -static_cast<std::int64_t>(hz) : hz);
-    if (magnitude < detail::ziggurat.kn[iz]) return static_cast<double>(hz) * detail::ziggurat.wn[iz];
+    const auto value = static_cast<double>(hz);
+    if (std::abs(value) < detail::ziggurat.kn[iz]) return value * detail::ziggurat.wn[iz];
     return normal_tail_or_wedge(hz, iz);
   }
 
