@@ -1,6 +1,7 @@
 // Event-driven MD throughput: N disks at φ = 0.1, all α = 0.9, m2 = 3 m1, white-noise thermostat
 // with a kick interval near the mean free time. Counters: collisions/s, kicks/s, events per
-// collision, peak memory. Arguments: N.
+// collision, peak memory. Arguments: N, and 1 for the portable pair timing instead of the AVX2 one
+// (side by side at N = 5000, the same trajectory).
 //   bench_edmd --benchmark_counters_tabular=true
 #include <benchmark/benchmark.h>
 
@@ -20,6 +21,7 @@ void BM_Edmd(benchmark::State& state) {
           "[time]\ndt = 1.0\nproduction = 1\n[edmd]\ncheck_interval = 1e9\n",
       "bench");
   granfd::Edmd engine(scene, granfd::initial_state(scene, 0), 0);
+  if (state.range(1) != 0) engine.use_portable_path_only();
   engine.advance(20);  // towards the steady state
   std::uint64_t c0 = 0;
   for (auto c : engine.counters().collisions) c0 += c;
@@ -40,6 +42,14 @@ void BM_Edmd(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Edmd)->Arg(1000)->Arg(5000)->Arg(100000)->Arg(1000000)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_Edmd)
+    ->ArgNames({"N", "portable"})
+    ->Args({1000, 0})
+    ->Args({5000, 0})
+    ->Args({5000, 1})
+    ->Args({100000, 0})
+    ->Args({1000000, 0})
+    ->Unit(benchmark::kMillisecond)
+    ->MinTime(2.0);
 
 BENCHMARK_MAIN();
