@@ -380,12 +380,13 @@ Edmd::Earliest Edmd::earliest_portable(std::size_t p, std::size_t n) const {
     const double u2H = u2 * H;
     const bool soon = ((u2H + (approach + approach)) * H + gap <= 0) | (-approach <= u2H);
     const bool meets = (approach < 0) & ((gap <= 0) | ((disc > 0) & soon));
+    if (!meets) continue;  // mostly: the square root and the division skipped (as by four in AVX2)
     // The stable root of u²t² + 2(r·u)t + gap = 0. It is ≤ 0 for a pair overlapping by round-off
     // and approaching, which then collides now.
     const double root = gap / (-approach + std::sqrt(disc > 0 ? disc : 0.0));
     const double t = now + (root > 0 ? root : 0.0);
     const double horizon = q == p ? -INFINITY : b.kick_time;
-    const double t_k = meets & (t <= horizon) ? t : INFINITY;
+    const double t_k = t <= horizon ? t : INFINITY;
     best.k = t_k < best.time ? k : best.k;
     best.time = t_k < best.time ? t_k : best.time;
   }
