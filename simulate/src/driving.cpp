@@ -139,8 +139,8 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& noise)
     const double* normals = m_normals.data() - begin;  // normals[k], normals[count + k] for component k
     if (c.coupled && !m_drag) {
       // The common case: the vectorised step.
-      const double de = ornstein_uhlenbeck_step(x + begin, v + begin, image + begin, m_normals.data(),
-                                                end - begin, c.decay, c.drift, c.sv, c.cx, c.sx, L);
+      const double de = ornstein_uhlenbeck_step(x + begin, v + begin, image + begin, m_normals.data(), count,
+                                                c.decay, c.drift, c.sv, c.cx, c.sx, L);
       injected += 0.5 * m_species[s].mass * de;
       continue;
     } else if (c.coupled) {

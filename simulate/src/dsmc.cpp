@@ -176,7 +176,7 @@ void Dsmc::collide_in_cell(std::size_t slot) {
       }
       for (std::uint64_t k = 0; k < candidates; ++k) {
         const std::uint64_t* draw = bits + draws * k;
-        const double u = static_cast<double>(draw[2] >> 11U) * 0x1.0p-53;
+        const double u = RandomStream::uniform(draw[2]);
         const std::size_t i = draw[0], j = draw[1];
         double* vi = velocity + i * d;
         double* vj = velocity + j * d;
@@ -198,7 +198,7 @@ void Dsmc::collide_in_cell(std::size_t slot) {
         if (g2 == 0.0) continue;
         // σ̂ from the kernel Θ(σ̂·ĝ)(σ̂·ĝ): at angle θ from ĝ with sin θ uniform in [−1, 1] (d = 2),
         // cos θ = √u (d = 3), u its own uniform.
-        const double u_sigma = static_cast<double>(draw[3] >> 11U) * 0x1.0p-53;
+        const double u_sigma = RandomStream::uniform(draw[3]);
         if (d == 2) {
           // Along n = |g| σ̂ = cos θ g + sin θ g⊥ (|n|² = g²): no square root of g² is needed.
           const double sine = 2.0 * u_sigma - 1.0;

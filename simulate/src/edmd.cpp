@@ -9,6 +9,7 @@
 
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/collision.hpp"
+#include "cpu_features.hpp"
 #include "granfd/simulate/driving.hpp"
 
 #if defined(__x86_64__) && defined(__GNUC__)
@@ -105,10 +106,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
       m_check_interval(scene.edmd.check_interval),
       m_noise(scene.seed, StreamPurpose::thermostat, realization) {
   if (m_state.dimension != 2) throw InputError("edmd: dimension must be 2");
-#if defined(__x86_64__) && defined(__GNUC__)
-  __builtin_cpu_init();
-  m_has_avx2 = __builtin_cpu_supports("avx2") != 0;
-#endif
+  m_has_avx2 = cpu::supports_avx2();
   if (scene.species.size() > UINT16_MAX) throw InputError("edmd: more than 65535 species");
   m_driving = std::make_unique<Driving>(scene, m_state);
   std::vector<double> diameter;

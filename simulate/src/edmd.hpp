@@ -107,7 +107,8 @@ class Edmd final : public Integrator {
     std::size_t k = 0;  // position in the candidate list
   };
   /// The earliest collision of p with candidates [0, n) of m_candidates (n a multiple of four,
-  /// padded with p), the first of equal times; ∞ past a partner's next kick. Two
+  /// padded with p), the first of equal times; ∞ when none comes before the first of the two
+  /// disks' next kicks. Two
   /// implementations of the same arithmetic in the same order, so with the same result: four
   /// candidates per AVX2 instruction, and the portable one.
   [[nodiscard]] Earliest earliest_portable(std::size_t p, std::size_t n) const;

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <bit>
 
+#include "cpu_features.hpp"
+
 #if defined(__x86_64__) && defined(__GNUC__)
 #include <immintrin.h>
 #endif
@@ -129,22 +131,14 @@ struct Lanes {
     _mm512_storeu_si512(lane[2].data(), s2), _mm512_storeu_si512(lane[3].data(), s3);
   }
 #pragma GCC diagnostic pop
-  static bool has_avx512() {
-    static const bool has = [] {
-      __builtin_cpu_init();  // in case the first draw runs in a static constructor
-      return __builtin_cpu_supports("avx512f") != 0;
-    }();
-    return has;
-  }
 #else
   static void avx512(RandomStream& r, std::span<std::uint64_t> out) { portable(r, out); }
-  static bool has_avx512() { return false; }
 #endif
 };
 
 void RandomStream::fill_bits(std::span<std::uint64_t> out) {
   if (!m_lanes_seeded) seed_lanes();
-  if (m_portable_only || !Lanes::has_avx512())
+  if (m_portable_only || !cpu::supports_avx512f())
     Lanes::portable(*this, out);
   else
     Lanes::avx512(*this, out);
@@ -174,7 +168,6 @@ void RandomStream::fill_normals(std::span<double> out) {
     }
   }
 }
-
 
 double RandomStream::normal_tail_or_wedge(std::int32_t hz, std::uint32_t iz) {
   const auto& t = tables();

@@ -6,6 +6,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "../../simulate/src/cpu_features.hpp"
 #include "../../simulate/src/edmd.hpp"
 #include "../formats/synthetic.hpp"
 #include "granfd/formats/error.hpp"
@@ -140,12 +141,7 @@ TEST(EdmdValidation, SameSeedSameTrajectoryAndNoOverlaps) {
 // The AVX2 pair timing computes what the portable one does, in the same order: the same
 // trajectory to the last bit (skipped where the processor has no AVX2).
 TEST(EdmdValidation, VectorAndPortablePairTimingGiveTheSameTrajectory) {
-#if defined(__x86_64__) && defined(__GNUC__)
-  __builtin_cpu_init();
-  if (!__builtin_cpu_supports("avx2")) GTEST_SKIP() << "no AVX2 on this processor";
-#else
-  GTEST_SKIP() << "no vector path on this processor";
-#endif
+  if (!cpu::supports_avx2()) GTEST_SKIP() << "no AVX2 on this processor: the vector path is not taken";
   const Scene scene = parse_scene(md_scene(0.25, 300, 300, 3.0, "all = 0.9", "kind = \"white-noise\"\nxi0_squared = 0.2",
                                            "dt = 0.1\nproduction = 100"),
                                   "md_paths");

@@ -1,26 +1,15 @@
-// The random streams: reproducibility, the normals' distribution, and the vector path of the
-// batched draws against the portable one.
+// The random streams: reproducibility, the normals' distribution, the wedge squeeze against
+// the exact test, and the vector path of the batched draws against the portable one.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
 #include <vector>
 
+#include "../../simulate/src/cpu_features.hpp"
 #include "granfd/simulate/random.hpp"
 
 namespace granfd {
-
-namespace {
-
-bool has_avx512() {
-#if defined(__x86_64__) && defined(__GNUC__)
-  return __builtin_cpu_supports("avx512f");
-#else
-  return false;
-#endif
-}
-
-}  // namespace
 
 TEST(Random, NormalMomentsAndReproducibility) {
   RandomStream a(1, StreamPurpose::thermostat, 0), b(1, StreamPurpose::thermostat, 0),
@@ -48,7 +37,7 @@ TEST(Random, NormalMomentsAndReproducibility) {
 }
 
 TEST(Random, BatchedDrawsAreTheSameOnTheVectorAndThePortablePath) {
-  if (!has_avx512()) GTEST_SKIP() << "no AVX-512 here: the vector path is not taken";
+  if (!cpu::supports_avx512f()) GTEST_SKIP() << "no AVX-512 here: the vector path is not taken";
   RandomStream vector(11, StreamPurpose::collisions, 2), portable(11, StreamPurpose::collisions, 2);
   portable.use_portable_path_only();
   // Sizes that are and are not multiples of the eight lanes, bits and normals interleaved.

@@ -13,7 +13,7 @@ namespace granfd {
 
 namespace detail {
 /// Ziggurat tables (random.cpp), built at load time. 512 layers rather than Marsaglia & Tsang's
-/// 128: the slow path (wedge or tail, a mispredicted branch and often an exp) is taken by 0.75 %
+/// 128: the slow path (wedge or tail, a mispredicted branch and often an exp) is taken by 0.8 %
 /// of the draws instead of 2.8 % (all of the top layer's among them).
 struct ZigguratTables {
   static constexpr std::uint32_t layers = 512;
@@ -62,7 +62,9 @@ class RandomStream {
     return result;
   }
   /// Uniform in [0, 1), 53 random bits.
-  double uniform() { return static_cast<double>(bits() >> 11U) * 0x1.0p-53; }
+  double uniform() { return uniform(bits()); }
+  /// The same from 64 given random bits (draws made in a batch by fill_bits).
+  static double uniform(std::uint64_t random_bits) { return static_cast<double>(random_bits >> 11U) * 0x1.0p-53; }
   /// Uniform integer in [0, n), n > 0 (Lemire's multiply-shift; bias below n·2⁻⁶⁴).
   std::uint64_t below(std::uint64_t n) { return below(bits(), n); }
   /// The same from 64 given random bits (draws made in a batch by fill_bits).
@@ -82,7 +84,7 @@ class RandomStream {
   /// Never take the vector path (tests compare the two).
   void use_portable_path_only() { m_portable_only = true; }
 
-  /// Standard normal N(0, 1). The fast path (98.5 % of draws) is inline: one 64-bit draw, the
+  /// Standard normal N(0, 1). The fast path (99.2 % of draws) is inline: one 64-bit draw, the
   /// layer index from other bits than the value (Doornik 2005: the original reuses them).
   double normal() {
     const std::uint64_t u = bits();
