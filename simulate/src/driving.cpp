@@ -81,29 +81,31 @@ inline void wrap(double& x, std::int32_t& n, double L) {
 // (1 − e^{−ah})/a = h, the same arithmetic), with normals[k], normals[n + k] the N1, N2 of
 // component k (two blocks, so that the loads are contiguous). Returns Σ (v'² − v²). Written so
 // that it vectorises: in blocks of 64 components, the positions are stored unwrapped and a block
-// in which one left [0, L) (about one in fifty at N = 5000) is wrapped afterwards by wrap(), so
-// that the images are touched only then; each component's v'² − v² replaces its N1 in `normals`
-// and is summed afterwards in four fixed partial sums, so the numbers do not depend on the
-// vector width of the clone that runs (and neither clone has FMA).
+// in which one left [0, L) (about one in fifty at N = 5000; told by the block's least and
+// greatest position, two vector instructions a step) is wrapped afterwards by wrap(), so that
+// the images are touched only then; each component's v'² − v² replaces its N1 in `normals` and
+// is summed afterwards in four fixed partial sums, so the numbers do not depend on the vector
+// width of the clone that runs (and no clone fuses a multiply-add: -ffp-contract=off).
 __attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_step(
     double* __restrict x, double* __restrict v, std::int32_t* __restrict image, double* __restrict normals,
     std::size_t n, double decay, double drift, double sv, double cx, double sx, double L) {
   constexpr std::size_t block = 64;
   for (std::size_t first = 0; first < n; first += block) {
     const std::size_t last = std::min(n, first + block);
-    int outside = 0;
-#pragma omp simd reduction(| : outside)
+    double lowest = 0.0, highest = 0.0;
+#pragma omp simd reduction(min : lowest) reduction(max : highest)
     for (std::size_t k = first; k < last; ++k) {
       const double n1 = normals[k], n2 = normals[n + k];
       const double v0 = v[k];
       const double v1 = v0 * decay + sv * n1;
       const double r = x[k] + (v0 * drift + cx * n1 + sx * n2);
-      outside |= (r >= L) | (r < 0.0);
+      lowest = std::min(lowest, r);
+      highest = std::max(highest, r);
       x[k] = r;
       v[k] = v1;
       normals[k] = v1 * v1 - v0 * v0;
     }
-    if (outside != 0) [[unlikely]]
+    if (lowest < 0.0 || highest >= L) [[unlikely]]
       for (std::size_t k = first; k < last; ++k)
         if (x[k] >= L || x[k] < 0.0) wrap(x[k], image[k], L);
   }
