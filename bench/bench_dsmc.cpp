@@ -37,6 +37,7 @@ void collision_phase(benchmark::State& state, const std::string& method) {
   granfd::RandomStream noise(9, granfd::StreamPurpose::thermostat, 0);
   std::uint64_t before = 0;
   for (auto n : engine.counters().collisions) before += n;
+  const std::uint64_t candidates_before = engine.counters().candidates;
   double seconds = 0.0;
   for (auto _ : state) {
     engine.driving().free_flight(engine.state(), s.dt, noise);
@@ -49,6 +50,8 @@ void collision_phase(benchmark::State& state, const std::string& method) {
   std::uint64_t after = 0;
   for (auto n : engine.counters().collisions) after += n;
   state.counters["collisions/s"] = static_cast<double>(after - before) / seconds;
+  state.counters["candidates/collision"] =
+      static_cast<double>(engine.counters().candidates - candidates_before) / static_cast<double>(after - before);
   state.counters["collisions/step"] = static_cast<double>(after - before) / static_cast<double>(state.iterations());
   state.counters["peak_MiB"] = granfd::bench::peak_rss_mib();
 }

@@ -27,6 +27,7 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
   m_driving = std::make_unique<Driving>(scene, m_state);
   const int d = scene.dimension;
   const double beta = d == 2 ? 2.0 : std::numbers::pi;
+  for (const auto& species : scene.species) m_species_mass.push_back(species.mass);
   m_alpha.resize(m_pairs);
   m_cross_section.resize(m_pairs);
   m_g_max.resize(m_pairs);
@@ -126,9 +127,6 @@ void Dsmc::sort_into_cells() {
 
 void Dsmc::collide_in_cell(std::size_t slot) {
   const std::size_t cell = m_busy[slot];
-  const auto d = static_cast<std::size_t>(m_state.dimension);
-  double* velocity = m_state.velocity.data();
-  const double* mass = m_state.mass.data();
   for (std::size_t r = 0; r < m_species; ++r) {
     const std::uint32_t* list_r = m_order.data() + m_start[slot * m_species + r];
     const std::size_t n_r = m_start[slot * m_species + r + 1] - m_start[slot * m_species + r];
@@ -146,92 +144,103 @@ void Dsmc::collide_in_cell(std::size_t slot) {
       const auto candidates = static_cast<std::uint64_t>(expected);
       remainder = expected - static_cast<double>(candidates);
       m_counters.candidates += candidates;
-      double g_max = m_g_max[p];
-      double g2_seen = m_g_seen[p] * m_g_seen[p];
-      const double alpha = m_alpha[p];
-      // Four draws per candidate, made beforehand in one batch (fill_bits): the two indices
-      // (Lemire's multiply-shift on 64 bits), the acceptance uniform and the uniform for σ̂, so
-      // that the loop does not wait on the generator. (Recycling the acceptance uniform for σ̂,
-      // u g_max / g given u g_max < g, saves a draw but puts a square root and a division on
-      // the path of every accepted pair: bench_dsmc.)
-      constexpr std::size_t draws = 4;
-      if (m_bits.size() < draws * candidates) m_bits.resize(draws * candidates);
-      m_random.fill_bits({m_bits.data(), draws * candidates});
-      // The pairs first, their velocities prefetched as they are drawn: the loop would otherwise
-      // wait on a cache miss per candidate, which a mispredicted acceptance cancels.
-      std::uint64_t* bits = m_bits.data();
-      for (std::uint64_t k = 0; k < candidates; ++k) {
-        std::uint64_t* draw = bits + draws * k;
-        const std::size_t a_index = RandomStream::below(draw[0], n_r);
-        std::size_t b_index;
-        if (r == s) {
-          b_index = RandomStream::below(draw[1], n_r - 1);
-          b_index += b_index >= a_index ? 1 : 0;
-        } else {
-          b_index = RandomStream::below(draw[1], n_s);
-        }
-        draw[0] = list_r[a_index], draw[1] = list_s[b_index];
-        __builtin_prefetch(velocity + draw[0] * d, 1);
-        __builtin_prefetch(velocity + draw[1] * d, 1);
-      }
-      for (std::uint64_t k = 0; k < candidates; ++k) {
-        const std::uint64_t* draw = bits + draws * k;
-        const double u = RandomStream::uniform(draw[2]);
-        const std::size_t i = draw[0], j = draw[1];
-        double* vi = velocity + i * d;
-        double* vj = velocity + j * d;
-        double g[3], g2 = 0.0;
-        for (std::size_t a = 0; a < d; ++a) {
-          g[a] = vi[a] - vj[a];
-          g2 += g[a] * g[a];
-        }
-        // Squared comparisons: no square root unless the majorant is exceeded.
-        g2_seen = std::max(g2_seen, g2);
-        const double ug = u * g_max;
-        const bool exceeded = g2 > g_max * g_max;
-        if (exceeded) {
-          ++m_counters.majorant_exceeded;
-          g_max = majorant_margin * std::sqrt(g2);
-        } else if (ug * ug >= g2) {
-          continue;
-        }
-        if (g2 == 0.0) continue;
-        // σ̂ from the kernel Θ(σ̂·ĝ)(σ̂·ĝ): at angle θ from ĝ with sin θ uniform in [−1, 1] (d = 2),
-        // cos θ = √u (d = 3), u its own uniform.
-        const double u_sigma = RandomStream::uniform(draw[3]);
-        if (d == 2) {
-          // Along n = |g| σ̂ = cos θ g + sin θ g⊥ (|n|² = g²): no square root of g² is needed.
-          const double sine = 2.0 * u_sigma - 1.0;
-          const double cosine = std::sqrt(1.0 - sine * sine);
-          const double n[2] = {cosine * g[0] - sine * g[1], cosine * g[1] + sine * g[0]};
-          m_counters.energy_dissipated += collide_along({vi, d}, {vj, d}, mass[i], mass[j], alpha, {n, d}, g2);
-        } else {
-          double sigma_hat[3];
-          const double inverse_g = 1.0 / std::sqrt(g2);
-          const double gx = g[0] * inverse_g, gy = g[1] * inverse_g, gz = g[2] * inverse_g;
-          const double cosine = std::sqrt(u_sigma);
-          const double sine = std::sqrt(1.0 - cosine * cosine);
-          const double phi = 2.0 * std::numbers::pi * m_random.uniform();
-          // An orthonormal pair (e1, e2) perpendicular to ĝ.
-          double e1[3];
-          if (std::abs(gx) < 0.9)
-            e1[0] = 0.0, e1[1] = gz, e1[2] = -gy;
-          else
-            e1[0] = -gz, e1[1] = 0.0, e1[2] = gx;
-          const double norm = 1.0 / std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
-          for (double& e : e1) e *= norm;
-          const double e2[3] = {gy * e1[2] - gz * e1[1], gz * e1[0] - gx * e1[2], gx * e1[1] - gy * e1[0]};
-          const double c = std::cos(phi), sn = std::sin(phi);
-          const double gh[3] = {gx, gy, gz};
-          for (int a = 0; a < 3; ++a) sigma_hat[a] = cosine * gh[a] + sine * (c * e1[a] + sn * e2[a]);
-          m_counters.energy_dissipated += collide({vi, d}, {vj, d}, mass[i], mass[j], alpha, {sigma_hat, d});
-        }
-        ++m_counters.collisions[p];
-      }
-      m_g_max[p] = g_max;
-      m_g_seen[p] = std::sqrt(g2_seen);
+      const SpeciesPair pair{list_r, list_s, n_r, n_s, r == s, p, m_species_mass[r], m_species_mass[s]};
+      if (m_state.dimension == 2)
+        collide_candidates<2>(pair, candidates);
+      else
+        collide_candidates<3>(pair, candidates);
     }
   }
+}
+
+template <std::size_t D>
+void Dsmc::collide_candidates(const SpeciesPair& pair, std::uint64_t candidates) {
+  double* velocity = m_state.velocity.data();
+  const std::size_t p = pair.index;
+  const double mi = pair.mass_r, mj = pair.mass_s;
+  double g_max = m_g_max[p];
+  double g2_seen = m_g_seen[p] * m_g_seen[p];
+  const double alpha = m_alpha[p];
+  // Four draws per candidate, made beforehand in one batch (fill_bits): the two indices
+  // (Lemire's multiply-shift on 64 bits), the acceptance uniform and the uniform for σ̂, so
+  // that the loop does not wait on the generator. (Recycling the acceptance uniform for σ̂,
+  // u g_max / g given u g_max < g, saves a draw but puts a square root and a division on
+  // the path of every accepted pair: bench_dsmc.)
+  constexpr std::size_t draws = 4;
+  if (m_bits.size() < draws * candidates) m_bits.resize(draws * candidates);
+  m_random.fill_bits({m_bits.data(), draws * candidates});
+  // The pairs first, their velocities prefetched as they are drawn: the loop would otherwise
+  // wait on a cache miss per candidate, which a mispredicted acceptance cancels.
+  std::uint64_t* bits = m_bits.data();
+  for (std::uint64_t k = 0; k < candidates; ++k) {
+    std::uint64_t* draw = bits + draws * k;
+    const std::size_t a_index = RandomStream::below(draw[0], pair.n_r);
+    std::size_t b_index;
+    if (pair.same_species) {
+      b_index = RandomStream::below(draw[1], pair.n_r - 1);
+      b_index += b_index >= a_index ? 1 : 0;
+    } else {
+      b_index = RandomStream::below(draw[1], pair.n_s);
+    }
+    draw[0] = pair.list_r[a_index], draw[1] = pair.list_s[b_index];
+    __builtin_prefetch(velocity + draw[0] * D, 1);
+    __builtin_prefetch(velocity + draw[1] * D, 1);
+  }
+  for (std::uint64_t k = 0; k < candidates; ++k) {
+    const std::uint64_t* draw = bits + draws * k;
+    const double u = RandomStream::uniform(draw[2]);
+    double* vi = velocity + draw[0] * D;
+    double* vj = velocity + draw[1] * D;
+    double g[D], g2 = 0.0;
+    for (std::size_t a = 0; a < D; ++a) {
+      g[a] = vi[a] - vj[a];
+      g2 += g[a] * g[a];
+    }
+    // Squared comparisons: no square root unless the majorant is exceeded.
+    g2_seen = std::max(g2_seen, g2);
+    const double ug = u * g_max;
+    const bool exceeded = g2 > g_max * g_max;
+    if (exceeded) {
+      ++m_counters.majorant_exceeded;
+      g_max = majorant_margin * std::sqrt(g2);
+    } else if (ug * ug >= g2) {
+      continue;
+    }
+    if (g2 == 0.0) continue;
+    // σ̂ from the kernel Θ(σ̂·ĝ)(σ̂·ĝ): at angle θ from ĝ with sin θ uniform in [−1, 1] (d = 2),
+    // cos θ = √u (d = 3), u its own uniform.
+    const double u_sigma = RandomStream::uniform(draw[3]);
+    if constexpr (D == 2) {
+      // Along n = |g| σ̂ = cos θ g + sin θ g⊥ (|n|² = g²): no square root of g² is needed.
+      const double sine = 2.0 * u_sigma - 1.0;
+      const double cosine = std::sqrt(1.0 - sine * sine);
+      const double n[2] = {cosine * g[0] - sine * g[1], cosine * g[1] + sine * g[0]};
+      m_counters.energy_dissipated += collide_along({vi, D}, {vj, D}, mi, mj, alpha, {n, D}, g2);
+    } else {
+      double sigma_hat[3];
+      const double inverse_g = 1.0 / std::sqrt(g2);
+      const double gx = g[0] * inverse_g, gy = g[1] * inverse_g, gz = g[2] * inverse_g;
+      const double cosine = std::sqrt(u_sigma);
+      const double sine = std::sqrt(1.0 - cosine * cosine);
+      const double phi = 2.0 * std::numbers::pi * m_random.uniform();
+      // An orthonormal pair (e1, e2) perpendicular to ĝ.
+      double e1[3];
+      if (std::abs(gx) < 0.9)
+        e1[0] = 0.0, e1[1] = gz, e1[2] = -gy;
+      else
+        e1[0] = -gz, e1[1] = 0.0, e1[2] = gx;
+      const double norm = 1.0 / std::sqrt(e1[0] * e1[0] + e1[1] * e1[1] + e1[2] * e1[2]);
+      for (double& e : e1) e *= norm;
+      const double e2[3] = {gy * e1[2] - gz * e1[1], gz * e1[0] - gx * e1[2], gx * e1[1] - gy * e1[0]};
+      const double c = std::cos(phi), sn = std::sin(phi);
+      const double gh[3] = {gx, gy, gz};
+      for (int a = 0; a < 3; ++a) sigma_hat[a] = cosine * gh[a] + sine * (c * e1[a] + sn * e2[a]);
+      m_counters.energy_dissipated += collide({vi, D}, {vj, D}, mi, mj, alpha, {sigma_hat, D});
+    }
+    ++m_counters.collisions[p];
+  }
+  m_g_max[p] = g_max;
+  m_g_seen[p] = std::sqrt(g2_seen);
 }
 
 void Dsmc::adapt_majorants() {

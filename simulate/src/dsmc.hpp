@@ -29,11 +29,25 @@ class Dsmc final : public Integrator {
  private:
   void sort_into_cells();
   void collide_in_cell(std::size_t slot);  // the cell m_busy[slot]
+  // The particles of species r and s in one cell (r = s: same_species), pair index p.
+  struct SpeciesPair {
+    const std::uint32_t* list_r;
+    const std::uint32_t* list_s;
+    std::size_t n_r, n_s;
+    bool same_species;
+    std::size_t index;
+    double mass_r, mass_s;
+  };
+  // The NTC acceptance and the collisions of `candidates` pairs drawn from `pair`, in dimension D
+  // (a template, so that the loops over components unroll).
+  template <std::size_t D>
+  void collide_candidates(const SpeciesPair& pair, std::uint64_t candidates);
   void adapt_majorants();
 
   double m_dt;
   std::size_t m_species;
   std::size_t m_pairs;
+  std::vector<double> m_species_mass;   // per species (every particle of a species has its mass)
   std::vector<double> m_alpha;          // per pair
   std::vector<double> m_cross_section;  // β_d σ_rs^{d−1}, per pair
   std::vector<double> m_g_max;          // per pair

@@ -15,13 +15,14 @@ inline double collide_along(std::span<double> vi, std::span<double> vj, double m
                             std::span<const double> n, double n2) {
   double g_n = 0.0;  // n·v_ij = |n| σ̂·v_ij
   for (std::size_t a = 0; a < vi.size(); ++a) g_n += n[a] * (vi[a] - vj[a]);
-  const double inverse_total = 1.0 / (mi + mj);
-  const double p = (1.0 + alpha) * g_n * inverse_total / n2;  // momentum transfer / (m_i m_j |n|)
+  const double inverse_total = 1.0 / (mi + mj);  // hoisted by the compiler when the masses are fixed
+  const double g_n_over_n2 = g_n / n2;             // σ̂·v_ij / |n|: the one division
+  const double p = (1.0 + alpha) * g_n_over_n2 * inverse_total;  // momentum transfer / (m_i m_j |n|)
   for (std::size_t a = 0; a < vi.size(); ++a) {
     vi[a] -= mj * p * n[a];
     vj[a] += mi * p * n[a];
   }
-  return 0.5 * (1.0 - alpha * alpha) * mi * mj * inverse_total * g_n * g_n / n2;
+  return 0.5 * (1.0 - alpha * alpha) * mi * mj * inverse_total * g_n_over_n2 * g_n;
 }
 
 /// Applies the collision to v_i and v_j (d components each) along the unit vector σ̂ and
