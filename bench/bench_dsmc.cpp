@@ -35,12 +35,13 @@ void collision_phase(benchmark::State& state, const std::string& method) {
   granfd::Dsmc engine(s, granfd::initial_state(s, 0), 0, method == "dsmc-cells");
   engine.advance(2000);  // to the steady state
   granfd::RandomStream noise(9, granfd::StreamPurpose::thermostat, 0);
+  granfd::RandomStream position_noise(9, granfd::StreamPurpose::position_noise, 0);
   std::uint64_t before = 0;
   for (auto n : engine.counters().collisions) before += n;
   const std::uint64_t candidates_before = engine.counters().candidates;
   double seconds = 0.0;
   for (auto _ : state) {
-    engine.driving().free_flight(engine.state(), s.dt, noise);
+    engine.driving().free_flight(engine.state(), s.dt, noise, position_noise);
     const auto start = std::chrono::steady_clock::now();
     engine.collision_phase();
     const std::chrono::duration<double> phase = std::chrono::steady_clock::now() - start;
@@ -59,20 +60,24 @@ void collision_phase(benchmark::State& state, const std::string& method) {
 void BM_CollisionPhaseHomogeneous(benchmark::State& state) { collision_phase(state, "dsmc-homogeneous"); }
 void BM_CollisionPhaseCells(benchmark::State& state) { collision_phase(state, "dsmc-cells"); }
 
-void free_flight(benchmark::State& state, const std::string& thermostat) {
+// positions: streamed (the target's case, and every scene that measures MSD, mobility or
+// response) or not (homogeneous DSMC measuring temperatures only: half the normals).
+void free_flight(benchmark::State& state, const std::string& thermostat, bool positions) {
   const auto s = scene("dsmc-homogeneous", thermostat);
   auto st = granfd::initial_state(s, 0);
   granfd::Driving driving(s, st);
+  driving.stream_positions(positions);
   granfd::RandomStream noise(1, granfd::StreamPurpose::thermostat, 0);
-  for (auto _ : state) benchmark::DoNotOptimize(driving.free_flight(st, s.dt, noise));
+  granfd::RandomStream position_noise(1, granfd::StreamPurpose::position_noise, 0);
+  for (auto _ : state) benchmark::DoNotOptimize(driving.free_flight(st, s.dt, noise, position_noise));
   state.counters["ns/particle-step"] =
       benchmark::Counter(static_cast<double>(st.n) * static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
-  state.counters["ns/particle-step"] = state.counters["ns/particle-step"];
 }
 
-void BM_FreeFlightWhiteNoise(benchmark::State& state) { free_flight(state, white_noise); }
-void BM_FreeFlightHeatBath(benchmark::State& state) { free_flight(state, heat_bath); }
+void BM_FreeFlightWhiteNoise(benchmark::State& state) { free_flight(state, white_noise, true); }
+void BM_FreeFlightHeatBath(benchmark::State& state) { free_flight(state, heat_bath, true); }
+void BM_FreeFlightWhiteNoiseVelocitiesOnly(benchmark::State& state) { free_flight(state, white_noise, false); }
 
 }  // namespace
 
@@ -80,5 +85,6 @@ BENCHMARK(BM_CollisionPhaseHomogeneous)->UseManualTime();
 BENCHMARK(BM_CollisionPhaseCells)->UseManualTime();
 BENCHMARK(BM_FreeFlightWhiteNoise);
 BENCHMARK(BM_FreeFlightHeatBath);
+BENCHMARK(BM_FreeFlightWhiteNoiseVelocitiesOnly);
 
 BENCHMARK_MAIN();

@@ -76,6 +76,16 @@ inline void wrap(double& x, std::int32_t& n, double L) {
   }
 }
 
+// Σ values[k] in four fixed partial sums (k mod 4), whatever the vector width of the caller.
+inline double sum_in_four(const double* values, std::size_t n) {
+  double de[4] = {0, 0, 0, 0};
+  std::size_t k = 0;
+  for (; k + 4 <= n; k += 4)
+    for (std::size_t j = 0; j < 4; ++j) de[j] += values[k + j];
+  for (std::size_t j = 0; k + j < n; ++j) de[j] += values[k + j];
+  return (de[0] + de[1]) + (de[2] + de[3]);
+}
+
 // The exact Ornstein–Uhlenbeck step of components [0, n) of a coupled species without drag:
 // v ← e^{−ah} v + sv N1, x ← x + v (1 − e^{−ah})/a + cx N1 + sx N2 (a = 0: e^{−ah} = 1,
 // (1 − e^{−ah})/a = h, the same arithmetic), with normals[k], normals[n + k] the N1, N2 of
@@ -109,24 +119,36 @@ __attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_step
       for (std::size_t k = first; k < last; ++k)
         if (x[k] >= L || x[k] < 0.0) wrap(x[k], image[k], L);
   }
-  double de[4] = {0, 0, 0, 0};
-  std::size_t k = 0;
-  for (; k + 4 <= n; k += 4)
-    for (std::size_t j = 0; j < 4; ++j) de[j] += normals[k + j];
-  for (std::size_t j = 0; k + j < n; ++j) de[j] += normals[k + j];
-  return (de[0] + de[1]) + (de[2] + de[3]);
+  return sum_in_four(normals, n);
+}
+
+// The step of the velocities alone (positions not streamed): v ← e^{−ah} v + sv N1, with
+// normals[k] the N1 of component k. Returns Σ (v'² − v²), summed as above.
+__attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_velocity_step(
+    double* __restrict v, double* __restrict normals, std::size_t n, double decay, double sv) {
+#pragma omp simd
+  for (std::size_t k = 0; k < n; ++k) {
+    const double v0 = v[k];
+    const double v1 = v0 * decay + sv * normals[k];
+    v[k] = v1;
+    normals[k] = v1 * v1 - v0 * v0;
+  }
+  return sum_in_four(normals, n);
 }
 
 }  // namespace
 
-double Driving::free_flight(ParticleState& state, double h, RandomStream& noise) {
+double Driving::free_flight(ParticleState& state, double h, RandomStream& velocity_noise,
+                            RandomStream& position_noise) {
   prepare(h);
   const auto d = static_cast<std::size_t>(m_dimension);
   const double L = state.box;
+  const bool positions = m_stream_positions;
   double injected = 0.0;
   for (std::size_t s = 0; s < m_coefficients.size(); ++s) {
     const Coefficients& c = m_coefficients[s];
     const std::size_t begin = state.species_begin[s] * d, end = state.species_begin[s + 1] * d;
+    const std::size_t count = end - begin;
     double* v = state.velocity.data();
     double* x = state.position.data();
     std::int32_t* image = state.image.data();
@@ -134,21 +156,22 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& noise)
     // The drag acts along x (axis 0) only: f = F_x,i / m_i for component k = i·d.
     auto force = [&](std::size_t k) { return m_drag && k % d == 0 ? m_force_x[k / d] : 0.0; };
     if (c.coupled) {
-      m_normals.resize(2 * (end - begin));
-      noise.fill_normals(m_normals);
+      m_normals.resize(positions ? 2 * count : count);
+      velocity_noise.fill_normals({m_normals.data(), count});
+      if (positions) position_noise.fill_normals({m_normals.data() + count, count});
     }
-    const std::size_t count = end - begin;
     const double* normals = m_normals.data() - begin;  // normals[k], normals[count + k] for component k
     if (c.coupled && !m_drag) {
       // The common case: the vectorised step.
-      const double de = ornstein_uhlenbeck_step(x + begin, v + begin, image + begin, m_normals.data(), count,
-                                                c.decay, c.drift, c.sv, c.cx, c.sx, L);
+      const double de = positions ? ornstein_uhlenbeck_step(x + begin, v + begin, image + begin, m_normals.data(),
+                                                            count, c.decay, c.drift, c.sv, c.cx, c.sx, L)
+                                  : ornstein_uhlenbeck_velocity_step(v + begin, m_normals.data(), count, c.decay, c.sv);
       injected += 0.5 * m_species[s].mass * de;
       continue;
     } else if (c.coupled) {
       for (std::size_t k = begin; k < end; ++k) {
         const double f = force(k);
-        const double n1 = normals[k], n2 = normals[count + k];
+        const double n1 = normals[k];
         const double v0 = v[k];
         double mean_v, dx;
         if (c.a == 0.0) {
@@ -160,19 +183,23 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& noise)
           dx = v_inf * h + (v0 - v_inf) * c.drift;
         }
         const double v1 = mean_v + c.sv * n1;
-        x[k] += dx + c.cx * n1 + c.sx * n2;
         v[k] = v1;
         e_before += v0 * v0, e_after += v1 * v1;
-        wrap(x[k], image[k], L);
+        if (positions) {
+          x[k] += dx + c.cx * n1 + c.sx * normals[count + k];
+          wrap(x[k], image[k], L);
+        }
       }
     } else {
       for (std::size_t k = begin; k < end; ++k) {
         const double f = force(k);
         const double v0 = v[k];
-        x[k] += v0 * h + 0.5 * f * h * h;
         v[k] = v0 + f * h;
         e_before += v0 * v0, e_after += v[k] * v[k];
-        wrap(x[k], image[k], L);
+        if (positions) {
+          x[k] += v0 * h + 0.5 * f * h * h;
+          wrap(x[k], image[k], L);
+        }
       }
     }
     injected += 0.5 * m_species[s].mass * (e_after - e_before);
@@ -212,20 +239,34 @@ bool Driving::idle() const {
 double Driving::remove_com_velocity(ParticleState& state) const {
   if (!m_spec.remove_com_velocity) return 0.0;
   const auto d = static_cast<std::size_t>(m_dimension);
+  // Per species (one mass each) the velocity sums in twelve fixed partial sums, component k in
+  // sum k mod 12 (a multiple of d = 2 and 3, so sum j holds axis j mod d): a loop that vectorises
+  // with the same numbers at every width. The energy removed is exactly ½ M u², u = P/M, so
+  // that no pass computes energies (this ran every step and was half of a temperature-only run).
+  constexpr std::size_t width = 12;
   double momentum[3] = {0, 0, 0};
-  double total_mass = 0.0, before = 0.0, after = 0.0;
-  for (std::size_t i = 0; i < state.n; ++i) {
-    total_mass += state.mass[i];
-    for (std::size_t a = 0; a < d; ++a) momentum[a] += state.mass[i] * state.velocity[i * d + a];
+  double total_mass = 0.0;
+  double* v = state.velocity.data();
+  for (std::size_t s = 0; s < m_species.size(); ++s) {
+    const std::size_t begin = state.species_begin[s] * d, end = state.species_begin[s + 1] * d;
+    double part[width] = {};
+    std::size_t k = begin;
+    for (; k + width <= end; k += width)
+      for (std::size_t j = 0; j < width; ++j) part[j] += v[k + j];
+    for (std::size_t j = 0; k + j < end; ++j) part[(k + j - begin) % width] += v[k + j];
+    const double m = m_species[s].mass;
+    for (std::size_t j = 0; j < width; ++j) momentum[(begin + j) % d] += m * part[j];
+    total_mass += m * static_cast<double>(state.species_begin[s + 1] - state.species_begin[s]);
   }
-  for (std::size_t i = 0; i < state.n; ++i)
-    for (std::size_t a = 0; a < d; ++a) {
-      double& v = state.velocity[i * d + a];
-      before += state.mass[i] * v * v;
-      v -= momentum[a] / total_mass;
-      after += state.mass[i] * v * v;
-    }
-  return 0.5 * (after - before);
+  double u[width], u2 = 0.0;
+  for (std::size_t a = 0; a < d; ++a) u2 += (momentum[a] / total_mass) * (momentum[a] / total_mass);
+  for (std::size_t j = 0; j < width; ++j) u[j] = momentum[j % d] / total_mass;
+  const std::size_t n = state.n * d;
+  std::size_t k = 0;
+  for (; k + width <= n; k += width)
+    for (std::size_t j = 0; j < width; ++j) v[k + j] -= u[j];
+  for (std::size_t j = 0; k + j < n; ++j) v[k + j] -= u[j];
+  return -0.5 * total_mass * u2;
 }
 
 void Driving::drag_on(std::span<const std::size_t> tagged, std::span<const std::int8_t> sign, double amplitude) {

@@ -8,6 +8,7 @@
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/collision.hpp"
 #include "granfd/simulate/driving.hpp"
+#include "granfd/simulate/run.hpp"
 
 namespace granfd {
 
@@ -23,8 +24,10 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
       m_pairs(m_species * (m_species + 1) / 2),
       m_cells(cells),
       m_noise(scene.seed, StreamPurpose::thermostat, realization),
+      m_position_noise(scene.seed, StreamPurpose::position_noise, realization),
       m_random(scene.seed, StreamPurpose::collisions, realization) {
   m_driving = std::make_unique<Driving>(scene, m_state);
+  m_driving->stream_positions(positions_needed(scene));
   const int d = scene.dimension;
   const double beta = d == 2 ? 2.0 : std::numbers::pi;
   for (const auto& species : scene.species) m_species_mass.push_back(species.mass);
@@ -257,7 +260,7 @@ void Dsmc::collision_phase() {
 
 void Dsmc::advance(std::int64_t steps) {
   for (std::int64_t k = 0; k < steps; ++k) {
-    m_counters.energy_injected += m_driving->free_flight(m_state, m_dt, m_noise);
+    m_counters.energy_injected += m_driving->free_flight(m_state, m_dt, m_noise, m_position_noise);
     collision_phase();
     m_counters.energy_injected += m_driving->remove_com_velocity(m_state);
     ++m_state.step;

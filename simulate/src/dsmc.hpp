@@ -7,7 +7,8 @@
 // majorant, adapts to the largest relative speed seen; candidates above it are counted
 // (EngineCounters::majorant_exceeded) and reported.
 //   homogeneous: one cell, the whole box (any pair may collide); positions are streamed
-//                passively for MSD and staggered observables.
+//                passively for MSD and staggered observables, and not at all when the
+//                scene's measurements need none (positions_needed, run.hpp).
 //   cells:       a periodic grid of cells no larger than the mean free path; collisions within
 //                each cell.
 #include <cstdint>
@@ -66,7 +67,8 @@ class Dsmc final : public Integrator {
   std::vector<std::uint32_t> m_count_in_cell;  // scratch: particles per cell (zero between sorts)
   std::vector<std::uint32_t> m_slot_of_cell;   // scratch: index in m_busy of a busy cell
   std::vector<std::uint32_t> m_cursor;         // scratch: insertion point per (slot, species)
-  RandomStream m_noise;
+  RandomStream m_noise;           // the thermostat's velocity noise
+  RandomStream m_position_noise;  // the free flight's position noise (N2)
   RandomStream m_random;
   std::vector<std::uint64_t> m_bits;  // scratch: the draws of one (cell, pair) batch of candidates
   std::int64_t m_steps_since_adaptation = 0;

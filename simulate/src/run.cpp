@@ -22,6 +22,11 @@ FieldSet fields_needed(const Measurements& m) {
   return f.empty() ? FieldSet(Field::velocity) : f;
 }
 
+bool positions_needed(const Scene& scene) {
+  return scene.method != Method::dsmc_homogeneous || fields_needed(scene.measurements).contains(Field::position) ||
+         scene.kick.enabled;
+}
+
 namespace {
 
 std::int64_t steps_of(double duration, double dt) { return static_cast<std::int64_t>(std::llround(duration / dt)); }

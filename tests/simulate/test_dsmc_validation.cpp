@@ -1,7 +1,8 @@
 // DSMC against exact results, with tolerances from the measured error bars (never tuned):
 // equipartition under a true heat bath, the exact Ornstein–Uhlenbeck free particle, the Boltzmann
 // collision frequency, T_2/T_1 independent of ξ0 and density for white-noise driving,
-// reproducibility, and a temperature-only scene writing no positions.
+// reproducibility, and a temperature-only scene writing no positions, its velocities those of
+// the same scene that streams them.
 #include <gtest/gtest.h>
 #include <hdf5.h>
 
@@ -167,6 +168,32 @@ TEST(DsmcValidation, TemperatureOnlySceneWritesNoPositions) {
   EXPECT_LE(H5Lexists(f, "/particles/all/position", H5P_DEFAULT), 0);
   EXPECT_LE(H5Lexists(f, "/particles/all/image", H5P_DEFAULT), 0);
   H5Fclose(f);
+}
+
+// A homogeneous temperature-only scene does not stream its positions (half the normals); its
+// velocities are those of the same scene measuring the MSD as well, to the last bit: the
+// position noise has its own stream. Under a heat bath, so that ζ ≠ 0 is covered too.
+TEST(DsmcValidation, VelocitiesDoNotDependOnWhetherPositionsAreStreamed) {
+  auto text = [](const std::string& measurements) {
+    return mixture("dsmc-homogeneous", 2.0, "all = 0.8", "kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 0.5", 0.2,
+                   40, 30, 1.0, "dt = 0.05\nequilibration = 1\nproduction = 5", "measurements = " + measurements);
+  };
+  const Scene without = parse_scene(text("[\"temperature\"]"), "velocities_only");
+  const Scene with = parse_scene(text("[\"temperature\", \"msd\"]"), "with_positions");
+  ASSERT_FALSE(positions_needed(without));
+  ASSERT_TRUE(positions_needed(with));
+  const auto a = run_realization(without, 0, test::temp_path("velocities_only.h5"));
+  const auto b = run_realization(with, 0, test::temp_path("with_positions.h5"));
+  auto ra = open_trajectory(a.output), rb = open_trajectory(b.output);
+  ASSERT_EQ(ra->info().n_frames, rb->info().n_frames);
+  const auto va = ra->read(0, ra->info().n_frames, Field::velocity);
+  const auto vb = rb->read(0, rb->info().n_frames, Field::velocity | Field::position);
+  EXPECT_EQ(va.velocity, vb.velocity);
+  EXPECT_GT(a.collisions, 0U);
+  EXPECT_EQ(a.collisions, b.collisions);
+  // The positions did move where they are streamed.
+  EXPECT_NE(std::vector<double>(vb.position.begin(), vb.position.begin() + 140),
+            std::vector<double>(vb.position.end() - 140, vb.position.end()));
 }
 
 }  // namespace granfd

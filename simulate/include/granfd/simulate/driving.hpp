@@ -9,6 +9,9 @@
 //   ⟨ξ_v²⟩ = s²(1 − e^{−2ah}),  ⟨ξ_x²⟩ = (s²/a²)(2ah − 3 + 4e^{−ah} − e^{−2ah}),  ⟨ξ_x ξ_v⟩ = (s²/a)(1 − e^{−ah})²
 // and the a → 0 limits (pure random kicks: ⟨ξ_v²⟩ = qh, ⟨ξ_x²⟩ = qh³/3, ⟨ξ_xξ_v⟩ = qh²/2).
 // Uncoupled particles (the thermometer) fly ballistically, with the drag if they are tagged.
+// ξ_v = sv N1 and ξ_x = cx N1 + sx N2: N1 comes from the velocity-noise stream and N2 from the
+// position-noise stream, so that the velocities a run produces do not depend on whether its
+// positions are streamed (stream_positions).
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -25,7 +28,14 @@ class Driving {
   Driving(const Scene& scene, const ParticleState& state);
 
   /// Advances every particle over h; returns the kinetic energy the driving added (may be < 0).
-  double free_flight(ParticleState& state, double h, RandomStream& noise);
+  /// N1 (the velocity's noise) from velocity_noise, N2 from position_noise (not drawn from when
+  /// positions are not streamed).
+  double free_flight(ParticleState& state, double h, RandomStream& velocity_noise, RandomStream& position_noise);
+  /// Whether free_flight advances the positions (the default). Off only where nothing reads them
+  /// (homogeneous DSMC whose measurements need no positions, positions_needed in run.hpp): the
+  /// step then draws half the normals and touches neither positions nor images, which keep
+  /// their initial values; the velocities are the same either way.
+  void stream_positions(bool on) { m_stream_positions = on; }
   /// Event-driven MD: the driving of particle i (of the given species and mass, velocity v) over
   /// the interval h as one impulsive kick at its end, v' = v∞ + (v − v∞) e^{−ah} + ξ_v (the exact
   /// velocity marginal of the process above; positions fly ballistically between kicks). The
@@ -57,6 +67,7 @@ class Driving {
   std::vector<double> m_mass;     ///< m_i
   std::vector<double> m_force_x;  ///< f_i = F_x,i / m_i, per particle (0 when not dragged)
   bool m_drag = false;
+  bool m_stream_positions = true;
   std::vector<double> m_normals;  ///< scratch: the normals of one species block, drawn in a batch
 };
 

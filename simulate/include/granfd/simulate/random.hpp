@@ -43,6 +43,7 @@ enum class StreamPurpose : std::uint64_t {
   collisions = 3,
   drag_signs = 4,
   kick_signs = 5,
+  position_noise = 6,  ///< the free flight's N2 (thermostat: its N1 and the EDMD kicks)
 };
 
 class RandomStream {
