@@ -64,15 +64,14 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
   m_cell_volume = std::pow(m_cell_side, d);
   m_remainder.assign(m_n_cells * m_pairs, 0.0);
   m_order.resize(m_state.n);
-  m_cell_of.resize(m_state.n);
-  m_count_in_cell.assign(m_n_cells, 0);
-  m_slot_of_cell.assign(m_n_cells, 0);
-  m_busy.reserve(m_state.n / 2 + 1);
-  m_start.reserve(m_species * (m_state.n / 2 + 1) + 1);
-  m_cursor.reserve(m_start.capacity());
-  if (!m_cells) {
+  m_key_of.resize(m_state.n);
+  if (m_cells) {
+    m_start.assign(m_n_cells * m_species + 1, 0);
+    m_busy.assign(m_n_cells, 0);
+  } else {
     for (std::size_t i = 0; i < m_state.n; ++i) m_order[i] = static_cast<std::uint32_t>(i);
     m_busy.assign(1, 0);
+    m_busy_count = 1;
     m_start.resize(m_species + 1);
     for (std::size_t s = 0; s <= m_species; ++s) m_start[s] = static_cast<std::uint32_t>(m_state.species_begin[s]);
   }
@@ -92,13 +91,18 @@ std::string Dsmc::describe() const {
 }
 
 void Dsmc::sort_into_cells() {
-  // Cells hold fewer particles than a mean free path squared, often under one, so only the
-  // cells with two or more are listed (m_busy, in cell order) and sorted by species; a pass
-  // over every cell would cost more than the collisions (bench_dsmc). Three passes over N and
-  // one over the busy cells; no allocation (capacities reserved).
+  // A counting sort by key = (cell, species): the counts, their running sum (each key's end),
+  // and a scatter in reverse index order that leaves m_start[key] the first of its group and
+  // every group in index order; then the cells holding two or more, in cell order, listed
+  // without a branch. Cells hold about a particle each where they are used, so a branch on a
+  // cell's count is a coin toss: a version that listed the busy cells as they filled, with
+  // such branches, took three times as long (bench_dsmc). Four passes, over N and over the
+  // cells; no allocation.
   const auto d = static_cast<std::size_t>(m_state.dimension);
   const double inverse = 1.0 / m_cell_side;
-  m_busy.clear();
+  const std::size_t keys = m_n_cells * m_species;
+  std::uint32_t* start = m_start.data();
+  std::fill_n(start, keys + 1, 0U);
   for (std::size_t i = 0; i < m_state.n; ++i) {
     std::size_t cell = 0;
     for (std::size_t a = d; a-- > 0;) {
@@ -106,39 +110,32 @@ void Dsmc::sort_into_cells() {
       if (c >= m_cells_per_axis) c = m_cells_per_axis - 1;
       cell = cell * m_cells_per_axis + c;
     }
-    m_cell_of[i] = static_cast<std::uint32_t>(cell);
-    if (++m_count_in_cell[cell] == 2) m_busy.push_back(static_cast<std::uint32_t>(cell));
+    const auto key = static_cast<std::uint32_t>(cell * m_species + static_cast<std::size_t>(m_state.species[i]));
+    m_key_of[i] = key;
+    ++start[key];
   }
-  std::sort(m_busy.begin(), m_busy.end());
-  m_start.assign(m_busy.size() * m_species + 1, 0);
-  for (std::size_t b = 0; b < m_busy.size(); ++b) m_slot_of_cell[m_busy[b]] = static_cast<std::uint32_t>(b);
-  for (std::size_t i = 0; i < m_state.n; ++i) {
-    const std::uint32_t cell = m_cell_of[i];
-    if (m_count_in_cell[cell] >= 2)
-      ++m_start[m_slot_of_cell[cell] * m_species + static_cast<std::size_t>(m_state.species[i]) + 1];
+  std::uint32_t sum = 0;
+  for (std::size_t k = 0; k <= keys; ++k) start[k] = sum += start[k];
+  for (std::size_t i = m_state.n; i-- > 0;) m_order[--start[m_key_of[i]]] = static_cast<std::uint32_t>(i);
+  std::size_t busy = 0;
+  for (std::size_t c = 0; c < m_n_cells; ++c) {
+    m_busy[busy] = static_cast<std::uint32_t>(c);
+    busy += start[(c + 1) * m_species] - start[c * m_species] >= 2 ? 1 : 0;
   }
-  for (std::size_t k = 1; k < m_start.size(); ++k) m_start[k] += m_start[k - 1];
-  m_cursor.assign(m_start.begin(), m_start.end() - 1);
-  for (std::size_t i = 0; i < m_state.n; ++i) {
-    const std::uint32_t cell = m_cell_of[i];
-    if (m_count_in_cell[cell] >= 2)
-      m_order[m_cursor[m_slot_of_cell[cell] * m_species + static_cast<std::size_t>(m_state.species[i])]++] =
-          static_cast<std::uint32_t>(i);
-  }
-  for (std::size_t i = 0; i < m_state.n; ++i) m_count_in_cell[m_cell_of[i]] = 0;
+  m_busy_count = busy;
 }
 
 void Dsmc::collide_in_cell(std::size_t slot) {
   const std::size_t cell = m_busy[slot];
   for (std::size_t r = 0; r < m_species; ++r) {
-    const std::uint32_t* list_r = m_order.data() + m_start[slot * m_species + r];
-    const std::size_t n_r = m_start[slot * m_species + r + 1] - m_start[slot * m_species + r];
+    const std::uint32_t* list_r = m_order.data() + m_start[cell * m_species + r];
+    const std::size_t n_r = m_start[cell * m_species + r + 1] - m_start[cell * m_species + r];
     if (n_r == 0) continue;
     for (std::size_t s = r; s < m_species; ++s) {
       const std::size_t p = pair_index(r, s, m_species);
       if (m_cross_section[p] == 0.0) continue;
-      const std::uint32_t* list_s = m_order.data() + m_start[slot * m_species + s];
-      const std::size_t n_s = m_start[slot * m_species + s + 1] - m_start[slot * m_species + s];
+      const std::uint32_t* list_s = m_order.data() + m_start[cell * m_species + s];
+      const std::size_t n_s = m_start[cell * m_species + s + 1] - m_start[cell * m_species + s];
       const double pairs = r == s ? 0.5 * static_cast<double>(n_r) * static_cast<double>(n_r - 1)
                                   : static_cast<double>(n_r) * static_cast<double>(n_s);
       if (pairs <= 0.0) continue;
@@ -147,6 +144,7 @@ void Dsmc::collide_in_cell(std::size_t slot) {
       const auto candidates = static_cast<std::uint64_t>(expected);
       remainder = expected - static_cast<double>(candidates);
       m_counters.candidates += candidates;
+      if (candidates == 0) continue;  // most (cell, pair) batches with cells of about a particle each
       const SpeciesPair pair{list_r, list_s, n_r, n_s, r == s, p, m_species_mass[r], m_species_mass[s]};
       if (m_state.dimension == 2)
         collide_candidates<2>(pair, candidates);
@@ -255,7 +253,7 @@ void Dsmc::adapt_majorants() {
 
 void Dsmc::collision_phase() {
   if (m_cells) sort_into_cells();
-  for (std::size_t b = 0; b < m_busy.size(); ++b) collide_in_cell(b);
+  for (std::size_t b = 0; b < m_busy_count; ++b) collide_in_cell(b);
 }
 
 void Dsmc::advance(std::int64_t steps) {

@@ -60,13 +60,11 @@ class Dsmc final : public Integrator {
   double m_cell_side;
   double m_cell_volume;
   double m_mean_free_path;
-  std::vector<std::uint32_t> m_busy;           // the cells holding two or more particles, in order
-  std::vector<std::uint32_t> m_order;          // their particles, by (busy cell, species)
-  std::vector<std::uint32_t> m_start;          // [slot · S + s] → first index into m_order; size busy·S + 1
-  std::vector<std::uint32_t> m_cell_of;        // scratch: cell of each particle
-  std::vector<std::uint32_t> m_count_in_cell;  // scratch: particles per cell (zero between sorts)
-  std::vector<std::uint32_t> m_slot_of_cell;   // scratch: index in m_busy of a busy cell
-  std::vector<std::uint32_t> m_cursor;         // scratch: insertion point per (slot, species)
+  std::vector<std::uint32_t> m_busy;    // the cells holding two or more particles, in order: [0, m_busy_count)
+  std::size_t m_busy_count = 0;
+  std::vector<std::uint32_t> m_order;   // the particles by (cell, species), each group in index order
+  std::vector<std::uint32_t> m_start;   // [cell · S + s] → first index into m_order; size cells·S + 1
+  std::vector<std::uint32_t> m_key_of;  // scratch: cell · S + species of each particle
   RandomStream m_noise;           // the thermostat's velocity noise
   RandomStream m_position_noise;  // the free flight's position noise (N2)
   RandomStream m_random;
