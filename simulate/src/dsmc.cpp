@@ -84,7 +84,8 @@ std::string Dsmc::describe() const {
   if (m_cells) {
     o << ", " << m_n_cells << " cells of side " << number_text(m_cell_side) << " ("
       << number_text(m_cell_side / m_mean_free_path) << " mean free paths"
-      << (m_cell_side > m_mean_free_path ? "; larger than the mean free path: refine [box] cell_size" : "") << ")";
+      << (m_cell_side > m_mean_free_path ? "; larger than the mean free path: refine [box] cell_size" : "") << "), "
+      << number_text(static_cast<double>(m_state.n) / static_cast<double>(m_n_cells)) << " particles per cell";
   }
   o << ", majorant exceeded by " << m_counters.majorant_exceeded << " of " << m_counters.candidates << " candidates";
   return o.str();
