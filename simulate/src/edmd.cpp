@@ -755,17 +755,52 @@ void Edmd::velocities_changed() {
 }
 
 std::pair<std::size_t, std::size_t> Edmd::find_overlap(double tolerance) const {
-  for (std::size_t p = 0; p < m_disk.size(); ++p) {
-    const Disk& a = m_disk[p];
-    const double h = m_now - a.t;
-    std::size_t found = m_state.n;
-    for_each_neighbour(p, a.x + a.vx * h, a.y + a.vy * h, [&](std::size_t q, double rx, double ry) {
-      const double s = (a.radius + m_disk[q].radius) * (1.0 - tolerance);
-      if (q > p && rx * rx + ry * ry < s * s && found == m_state.n) found = q;
-    });
-    if (found < m_state.n) return std::minmax<std::size_t>(m_id[p], m_id[found]);
+  const std::size_t N = m_disk.size(), n_c = m_cells_per_axis;
+  const double L = m_state.box;
+  auto overlapping = [&](std::size_t p, double x, double y, std::size_t q) {
+    const Disk& b = m_disk[q];
+    const double h = m_now - b.t;
+    const double rx = nearest(b.x + b.vx * h - x, L), ry = nearest(b.y + b.vy * h - y, L);
+    const double s = (m_disk[p].radius + b.radius) * (1.0 - tolerance);
+    return rx * rx + ry * ry < s * s;
+  };
+  if (n_c < 3) {  // the neighbourhood wraps onto itself: every disk against its 3 × 3 cells
+    for (std::size_t p = 0; p < N; ++p) {
+      const Disk& a = m_disk[p];
+      const double h = m_now - a.t;
+      std::size_t found = N;
+      for_each_neighbour(p, a.x + a.vx * h, a.y + a.vy * h, [&](std::size_t q, double rx, double ry) {
+        const double s = (a.radius + m_disk[q].radius) * (1.0 - tolerance);
+        if (found == N && rx * rx + ry * ry < s * s) found = q;
+      });
+      if (found < N) return std::minmax<std::size_t>(m_id[p], m_id[found]);
+    }
+    return {N, N};
   }
-  return {m_state.n, m_state.n};
+  // Each pair once: a cell's members against each other and against those of four of its eight
+  // neighbours (east, north-west, north, north-east), so that an empty cell, most of them at
+  // φ = 0.1, costs one load. Checked at every output frame by default, the walk over every
+  // disk's nine cells was a third of examples/md-mixture's run time.
+  for (std::size_t cy = 0; cy < n_c; ++cy) {
+    const std::size_t north = cy + 1 == n_c ? 0 : cy + 1;
+    for (std::size_t cx = 0; cx < n_c; ++cx) {
+      const auto here = members(cy * n_c + cx);
+      if (here.empty()) continue;
+      const std::size_t east = cx + 1 == n_c ? 0 : cx + 1, west = cx == 0 ? n_c - 1 : cx - 1;
+      const std::size_t around[4] = {cy * n_c + east, north * n_c + west, north * n_c + cx, north * n_c + east};
+      for (std::size_t k = 0; k < here.size(); ++k) {
+        const std::size_t p = here[k];
+        const Disk& a = m_disk[p];
+        const double h = m_now - a.t, x = a.x + a.vx * h, y = a.y + a.vy * h;
+        for (std::size_t j = k + 1; j < here.size(); ++j)
+          if (overlapping(p, x, y, here[j])) return std::minmax<std::size_t>(m_id[p], m_id[here[j]]);
+        for (const std::size_t cell : around)
+          for (const std::uint32_t q : members(cell))
+            if (overlapping(p, x, y, q)) return std::minmax<std::size_t>(m_id[p], m_id[q]);
+      }
+    }
+  }
+  return {N, N};
 }
 
 std::string Edmd::describe() const {

@@ -212,6 +212,44 @@ TEST(EdmdValidation, InitialStateFromAFileAndOverlapsRefusedNamingThePair) {
   }
 }
 
+TEST(EdmdValidation, OverlapIsFoundInEveryDirectionAndAcrossThePeriodicWalls) {
+  // Two disks (σ = 1) at distance 0.9, the second in each of eight directions from the first,
+  // which sits at a corner, by a wall, at an edge and inside: the overlap check visits each pair
+  // of neighbouring cells once (four of the eight neighbours), so a direction it forgot, or a
+  // periodic wrap, would let one of these through. At distance 1.1 none is refused.
+  const double bases[5][2] = {{0.3, 0.3}, {19.8, 10.0}, {10.0, 19.8}, {19.9, 19.9}, {7.5, 12.25}};
+  auto scene_of = [](const std::filesystem::path& file) {
+    return parse_scene("method = \"edmd\"\nseed = 2\nmeasurements = [\"temperature\"]\ninitial_state = \"" +
+                           file.string() +
+                           "\"\n[box]\nside = 20.0\n[[species]]\nname = \"A\"\ncount = 2\nmass = 1.0\n"
+                           "[restitution]\nall = 1.0\n[thermostat]\nkind = \"none\"\n[time]\ndt = 0.1\nproduction = 1.0\n",
+                       "pair");
+  };
+  int refused = 0, cases = 0;
+  for (const auto& base : bases)
+    for (int k = 0; k < 8; ++k)
+      for (const double distance : {0.9, 1.1}) {
+        const double angle = k * std::numbers::pi / 4;
+        std::vector<double> x = {base[0], base[1], base[0] + distance * std::cos(angle),
+                                 base[1] + distance * std::sin(angle)};
+        for (double& c : x) c = c < 0 ? c + 20.0 : c >= 20.0 ? c - 20.0 : c;
+        const auto file = initial_state_file("pair.h5", 20.0, {"A"}, {0, 0}, {1.0, 1.0}, x, {0.1, 0.0, -0.1, 0.0});
+        const Scene scene = scene_of(file);
+        bool thrown = false;
+        try {
+          Edmd engine(scene, initial_state(scene, 0), 0);
+        } catch (const InputError& e) {
+          thrown = true;
+          EXPECT_NE(std::string(e.what()).find("particles 0 and 1 overlap"), std::string::npos) << e.what();
+        }
+        EXPECT_EQ(thrown, distance < 1.0) << "disk at (" << x[0] << ", " << x[1] << "), partner at (" << x[2] << ", "
+                                          << x[3] << ")";
+        refused += thrown ? 1 : 0, ++cases;
+      }
+  EXPECT_EQ(refused, 40);
+  EXPECT_EQ(cases, 80);
+}
+
 TEST(EdmdValidation, CrowdedCellGrowsItsMemberList) {
   // 25 small disks (σ = 1) packed at spacing 1.01 inside one cell, which a large disk (σ = 6)
   // makes 6 wide: more than the 15 members a cell list starts with. The run must go on.
