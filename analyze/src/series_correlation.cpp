@@ -130,6 +130,25 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
         std::max<std::size_t>(1, options.memory_budget / (sizeof(double) * T * components));
     const std::size_t N = info.n_particles;
 
+    // The MSD leaves out the particles a drag pulls, in every species that has others: their
+    // drift adds (μξτ)² to their squared displacement, second order in ξ but growing as τ².
+    std::vector<char> left_out(N, 0);
+    std::vector<std::size_t> included(S);
+    for (std::size_t s = 0; s < S; ++s) included[s] = ens.count(s);
+    if (kind == SeriesKind::displacement && info.markers.has_drag) {
+      std::vector<std::size_t> tagged(S, 0);
+      for (const auto i : info.markers.drag.tagged) ++tagged[static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)])];
+      for (const auto i : info.markers.drag.tagged) {
+        const auto s = static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)]);
+        if (tagged[s] < ens.count(s)) left_out[static_cast<std::size_t>(i)] = 1, --included[s];
+      }
+      for (std::size_t s = 0; s < S; ++s) {
+        out.dragged_left_out.resize(S, 0);
+        out.dragged_kept.resize(S, false);
+        out.dragged_left_out[s] = std::max(out.dragged_left_out[s], ens.count(s) - included[s]);
+        out.dragged_kept[s] = out.dragged_kept[s] || (tagged[s] > 0 && included[s] == ens.count(s));
+      }
+    }
     std::vector<Partial> partials(threads);
     for (auto& p : partials) {
       if (fft) {
@@ -149,6 +168,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
       auto work = [&](std::size_t thread) {
         Partial& p = partials[thread];
         for (std::size_t i = thread; i < np; i += threads) {
+          if (left_out[p0 + i] != 0) continue;
           const auto s = static_cast<std::size_t>(info.species[p0 + i]);
           const double* base = series.data() + i * components * T;
           if (kind == SeriesKind::displacement) {
@@ -208,7 +228,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     for (std::size_t m = 0; m <= L; ++m) result.weight.push_back(spacing ? static_cast<double>(T - m) : pairs[m]);
     for (std::size_t s = 0; s < S; ++s) {
       const double norm =
-          static_cast<double>(ens.count(s)) * (kind == SeriesKind::displacement ? static_cast<double>(d) : 1.0);
+          static_cast<double>(included[s]) * (kind == SeriesKind::displacement ? static_cast<double>(d) : 1.0);
       std::vector<double> total(L + 1, 0.0);
       if (fft) {
         for (std::size_t th = 1; th < threads; ++th) partials[0].correlators[s].merge(partials[th].correlators[s]);
@@ -243,6 +263,17 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
                ", " +
                (ens.size() > 1 ? std::to_string(ens.size()) + " realizations (files)"
                                : std::to_string(samples.size()) + " time blocks of one file");
+  const auto& names = ens.info(0).species_names;
+  std::string left, kept;
+  for (std::size_t s = 0; s < out.dragged_left_out.size(); ++s) {
+    if (out.dragged_left_out[s] > 0)
+      left += (left.empty() ? "" : ", ") + std::to_string(out.dragged_left_out[s]) + " of " + names[s];
+    if (out.dragged_kept[s]) kept += (kept.empty() ? "" : ", ") + names[s];
+  }
+  if (!left.empty()) out.method += "; the dragged particles left out (" + left + ")";
+  if (!kept.empty())
+    out.method += "; every particle of " + kept +
+                  " is dragged, so its MSD includes the drift (second order in the drag; measure D without one)";
   return out;
 }
 

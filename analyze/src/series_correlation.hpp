@@ -1,7 +1,8 @@
 #pragma once
 // Per-particle time-series correlations summed per species, the engine behind B_s(τ) (MSD) and
 // C_s(τ): for each sample (a file, or a time block of one file) the series of every particle are
-// built in batches that fit the memory budget, correlated by FFT (or directly), and summed.
+// built in batches that fit the memory budget, correlated by FFT (or directly), and summed. The
+// MSD leaves out the particles a drag pulls where their species has others.
 #include <vector>
 
 #include "granfd/analyze/ensemble.hpp"
@@ -22,6 +23,10 @@ struct CorrelationSamples {
   std::vector<SampleCorrelation> samples;
   double lag_step = 0;
   std::string method;
+  /// Displacements with a drag: the dragged particles left out of each species' MSD (the most
+  /// in any file), and the species whose particles are all dragged, so kept (with a note).
+  std::vector<std::size_t> dragged_left_out;
+  std::vector<bool> dragged_kept;
 };
 
 /// Runs the engine over every sample of the ensemble up to the longest lag asked for.

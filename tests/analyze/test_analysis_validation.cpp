@@ -90,6 +90,34 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckMobilityAndEinsteinTemperature) {
       << r.mobility[0].value << " ± " << r.mobility[0].error;
 }
 
+TEST(AnalysisValidation, MsdLeavesOutTheDraggedParticles) {
+  // Half of the free OU particles are pulled by a strong drag (drift ξ/γ = 1 in segments of 20,
+  // against a thermal displacement of √(2Tτ/γ) ≈ 3.7 at τ = 10): the MSD of the others, which the
+  // analysis keeps, is the exact free B(τ); with every particle dragged the drift stays in, and
+  // the method says so.
+  auto scene = [](std::size_t tagged) {
+    return ou_scene(4, 400,
+                    "measurements = [\"msd\", \"mobility\"]\n[output]\ninterval = 0.5\n[perturbation.drag]\n"
+                    "amplitude = 1.0\ntagged = " +
+                        std::to_string(tagged) + "\nsegment = 20.0",
+                    "dt = 0.1\nequilibration = 20\nproduction = 400");
+  };
+  AnalysisOptions o;
+  o.max_lag = 10.0;
+  o.blocks = 16;  // 20 lags checked at 4σ: an error bar from 8 blocks has only 7 degrees of freedom
+  {
+    Ensemble e({run(scene(200), "ou_msd_half_dragged")}, o);
+    const auto r = compute_msd(e);
+    EXPECT_NE(r.method.find("the dragged particles left out (200 of P)"), std::string::npos) << r.method;
+    expect_curve(r.msd[0], exact_msd, "B(τ) of the undragged half");
+  }
+  Ensemble e({run(scene(400), "ou_msd_all_dragged")}, o);
+  const auto r = compute_msd(e);
+  EXPECT_NE(r.method.find("every particle of P is dragged"), std::string::npos) << r.method;
+  const std::size_t k = r.msd[0].value.size() - 1;  // τ = 10: the drift's (ξτ/γ)² ≈ 50 (less a sign change) on B ≈ 13
+  EXPECT_GT(r.msd[0].value[k], exact_msd(r.msd[0].lag_time[k]) + 10 * r.msd[0].error[k]);
+}
+
 TEST(AnalysisValidation, OrnsteinUhlenbeckResponseAndCorrelation) {
   // Kick Δv_y = γ_i ξ cos(k x)/m; with Gaussian displacements ⟨cos kΔx⟩ = e^{−k² B/2}:
   //   R(τ) = e^{−aτ} e^{−k² B(τ)/2} / (2m),   C(τ) = (T/m) e^{−aτ} e^{−k² B(τ)/2} = 2T R(τ).
