@@ -15,6 +15,13 @@ namespace granfd {
 namespace {
 constexpr std::int64_t adaptation_period = 50;  // steps between majorant adaptations
 constexpr double majorant_margin = 1.2;         // g_max = margin · largest g seen (exceedances are counted)
+// A pair's majorant is adapted only from the largest g of at least this many candidates: from a
+// handful (a single tracer has a few per adaptation period) it fell below typical relative
+// speeds, the faster pairs were accepted with probability 1 instead of g/g_max, and the tracer's
+// collision rate and temperature came out wrong (T_tracer 10 % low in examples/tracer-thermometer).
+// The largest of 1000 relative speeds is about 3.7 of their spread, so margin · that is exceeded
+// by about one candidate in 10⁵.
+constexpr std::uint64_t majorant_sample = 1000;
 }  // namespace
 
 Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, bool cells)
@@ -35,6 +42,7 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
   m_cross_section.resize(m_pairs);
   m_g_max.resize(m_pairs);
   m_g_seen.assign(m_pairs, 0.0);
+  m_seen_count.assign(m_pairs, 0);
   double collision_density = 0.0;  // Σ_rs n_r n_s β σ^{d−1}, for the mean free path
   for (std::size_t r = 0; r < m_species; ++r)
     for (std::size_t s = r; s < m_species; ++s) {
@@ -162,6 +170,7 @@ void Dsmc::collide_candidates(const SpeciesPair& pair, std::uint64_t candidates)
   const double mi = pair.mass_r, mj = pair.mass_s;
   double g_max = m_g_max[p];
   double g2_seen = m_g_seen[p] * m_g_seen[p];
+  m_seen_count[p] += candidates;
   const double alpha = m_alpha[p];
   // Four draws per candidate, made beforehand in one batch (fill_bits): the two indices
   // (Lemire's multiply-shift on 64 bits), the acceptance uniform and the uniform for σ̂, so
@@ -247,8 +256,10 @@ void Dsmc::collide_candidates(const SpeciesPair& pair, std::uint64_t candidates)
 
 void Dsmc::adapt_majorants() {
   for (std::size_t p = 0; p < m_pairs; ++p) {
-    if (m_g_seen[p] > 0.0) m_g_max[p] = majorant_margin * m_g_seen[p];
+    if (m_seen_count[p] < majorant_sample) continue;  // keep gathering
+    m_g_max[p] = majorant_margin * m_g_seen[p];
     m_g_seen[p] = 0.0;
+    m_seen_count[p] = 0;
   }
 }
 

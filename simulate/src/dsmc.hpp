@@ -4,7 +4,8 @@
 //   candidates = N_r N_s (or N_r(N_r − 1)/2) · β_d σ_rs^{d−1} g_max dt / V_c   (β_2 = 2, β_3 = π),
 // fractional parts carried to the next step; a candidate (i, j) drawn uniformly collides with
 // probability |v_ij| / g_max, with σ̂ drawn from the kernel Θ(σ̂·v_ij)(σ̂·v_ij). g_max, the
-// majorant, adapts to the largest relative speed seen; candidates above it are counted
+// majorant, adapts to the largest relative speed seen among at least 1000 candidates of the
+// pair; candidates above it are counted
 // (EngineCounters::majorant_exceeded) and reported.
 //   homogeneous: one cell, the whole box (any pair may collide); positions are streamed
 //                passively for MSD and staggered observables, and not at all when the
@@ -53,6 +54,7 @@ class Dsmc final : public Integrator {
   std::vector<double> m_cross_section;  // β_d σ_rs^{d−1}, per pair
   std::vector<double> m_g_max;          // per pair
   std::vector<double> m_g_seen;         // largest g among candidates since the last adaptation
+  std::vector<std::uint64_t> m_seen_count;  // candidates since the last adaptation
   std::vector<double> m_remainder;      // per cell and pair
   bool m_cells;
   std::size_t m_cells_per_axis = 1;

@@ -2,11 +2,14 @@
 
 #include <hdf5.h>
 
+#include <optional>
 #include <vector>
 
 namespace granfd::test {
 
-Estimate collision_frequency(const std::filesystem::path& file, std::size_t n_particles) {
+namespace {
+// Per output interval: weight · (Σ of the chosen columns' increments) / Δt, and its blocking mean.
+Estimate rate_of(const std::filesystem::path& file, std::optional<std::size_t> pair, double weight) {
   hid_t f = H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   hid_t ds = H5Dopen2(f, "/observables/collisions/value", H5P_DEFAULT);
   hid_t tds = H5Dopen2(f, "/observables/collisions/time", H5P_DEFAULT);
@@ -20,10 +23,20 @@ Estimate collision_frequency(const std::filesystem::path& file, std::size_t n_pa
   std::vector<double> rate;
   for (std::size_t k = 1; k < dims[0]; ++k) {
     double c = 0;
-    for (std::size_t p = 0; p < dims[1]; ++p) c += counts[k * dims[1] + p] - counts[(k - 1) * dims[1] + p];
-    rate.push_back(2.0 * c / (static_cast<double>(n_particles) * (time[k] - time[k - 1])));
+    for (std::size_t p = 0; p < dims[1]; ++p)
+      if (!pair || *pair == p) c += counts[k * dims[1] + p] - counts[(k - 1) * dims[1] + p];
+    rate.push_back(weight * c / (time[k] - time[k - 1]));
   }
   return blocking_mean(rate).mean;
+}
+}  // namespace
+
+Estimate collision_frequency(const std::filesystem::path& file, std::size_t n_particles) {
+  return rate_of(file, std::nullopt, 2.0 / static_cast<double>(n_particles));
+}
+
+Estimate pair_collision_frequency(const std::filesystem::path& file, std::size_t pair, std::size_t n_particles) {
+  return rate_of(file, pair, 1.0 / static_cast<double>(n_particles));
 }
 
 }  // namespace granfd::test

@@ -120,6 +120,50 @@ TEST(DsmcValidation, ElasticCollisionFrequencyIsTheBoltzmannValue) {
   std::cout << "collision frequency " << nu.value << " ± " << nu.error << ", Boltzmann " << exact << '\n';
 }
 
+TEST(DsmcValidation, RarePairCollidesAtTheBoltzmannRate) {
+  // Two heavy tracers (m = 4, not coupled) among 500 gas particles, all elastic, the gas held at
+  // T_b by a weak bath, so that every particle is Maxwellian at T_b: per tracer, gas–tracer
+  // collisions at ν = n_gas β σ ⟨g⟩, ⟨g⟩ = √(π T / (2 m_red)) (d = 2, β = 2). The pair has a few
+  // candidates per adaptation period: a majorant adapted from so few fell below typical relative
+  // speeds and lost the fast collisions (this rate came out low).
+  const double side = 100.0, T = 1.0, m_red = 4.0 / 5.0;
+  const std::string text = R"(method = "dsmc-homogeneous"
+seed = 12
+measurements = ["temperature"]
+[box]
+side = 100.0
+[[species]]
+name = "gas"
+count = 500
+mass = 1.0
+[[species]]
+name = "tracer"
+count = 2
+mass = 4.0
+coupled = false
+[restitution]
+all = 1.0
+[thermostat]
+kind = "heat-bath"
+temperature = 1.0
+gamma = 0.05
+[time]
+dt = 0.02
+equilibration = 5
+production = 3000
+[output]
+interval = 5.0
+)";
+  const auto s = run(text, "rare_pair");
+  const double n_gas = 500.0 / (side * side);
+  const double exact = n_gas * 2.0 * 1.0 * std::sqrt(std::numbers::pi * T / (2.0 * m_red));
+  const Estimate nu = test::pair_collision_frequency(s.output, 1, 2);  // pairs: gas-gas, gas-tracer, tracer-tracer
+  EXPECT_WITHIN_SIGMA(nu, exact, 4);
+  EXPECT_WITHIN_SIGMA(s.species[1].temperature, T, 4);
+  std::cout << "gas-tracer collisions per tracer per unit time " << nu.value << " ± " << nu.error << ", Boltzmann "
+            << exact << '\n';
+}
+
 TEST(DsmcValidation, WhiteNoiseTemperatureRatioIsIndependentOfNoiseAndDensity) {
   // With pure random kicks every rate scales together: T_2/T_1 depends only on α_rs, masses, x_s.
   auto ratio = [](double xi0_squared, double density, const std::string& name) {
