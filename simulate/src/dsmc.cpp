@@ -95,6 +95,7 @@ std::string Dsmc::describe() const {
       << (m_cell_side > m_mean_free_path ? "; larger than the mean free path: refine [box] cell_size" : "") << "), "
       << number_text(static_cast<double>(m_state.n) / static_cast<double>(m_n_cells)) << " particles per cell";
   }
+  if (!m_driving->streams_positions()) o << ", positions not streamed (no measurement reads them)";
   o << ", majorant exceeded by " << m_counters.majorant_exceeded << " of " << m_counters.candidates << " candidates";
   return o.str();
 }

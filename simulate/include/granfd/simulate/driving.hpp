@@ -36,6 +36,7 @@ class Driving {
   /// step then draws half the normals and touches neither positions nor images, which keep
   /// their initial values; the velocities are the same either way.
   void stream_positions(bool on) { m_stream_positions = on; }
+  [[nodiscard]] bool streams_positions() const { return m_stream_positions; }
   /// Event-driven MD: the driving of particle i (of the given species and mass, velocity v) over
   /// the interval h as one impulsive kick at its end, v' = v∞ + (v − v∞) e^{−ah} + ξ_v (the exact
   /// velocity marginal of the process above; positions fly ballistically between kicks). The
