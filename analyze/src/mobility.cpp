@@ -29,9 +29,7 @@ MobilityResult compute_mobility(Ensemble& ens) {
     xi = std::sqrt(xi);
     std::vector<double> direction(d);
     for (std::size_t a = 0; a < d; ++a) direction[a] = drag.force[a] / xi;
-    std::vector<std::size_t> tagged_per_species(S, 0);
-    for (auto i : drag.tagged)
-      ++tagged_per_species[static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)])];
+    const std::vector<std::size_t> tagged_per_species = drag.tagged_per_species(info.species, S);
     const auto [a, b] = ens.frames(k);
     // Each segment: origin = first frame at or after its switch-on, end = last frame before it
     // is switched off (or the end of the window).

@@ -106,6 +106,10 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
   }
   const std::size_t components = kind == SeriesKind::displacement ? d : 2;
   const std::size_t threads = std::max<std::size_t>(1, options.threads);
+  // For the method's note: the most dragged particles left out of a species in any file, and the
+  // species kept although dragged (all of its particles are).
+  std::vector<std::size_t> dragged_left_out(S, 0);
+  std::vector<bool> dragged_kept(S, false);
 
   for (const Sample& sample : samples) {
     auto& reader = ens.reader(sample.file);
@@ -136,17 +140,14 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     std::vector<std::size_t> included(S);
     for (std::size_t s = 0; s < S; ++s) included[s] = ens.count(s);
     if (kind == SeriesKind::displacement && info.markers.has_drag) {
-      std::vector<std::size_t> tagged(S, 0);
-      for (const auto i : info.markers.drag.tagged) ++tagged[static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)])];
+      const auto tagged = info.markers.drag.tagged_per_species(info.species, S);
       for (const auto i : info.markers.drag.tagged) {
         const auto s = static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)]);
         if (tagged[s] < ens.count(s)) left_out[static_cast<std::size_t>(i)] = 1, --included[s];
       }
       for (std::size_t s = 0; s < S; ++s) {
-        out.dragged_left_out.resize(S, 0);
-        out.dragged_kept.resize(S, false);
-        out.dragged_left_out[s] = std::max(out.dragged_left_out[s], ens.count(s) - included[s]);
-        out.dragged_kept[s] = out.dragged_kept[s] || (tagged[s] > 0 && included[s] == ens.count(s));
+        dragged_left_out[s] = std::max(dragged_left_out[s], ens.count(s) - included[s]);
+        dragged_kept[s] = dragged_kept[s] || (tagged[s] > 0 && included[s] == ens.count(s));
       }
     }
     std::vector<Partial> partials(threads);
@@ -265,10 +266,10 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
                                : std::to_string(samples.size()) + " time blocks of one file");
   const auto& names = ens.info(0).species_names;
   std::string left, kept;
-  for (std::size_t s = 0; s < out.dragged_left_out.size(); ++s) {
-    if (out.dragged_left_out[s] > 0)
-      left += (left.empty() ? "" : ", ") + std::to_string(out.dragged_left_out[s]) + " of " + names[s];
-    if (out.dragged_kept[s]) kept += (kept.empty() ? "" : ", ") + names[s];
+  for (std::size_t s = 0; s < S; ++s) {
+    if (dragged_left_out[s] > 0)
+      left += (left.empty() ? "" : ", ") + std::to_string(dragged_left_out[s]) + " of " + names[s];
+    if (dragged_kept[s]) kept += (kept.empty() ? "" : ", ") + names[s];
   }
   if (!left.empty()) out.method += "; the dragged particles left out (" + left + ")";
   if (!kept.empty())

@@ -22,11 +22,7 @@ struct SampleCorrelation {
 struct CorrelationSamples {
   std::vector<SampleCorrelation> samples;
   double lag_step = 0;
-  std::string method;
-  /// Displacements with a drag: the dragged particles left out of each species' MSD (the most
-  /// in any file), and the species whose particles are all dragged, so kept (with a note).
-  std::vector<std::size_t> dragged_left_out;
-  std::vector<bool> dragged_kept;
+  std::string method;  ///< how, including which dragged particles the MSD left out
 };
 
 /// Runs the engine over every sample of the ensemble up to the longest lag asked for.

@@ -253,14 +253,14 @@ double Driving::remove_com_velocity(ParticleState& state) const {
     std::size_t k = begin;
     for (; k + width <= end; k += width)
       for (std::size_t j = 0; j < width; ++j) part[j] += v[k + j];
-    for (std::size_t j = 0; k + j < end; ++j) part[(k + j - begin) % width] += v[k + j];
+    for (std::size_t j = 0; k + j < end; ++j) part[j] += v[k + j];
     const double m = m_species[s].mass;
-    for (std::size_t j = 0; j < width; ++j) momentum[(begin + j) % d] += m * part[j];
+    for (std::size_t j = 0; j < width; ++j) momentum[j % d] += m * part[j];  // begin is a multiple of d
     total_mass += m * static_cast<double>(state.species_begin[s + 1] - state.species_begin[s]);
   }
   double u[width], u2 = 0.0;
-  for (std::size_t a = 0; a < d; ++a) u2 += (momentum[a] / total_mass) * (momentum[a] / total_mass);
   for (std::size_t j = 0; j < width; ++j) u[j] = momentum[j % d] / total_mass;
+  for (std::size_t a = 0; a < d; ++a) u2 += u[a] * u[a];
   const std::size_t n = state.n * d;
   std::size_t k = 0;
   for (; k + width <= n; k += width)

@@ -764,22 +764,9 @@ std::pair<std::size_t, std::size_t> Edmd::find_overlap(double tolerance) const {
     const double s = (m_disk[p].radius + b.radius) * (1.0 - tolerance);
     return rx * rx + ry * ry < s * s;
   };
-  if (n_c < 3) {  // the neighbourhood wraps onto itself: every disk against its 3 × 3 cells
-    for (std::size_t p = 0; p < N; ++p) {
-      const Disk& a = m_disk[p];
-      const double h = m_now - a.t;
-      std::size_t found = N;
-      for_each_neighbour(p, a.x + a.vx * h, a.y + a.vy * h, [&](std::size_t q, double rx, double ry) {
-        const double s = (a.radius + m_disk[q].radius) * (1.0 - tolerance);
-        if (found == N && rx * rx + ry * ry < s * s) found = q;
-      });
-      if (found < N) return std::minmax<std::size_t>(m_id[p], m_id[found]);
-    }
-    return {N, N};
-  }
   // Each pair once: a cell's members against each other and against those of four of its eight
-  // neighbours (east, north-west, north, north-east), so that an empty cell, most of them at
-  // φ = 0.1, costs one load. Checked at every output frame by default, the walk over every
+  // neighbours (east, north-west, north, north-east; eight distinct cells, as build_cells makes
+  // at least three per axis), so that an empty cell, most of them at φ = 0.1, costs one load. Checked at every output frame by default, the walk over every
   // disk's nine cells was a third of examples/md-mixture's run time.
   for (std::size_t cy = 0; cy < n_c; ++cy) {
     const std::size_t north = cy + 1 == n_c ? 0 : cy + 1;

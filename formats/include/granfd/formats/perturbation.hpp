@@ -22,6 +22,13 @@ struct DragMarkers {
   std::vector<std::int64_t> tagged;  ///< particle indices (rows of the particle group)
   std::vector<double> force;         ///< ξ e_x: the force vector on a particle of sign +1, [d]
   std::vector<DragSegment> segments;
+  /// The tagged particles of each of n_species species, given the species of every particle.
+  [[nodiscard]] std::vector<std::size_t> tagged_per_species(const std::vector<std::int32_t>& species,
+                                                            std::size_t n_species) const {
+    std::vector<std::size_t> count(n_species, 0);
+    for (const auto i : tagged) ++count[static_cast<std::size_t>(species[static_cast<std::size_t>(i)])];
+    return count;
+  }
 };
 
 /// One impulsive staggered kick at t_k: v_y,i += γ_i ξ cos(k_x x_i) / m_i, k_x = 2π n_k / L_x.
