@@ -697,15 +697,27 @@ void Edmd::advance(std::int64_t steps) {
       continue;
     }
     const std::size_t p = top.slot;
+    // The record, the bookkeeping and the tree's path are needed whichever the event, but
+    // only after the branch on its kind, a coin toss that waits on the prediction: asked for
+    // now, their cache misses overlap that one (bench_edmd at N = 10⁵: ×1.14 with those below).
+    __builtin_prefetch(&m_disk[p]);
+    __builtin_prefetch(&m_book[p]);
+    m_tree.prefetch(p);
     const Predicted& e = m_predicted[p];
     if (e.cross_time <= e.pair_time) {
       execute_crossing(p);
-    } else if (m_disk[e.partner].count != e.partner_count) {
+      continue;
+    }
+    const std::uint32_t q = e.partner;
+    __builtin_prefetch(&m_book[q]);  // as above, for the collision's partner
+    __builtin_prefetch(&m_predicted[q]);
+    m_tree.prefetch(q);
+    if (m_disk[q].count != e.partner_count) {
       ++m_stale;  // the partner changed course since: predict p again
       predict(p);
       schedule(p);
     } else {
-      execute_collision(p, e.partner);
+      execute_collision(p, q);
     }
   }
   m_now = target;

@@ -34,8 +34,7 @@ class EventTree {
       Level level;
       const std::size_t padded = (width + ways - 1) / ways * ways;
       level.time.assign(padded, INFINITY);
-      level.slot.assign(padded, 0);
-      for (std::size_t k = 0; k < padded; ++k) level.slot[k] = static_cast<std::uint32_t>(k < width ? k : 0);
+      if (!m_levels.empty()) level.slot.assign(padded, 0);  // the leaves' slots are their places
       m_levels.push_back(std::move(level));
       if (width == 1) break;
       width = padded / ways;
@@ -44,7 +43,10 @@ class EventTree {
   }
 
   /// The earliest slot and its time (time = ∞ when every slot is empty).
-  [[nodiscard]] Node earliest() const { return {m_levels.back().time[0], m_levels.back().slot[0]}; }
+  [[nodiscard]] Node earliest() const {
+    const Level& root = m_levels.back();
+    return {root.time[0], root.slot.empty() ? 0U : root.slot[0]};  // one slot: the root is the leaf
+  }
   [[nodiscard]] double time(std::size_t slot) const { return m_levels[0].time[slot]; }
 
   /// Sets one slot's time and re-plays its path to the root.
@@ -53,13 +55,20 @@ class EventTree {
     std::size_t k = slot;
     for (std::size_t l = 0; l + 1 < m_levels.size(); ++l) {
       const std::size_t group = k / ways;
-      const Node winner = match(m_levels[l], group);
+      const Node winner = match(m_levels[l], group, l == 0);
       Level& up = m_levels[l + 1];
       if (up.time[group] == winner.time && up.slot[group] == winner.slot) return;  // nothing above changes
       up.time[group] = winner.time;
       up.slot[group] = winner.slot;
       k = group;
     }
+  }
+
+  /// Asks the cache for the two lowest groups on a slot's path, which set() reads and writes
+  /// (at N = 10⁶ the leaves alone are 8 MB).
+  void prefetch(std::size_t slot) const {
+    __builtin_prefetch(m_levels[0].time.data() + slot / ways * ways);
+    if (m_levels.size() > 2) __builtin_prefetch(m_levels[1].time.data() + slot / (ways * ways) * ways);
   }
 
   /// Sets a slot's time without re-playing; call rebuild() after a batch of these.
@@ -70,7 +79,7 @@ class EventTree {
     for (std::size_t l = 0; l + 1 < m_levels.size(); ++l) {
       Level& up = m_levels[l + 1];
       for (std::size_t g = 0; g < m_levels[l].time.size() / ways; ++g) {
-        const Node winner = match(m_levels[l], g);
+        const Node winner = match(m_levels[l], g, l == 0);
         up.time[g] = winner.time;
         up.slot[g] = winner.slot;
       }
@@ -86,19 +95,22 @@ class EventTree {
  private:
   struct Level {
     std::vector<double> time;          // padded to a multiple of 8 with ∞
-    std::vector<std::uint32_t> slot;   // the slot each entry stands for
+    std::vector<std::uint32_t> slot;   // the slot each entry stands for (empty for the leaves)
   };
   /// The earliest of entries [8g, 8g + 8) of a level (the first of equal times), without
   /// branches: which entry wins is a coin toss, and a branch per entry was the most
   /// mispredicted branch of the event-driven MD (valgrind --branch-sim).
-  static Node match(const Level& level, std::size_t group) {
+  static Node match(const Level& level, std::size_t group, bool leaves) {
     const double* t = level.time.data() + group * ways;
     // Pairwise, so that the chain of dependent minima is three long, not seven.
     const double best_time = std::min(std::min(std::min(t[0], t[1]), std::min(t[2], t[3])),
                                       std::min(std::min(t[4], t[5]), std::min(t[6], t[7])));
     unsigned equal = 0;  // entries at the earliest time, as bits
     for (std::size_t k = 0; k < ways; ++k) equal |= static_cast<unsigned>(t[k] == best_time) << k;
-    return {best_time, level.slot[group * ways + static_cast<std::size_t>(std::countr_zero(equal))]};
+    const std::size_t k = group * ways + static_cast<std::size_t>(std::countr_zero(equal));
+    // A leaf stands for itself: no slot array to read (at N = 10⁶ another 4 MB and a cache miss
+    // per replay). A padding leaf wins only when every time is ∞, and then any slot will do.
+    return {best_time, leaves ? static_cast<std::uint32_t>(k) : level.slot[k]};
   }
   std::vector<Level> m_levels;  // leaves first, the root last
 };
