@@ -51,6 +51,10 @@ class EventTree {
 
   /// Sets one slot's time and re-plays its path to the root.
   void set(std::size_t slot, double time) {
+    // Unchanged, nothing above changes: the common case of a kick between collisions when
+    // kicks are much more frequent than collisions (∞ before and after: no event before the
+    // disk's next kick).
+    if (m_levels[0].time[slot] == time) return;
     m_levels[0].time[slot] = time;
     std::size_t k = slot;
     for (std::size_t l = 0; l + 1 < m_levels.size(); ++l) {
