@@ -41,6 +41,7 @@ void BM_Edmd(benchmark::State& state) {
   state.counters["collisions/particle/time"] =
       collisions / static_cast<double>(N) / static_cast<double>(state.iterations());
   state.counters["peak_MiB"] = granfd::bench::peak_rss_mib();
+  state.SetLabel("room for " + std::to_string(engine.cell_room()) + " disks per cell");
 }
 
 }  // namespace

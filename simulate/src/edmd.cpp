@@ -177,7 +177,7 @@ void Edmd::build_cells() {
   const double n = static_cast<double>(m_state.n) / (m_state.box * m_state.box);
   double smallest = INFINITY;
   for (const double r : m_radius) smallest = std::min(smallest, 2.0 * r);
-  // At most 3 smallest diameters, so that a cell's member list fits two cache lines (below);
+  // At most 3 smallest diameters, so that a cell's member list fits one cache line (below);
   // measured at φ = 0.1 against caps of 2 and 2.4 diameters and against 1.3 disks per cell.
   const double side = std::max({largest, std::min(1.0 / std::sqrt(n), 3.0 * smallest),
                                 m_state.box / static_cast<double>(UINT16_MAX)});
@@ -188,13 +188,15 @@ void Edmd::build_cells() {
   const std::size_t n_c = m_cells_per_axis;
   // Non-overlapping disks of diameter ≥ σ_min centred in a cell of side a lie inside a square of
   // side a + σ_min, so a cell holds at most (a + σ_min)² / (π σ_min² / 4) of them. Member lists
-  // start at one cache line (15 members, far above the mean occupancy of about one) and grow
-  // by whole lines up to that bound when a cell fills (grow_cells), so the lists take half
-  // the memory of lists sized for the bound, which dense clusters alone approach.
+  // start at half a cache line (7 members, far above the mean occupancy of about one) and
+  // double when a cell fills (grow_cells), up to that bound, which dense clusters alone
+  // approach. Half lines rather than whole ones: the cells are about as many as the disks, and
+  // whole lines were 64 of the engine's 225 bytes per disk (bench_edmd: ×1.15 at N = 10⁵,
+  // ×1.02 at 5000).
   const double bound = (m_cell_side + smallest) * (m_cell_side + smallest) / (std::numbers::pi * smallest * smallest / 4);
   m_cell_capacity_bound = static_cast<std::size_t>(bound);
-  m_cell_stride = std::min<std::size_t>(16, (m_cell_capacity_bound + 1 + 15) / 16 * 16);
-  m_cell_members.assign(n_c * n_c * m_cell_stride, 0);
+  m_cell_stride = std::min<std::size_t>(8, (m_cell_capacity_bound + 1 + 7) / 8 * 8);
+  m_cell_members.assign(n_c * n_c * m_cell_stride + line_words, 0);
   m_candidates.resize(9 * (m_cell_capacity_bound + 1) + 4);  // + the padding of four (scan)
   // Ranks of the cells along the Z-order curve (dense, as n_c need not be a power of two).
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n_c * n_c);
@@ -216,7 +218,7 @@ void Edmd::build_cells() {
 void Edmd::insert(std::size_t p) {
   const Disk& d = m_disk[p];
   const std::size_t cell_index = std::size_t{d.cy} * m_cells_per_axis + d.cx;
-  const std::uint32_t count = m_cell_members[cell_index * m_cell_stride];
+  const std::uint32_t count = cell_words()[cell_index * m_cell_stride];
   if (count >= m_cell_capacity_bound && m_events == 0)
     throw InputError((m_initial_file.empty() ? std::string("edmd") : m_initial_file) + ": more disks in cell (" +
                      std::to_string(d.cx) + ", " + std::to_string(d.cy) +
@@ -227,23 +229,23 @@ void Edmd::insert(std::size_t p) {
                      number_text(m_origin + m_now) + " entering particle " + std::to_string(m_id[p]) +
                      " (a missed collision: please report)");
   if (count + 1 == m_cell_stride) grow_cells();
-  std::uint32_t* cell = m_cell_members.data() + cell_index * m_cell_stride;
+  std::uint32_t* cell = cell_words() + cell_index * m_cell_stride;
   cell[1 + cell[0]++] = static_cast<std::uint32_t>(p);
 }
 
 void Edmd::grow_cells() {
-  const std::size_t stride = m_cell_stride + 16, cells = m_cells_per_axis * m_cells_per_axis;
-  std::vector<std::uint32_t> grown(cells * stride, 0);
-  for (std::size_t c = 0; c < cells; ++c)
-    std::copy_n(m_cell_members.begin() + static_cast<std::ptrdiff_t>(c * m_cell_stride), m_cell_stride,
-                grown.begin() + static_cast<std::ptrdiff_t>(c * stride));
-  m_cell_members = std::move(grown);
+  const std::size_t stride = 2 * m_cell_stride, cells = m_cells_per_axis * m_cells_per_axis;
+  std::vector<std::uint32_t> old = std::move(m_cell_members);
+  const std::uint32_t* from = old.data() + line_offset(old.data());
+  m_cell_members.assign(cells * stride + line_words, 0);
+  std::uint32_t* to = cell_words();
+  for (std::size_t c = 0; c < cells; ++c) std::copy_n(from + c * m_cell_stride, m_cell_stride, to + c * stride);
   m_cell_stride = stride;
 }
 
 void Edmd::remove(std::size_t p) {
   const Disk& d = m_disk[p];
-  std::uint32_t* cell = m_cell_members.data() + (std::size_t{d.cy} * m_cells_per_axis + d.cx) * m_cell_stride;
+  std::uint32_t* cell = cell_words() + (std::size_t{d.cy} * m_cells_per_axis + d.cx) * m_cell_stride;
   std::uint32_t k = 1;
   while (cell[k] != p) ++k;
   cell[k] = cell[cell[0]--];  // the last member takes the place
@@ -329,7 +331,7 @@ void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, co
   std::size_t n = 0;
   const std::size_t n_c = m_cells_per_axis;
   for (std::size_t r = 0; r < n_rows; ++r) {
-    const std::uint32_t* row = m_cell_members.data() + rows[r] * n_c * m_cell_stride;
+    const std::uint32_t* row = cell_words() + rows[r] * n_c * m_cell_stride;
     for (std::size_t c = 0; c < n_columns; ++c) {
       const std::uint32_t* cell = row + columns[c] * m_cell_stride;
       const std::uint32_t count = cell[0];
@@ -807,7 +809,7 @@ std::string Edmd::describe() const {
   for (auto c : m_counters.collisions) collisions += c;
   std::ostringstream o;
   o << "event-driven MD, " << m_cells_per_axis << "x" << m_cells_per_axis << " cells of side "
-    << number_text(m_cell_side) << ", " << m_events << " events (" << m_kicks << " thermostat kicks, " << m_stale
+    << number_text(m_cell_side) << " (room for " << cell_room() << " disks each), " << m_events << " events (" << m_kicks << " thermostat kicks, " << m_stale
     << " stale predictions renewed), "
     << (collisions ? number_text(static_cast<double>(m_events) / static_cast<double>(collisions)) : std::string("-"))
     << " events per collision" << (m_tc > 0 ? ", TC model t_c = " + number_text(m_tc) : std::string());

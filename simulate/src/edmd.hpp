@@ -20,7 +20,7 @@
 // Z-order curve every `sort_interval` dt so that a particle's neighbours are near it in memory
 // (the N = 10⁵, 10⁶ cases); particle identities (the output order) are kept in a separate map.
 // Cells are about one particle wide (at most three smallest diameters), each a member list of
-// one cache line, grown when a cell fills up to the most disks it can hold without overlaps.
+// half a cache line, doubled when a cell fills, up to the most disks it can hold without overlaps.
 // After a crossing only the three cells that entered the neighbourhood are scanned.
 //
 // Numerical guards: a pair found overlapping and approaching collides at once (never a negative
@@ -54,6 +54,8 @@ class Edmd final : public Integrator {
   [[nodiscard]] std::uint64_t events() const { return m_events; }
   [[nodiscard]] std::uint64_t kicks() const { return m_kicks; }
   [[nodiscard]] std::uint64_t stale_events() const { return m_stale; }
+  /// How many disks a cell's member list has room for now (it doubles when a cell fills).
+  [[nodiscard]] std::size_t cell_room() const { return m_cell_stride - 1; }
   /// Times the pairs without AVX2 even where the processor has it (for the test that the two
   /// paths give the same trajectory).
   void use_portable_path_only() { m_portable_only = true; }
@@ -90,7 +92,7 @@ class Edmd final : public Integrator {
   };
   void build_cells();
   void insert(std::size_t p);
-  void grow_cells();  // member lists one cache line longer
+  void grow_cells();  // member lists twice as long
   void remove(std::size_t p);
   static void move_to(Disk& d, double t);  // advance a disk's position to time t
   /// Predicts disk p's events afresh from now, over the 3 × 3 cells around it.
@@ -128,7 +130,7 @@ class Edmd final : public Integrator {
   void synchronise(double t);
   void rebase();
   [[nodiscard]] std::span<const std::uint32_t> members(std::size_t cell) const {
-    const std::uint32_t* c = m_cell_members.data() + cell * m_cell_stride;
+    const std::uint32_t* c = cell_words() + cell * m_cell_stride;
     return {c + 1, c[0]};
   }
   /// The rows and columns of the 3 × 3 cells around a disk's cell, periodic.
@@ -152,7 +154,15 @@ class Edmd final : public Integrator {
   double m_cell_side = 0.0;
   std::size_t m_cell_stride = 16;             // per cell: member count, then the members
   std::size_t m_cell_capacity_bound = 15;     // the most disks a cell can hold without overlaps
-  std::vector<std::uint32_t> m_cell_members;  // [cell][m_cell_stride]
+  std::vector<std::uint32_t> m_cell_members;  // [cell][m_cell_stride] from cell_words(), + line_words
+  // The member lists start at the first 64-byte boundary in m_cell_members, so that a list of
+  // half a line is in one line, never across two (a vector's storage is aligned to 16 bytes).
+  static constexpr std::size_t line_words = 64 / sizeof(std::uint32_t);
+  static std::size_t line_offset(const std::uint32_t* data) {
+    return (line_words - reinterpret_cast<std::uintptr_t>(data) / sizeof(std::uint32_t) % line_words) % line_words;
+  }
+  std::uint32_t* cell_words() { return m_cell_members.data() + line_offset(m_cell_members.data()); }
+  const std::uint32_t* cell_words() const { return m_cell_members.data() + line_offset(m_cell_members.data()); }
   std::vector<std::uint32_t> m_candidates;    // scratch of scan(): the members of 3 × 3 cells
   std::vector<std::uint32_t> m_z_order;  // rank of each cell along the Z-order curve
   // Species

@@ -252,7 +252,8 @@ TEST(EdmdValidation, OverlapIsFoundInEveryDirectionAndAcrossThePeriodicWalls) {
 
 TEST(EdmdValidation, CrowdedCellGrowsItsMemberList) {
   // 25 small disks (σ = 1) packed at spacing 1.01 inside one cell, which a large disk (σ = 6)
-  // makes 6 wide: more than the 15 members a cell list starts with. The run must go on.
+  // makes 6 wide: more than the 7 members a cell list starts with, and the 15 it first grows
+  // to. The run must go on.
   std::vector<std::int32_t> species;
   std::vector<double> x(52), v(52);
   for (int i = 0; i < 26; ++i) species.push_back(i < 25 ? 0 : 1);
