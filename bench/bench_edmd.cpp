@@ -20,7 +20,8 @@ void BM_Edmd(benchmark::State& state) {
       "method = \"edmd\"\nseed = 3\n[box]\npacking_fraction = 0.1\n[[species]]\nname = \"A\"\ncount = " +
           std::to_string(N / 2) + "\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = " + std::to_string(N - N / 2) +
           "\nmass = 3.0\n[restitution]\nall = 0.9\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.1\n"
-          "[time]\ndt = " + std::to_string(static_cast<double>(state.range(2)) / 1000.0) + "\nproduction = 1\n[edmd]\ncheck_interval = 1e9\n",
+          "[time]\ndt = " + std::to_string(static_cast<double>(state.range(2)) / 1000.0) +
+          "\nproduction = 1\n[edmd]\ncheck_interval = 1e9\n",
       "bench");
   granfd::Edmd engine(scene, granfd::initial_state(scene, 0), 0);
   if (state.range(1) != 0) engine.use_portable_path_only();

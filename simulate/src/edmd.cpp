@@ -780,8 +780,9 @@ std::pair<std::size_t, std::size_t> Edmd::find_overlap(double tolerance) const {
   };
   // Each pair once: a cell's members against each other and against those of four of its eight
   // neighbours (east, north-west, north, north-east; eight distinct cells, as build_cells makes
-  // at least three per axis), so that an empty cell, most of them at φ = 0.1, costs one load. Checked at every output frame by default, the walk over every
-  // disk's nine cells was a third of examples/md-mixture's run time.
+  // at least three per axis), so that an empty cell, most of them at φ = 0.1, costs one load.
+  // Checked at every output frame by default, the walk over every disk's nine cells was a third
+  // of examples/md-mixture's run time.
   for (std::size_t cy = 0; cy < n_c; ++cy) {
     const std::size_t north = cy + 1 == n_c ? 0 : cy + 1;
     for (std::size_t cx = 0; cx < n_c; ++cx) {
@@ -809,8 +810,8 @@ std::string Edmd::describe() const {
   for (auto c : m_counters.collisions) collisions += c;
   std::ostringstream o;
   o << "event-driven MD, " << m_cells_per_axis << "x" << m_cells_per_axis << " cells of side "
-    << number_text(m_cell_side) << " (room for " << cell_room() << " disks each), " << m_events << " events (" << m_kicks << " thermostat kicks, " << m_stale
-    << " stale predictions renewed), "
+    << number_text(m_cell_side) << " (room for " << cell_room() << " disks each), " << m_events << " events ("
+    << m_kicks << " thermostat kicks, " << m_stale << " stale predictions renewed), "
     << (collisions ? number_text(static_cast<double>(m_events) / static_cast<double>(collisions)) : std::string("-"))
     << " events per collision" << (m_tc > 0 ? ", TC model t_c = " + number_text(m_tc) : std::string());
   return o.str();

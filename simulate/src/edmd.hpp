@@ -12,8 +12,8 @@
 // is at most its time to meet any neighbour j, and that stays true until i is predicted again.
 // Thermostat kicks are per particle, staggered over the interval dt (disk p at phase
 // (p + ½)dt/N, in memory order, re-phased after every sort), so one kick re-predicts one
-// particle; their schedule is a cyclic index, not tree entries. An event later than the next kick of either particle is not stored: the kick
-// re-predicts.
+// particle; their schedule is a cyclic index, not tree entries. An event later than the next
+// kick of either particle is not stored: the kick re-predicts.
 //
 // Memory layout: the particles' hot data (position, velocity, local time, next kick time,
 // radius, counter, cell) in one 64-byte record each, the records sorted by cell along a
@@ -152,7 +152,7 @@ class Edmd final : public Integrator {
   // Cells
   std::size_t m_cells_per_axis = 1;
   double m_cell_side = 0.0;
-  std::size_t m_cell_stride = 16;             // per cell: member count, then the members
+  std::size_t m_cell_stride = 8;              // per cell: member count, then the members (build_cells)
   std::size_t m_cell_capacity_bound = 15;     // the most disks a cell can hold without overlaps
   std::vector<std::uint32_t> m_cell_members;  // [cell][m_cell_stride] from cell_words(), + line_words
   // The member lists start at the first 64-byte boundary in m_cell_members, so that a list of

@@ -59,7 +59,7 @@ class EventTree {
     std::size_t k = slot;
     for (std::size_t l = 0; l + 1 < m_levels.size(); ++l) {
       const std::size_t group = k / ways;
-      const Node winner = match(m_levels[l], group, l == 0);
+      const Node winner = match(m_levels[l], group);
       Level& up = m_levels[l + 1];
       if (up.time[group] == winner.time && up.slot[group] == winner.slot) return;  // nothing above changes
       up.time[group] = winner.time;
@@ -83,7 +83,7 @@ class EventTree {
     for (std::size_t l = 0; l + 1 < m_levels.size(); ++l) {
       Level& up = m_levels[l + 1];
       for (std::size_t g = 0; g < m_levels[l].time.size() / ways; ++g) {
-        const Node winner = match(m_levels[l], g, l == 0);
+        const Node winner = match(m_levels[l], g);
         up.time[g] = winner.time;
         up.slot[g] = winner.slot;
       }
@@ -104,7 +104,7 @@ class EventTree {
   /// The earliest of entries [8g, 8g + 8) of a level (the first of equal times), without
   /// branches: which entry wins is a coin toss, and a branch per entry was the most
   /// mispredicted branch of the event-driven MD (valgrind --branch-sim).
-  static Node match(const Level& level, std::size_t group, bool leaves) {
+  static Node match(const Level& level, std::size_t group) {
     const double* t = level.time.data() + group * ways;
     // Pairwise, so that the chain of dependent minima is three long, not seven.
     const double best_time = std::min(std::min(std::min(t[0], t[1]), std::min(t[2], t[3])),
@@ -114,7 +114,7 @@ class EventTree {
     const std::size_t k = group * ways + static_cast<std::size_t>(std::countr_zero(equal));
     // A leaf stands for itself: no slot array to read (at N = 10⁶ another 4 MB and a cache miss
     // per replay). A padding leaf wins only when every time is ∞, and then any slot will do.
-    return {best_time, leaves ? static_cast<std::uint32_t>(k) : level.slot[k]};
+    return {best_time, level.slot.empty() ? static_cast<std::uint32_t>(k) : level.slot[k]};
   }
   std::vector<Level> m_levels;  // leaves first, the root last
 };
