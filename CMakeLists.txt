@@ -17,6 +17,7 @@ include(cmake/version.cmake)
 
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 CONFIG REQUIRED)
+find_package(Boost REQUIRED)  # header-only: Boost.Math (Student-t quantiles)
 find_package(GTest REQUIRED)
 
 add_subdirectory(formats)

@@ -113,9 +113,10 @@ Curve CurveSamples::result(double lag_step) const {
       spread += m_weights[k][m] * m_weights[k][m] * (m_values[k][m] - mean) * (m_values[k][m] - mean);
     }
     // Weighted standard error of the mean of independent samples.
-    const double se =
-        k_count > 1 ? std::sqrt(spread / (w * w) * static_cast<double>(k_count) / static_cast<double>(k_count - 1))
-                    : std::nan("");
+    const double se = k_count > 1 ? student_t_factor(k_count) *
+                                        std::sqrt(spread / (w * w) * static_cast<double>(k_count) /
+                                                  static_cast<double>(k_count - 1))
+                                  : std::nan("");
     c.lag_time.push_back(static_cast<double>(m) * lag_step);
     c.value.push_back(mean);
     c.error.push_back(se);
@@ -124,18 +125,19 @@ Curve CurveSamples::result(double lag_step) const {
   return c;
 }
 
-Estimate sample_mean(const std::vector<double>& samples) {
-  Estimate e{std::nan(""), std::nan("")};
-  if (samples.empty()) return e;
-  double m = 0;
-  for (double x : samples) m += x;
-  m /= static_cast<double>(samples.size());
-  e.value = m;
-  if (samples.size() < 2) return e;
-  double v = 0;
-  for (double x : samples) v += (x - m) * (x - m);
-  e.error = std::sqrt(v / static_cast<double>(samples.size() - 1) / static_cast<double>(samples.size()));
-  return e;
+std::vector<double> CurveSamples::mean(std::size_t leave_out) const {
+  std::size_t length = 0;
+  for (const auto& v : m_values) length = std::max(length, v.size());
+  std::vector<double> out(length, std::nan(""));
+  for (std::size_t m = 0; m < length; ++m) {
+    double w = 0, wx = 0;
+    for (std::size_t k = 0; k < m_values.size(); ++k) {
+      if (k == leave_out || m >= m_values[k].size() || !(m_weights[k][m] > 0)) continue;
+      w += m_weights[k][m], wx += m_weights[k][m] * m_values[k][m];
+    }
+    if (w > 0) out[m] = wx / w;
+  }
+  return out;
 }
 
 }  // namespace granfd

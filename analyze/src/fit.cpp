@@ -1,6 +1,7 @@
 #include <cmath>
 
 #include "granfd/analyze/observables.hpp"
+#include "granfd/formats/error.hpp"
 
 namespace granfd {
 
@@ -22,33 +23,116 @@ LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, dou
   return f;
 }
 
-Estimate slope_over_samples(const CurveSamples& samples, double lag_step, double begin, double end, double factor) {
-  std::vector<double> slopes;
-  for (const auto& v : samples.values()) {
-    std::vector<double> lag(v.size());
-    for (std::size_t m = 0; m < v.size(); ++m) lag[m] = static_cast<double>(m) * lag_step;
-    const LineFit f = fit_line(lag, v, begin, end);
-    if (f.points >= 2) slopes.push_back(factor * f.slope);
-  }
-  return sample_mean(slopes);
+namespace {
+
+std::vector<double> lags(std::size_t n, double lag_step) {
+  std::vector<double> t(n);
+  for (std::size_t m = 0; m < n; ++m) t[m] = static_cast<double>(m) * lag_step;
+  return t;
 }
 
-std::pair<double, double> diffusive_window(const Curve& c) {
-  const std::size_t n = c.value.size();
-  if (n < 4) return {c.lag_time.empty() ? 0.0 : c.lag_time.front(), c.lag_time.empty() ? 0.0 : c.lag_time.back()};
-  // Local exponent from lag m to 2m (a factor 2 in τ smooths the noise of neighbouring lags).
-  std::size_t start = n / 2;
-  for (std::size_t m = 1; 2 * m < n; ++m) {
-    const double f1 = c.value[m], f2 = c.value[2 * m];
-    if (!(f1 > 0 && f2 > 0)) continue;
-    const double exponent = std::log(f2 / f1) / std::log(2.0);
-    if (exponent < 1.1) {
-      start = m;
-      break;
-    }
+// A statistic of the weighted mean curve, with its jackknife error over the samples (widened by
+// the Student-t factor).
+template <class F>
+Estimate jackknife_curve(const CurveSamples& samples, F statistic) {
+  Estimate e;
+  e.value = statistic(samples.mean());
+  e.samples = samples.samples();
+  const std::size_t n = samples.samples();
+  if (n < 2) {
+    e.error = std::nan("");
+    e.warning = n == 1 ? "one sample: no error bar" : "no sample";
+    return e;
   }
-  start = std::min(start, n - 3);
-  return {c.lag_time[start], c.lag_time.back()};
+  std::vector<double> leave(n);
+  double mean = 0;
+  for (std::size_t k = 0; k < n; ++k) mean += leave[k] = statistic(samples.mean(k));
+  mean /= static_cast<double>(n);
+  double var = 0;
+  for (double x : leave) var += (x - mean) * (x - mean);
+  e.error = student_t_factor(n) * std::sqrt(var * static_cast<double>(n - 1) / static_cast<double>(n));
+  return e;
+}
+
+}  // namespace
+
+Estimate fitted_slope(const CurveSamples& samples, double lag_step, const LinearFitWindow& window, double factor) {
+  Estimate e = jackknife_curve(samples, [&](const std::vector<double>& curve) {
+    return factor * fit_line(lags(curve.size(), lag_step), curve, window.begin, window.end).slope;
+  });
+  add_warning(e, window.warning);
+  if (!std::isfinite(e.value)) add_warning(e, "no line could be fitted");
+  return e;
+}
+
+LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, std::optional<double> begin,
+                                  std::optional<double> end, double trusted_lag, const std::string& what) {
+  const std::vector<double> curve = samples.mean();
+  std::size_t n = 0;  // lags with a value
+  while (n < curve.size() && std::isfinite(curve[n])) ++n;
+  const std::vector<double> t = lags(n, lag_step);
+  const double last = n > 0 ? t[n - 1] : 0.0;
+  LinearFitWindow w;
+  auto crossover = [&](double b, double e) {
+    const LineFit f = fit_line(t, curve, b, e);
+    return f.slope > 0 ? -f.intercept / f.slope : std::nan("");
+  };
+  if (begin) {
+    w.begin = *begin;
+    w.end = std::min(end.value_or(last), last);
+    std::size_t points = 0;
+    for (double x : t) points += (x >= w.begin && x <= w.end) ? 1 : 0;
+    if (points < 3)
+      throw InputError("--fit " + short_number(*begin) + ":" + (end ? short_number(*end) : std::string()) + ": " + what +
+                       " has lags 0 … " + short_number(last) + ", " + std::to_string(points) +
+                       " of them in the fit window (at least 3 needed)");
+    w.crossover = crossover(w.begin, w.end);
+    // The crossover seen from the curve's own tail, to judge a window that starts earlier.
+    const double tail = crossover(0.5 * last, last);
+    if (std::isfinite(tail) && w.begin < 5 * tail)
+      w.warning = "the fit window starts at " + short_number(w.begin) + ", before 5 τ_c = " + short_number(5 * tail) +
+                  " (τ_c from the curve's second half): the slope is biased low";
+  } else {
+    w.end = last;
+    double b = 0.5 * last;
+    bool linear = false;
+    for (int iteration = 0; iteration < 50; ++iteration) {
+      w.crossover = crossover(b, w.end);
+      if (!std::isfinite(w.crossover)) break;
+      const double next = std::max(5 * w.crossover, lag_step);
+      if (next > 0.5 * last * (1 + 1e-12)) break;
+      linear = true;
+      if (std::abs(next - b) < 0.5 * lag_step) break;
+      b = next;
+    }
+    w.begin = b;
+    if (!std::isfinite(w.crossover))
+      w.warning = what + " does not grow over the lags " + short_number(b) + " … " + short_number(last);
+    else if (!linear)
+      w.warning = "no linear regime: " + what + " still bends at the longest lag τ = " + short_number(last) +
+                  " (crossover τ_c ≥ " + short_number(w.crossover) + "); a fit needs lags to about 10 τ_c ≥ " +
+                  short_number(10 * w.crossover) + ", a window " + short_number(10 * w.crossover / last) +
+                  " times as long";
+  }
+  // Linearity: the slopes of the window's two halves, their difference jackknifed.
+  if (w.warning.empty() && samples.samples() >= 2) {
+    const double mid = 0.5 * (w.begin + w.end);
+    const Estimate bend = jackknife_curve(samples, [&](const std::vector<double>& c) {
+      const auto x = lags(c.size(), lag_step);
+      return fit_line(x, c, mid, w.end).slope / fit_line(x, c, w.begin, mid).slope - 1.0;
+    });
+    if (std::isfinite(bend.value) && std::isfinite(bend.error) && std::abs(bend.value) > 3 * bend.error)
+      w.warning = "not linear over the fit window [" + short_number(w.begin) + ", " + short_number(w.end) +
+                  "]: the slope of its second half differs from the first's by " +
+                  short_number(100 * bend.value) + " % (" + short_number(std::abs(bend.value) / bend.error) + " σ)";
+  }
+  if (w.end > trusted_lag * (1 + 1e-9) && samples.samples() >= 2) {
+    const std::string why = "the fit window reaches lag " + short_number(w.end) + ", beyond " +
+                            short_number(trusted_lag) + " where the error bars come from blocks sharing frames: "
+                            "the error is too small";
+    w.warning += (w.warning.empty() ? "" : "; ") + why;
+  }
+  return w;
 }
 
 }  // namespace granfd

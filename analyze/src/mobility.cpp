@@ -17,6 +17,7 @@ MobilityResult compute_mobility(Ensemble& ens) {
   std::vector<CurveSamples> per_species(S);
   CurveSamples global;
   MobilityResult r;
+  std::vector<std::string> unwrap_warnings;
   for (std::size_t k = 0; k < ens.size(); ++k) {
     auto& reader = ens.reader(k);
     const auto& info = reader.info();
@@ -93,6 +94,7 @@ MobilityResult compute_mobility(Ensemble& ens) {
         }
       }
     }
+    for (const auto& w : unwrapper.warnings()) unwrap_warnings.push_back(w);
     for (auto& seg : segments) {
       std::vector<double> g(seg.chi[0].size(), 0.0), w(seg.chi[0].size(), 1.0);
       for (std::size_t s = 0; s < S; ++s) {
@@ -107,20 +109,26 @@ MobilityResult compute_mobility(Ensemble& ens) {
   if (r.segments == 0) throw InputError(ens.info(0).path.string() + ": no drag segment lies inside the window");
   for (std::size_t s = 0; s < S; ++s) r.chi.push_back(per_species[s].result(*spacing));
   r.global_chi = global.result(*spacing);
-  const auto window = diffusive_window(r.global_chi);
-  r.fit_begin = options.fit_begin.value_or(window.first);
-  r.fit_end = options.fit_end.value_or(window.second);
-  auto mobility = [&](const CurveSamples& samples) {
-    return slope_over_samples(samples, *spacing, r.fit_begin, r.fit_end, 1.0);
+  const double no_limit = INFINITY;  // segments are independent at every lag
+  auto mobility = [&](const CurveSamples& samples, const std::string& name, LinearFitWindow& fit) {
+    fit = linear_fit_window(samples, *spacing, options.fit_begin, options.fit_end, no_limit, "χ_" + name + "(τ)");
+    return fitted_slope(samples, *spacing, fit, 1.0);
   };
   bool every_species_tagged = true;
+  r.fits.resize(S);
   for (std::size_t s = 0; s < S; ++s) {
-    r.mobility.push_back(per_species[s].samples() ? mobility(per_species[s]) : Estimate{std::nan(""), std::nan("")});
+    r.mobility.push_back(per_species[s].samples() ? mobility(per_species[s], ens.species_name(s), r.fits[s])
+                                                  : Estimate{std::nan(""), std::nan(""), 0, "no tagged particle"});
     every_species_tagged = every_species_tagged && per_species[s].samples() > 0;
   }
   // χ = Σ x_s χ_s needs every species dragged; otherwise there is no global mobility.
-  r.global_mobility = every_species_tagged ? mobility(global) : Estimate{std::nan(""), std::nan("")};
+  r.global_mobility = every_species_tagged ? mobility(global, "global", r.global_fit)
+                                           : Estimate{std::nan(""), std::nan(""), 0, "not every species is dragged"};
   if (!every_species_tagged) r.global_chi = Curve{};
+  for (const auto& w : unwrap_warnings) {
+    for (auto& mu : r.mobility) add_warning(mu, w);
+    add_warning(r.global_mobility, w);
+  }
   r.method = "over " + std::to_string(r.segments) + " drag segments (fresh signs each)";
   return r;
 }

@@ -1,6 +1,7 @@
 #include <cmath>
 
 #include "granfd/analyze/observables.hpp"
+#include "granfd/formats/error.hpp"
 #include "series_correlation.hpp"
 
 namespace granfd {
@@ -11,6 +12,7 @@ DiffusionResult compute_msd(Ensemble& ens) {
   const std::size_t S = ens.n_species();
   DiffusionResult r;
   r.method = corr.method;
+  r.notes = corr.notes;
   std::vector<CurveSamples> per_species(S);
   CurveSamples global;
   for (const auto& sample : corr.samples) {
@@ -21,19 +23,23 @@ DiffusionResult compute_msd(Ensemble& ens) {
     }
     global.add(g, sample.weight);
   }
-  for (std::size_t s = 0; s < S; ++s) r.msd.push_back(per_species[s].result(corr.lag_step));
-  r.global_msd = global.result(corr.lag_step);
   const auto& options = ens.options();
-  const auto window = diffusive_window(r.global_msd);
-  r.fit_begin = options.fit_begin.value_or(window.first);
-  r.fit_end = options.fit_end.value_or(window.second);
-  // D per sample from the slope of its own curve over the window (B ≈ 2Dτ), then mean ± error
-  // over the independent samples.
-  auto diffusion = [&](const CurveSamples& samples) {
-    return slope_over_samples(samples, corr.lag_step, r.fit_begin, r.fit_end, 0.5);
+  // D from the slope of the all-origins curve over its window (B ≈ 2Dτ), the error by jackknife
+  // over the independent samples; each curve its own window.
+  auto diffusion = [&](const CurveSamples& samples, const std::string& name, LinearFitWindow& fit) {
+    fit = linear_fit_window(samples, corr.lag_step, options.fit_begin, options.fit_end, corr.trusted_lag,
+                            "B_" + name + "(τ)");
+    Estimate D = fitted_slope(samples, corr.lag_step, fit, 0.5);
+    for (const auto& w : corr.warnings) add_warning(D, w);
+    return D;
   };
-  for (std::size_t s = 0; s < S; ++s) r.diffusion.push_back(diffusion(per_species[s]));
-  r.global_diffusion = diffusion(global);
+  r.fits.resize(S);
+  for (std::size_t s = 0; s < S; ++s) {
+    r.msd.push_back(per_species[s].result(corr.lag_step));
+    r.diffusion.push_back(diffusion(per_species[s], ens.species_name(s), r.fits[s]));
+  }
+  r.global_msd = global.result(corr.lag_step);
+  r.global_diffusion = diffusion(global, "global", r.global_fit);
   return r;
 }
 

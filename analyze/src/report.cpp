@@ -1,6 +1,7 @@
 #include "granfd/analyze/report.hpp"
 
 #include <cmath>
+#include <cstdio>
 
 #include "granfd/analyze/kinetic_theory.hpp"
 #include "granfd/formats/error.hpp"
@@ -12,6 +13,13 @@ Estimate propagate(const std::vector<Estimate>& x, const std::function<double(co
   for (std::size_t k = 0; k < x.size(); ++k) v[k] = x[k].value;
   const double f0 = f(v);
   double var = 0;
+  std::size_t samples = 0;
+  std::string warning;
+  for (const auto& e : x) {
+    if (e.samples > 0) samples = samples == 0 ? e.samples : std::min(samples, e.samples);
+    if (!e.warning.empty() && warning.find(e.warning) == std::string::npos)
+      warning += (warning.empty() ? "" : "; ") + e.warning;
+  }
   for (std::size_t k = 0; k < x.size(); ++k) {
     if (!(x[k].error > 0)) {
       if (std::isnan(x[k].error)) var = std::nan("");
@@ -23,7 +31,51 @@ Estimate propagate(const std::vector<Estimate>& x, const std::function<double(co
     const double derivative = (f(up) - f(down)) / (2 * h);
     var += derivative * derivative * x[k].error * x[k].error;
   }
-  return {f0, std::sqrt(var)};
+  return {f0, std::sqrt(var), samples, warning};
+}
+
+namespace {
+
+std::string sigma_text(double z) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.1f", z);
+  return b;
+}
+
+// "lhs = rhs within zσ" or "lhs differs from rhs by zσ", from the difference and its error.
+Check make_check(const std::string& subject, const std::string& lhs, const std::string& rhs, const Estimate& difference,
+                 const std::string& detail) {
+  Check c;
+  c.subject = subject;
+  c.relation = lhs + " = " + rhs;
+  c.sigmas = std::abs(difference.value) / difference.error;
+  c.verdict = c.sigmas < 2 ? "holds" : c.sigmas < 3 ? "tension" : "violated";
+  c.text = subject + ": " +
+           (c.sigmas < 2 ? lhs + " = " + rhs + " within " + sigma_text(c.sigmas) + " sigma"
+                         : lhs + " differs from " + rhs + " by " + sigma_text(c.sigmas) + " sigma" +
+                               (c.sigmas < 3 ? " (below 3 sigma: not decided)" : "")) +
+           (detail.empty() ? "" : " (" + detail + ")");
+  c.warning = difference.warning;
+  if (!c.warning.empty()) c.text += "; NOT TRUSTED: an input is flagged (see warnings)";
+  return c;
+}
+
+bool usable(const std::optional<Estimate>& e) { return e && std::isfinite(e->value) && std::isfinite(e->error) && e->error > 0; }
+
+}  // namespace
+
+std::vector<std::string> AnalysisReport::warnings() const {
+  std::vector<std::string> out;
+  auto add = [&](const std::string& name, const std::optional<Estimate>& e) {
+    if (e && !e->warning.empty()) out.push_back(name + ": " + e->warning);
+  };
+  for (const auto& sp : species) {
+    add("T_" + sp.name, sp.temperature), add("D_" + sp.name, sp.diffusion), add("mu_" + sp.name, sp.mobility);
+    add("T_RC_" + sp.name, sp.rc_temperature);
+  }
+  add("T", global.temperature), add("D", global.diffusion), add("mu", global.mobility);
+  add("T_RC", global.rc_temperature);
+  return out;
 }
 
 AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
@@ -53,16 +105,27 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
     for (std::size_t s = 0; s < S; ++s) r.species[s].temperature = r.temperature->species[s];
     r.global.temperature = r.temperature->global;
   }
+  auto windows = [&](const std::vector<LinearFitWindow>& fits, const LinearFitWindow& global, bool with_global) {
+    std::string text;
+    for (std::size_t s = 0; s < S && s < fits.size(); ++s)
+      text += (s ? ", " : "") + ens.species_name(s) + " [" + short_number(fits[s].begin) + ", " +
+              short_number(fits[s].end) + "] (τ_c " + short_number(fits[s].crossover) + ")";
+    if (with_global)
+      text += ", global [" + short_number(global.begin) + ", " + short_number(global.end) + "]";
+    return text;
+  };
   if (r.msd) {
     r.notes.push_back("msd: " + r.msd->method +
-                      "; D from B(τ) ≈ 2Dτ (standard convention ⟨|Δr|²⟩ = 2dDτ; the paper's D is half) over τ in [" +
-                      number_text(r.msd->fit_begin) + ", " + number_text(r.msd->fit_end) + "]");
+                      "; D from B(τ) ≈ 2D(τ − τ_c) (standard convention ⟨|Δr|²⟩ = 2dDτ; the paper's D is half), "
+                      "fitted over τ in " + windows(r.msd->fits, r.msd->global_fit, true));
+    for (const auto& n : r.msd->notes) r.notes.push_back("msd: " + n);
     for (std::size_t s = 0; s < S; ++s) r.species[s].diffusion = r.msd->diffusion[s];
     r.global.diffusion = r.msd->global_diffusion;
   }
   if (r.mobility) {
-    r.notes.push_back("mobility: " + r.mobility->method + ", μ from χ(τ) ≈ μτ over τ in [" +
-                      number_text(r.mobility->fit_begin) + ", " + number_text(r.mobility->fit_end) + "]");
+    r.notes.push_back("mobility: " + r.mobility->method + ", μ from χ(τ) ≈ μ(τ − τ_c) over τ in " +
+                      windows(r.mobility->fits, r.mobility->global_fit,
+                              std::isfinite(r.mobility->global_mobility.value)));
     for (std::size_t s = 0; s < S; ++s)
       if (std::isfinite(r.mobility->mobility[s].value)) r.species[s].mobility = r.mobility->mobility[s];
     if (std::isfinite(r.mobility->global_mobility.value)) r.global.mobility = r.mobility->global_mobility;
@@ -110,6 +173,67 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
       return num / den;
     });
   }
+  // Nothing that is not a number is reported as a result.
+  auto drop_nonfinite = [&](std::optional<Estimate>& e, const std::string& name) {
+    if (e && !std::isfinite(e->value)) {
+      r.notes.push_back("skipped " + name + ": it is not a number (" + (e->warning.empty() ? "no fit" : e->warning) + ")");
+      e.reset();
+    }
+  };
+  for (auto& sp : r.species)
+    for (auto* e : {&sp.temperature, &sp.diffusion, &sp.mobility, &sp.einstein_temperature, &sp.einstein_ratio,
+                    &sp.rc_temperature, &sp.rc_ratio})
+      drop_nonfinite(*e, "a number of species " + sp.name);
+  for (auto* e : {&r.global.temperature, &r.global.diffusion, &r.global.mobility, &r.global.einstein_temperature,
+                  &r.global.einstein_prediction, &r.global.rc_temperature, &r.global.rc_curvature})
+    drop_nonfinite(*e, "a global number");
+
+  // What the numbers decide.
+  for (const auto& sp : r.species) {
+    if (usable(sp.einstein_ratio))
+      r.checks.push_back(make_check(sp.name, "D/mu", "T", {sp.einstein_ratio->value - 1, sp.einstein_ratio->error, sp.einstein_ratio->samples, sp.einstein_ratio->warning},
+                                    "T_Einstein/T = " + format_estimate(*sp.einstein_ratio)));
+    if (usable(sp.rc_ratio))
+      r.checks.push_back(make_check(sp.name, "T_RC", "T", {sp.rc_ratio->value - 1, sp.rc_ratio->error, sp.rc_ratio->samples, sp.rc_ratio->warning},
+                                    "T_RC/T = " + format_estimate(*sp.rc_ratio)));
+  }
+  bool inputs_usable = usable(r.global.mobility);
+  for (const auto& sp : r.species) inputs_usable = inputs_usable && usable(sp.diffusion) && usable(sp.temperature);
+  if (inputs_usable && usable(r.global.einstein_temperature)) {
+    // The differences propagated from D_s, T_s and μ jointly (D/μ and Eq. (global) share the D_s).
+    std::vector<Estimate> in;
+    std::vector<double> x;
+    for (const auto& sp : r.species) in.push_back(*sp.diffusion), in.push_back(*sp.temperature), x.push_back(sp.fraction);
+    in.push_back(*r.global.mobility);
+    const std::size_t n = x.size();
+    auto einstein = [x, n](const std::vector<double>& v) {
+      double D = 0;
+      for (std::size_t s = 0; s < n; ++s) D += x[s] * v[2 * s];
+      return D / v[2 * n];
+    };
+    auto temperature = [x, n](const std::vector<double>& v) {
+      double T = 0;
+      for (std::size_t s = 0; s < n; ++s) T += x[s] * v[2 * s + 1];
+      return T;
+    };
+    auto prediction = [x, n](const std::vector<double>& v) {
+      double num = 0, den = 0;
+      for (std::size_t s = 0; s < n; ++s) num += x[s] * v[2 * s], den += x[s] * v[2 * s] / v[2 * s + 1];
+      return num / den;
+    };
+    const Estimate vs_T = propagate(in, [&](const std::vector<double>& v) { return einstein(v) - temperature(v); });
+    const Estimate vs_eq = propagate(in, [&](const std::vector<double>& v) { return einstein(v) - prediction(v); });
+    Check a = make_check("global", "D/mu", "T", vs_T,
+                         "D/mu = " + format_estimate(*r.global.einstein_temperature) +
+                             ", T = " + format_estimate(*r.global.temperature));
+    Check b = make_check("global", "D/mu", "Eq. (global)", vs_eq,
+                         "Eq. (global) = " + format_estimate(*r.global.einstein_prediction));
+    r.checks.push_back(a);
+    r.checks.push_back(b);
+  }
+  if (usable(r.global.rc_curvature))
+    r.checks.push_back(make_check("global", "R(C) curvature", "0", *r.global.rc_curvature,
+                                  "b/a C(0) = " + format_estimate(*r.global.rc_curvature)));
   return r;
 }
 

@@ -15,7 +15,7 @@ double rc_temperature(const std::vector<double>& R, const std::vector<double>& C
   double rc = 0, cc = 0;
   const std::size_t n = std::min(R.size(), C.size());
   for (std::size_t m = 0; m < n; ++m) {
-    if (!(C[m] > 0.1 * C[0])) break;
+    if (!(C[m] > 0.1 * C[0]) || !std::isfinite(R[m])) break;
     rc += R[m] * C[m], cc += C[m] * C[m];
   }
   return rc > 0 ? cc / (2.0 * rc) : std::nan("");
@@ -26,7 +26,7 @@ double rc_curvature(const std::vector<double>& R, const std::vector<double>& C) 
   double s11 = 0, s12 = 0, s22 = 0, r1 = 0, r2 = 0;
   const std::size_t n = std::min(R.size(), C.size());
   for (std::size_t m = 0; m < n; ++m) {
-    if (!(C[m] > 0.1 * C[0])) break;
+    if (!(C[m] > 0.1 * C[0]) || !std::isfinite(R[m])) break;
     const double c = C[m], c2 = c * c;
     s11 += c2, s12 += c2 * c, s22 += c2 * c2, r1 += R[m] * c, r2 += R[m] * c2;
   }
@@ -36,35 +36,23 @@ double rc_curvature(const std::vector<double>& R, const std::vector<double>& C) 
   return b / a * C[0];
 }
 
-std::vector<double> mean_of(const std::vector<std::vector<double>>& samples, std::size_t skip = SIZE_MAX) {
-  std::size_t n = SIZE_MAX;
-  for (const auto& s : samples) n = std::min(n, s.size());
-  std::vector<double> m(n == SIZE_MAX ? 0 : n, 0.0);
-  double count = 0;
-  for (std::size_t k = 0; k < samples.size(); ++k) {
-    if (k == skip) continue;
-    for (std::size_t i = 0; i < m.size(); ++i) m[i] += samples[k][i];
-    count += 1;
-  }
-  for (double& x : m) x /= count;
-  return m;
-}
-
 // A statistic of (mean R, mean C) with its jackknife error over the R samples (kicks) and the C
-// samples (blocks or files), added in quadrature: the two sets are independent.
+// samples (origin blocks or files, weighted by their origins: the mean is the all-origins C),
+// added in quadrature since the two sets are independent; widened by the Student-t factor of the
+// smaller set.
 template <class F>
-Estimate jackknife(const std::vector<std::vector<double>>& R, const std::vector<std::vector<double>>& C, F statistic) {
-  const auto Rm = mean_of(R), Cm = mean_of(C);
-  Estimate e{statistic(Rm, Cm), 0.0};
-  for (const auto* set : {&R, &C}) {
-    const std::size_t n = set->size();
+Estimate jackknife(const CurveSamples& R, const CurveSamples& C, F statistic) {
+  const auto Rm = R.mean(), Cm = C.mean();
+  Estimate e{statistic(Rm, Cm), 0.0, std::min(R.samples(), C.samples()), {}};
+  for (const CurveSamples* set : {&R, &C}) {
+    const std::size_t n = set->samples();
     if (n < 2) {
       e.error = std::nan("");
+      e.warning = std::string("one ") + (set == &R ? "kick" : "sample of C") + ": no error bar";
       return e;
     }
     std::vector<double> leave(n);
-    for (std::size_t k = 0; k < n; ++k)
-      leave[k] = set == &R ? statistic(mean_of(R, k), Cm) : statistic(Rm, mean_of(C, k));
+    for (std::size_t k = 0; k < n; ++k) leave[k] = set == &R ? statistic(R.mean(k), Cm) : statistic(Rm, C.mean(k));
     double mean = 0;
     for (double x : leave) mean += x;
     mean /= static_cast<double>(n);
@@ -72,6 +60,8 @@ Estimate jackknife(const std::vector<std::vector<double>>& R, const std::vector<
     for (double x : leave) var += (x - mean) * (x - mean);
     e.error = std::hypot(e.error, std::sqrt(var * static_cast<double>(n - 1) / static_cast<double>(n)));
   }
+  e.error *= student_t_factor(e.samples);
+  if (!std::isfinite(e.value)) e.warning = "R and C give no positive slope where C > C(0)/10";
   return e;
 }
 
@@ -152,7 +142,7 @@ ResponseResult compute_response(Ensemble& ens) {
     CurveSamples Rs, Cs;
     for (const auto& v : R_samples[s]) Rs.add(v, std::vector<double>(v.size(), 1.0));
     for (std::size_t k = 0; k < C_samples[s].size(); ++k) Cs.add(C_samples[s][k], corr.samples[k].weight);
-    const Estimate T = jackknife(R_samples[s], C_samples[s], rc_temperature);
+    const Estimate T = jackknife(Rs, Cs, rc_temperature);
     if (s < S) {
       r.response.push_back(Rs.result(*spacing));
       r.correlation.push_back(Cs.result(corr.lag_step));
@@ -161,7 +151,7 @@ ResponseResult compute_response(Ensemble& ens) {
       r.global_response = Rs.result(*spacing);
       r.global_correlation = Cs.result(corr.lag_step);
       r.global_rc_temperature = T;
-      r.global_rc_curvature = jackknife(R_samples[s], C_samples[s], rc_curvature);
+      r.global_rc_curvature = jackknife(Rs, Cs, rc_curvature);
     }
   }
   r.method = "R over " + std::to_string(r.kicks) + " kicks (fresh signs each), C " + corr.method +

@@ -20,7 +20,7 @@ struct Sample {
 struct Partial {
   std::vector<FftCorrelator> correlators;    // per species (FFT mode)
   std::vector<std::vector<double>> squares;  // [s][t]: Σ u(t)² (displacement, FFT mode)
-  std::vector<std::vector<double>> direct;   // [s][m]: Σ_t of the lag-m product (direct mode)
+  std::vector<std::vector<double>> direct;   // [j·S + s][m]: Σ_{t in origin block j} of the lag-m product (direct mode)
 };
 
 using SeriesBuffer = std::vector<double, HugePageAllocator<double>>;
@@ -95,41 +95,73 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
       for (std::size_t f = ens.frames(k).first + 1; f < ens.frames(k).second; ++f) bin = std::min(bin, t[f] - t[f - 1]);
     }
   out.lag_step = bin;
-
-  std::vector<Sample> samples;
-  if (ens.size() > 1) {
-    for (std::size_t k = 0; k < ens.size(); ++k) samples.push_back({k, ens.frames(k).first, ens.frames(k).second});
-  } else {
-    const auto [a, b] = ens.frames(0);
-    const std::size_t K = std::max<std::size_t>(1, std::min(options.blocks, (b - a) / 2));
-    for (std::size_t j = 0; j < K; ++j) samples.push_back({0, a + (b - a) * j / K, a + (b - a) * (j + 1) / K});
-  }
+  const bool one_file = ens.size() == 1;
   const std::size_t components = kind == SeriesKind::displacement ? d : 2;
   const std::size_t threads = std::max<std::size_t>(1, options.threads);
+
+  // The longest lag: asked for, else half an origin block of a single file (the longest lag whose
+  // blocks' error bars stay nearly independent) or a quarter of the shortest file of an ensemble;
+  // never beyond the window, and never silently cut.
+  double shortest_span = INFINITY;
+  for (std::size_t k = 0; k < ens.size(); ++k) {
+    const auto [a, b] = ens.frames(k);
+    shortest_span = std::min(shortest_span, ens.info(k).time[b - 1] - ens.info(k).time[a]);
+  }
+  const std::size_t T0 = ens.frames(0).second - ens.frames(0).first;
+  const std::size_t K = one_file ? std::clamp<std::size_t>(options.blocks, 1, std::max<std::size_t>(1, T0 / 2)) : 1;
+  const double block_span = shortest_span / static_cast<double>(K);
+  out.trusted_lag = one_file ? (K > 1 ? 0.5 * block_span : 0.0) : shortest_span;
+  const auto lags_of = [&](double tau) { return static_cast<std::size_t>(std::floor(tau / bin + 1e-9)); };
+  std::size_t L = 0;
+  if (options.max_lag) {
+    L = lags_of(*options.max_lag);
+    if (L > lags_of(shortest_span)) {
+      out.notes.push_back("--max-lag " + number_text(*options.max_lag) + " is beyond the window; the curves stop at " +
+                          number_text(static_cast<double>(lags_of(shortest_span)) * bin));
+      L = lags_of(shortest_span);
+    }
+    if (one_file && static_cast<double>(L) * bin > out.trusted_lag * (1 + 1e-9))
+      out.notes.push_back("lags beyond " + number_text(out.trusted_lag) + " (half of one of the " + std::to_string(K) +
+                          " origin blocks) have error bars from blocks that share frames: too small; numbers fitted "
+                          "there are flagged");
+  } else {
+    L = one_file ? lags_of(K > 1 ? 0.5 * block_span : 0.5 * shortest_span) : lags_of(0.25 * shortest_span);
+    out.notes.push_back("curves to lag " + number_text(static_cast<double>(std::max<std::size_t>(L, 1)) * bin) +
+                        (one_file ? (K > 1 ? " (half of one of the " + std::to_string(K) + " origin blocks; --max-lag for more)"
+                                           : " (half the window)")
+                                  : " (a quarter of the shortest window; --max-lag for more)"));
+  }
+  L = std::max<std::size_t>(L, 1);
+
   // For the method's note: the most dragged particles left out of a species in any file, and the
   // species kept although dragged (all of its particles are).
   std::vector<std::size_t> dragged_left_out(S, 0);
   std::vector<bool> dragged_kept(S, false);
+  bool minimum_image = false;
 
-  for (const Sample& sample : samples) {
-    auto& reader = ens.reader(sample.file);
+  for (std::size_t file = 0; file < ens.size(); ++file) {
+    auto& reader = ens.reader(file);
     const auto& info = reader.info();
+    const Sample sample{file, ens.frames(file).first, ens.frames(file).second};
     const std::size_t T = sample.last - sample.first;
+    const std::size_t Lf = std::min(L, T - 1);
+    std::vector<std::size_t> origin(K + 1);
+    for (std::size_t j = 0; j <= K; ++j) origin[j] = j * T / K;
+    const auto block_of = [&](std::size_t t) {  // the origin block of frame t (of the sample)
+      return static_cast<std::size_t>(std::upper_bound(origin.begin(), origin.end(), t) - origin.begin()) - 1;
+    };
     const auto& times = info.time;
-    const double span = times[sample.last - 1] - times[sample.first];
-    std::size_t L = static_cast<std::size_t>(std::floor(0.5 * span / bin + 1e-9));
-    if (options.max_lag) L = static_cast<std::size_t>(std::floor(*options.max_lag / bin + 1e-9));
-    if (spacing) L = std::min(L, T - 1);
-    L = std::max<std::size_t>(L, 1);
-    std::vector<double> pairs(L + 1, 0.0);  // frame pairs per lag bin (non-uniform times)
+    std::vector<std::vector<double>> pairs(K, std::vector<double>(Lf + 1, 0.0));  // per block (non-uniform times)
     if (!spacing)
-      for (std::size_t f1 = sample.first; f1 < sample.last; ++f1)
-        for (std::size_t f2 = f1; f2 < sample.last; ++f2) {
-          const auto m = static_cast<std::size_t>(std::llround((times[f2] - times[f1]) / bin));
-          if (m <= L) pairs[m] += 1;
+      for (std::size_t f1 = 0; f1 < T; ++f1)
+        for (std::size_t f2 = f1; f2 < T; ++f2) {
+          const auto m =
+              static_cast<std::size_t>(std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
+          if (m <= Lf) pairs[block_of(f1)][m] += 1;
         }
     Unwrapper unwrapper(info, options.unwrap);
     const bool from_start = kind == SeriesKind::displacement && unwrapper.mode() == UnwrapMode::minimum_image;
+    minimum_image = minimum_image || from_start;
     const std::size_t budget_particles =
         std::max<std::size_t>(1, options.memory_budget / (sizeof(double) * T * components));
     const std::size_t N = info.n_particles;
@@ -155,10 +187,10 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
       if (fft) {
         for (std::size_t s = 0; s < S; ++s)
           p.correlators.emplace_back(
-              T, kind == SeriesKind::displacement ? FftCorrelator::Kind::real : FftCorrelator::Kind::complex);
+              T, kind == SeriesKind::displacement ? FftCorrelator::Kind::real : FftCorrelator::Kind::complex, K, Lf);
         if (kind == SeriesKind::displacement) p.squares.assign(S, std::vector<double>(T, 0.0));
       } else {
-        p.direct.assign(S, std::vector<double>(L + 1, 0.0));
+        p.direct.assign(K * S, std::vector<double>(Lf + 1, 0.0));  // [j·S + s][m]
       }
     }
     SeriesBuffer series;
@@ -166,52 +198,54 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
       const std::size_t np = std::min(budget_particles, N - p0);
       if (from_start && p0 > 0) unwrapper = Unwrapper(info, options.unwrap);
       fill_series(reader, sample, kind, wave_number, unwrapper, from_start, p0, np, series);
+      for (const auto& w : unwrapper.warnings())
+        if (std::find(out.warnings.begin(), out.warnings.end(), w) == out.warnings.end()) out.warnings.push_back(w);
       auto work = [&](std::size_t thread) {
         Partial& p = partials[thread];
         for (std::size_t i = thread; i < np; i += threads) {
           if (left_out[p0 + i] != 0) continue;
           const auto s = static_cast<std::size_t>(info.species[p0 + i]);
           const double* base = series.data() + i * components * T;
+          // The direct sums, pair (t, t+m) to the origin block of t.
+          auto direct = [&](auto product) {
+            if (spacing) {
+              for (std::size_t j = 0; j < K; ++j) {
+                auto& acc = p.direct[j * S + s];
+                for (std::size_t m = 0; m <= Lf; ++m) {
+                  double sum = 0;
+                  const std::size_t end = std::min(origin[j + 1], T - m);
+                  for (std::size_t t = origin[j]; t < end; ++t) sum += product(t, t + m);
+                  acc[m] += sum;
+                }
+              }
+            } else {
+              for (std::size_t f1 = 0; f1 < T; ++f1) {
+                auto& acc = p.direct[block_of(f1) * S + s];
+                for (std::size_t f2 = f1; f2 < T; ++f2) {
+                  const auto m = static_cast<std::size_t>(
+                      std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
+                  if (m <= Lf) acc[m] += product(f1, f2);
+                }
+              }
+            }
+          };
           if (kind == SeriesKind::displacement) {
             for (std::size_t a = 0; a < d; ++a) {
               const double* u = base + a * T;
               if (fft) {
                 p.correlators[s].add({u, T});
                 for (std::size_t t = 0; t < T; ++t) p.squares[s][t] += u[t] * u[t];
-              } else if (spacing) {
-                for (std::size_t m = 1; m <= L; ++m) {
-                  double acc = 0;
-                  for (std::size_t t = 0; t + m < T; ++t) acc += (u[t + m] - u[t]) * (u[t + m] - u[t]);
-                  p.direct[s][m] += acc;
-                }
               } else {
-                for (std::size_t f1 = 0; f1 < T; ++f1)
-                  for (std::size_t f2 = f1 + 1; f2 < T; ++f2) {
-                    const auto m = static_cast<std::size_t>(
-                        std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
-                    if (m <= L) p.direct[s][m] += (u[f2] - u[f1]) * (u[f2] - u[f1]);
-                  }
+                direct([u](std::size_t t1, std::size_t t2) { return (u[t2] - u[t1]) * (u[t2] - u[t1]); });
               }
             }
           } else {
             const double* re = base;
             const double* im = base + T;
-            if (fft) {
+            if (fft)
               p.correlators[s].add({re, T}, {im, T});
-            } else if (spacing) {
-              for (std::size_t m = 0; m <= L; ++m) {
-                double acc = 0;
-                for (std::size_t t = 0; t + m < T; ++t) acc += re[t] * re[t + m] + im[t] * im[t + m];
-                p.direct[s][m] += acc;
-              }
-            } else {
-              for (std::size_t f1 = 0; f1 < T; ++f1)
-                for (std::size_t f2 = f1; f2 < T; ++f2) {
-                  const auto m = static_cast<std::size_t>(
-                      std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
-                  if (m <= L) p.direct[s][m] += re[f1] * re[f2] + im[f1] * im[f2];
-                }
-            }
+            else
+              direct([re, im](std::size_t t1, std::size_t t2) { return re[t1] * re[t2] + im[t1] * im[t2]; });
           }
         }
       };
@@ -223,47 +257,62 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
         for (auto& th : pool) th.join();
       }
     }
-    // Reduce the threads and normalise: per particle (and axis), per origin.
-    SampleCorrelation result;
-    result.per_species.assign(S, std::vector<double>(L + 1, 0.0));
-    for (std::size_t m = 0; m <= L; ++m) result.weight.push_back(spacing ? static_cast<double>(T - m) : pairs[m]);
+    // Reduce the threads and normalise: per particle (and axis), per origin, per block.
+    std::vector<SampleCorrelation> blocks(K);
+    for (std::size_t j = 0; j < K; ++j) {
+      blocks[j].per_species.assign(S, std::vector<double>(Lf + 1, 0.0));
+      for (std::size_t m = 0; m <= Lf; ++m) {
+        const std::size_t end = std::min(origin[j + 1], T - m);
+        blocks[j].weight.push_back(spacing ? static_cast<double>(end > origin[j] ? end - origin[j] : 0) : pairs[j][m]);
+      }
+    }
     for (std::size_t s = 0; s < S; ++s) {
       const double norm =
           static_cast<double>(included[s]) * (kind == SeriesKind::displacement ? static_cast<double>(d) : 1.0);
-      std::vector<double> total(L + 1, 0.0);
+      std::vector<std::vector<double>> total(K, std::vector<double>(Lf + 1, 0.0));
       if (fft) {
         for (std::size_t th = 1; th < threads; ++th) partials[0].correlators[s].merge(partials[th].correlators[s]);
-        const std::vector<double> A = partials[0].correlators[s].sums();
+        const auto A = partials[0].correlators[s].block_sums();
         if (kind == SeriesKind::displacement) {
-          std::vector<double> D(T, 0.0);
-          for (const auto& p : partials)
-            for (std::size_t t = 0; t < T; ++t) D[t] += p.squares[s][t];
-          // S1(m) = (1/(T−m)) Σ_{t<T−m} [D(t) + D(t+m)], by the recursion Q_m = Q_{m−1} − D(m−1) − D(T−m).
-          double Q = 0;
-          for (double x : D) Q += 2.0 * x;
-          for (std::size_t m = 0; m <= L; ++m) {
-            if (m > 0) Q -= D[m - 1] + D[T - m];
-            total[m] = Q - 2.0 * A[m];
+          // S1_j(m) = Σ_{t ∈ block j, t+m < T} [D(t) + D(t+m)] from the running sums of D.
+          std::vector<double> prefix(T + 1, 0.0);
+          for (std::size_t t = 0; t < T; ++t) {
+            double D = 0;
+            for (const auto& p : partials) D += p.squares[s][t];
+            prefix[t + 1] = prefix[t] + D;
           }
-          total[0] = 0.0;  // exactly, rather than a rounding residue of Q − 2A(0)
+          for (std::size_t j = 0; j < K; ++j)
+            for (std::size_t m = 1; m <= Lf; ++m) {
+              const std::size_t end = std::min(origin[j + 1], T - m);
+              if (end <= origin[j]) continue;
+              const double S1 = (prefix[end] - prefix[origin[j]]) + (prefix[end + m] - prefix[origin[j] + m]);
+              total[j][m] = S1 - 2.0 * A[j][m];
+            }  // total[j][0] = 0 exactly, rather than a rounding residue of S1 − 2A(0)
         } else {
-          for (std::size_t m = 0; m <= L; ++m) total[m] = A[m];
+          total = A;
         }
       } else {
         for (const auto& p : partials)
-          for (std::size_t m = 0; m <= L; ++m) total[m] += p.direct[s][m];
+          for (std::size_t j = 0; j < K; ++j)
+            for (std::size_t m = 0; m <= Lf; ++m) total[j][m] += p.direct[j * S + s][m];
       }
-      for (std::size_t m = 0; m <= L; ++m)
-        result.per_species[s][m] = result.weight[m] > 0 ? total[m] / (result.weight[m] * norm) : std::nan("");
+      for (std::size_t j = 0; j < K; ++j)
+        for (std::size_t m = 0; m <= Lf; ++m)
+          blocks[j].per_species[s][m] =
+              blocks[j].weight[m] > 0 ? total[j][m] / (blocks[j].weight[m] * norm) : std::nan("");
     }
-    out.samples.push_back(std::move(result));
+    for (auto& b : blocks) out.samples.push_back(std::move(b));
   }
   out.method = std::string(fft       ? "FFT"
                            : spacing ? "direct"
                                      : "direct pair loop over non-uniform times, lags binned by " + number_text(bin)) +
-               ", " +
-               (ens.size() > 1 ? std::to_string(ens.size()) + " realizations (files)"
-                               : std::to_string(samples.size()) + " time blocks of one file");
+               " over all origins, " +
+               (one_file ? (K > 1 ? "error bars over " + std::to_string(K) + " blocks of origins of one file"
+                                  : "one file without blocks: no error bars")
+                         : "error bars over " + std::to_string(ens.size()) + " realizations (files)");
+  if (minimum_image)
+    out.method += "; positions unwrapped by minimum image between frames (the file has no images): a displacement "
+                  "over L/2 between two frames is taken for a shorter one the other way";
   const auto& names = ens.info(0).species_names;
   std::string left, kept;
   for (std::size_t s = 0; s < S; ++s) {

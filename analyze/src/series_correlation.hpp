@@ -1,8 +1,11 @@
 #pragma once
 // Per-particle time-series correlations summed per species, the engine behind B_s(τ) (MSD) and
-// C_s(τ): for each sample (a file, or a time block of one file) the series of every particle are
-// built in batches that fit the memory budget, correlated by FFT (or directly), and summed. The
-// MSD leaves out the particles a drag pulls where their species has others.
+// C_s(τ): for each file the series of every particle over the window are built in batches that
+// fit the memory budget, correlated over every pair of frames (all origins; FFT, or directly),
+// and summed. The sums are kept per sample: a file of an ensemble, or, for a single file, each
+// of `blocks` blocks of origins (pairs whose earlier frame lies in the block), so that the
+// weighted mean of the samples is exactly the all-origins estimator and their spread the error
+// bar. The MSD leaves out the particles a drag pulls where their species has others.
 #include <vector>
 
 #include "granfd/analyze/ensemble.hpp"
@@ -22,7 +25,12 @@ struct SampleCorrelation {
 struct CorrelationSamples {
   std::vector<SampleCorrelation> samples;
   double lag_step = 0;
-  std::string method;  ///< how, including which dragged particles the MSD left out
+  /// Lags up to here have error bars from samples that share no frames at that lag (half an
+  /// origin block for one file; every lag for an ensemble of files).
+  double trusted_lag = 0;
+  std::string method;                 ///< how, including which dragged particles the MSD left out
+  std::vector<std::string> notes;     ///< the max-lag choice and caps
+  std::vector<std::string> warnings;  ///< ambiguous unwrapping, one line each
 };
 
 /// Runs the engine over every sample of the ensemble up to the longest lag asked for.

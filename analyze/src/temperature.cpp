@@ -1,6 +1,7 @@
 #include <cmath>
 
 #include "granfd/analyze/observables.hpp"
+#include "granfd/formats/error.hpp"
 #include "granfd/formats/peculiar_temperature.hpp"
 
 namespace granfd {
@@ -8,6 +9,11 @@ namespace granfd {
 TemperatureResult compute_temperature(Ensemble& ens) {
   ens.require(Field::velocity, "the temperature");
   ens.require_masses("the temperature");
+  std::size_t total = 0;
+  for (std::size_t s = 0; s < ens.n_species(); ++s) total += ens.count(s);
+  if (total < 2)
+    throw InputError(ens.info(0).path.string() +
+                     ": one particle: it is its own centre of mass, so it has no peculiar velocity and no temperature");
   const std::size_t S = ens.n_species();
   const auto d = static_cast<std::size_t>(ens.dimension());
   std::vector<std::vector<double>> file_means(S + 1);

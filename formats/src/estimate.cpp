@@ -1,16 +1,49 @@
 #include "granfd/formats/estimate.hpp"
 
+#include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 namespace granfd {
 
+double student_t_factor(std::size_t samples) {
+  if (samples < 2) return std::nan("");
+  const boost::math::students_t t(static_cast<double>(samples - 1));
+  return boost::math::quantile(t, 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0)));
+}
+
+Estimate sample_mean(std::span<const double> samples) {
+  Estimate e{std::nan(""), std::nan(""), samples.size(), {}};
+  if (samples.empty()) {
+    e.warning = "no sample";
+    return e;
+  }
+  double m = 0;
+  for (double x : samples) m += x;
+  m /= static_cast<double>(samples.size());
+  e.value = m;
+  if (samples.size() < 2) {
+    e.warning = "one sample: no error bar";
+    return e;
+  }
+  double v = 0;
+  for (double x : samples) v += (x - m) * (x - m);
+  e.error = student_t_factor(samples.size()) *
+            std::sqrt(v / static_cast<double>(samples.size() - 1) / static_cast<double>(samples.size()));
+  return e;
+}
+
+void add_warning(Estimate& e, const std::string& why) {
+  if (why.empty() || e.warning.find(why) != std::string::npos) return;
+  e.warning += (e.warning.empty() ? "" : "; ") + why;
+}
+
 BlockingResult blocking_mean(std::span<const double> samples) {
   BlockingResult r;
   const std::size_t n = samples.size();
   if (n == 0) {
-    r.mean = {std::nan(""), std::nan("")};
+    r.mean = {std::nan(""), std::nan(""), 0, "no sample"};
     return r;
   }
   double sum = 0.0;
@@ -18,6 +51,8 @@ BlockingResult blocking_mean(std::span<const double> samples) {
   r.mean.value = sum / static_cast<double>(n);
   if (n < 2) {
     r.mean.error = std::nan("");
+    r.mean.samples = n;
+    r.mean.warning = "one sample: no error bar";
     return r;
   }
   std::vector<double> level(samples.begin(), samples.end());
@@ -48,9 +83,12 @@ BlockingResult blocking_mean(std::span<const double> samples) {
       break;
     }
   }
-  r.mean.error = se[chosen];
   r.block_size = std::size_t{1} << chosen;
   r.blocks = counts[chosen];
+  r.mean.error = se[chosen] * student_t_factor(r.blocks);
+  r.mean.samples = r.blocks;
+  if (!r.plateau)
+    r.mean.warning = "blocking reached no plateau (" + std::to_string(n) + " samples): the error is a lower bound";
   return r;
 }
 

@@ -100,7 +100,7 @@ TEST(DsmcValidation, FreeParticleUnderTheBathIsAnExactOrnsteinUhlenbeckProcess) 
     mean /= static_cast<double>(per_particle.size());
     for (double v : per_particle) var += (v - mean) * (v - mean);
     var /= static_cast<double>(per_particle.size() - 1);
-    const Estimate msd{mean, std::sqrt(var / static_cast<double>(per_particle.size()))};
+    const Estimate msd{mean, std::sqrt(var / static_cast<double>(per_particle.size())), 0, {}};
     EXPECT_WITHIN_SIGMA(msd, exact, 4) << "lag " << tau;
     std::cout << "MSD(" << tau << ") = " << msd.value << " ± " << msd.error << ", exact " << exact << '\n';
   }
@@ -175,7 +175,7 @@ TEST(DsmcValidation, WhiteNoiseTemperatureRatioIsIndependentOfNoiseAndDensity) {
     const auto& t2 = s.species[1].temperature;
     const double r = t2.value / t1.value;
     // Error of a ratio, neglecting the (positive) covariance of T_1 and T_2: an overestimate.
-    return Estimate{r, r * std::hypot(t1.error / t1.value, t2.error / t2.value)};
+    return Estimate{r, r * std::hypot(t1.error / t1.value, t2.error / t2.value), 0, {}};
   };
   const Estimate r1 = ratio(0.01, 0.1, "ratio1"), r2 = ratio(0.04, 0.2, "ratio2");
   EXPECT_LE(std::abs(r1.value - r2.value), 4 * std::hypot(r1.error, r2.error)) << r1.value << " vs " << r2.value;

@@ -103,7 +103,7 @@ TEST(EdmdValidation, DiluteMixtureTemperatureRatioEqualsHomogeneousDsmc) {
     const auto& a = s.species[0].temperature;
     const auto& b = s.species[1].temperature;
     const double r = b.value / a.value;
-    return Estimate{r, r * std::hypot(a.error / a.value, b.error / b.value)};
+    return Estimate{r, r * std::hypot(a.error / a.value, b.error / b.value), 0, {}};
   };
   const Estimate r_md = ratio(md), r_dsmc = ratio(dsmc);
   std::cout << "T_B/T_A: MD " << r_md.value << " ± " << r_md.error << ", DSMC " << r_dsmc.value << " ± " << r_dsmc.error

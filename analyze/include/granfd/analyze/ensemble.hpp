@@ -71,19 +71,21 @@ class Ensemble {
 };
 
 /// Mean ± standard error over independent samples of a curve (each a vector over lags, possibly
-/// of different lengths), each point weighted by its sample's count.
+/// of different lengths), each point weighted by its sample's count (origins, for the samples
+/// of the correlation engine: their weighted mean is then the all-origins estimator). Errors are
+/// widened by the Student-t factor of the point's sample count.
 class CurveSamples {
  public:
   void add(const std::vector<double>& value, const std::vector<double>& weight);
   [[nodiscard]] Curve result(double lag_step) const;
+  /// The weighted mean curve, without sample `leave_out` (for the jackknife); NaN where no
+  /// sample has weight.
+  [[nodiscard]] std::vector<double> mean(std::size_t leave_out = SIZE_MAX) const;
   [[nodiscard]] std::size_t samples() const { return m_values.size(); }
   [[nodiscard]] const std::vector<std::vector<double>>& values() const { return m_values; }
 
  private:
   std::vector<std::vector<double>> m_values, m_weights;
 };
-
-/// Mean ± standard error of independent scalar samples (NaN error for fewer than 2).
-[[nodiscard]] Estimate sample_mean(const std::vector<double>& samples);
 
 }  // namespace granfd

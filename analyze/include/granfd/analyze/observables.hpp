@@ -26,13 +26,23 @@ struct TemperatureResult {
 };
 [[nodiscard]] TemperatureResult compute_temperature(Ensemble& ensemble);
 
+/// The lag window of a line fit to a curve that grows like τ at long times (B ≈ 2Dτ, χ ≈ μτ),
+/// and whether it lies in that linear regime.
+struct LinearFitWindow {
+  double begin = 0, end = 0;
+  double crossover = 0;  ///< τ_c = −intercept/slope of the line through the window: f ≈ slope·(τ − τ_c)
+  std::string warning;   ///< empty when the window is in the linear regime, else why it is not
+};
+
 struct DiffusionResult {
   std::vector<Curve> msd;           ///< B_s(τ)
   Curve global_msd;                 ///< B = Σ x_s B_s
   std::vector<Estimate> diffusion;  ///< D_s (standard convention)
   Estimate global_diffusion;        ///< D = Σ x_s D_s
-  double fit_begin = 0, fit_end = 0;
+  std::vector<LinearFitWindow> fits;  ///< per species
+  LinearFitWindow global_fit;
   std::string method;
+  std::vector<std::string> notes;  ///< lag choices and caps
 };
 [[nodiscard]] DiffusionResult compute_msd(Ensemble& ensemble);
 
@@ -41,7 +51,8 @@ struct MobilityResult {
   Curve global_chi;                ///< χ = Σ x_s χ_s
   std::vector<Estimate> mobility;  ///< μ_s
   Estimate global_mobility;        ///< μ = Σ x_s μ_s
-  double fit_begin = 0, fit_end = 0;
+  std::vector<LinearFitWindow> fits;  ///< per species
+  LinearFitWindow global_fit;
   std::size_t segments = 0;
   std::string method;
 };
@@ -66,12 +77,22 @@ struct LineFit {
   std::size_t points = 0;
 };
 [[nodiscard]] LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, double x0, double x1);
-/// factor × the slope of each sample curve over lags in [begin, end], then mean ± standard
-/// error over the samples (which are independent: files, blocks, segments).
-[[nodiscard]] Estimate slope_over_samples(const CurveSamples& samples, double lag_step, double begin, double end,
-                                          double factor);
-/// The automatic fit window of a curve growing like τ^1 at long times: from the first lag where
-/// the local exponent d ln f / d ln τ stays below 1.1, to the last lag.
-[[nodiscard]] std::pair<double, double> diffusive_window(const Curve& curve);
+/// The fit window of a curve f(τ) ≈ a(τ − τ_c) at long τ (an exponentially decaying velocity
+/// correlation leaves the slope biased by e^{−τ/τ_c}). Automatic (no `begin`): from 5 τ_c to the
+/// last lag, τ_c estimated from the data as −intercept/slope of the line through the window
+/// itself (iterated from the curve's second half); flagged when 5 τ_c lies beyond half the last
+/// lag (no linear regime yet: the warning gives the lags needed, 10 τ_c). Given: [begin, end]
+/// (end capped at the last lag), flagged when it starts before 5 τ_c. Either way flagged when the
+/// slopes of the window's two halves differ by more than 3 standard errors, or when the window
+/// reaches beyond `trusted_lag` (error bars from samples that share frames there). InputError
+/// when a given window holds fewer than 3 lags of the curve.
+[[nodiscard]] LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step,
+                                                std::optional<double> begin, std::optional<double> end,
+                                                double trusted_lag, const std::string& what);
+/// factor × the slope over lags in [begin, end] of the samples' weighted mean curve, with its
+/// jackknife error over the samples (which are independent: files, blocks, segments), widened
+/// by the Student-t factor; a warning where there are fewer than 2 samples.
+[[nodiscard]] Estimate fitted_slope(const CurveSamples& samples, double lag_step, const LinearFitWindow& window,
+                                    double factor);
 
 }  // namespace granfd

@@ -34,6 +34,16 @@ struct GlobalReport {
       rc_curvature;
 };
 
+/// What the numbers decide: one FD relation tested, in words, with its significance.
+struct Check {
+  std::string subject;   ///< species name, or "global"
+  std::string relation;  ///< "D/mu = T", "T_RC = T", "D/mu = Eq. (global)"
+  double sigmas = 0;     ///< |difference| / its standard error
+  std::string verdict;   ///< "holds" (< 2σ), "tension" (2–3σ), "violated" (≥ 3σ)
+  std::string text;      ///< e.g. "A: D/mu = T within 0.2 sigma (T_Einstein/T = 0.979 ± 0.087)"
+  std::string warning;   ///< an input is flagged: the verdict cannot be trusted either
+};
+
 struct AnalysisReport {
   std::vector<SpeciesReport> species;
   GlobalReport global;
@@ -41,14 +51,18 @@ struct AnalysisReport {
   std::optional<DiffusionResult> msd;
   std::optional<MobilityResult> mobility;
   std::optional<ResponseResult> response;
+  std::vector<Check> checks;       ///< per species, then global
   std::vector<std::string> notes;  ///< methods, and what was skipped and why
+  /// Every flagged number, one line each ("D_A: <why>"), for stderr.
+  [[nodiscard]] std::vector<std::string> warnings() const;
 };
 
 /// Computes the observables of `wanted`; with `strict` false, those the input cannot give are
 /// skipped with a note instead of an error.
 [[nodiscard]] AnalysisReport analyze(Ensemble& ensemble, ObservableSet wanted, bool strict);
 
-/// f(x) with its error by linear propagation of independent errors on x (numerical derivatives).
+/// f(x) with its error by linear propagation of independent errors on x (numerical derivatives);
+/// it carries the inputs' warnings and the fewest samples among them.
 [[nodiscard]] Estimate propagate(const std::vector<Estimate>& x,
                                  const std::function<double(const std::vector<double>&)>& f);
 

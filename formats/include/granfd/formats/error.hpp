@@ -53,4 +53,11 @@ class StateError : public Error {
   return buffer;
 }
 
+/// A number to 3 significant digits, for warnings and verdicts ("0.375", "1.2e+03").
+[[nodiscard]] inline std::string short_number(double x) {
+  char buffer[32];
+  std::snprintf(buffer, sizeof buffer, "%.3g", x);
+  return buffer;
+}
+
 }  // namespace granfd

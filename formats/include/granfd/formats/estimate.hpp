@@ -10,19 +10,35 @@
 
 namespace granfd {
 
+/// A number, its error bar and how far it can be trusted.
 struct Estimate {
   double value = 0.0;
-  double error = 0.0;  ///< one standard error
+  double error = 0.0;        ///< one standard error (Student-t widened for few samples, see below)
+  std::size_t samples = 0;   ///< independent samples behind the error (0: not from samples)
+  std::string warning;       ///< empty when the number can be trusted, else why it cannot
 };
 
+/// The factor that turns the standard error of a mean of n independent samples into the
+/// half-width of its 68.27 % interval: the Student-t quantile t_{n−1}(0.8413) (1.84 for n = 2,
+/// 1.08 for n = 8, 1.01 for n = 50, → 1). Error bars from few samples are widened by it, so that
+/// "value ± error" covers the truth as often as one Gaussian standard error would. NaN for n < 2.
+[[nodiscard]] double student_t_factor(std::size_t samples);
+
+/// Mean ± widened standard error of independent samples (NaN error and a warning for fewer than 2).
+[[nodiscard]] Estimate sample_mean(std::span<const double> samples);
+
+/// Joins a warning onto an estimate's own ("; " between reasons).
+void add_warning(Estimate& e, const std::string& why);
+
 struct BlockingResult {
-  Estimate mean;
+  Estimate mean;  ///< error widened by student_t_factor(blocks); samples = blocks
   std::size_t block_size = 1;  ///< samples per block at the chosen level
   std::size_t blocks = 0;      ///< number of blocks at that level
   bool plateau = false;        ///< false: too few samples to reach the criterion; the error is a lower bound
 };
 
 /// Mean of a time series with its blocking standard error. Needs ≥ 2 samples (else error = NaN).
+/// Without a plateau the estimate carries a warning (its error is a lower bound).
 [[nodiscard]] BlockingResult blocking_mean(std::span<const double> samples);
 
 /// "1.2345 ± 0.0012" with the error to 2 significant digits and the value to the same decimal.
