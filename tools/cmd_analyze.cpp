@@ -68,11 +68,18 @@ std::vector<std::filesystem::path> expand(const std::vector<std::string>& patter
   return out;
 }
 
-std::string cell(const std::optional<Estimate>& e) { return e ? format_estimate(*e) : "-"; }
+// A flagged number is marked "*" in the table; the footnotes below the table say why.
+std::string cell(const std::optional<Estimate>& e) {
+  if (!e) return "-";
+  return format_estimate(*e) + (e->warning.empty() ? "" : " *");
+}
 
 std::string json_estimate(const std::optional<Estimate>& e) {
   if (!e) return "null";
-  return "{\"value\": " + json_number(e->value) + ", \"error\": " + json_number(e->error) + "}";
+  std::string out = "{\"value\": " + json_number(e->value) + ", \"error\": " + json_number(e->error) +
+                    ", \"samples\": " + std::to_string(e->samples);
+  if (!e->warning.empty()) out += ", \"warning\": " + json_string(e->warning);
+  return out + "}";
 }
 
 std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens) {
@@ -96,18 +103,18 @@ std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens)
 void print_table(const AnalysisReport& r) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s %-9s\n", "species", "N",
+  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n", "species", "N",
                 "mass", "T", "D", "mu", "T_Einstein=D/mu", "T_Einstein/T", "T_RC", "T_RC/T", "T_theory");
   o << line;
   for (const auto& sp : r.species) {
-    std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-19s %-19s %-19s %-19s %-17s %-19s %-17s %-9s\n", sp.name.c_str(),
+    std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n", sp.name.c_str(),
                   sp.count, std::isnan(sp.mass) ? "-" : number_text(sp.mass).c_str(), cell(sp.temperature).c_str(),
                   cell(sp.diffusion).c_str(), cell(sp.mobility).c_str(), cell(sp.einstein_temperature).c_str(),
                   cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(), cell(sp.rc_ratio).c_str(),
                   sp.theory_temperature ? number_text(*sp.theory_temperature).substr(0, 9).c_str() : "-");
     o << line;
   }
-  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s %-19s %-17s %-19s\n", "global", "", "",
+  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s\n", "global", "", "",
                 cell(r.global.temperature).c_str(), cell(r.global.diffusion).c_str(), cell(r.global.mobility).c_str(),
                 cell(r.global.einstein_temperature).c_str(), "", cell(r.global.rc_temperature).c_str());
   o << line;
@@ -120,8 +127,13 @@ void print_table(const AnalysisReport& r) {
     o << "global R(C) curvature (0 for a straight line): " << format_estimate(*r.global.rc_curvature) << '\n';
   o << "D in the standard convention <|dr|^2> = 2dD t (the paper's D is half); T_Einstein = D/mu (= 2D/mu in the "
        "paper's).\n";
+  const auto flagged = r.warnings();
+  for (const auto& w : flagged) o << "* " << w << '\n';
+  for (const auto& c : r.checks) o << c.text << '\n';
   for (const auto& n : r.notes) o << n << '\n';
   std::cout << o.str();
+  std::cout.flush();
+  for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
 }
 
 void write_json(const std::string& path, const AnalysisReport& r, const std::vector<ResultCurve>& curves,
@@ -162,7 +174,16 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
       << ", \"error\": " << list(c.error) << ", \"count\": " << list(c.count) << "}"
       << (k + 1 < curves.size() ? "," : "") << '\n';
   }
-  o << "  },\n  \"notes\": [";
+  o << "  },\n  \"checks\": [";
+  for (std::size_t k = 0; k < r.checks.size(); ++k) {
+    const auto& c = r.checks[k];
+    o << (k ? "," : "") << "\n    {\"subject\": " << json_string(c.subject) << ", \"relation\": " << json_string(c.relation)
+      << ", \"sigmas\": " << json_number(c.sigmas) << ", \"verdict\": " << json_string(c.verdict)
+      << ", \"text\": " << json_string(c.text);
+    if (!c.warning.empty()) o << ", \"warning\": " << json_string(c.warning);
+    o << "}";
+  }
+  o << (r.checks.empty() ? "" : "\n  ") << "],\n  \"notes\": [";
   for (std::size_t k = 0; k < r.notes.size(); ++k) o << (k ? ", " : "") << json_string(r.notes[k]);
   o << "]\n}\n";
   std::ofstream out(path);

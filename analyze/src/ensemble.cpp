@@ -3,14 +3,62 @@
 #include <algorithm>
 #include <cmath>
 
+#include "granfd/formats/digest.hpp"
 #include "granfd/formats/error.hpp"
 
 namespace granfd {
+
+namespace {
+
+// What the first and last frames hold, with N and the times: equal for two copies of one file.
+std::string content_digest(TrajectoryReader& reader) {
+  const auto& info = reader.info();
+  Digest d;
+  d.add(std::to_string(info.n_particles) + ":" + std::to_string(info.n_frames));
+  if (!info.time.empty()) d.add(info.time.data(), info.time.size() * sizeof(double));
+  d.add(info.step.data(), info.step.size() * sizeof(std::int64_t));
+  FieldSet fields;
+  for (Field f : {Field::position, Field::velocity})
+    if (info.fields.contains(f)) fields = fields | f;
+  if (info.n_frames > 0 && (fields.contains(Field::position) || fields.contains(Field::velocity)))
+    for (std::size_t frame : {std::size_t{0}, info.n_frames - 1}) {
+      const FrameBlock b = reader.read(frame, 1, fields);
+      d.add(b.position.data(), b.position.size() * sizeof(double));
+      d.add(b.velocity.data(), b.velocity.size() * sizeof(double));
+    }
+  return d.hex();
+}
+
+// Two files that are one realization would be counted as two and shrink every error bar.
+void refuse_duplicates(const std::vector<std::filesystem::path>& files,
+                       std::vector<std::unique_ptr<TrajectoryReader>>& readers) {
+  std::vector<std::string> digests;
+  for (std::size_t k = 0; k < readers.size(); ++k) {
+    const auto& info = readers[k]->info();
+    digests.push_back(content_digest(*readers[k]));
+    for (std::size_t j = 0; j < k; ++j) {
+      const auto& other = readers[j]->info();
+      const std::string both = files[k].string() + " and " + files[j].string();
+      std::error_code ec;
+      if (std::filesystem::equivalent(files[k], files[j], ec))
+        throw FormatError(both + " are the same file: one realization given twice is not an ensemble");
+      if (!info.run_id.empty() && info.run_id == other.run_id)
+        throw FormatError(both + " are the same run (run id " + info.run_id +
+                          "): one realization twice is not an ensemble");
+      if (digests[k] == digests[j])
+        throw FormatError(both + " hold the same data (content digest " + digests[k] +
+                          "): copies of one realization are not an ensemble");
+    }
+  }
+}
+
+}  // namespace
 
 Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOptions options)
     : m_options(std::move(options)) {
   if (files.empty()) throw InputError("no input file");
   for (const auto& f : files) m_readers.push_back(open_trajectory(f, m_options.reader));
+  if (files.size() > 1) refuse_duplicates(files, m_readers);
   const TrajectoryInfo& first = m_readers.front()->info();
   m_dimension = first.dimension;
   m_names = first.species_names;
@@ -35,6 +83,7 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
         throw FormatError(where + ": species " + m_names[s] + " has mass " + number_text(m) + ", " +
                           first.path.string() + " " + number_text(m_masses[s]));
     }
+    if (info.n_frames == 0) throw FormatError(where + ": holds no frame");
     if (!info.has_time()) throw FormatError(where + ": has no time; give --dt (time = step · dt)");
     // Window
     std::size_t a = 0, b = info.n_frames;

@@ -254,6 +254,18 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
       m_info.scene_text = hdf5::read_string_attribute(params.id(), "scene", w);
     if (hdf5::has_attribute(params.id(), "method"))
       m_info.method = hdf5::read_string_attribute(params.id(), "method", w);
+    if (hdf5::has_attribute(params.id(), "run_id"))
+      m_info.run_id = hdf5::read_string_attribute(params.id(), "run_id", w);
+    if (hdf5::has_attribute(params.id(), "realization")) {
+      const auto text = hdf5::read_string_attribute(params.id(), "realization", w);
+      try {
+        std::size_t used = 0;
+        m_info.realization = std::stoull(text, &used);
+        if (used != text.size()) throw std::invalid_argument(text);
+      } catch (const std::exception&) {
+        throw FormatError(w + ": realization '" + text + "' is not an unsigned integer");
+      }
+    }
     if (hdf5::has_attribute(params.id(), "seed")) {
       const auto text = hdf5::read_string_attribute(params.id(), "seed", w);
       try {

@@ -1,5 +1,7 @@
 #include "granfd/formats/h5md_writer.hpp"
 
+#include "granfd/formats/digest.hpp"
+
 #include <unistd.h>
 
 #include <algorithm>
@@ -215,6 +217,14 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   auto params = hdf5::create_group(f, "/parameters/granfd", w.where);
   hdf5::write_string_attribute(params.id(), "scene", c.scene_text, w.where);
   hdf5::write_string_attribute(params.id(), "seed", std::to_string(c.seed), w.where);
+  if (c.realization) {
+    const std::string scene_digest = Digest().add(c.scene_text).hex();
+    hdf5::write_string_attribute(params.id(), "scene_digest", scene_digest, w.where);
+    hdf5::write_string_attribute(params.id(), "realization", std::to_string(*c.realization), w.where);
+    hdf5::write_string_attribute(params.id(), "run_id", run_id(scene_digest, c.seed, *c.realization), w.where);
+  } else if (!c.run_id.empty()) {
+    hdf5::write_string_attribute(params.id(), "run_id", c.run_id, w.where);
+  }
   hdf5::write_string_attribute(params.id(), "method", c.method, w.where);
   hdf5::write_string_attribute(params.id(), "thermostat", c.thermostat, w.where);
   hdf5::write_string_attribute(params.id(), "code_version", code_version, w.where);

@@ -48,6 +48,7 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
            : ", written by " + info.creator + (info.creator_version.empty() ? "" : " " + info.creator_version));
   config.scene_text = info.scene_text;
   config.seed = info.seed.value_or(0);
+  config.run_id = info.run_id;
   config.drag = info.markers.has_drag;
   config.drag_tagged = info.markers.drag.tagged;
   config.drag_force = info.markers.drag.force;

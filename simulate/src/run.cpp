@@ -68,6 +68,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   config.observables = {{"kinetic_energy", S}, {"temperature", S}, {"collisions", P}, {"energy_balance", 2}};
   config.scene_text = scene.text;
   config.seed = scene.seed;
+  config.realization = realization;
   config.method = scene.method_name();
   config.thermostat = scene.thermostat_description();
   config.author = "granfd simulate";

@@ -43,6 +43,8 @@ struct H5mdWriterConfig {
   // /parameters/granfd
   std::string scene_text;
   std::uint64_t seed = 0;
+  std::optional<std::uint64_t> realization;  ///< simulated runs: writes scene_digest, realization and run_id
+  std::string run_id;                        ///< imports: the source's run id, kept (empty: none)
   std::string method;
   std::string thermostat;
   std::string imported_from;             ///< `granfd import`: the source file, format and creator

@@ -59,6 +59,8 @@ struct TrajectoryInfo {
   std::string scene_text;                ///< /parameters/granfd/scene (our files)
   std::optional<std::uint64_t> seed;     ///< /parameters/granfd/seed (our files)
   std::string method;                    ///< /parameters/granfd/method (our files)
+  std::string run_id;                    ///< /parameters/granfd/run_id (our files): one id per run
+  std::optional<std::uint64_t> realization;  ///< /parameters/granfd/realization (simulated runs)
   std::optional<RunParameters> physics;  ///< /parameters/granfd/physics (simulated runs)
 
   std::vector<std::string> warnings;  ///< things the reader guessed or fixed, one line each
