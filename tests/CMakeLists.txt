@@ -26,7 +26,8 @@ granfd_test(test_formats unit
 granfd_test(test_cli cli
   cli/run.cpp
   cli/test_cli_formats.cpp
-  cli/test_cli_simulate_analyze.cpp)
+  cli/test_cli_simulate_analyze.cpp
+  cli/test_cli_trust.cpp)
 add_dependencies(test_cli granfd)
 
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
@@ -45,7 +46,8 @@ target_link_libraries(test_simulate_validation PRIVATE granfd::simulate)
 
 granfd_test(test_analyze unit
   analyze/test_correlator.cpp
-  analyze/test_kinetic_theory.cpp)
+  analyze/test_kinetic_theory.cpp
+  analyze/test_trust.cpp)
 target_link_libraries(test_analyze PRIVATE granfd::analyze)
 
 granfd_test(test_analyze_validation validation

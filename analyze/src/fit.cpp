@@ -73,9 +73,15 @@ LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, 
   const std::vector<double> t = lags(n, lag_step);
   const double last = n > 0 ? t[n - 1] : 0.0;
   LinearFitWindow w;
-  auto crossover = [&](double b, double e) {
-    const LineFit f = fit_line(t, curve, b, e);
+  auto crossover_of = [&](const std::vector<double>& c, double b, double e) {
+    const LineFit f = fit_line(lags(c.size(), lag_step), c, b, e);
     return f.slope > 0 ? -f.intercept / f.slope : std::nan("");
+  };
+  auto crossover = [&](double b, double e) { return crossover_of(curve, b, e); };
+  // τ_c less two standard errors (jackknife): the smallest crossover the data allow.
+  auto lower_crossover = [&](double b, double e) {
+    const Estimate tc = jackknife_curve(samples, [&](const std::vector<double>& c) { return crossover_of(c, b, e); });
+    return std::isfinite(tc.error) ? tc.value - 2 * tc.error : tc.value;
   };
   if (begin) {
     w.begin = *begin;
@@ -88,7 +94,7 @@ LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, 
                        " of them in the fit window (at least 3 needed)");
     w.crossover = crossover(w.begin, w.end);
     // The crossover seen from the curve's own tail, to judge a window that starts earlier.
-    const double tail = crossover(0.5 * last, last);
+    const double tail = lower_crossover(0.5 * last, last);
     if (std::isfinite(tail) && w.begin < 5 * tail)
       w.warning = "the fit window starts at " + short_number(w.begin) + ", before 5 τ_c = " + short_number(5 * tail) +
                   " (τ_c from the curve's second half): the slope is biased low";
@@ -106,6 +112,10 @@ LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, 
       b = next;
     }
     w.begin = b;
+    // A crossover beyond the curve's reach, or one the noise cannot tell from a shorter one:
+    // with τ_c − 2σ within reach the curve is taken as linear over its second half (the
+    // curvature test below still looks at it).
+    if (!linear && std::isfinite(w.crossover) && lower_crossover(0.5 * last, last) <= 0.1 * last) linear = true;
     if (!std::isfinite(w.crossover))
       w.warning = what + " does not grow over the lags " + short_number(b) + " … " + short_number(last);
     else if (!linear)
