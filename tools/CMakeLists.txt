@@ -1,6 +1,7 @@
 add_executable(granfd
   main.cpp
   reader_options.cpp
+  output_files.cpp
   cmd_info.cpp
   cmd_validate.cpp
   cmd_import.cpp

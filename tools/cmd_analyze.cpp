@@ -13,6 +13,7 @@
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/results_writer.hpp"
 #include "json.hpp"
+#include "output_files.hpp"
 #include "plots.hpp"
 #include "reader_options.hpp"
 
@@ -28,7 +29,7 @@ struct AnalyzeOptions {
   std::string plot;
   std::string window;
   std::string fit;
-  double max_lag = 0;
+  std::optional<double> max_lag;
   std::string unwrap = "auto";
   bool direct = false;
   std::size_t threads = 1;
@@ -186,9 +187,7 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
   o << (r.checks.empty() ? "" : "\n  ") << "],\n  \"notes\": [";
   for (std::size_t k = 0; k < r.notes.size(); ++k) o << (k ? ", " : "") << json_string(r.notes[k]);
   o << "]\n}\n";
-  std::ofstream out(path);
-  if (!out) throw InputError("--json " + path + ": cannot write");
-  out << o.str();
+  write_text("--json", path, o.str());
 }
 
 void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
@@ -208,8 +207,9 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
     else
       a.fit_end = 1e300;
   }
-  if (o.max_lag < 0) throw InputError("--max-lag " + number_text(o.max_lag) + " is negative");
-  if (o.max_lag > 0) a.max_lag = o.max_lag;
+  if (o.max_lag && !(*o.max_lag > 0 && std::isfinite(*o.max_lag)))
+    throw InputError("--max-lag " + number_text(*o.max_lag) + " is not a positive number");
+  a.max_lag = o.max_lag;
   if (o.threads < 1) throw InputError("--threads 0: at least one thread");
   if (o.blocks < 1) throw InputError("--blocks 0: at least one block");
   a.direct = o.direct;
@@ -234,6 +234,9 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
     }
   }
   const auto files = expand(o.files);
+  if (!o.json.empty()) refuse_input_as_output("--json", o.json, files);
+  if (!o.results.empty()) refuse_input_as_output("-o", o.results, files);
+  if (!o.plot.empty()) refuse_input_as_output("--plot", o.plot, files);
   Ensemble ensemble(files, a);
   const AnalysisReport report = analyze(ensemble, wanted, strict);
   const auto curves = curves_of(report, ensemble);
@@ -258,7 +261,14 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
         add("rc_temperature_global", report.global.rc_temperature);
     std::string provenance;
     for (const auto& n : report.notes) provenance += n + "\n";
-    write_results(o.results, curves, scalars, provenance);
+    const auto partial = partial_path(o.results);
+    try {
+      write_results(partial, curves, scalars, provenance);
+    } catch (...) {
+      std::filesystem::remove(partial);
+      throw;
+    }
+    publish(partial, o.results);
   }
 }
 
@@ -275,12 +285,13 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
   cmd->add_option("-o,--output", options->results, "write the curves and numbers as H5MD observables/analysis/<name>");
   cmd->add_option("--plot", options->plot, "write PNG plots (chi vs B, 2mR vs mC, B(t)) and their gnuplot scripts to this folder");
   cmd->add_option("--window", options->window, "a:b time window of the steady part (either side may be empty)");
-  cmd->add_option("--max-lag", options->max_lag, "longest lag time of the curves (default: half a block)");
+  cmd->add_option("--max-lag", options->max_lag, "longest lag time of the curves (default: half an origin block for one file, a quarter of the window for several)");
   cmd->add_option("--fit", options->fit, "a:b lag window of the D and mu fits (default: automatic, reported)");
   cmd->add_option("--unwrap", options->unwrap, "auto, images, minimum-image or none");
   cmd->add_flag("--direct", options->direct, "MSD and C by the direct sum instead of FFT (for checks)");
-  cmd->add_option("--threads", options->threads, "threads for the FFT correlations");
-  cmd->add_option("--blocks", options->blocks, "time blocks for error bars from a single file");
+  cmd->add_option("--threads", options->threads, "threads for the FFT correlations")->check(CLI::Range(1, 256));
+  cmd->add_option("--blocks", options->blocks, "origin blocks for the error bars of B and C from a single file (the values use every origin)")
+      ->check(CLI::Range(1, 1000000));
   add_reader_flags(*cmd, options->reader);
   cmd->callback([options, wanted, strict] { run(*options, wanted, strict); });
 }

@@ -2,6 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "output_files.hpp"
 #include "granfd/formats/import.hpp"
 #include "reader_options.hpp"
 
@@ -12,6 +13,7 @@ struct ImportOptions {
   std::string input;
   std::string output;
   ReaderFlags reader;
+  bool overwrite = false;
 };
 }  // namespace
 
@@ -21,9 +23,21 @@ void add_import_command(CLI::App& app) {
       app.add_subcommand("import", "Convert a LAMMPS dump, extended XYZ or foreign H5MD file to the granfd contract");
   cmd->add_option("input", options->input, "input trajectory")->required();
   cmd->add_option("-o,--output", options->output, "output H5MD file")->required();
+  cmd->add_flag("--overwrite", options->overwrite, "replace an existing output file");
   add_reader_flags(*cmd, options->reader);
   cmd->callback([options] {
-    const auto summary = import_trajectory(options->input, options->output, to_reader_options(options->reader));
+    refuse_input_as_output("-o", options->output, {options->input});
+    refuse_existing("-o", options->output, options->overwrite);
+    // Written under a partial name and renamed when complete: a failed import leaves nothing.
+    const auto partial = partial_path(options->output);
+    ImportSummary summary;
+    try {
+      summary = import_trajectory(options->input, partial, to_reader_options(options->reader));
+    } catch (...) {
+      std::filesystem::remove(partial);
+      throw;
+    }
+    publish(partial, options->output);
     for (const auto& w : summary.warnings) std::cerr << "granfd: warning: " << w << '\n';
     std::cout << options->output << ": " << summary.n_frames << " frames of " << summary.n_particles << " particles\n";
   });

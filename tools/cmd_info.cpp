@@ -71,7 +71,10 @@ void print_text(const TrajectoryInfo& info) {
     o << (a ? " x " : "") << number(info.box.edges[a]) << (info.box.periodic[a] ? "" : " (open)");
   if (info.box_varies) o << " (first frame; varies in time)";
   o << '\n';
-  o << "frames:      " << info.n_frames << ", steps " << info.step.front() << " … " << info.step.back() << '\n';
+  if (info.n_frames == 0)
+    o << "frames:      0 (a run stopped before its first frame was written, or an empty file)\n";
+  else
+    o << "frames:      " << info.n_frames << ", steps " << info.step.front() << " … " << info.step.back() << '\n';
   const auto [lo, hi] = spacing(info);
   if (info.has_time()) {
     o << "time:        " << number(info.time.front()) << " … " << number(info.time.back())
@@ -127,7 +130,10 @@ void print_json(const TrajectoryInfo& info) {
   for (std::size_t a = 0; a < info.box.periodic.size(); ++a)
     o << (a ? ", " : "") << (info.box.periodic[a] ? "true" : "false");
   o << "], \"varies\": " << (info.box_varies ? "true" : "false") << "},\n";
-  o << "  \"step\": {\"first\": " << info.step.front() << ", \"last\": " << info.step.back() << "},\n";
+  if (info.n_frames > 0)
+    o << "  \"step\": {\"first\": " << info.step.front() << ", \"last\": " << info.step.back() << "},\n";
+  else
+    o << "  \"step\": null,\n";
   if (info.has_time()) {
     const auto [lo, hi] = spacing(info);
     o << "  \"time\": {\"first\": " << json_number(info.time.front()) << ", \"last\": " << json_number(info.time.back())

@@ -1,4 +1,5 @@
 // granfd simulate SCENE.toml -o OUT.h5 [--realizations a:b]: run a scene, write its trajectory.
+#include <charconv>
 #include <unistd.h>
 
 #include <cstdio>
@@ -6,6 +7,7 @@
 #include <sstream>
 
 #include "commands.hpp"
+#include "output_files.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/integrator.hpp"
 #include "granfd/simulate/run.hpp"
@@ -20,24 +22,28 @@ struct SimulateOptions {
   std::string output;
   std::string realizations;
   bool quiet = false;
+  bool overwrite = false;
 };
 
-// "a:b" → [a, b); "" → all of the scene's realizations.
+// "a:b" → [a, b), "a" → [a, a+1), "" → all of the scene's realizations; strictly decimal digits,
+// inside [0, count].
 std::pair<std::size_t, std::size_t> parse_range(const std::string& text, std::size_t count) {
   if (text.empty()) return {0, count};
+  const std::string usage = "--realizations '" + text + "' is not a:b (0-based, b excluded, decimal digits only)";
+  auto number = [&](const std::string& part) {
+    std::size_t value = 0;
+    const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
+    if (part.empty() || ec != std::errc() || ptr != part.data() + part.size()) throw InputError(usage);
+    return value;
+  };
   const auto colon = text.find(':');
-  try {
-    if (colon == std::string::npos) {
-      const auto a = std::stoull(text);
-      return {a, a + 1};
-    }
-    const auto a = std::stoull(text.substr(0, colon));
-    const auto b = std::stoull(text.substr(colon + 1));
-    if (b <= a) throw InputError("--realizations " + text + ": the range is empty");
-    return {a, b};
-  } catch (const std::logic_error&) {
-    throw InputError("--realizations '" + text + "' is not a:b (0-based, b excluded)");
-  }
+  const std::size_t a = number(text.substr(0, colon));
+  const std::size_t b = colon == std::string::npos ? a + 1 : number(text.substr(colon + 1));
+  if (b <= a) throw InputError("--realizations " + text + ": the range is empty");
+  if (b > count)
+    throw InputError("--realizations " + text + ": the scene has " + std::to_string(count) +
+                     " realizations (0 … " + std::to_string(count - 1) + "); raise its realizations key for more");
+  return {a, b};
 }
 
 std::filesystem::path output_for(const std::filesystem::path& base, std::size_t r, bool several) {
@@ -86,6 +92,7 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--realizations", options->realizations,
                   "a:b runs realizations a … b-1 (default: all of the scene's)");
   cmd->add_flag("-q,--quiet", options->quiet, "no progress bar");
+  cmd->add_flag("--overwrite", options->overwrite, "replace existing output files");
   cmd->callback([options] {
     const Scene scene = load_scene(options->scene);
     const auto [first, last] = parse_range(options->realizations, scene.realizations);
@@ -93,6 +100,13 @@ void add_simulate_command(CLI::App& app) {
     std::cout << options->scene << ": " << scene.method_name() << ", d = " << scene.dimension
               << ", N = " << scene.n_particles() << ", L = " << number_text(scene.box) << ", packing fraction "
               << number_text(scene.packing_fraction()) << ", thermostat: " << scene.thermostat_description() << '\n';
+    std::vector<std::filesystem::path> inputs{options->scene};
+    if (!scene.initial_state.empty()) inputs.push_back(scene.initial_state);
+    for (std::size_t r = first; r < last; ++r) {
+      const auto out = output_for(options->output, r, several);
+      refuse_input_as_output("-o", out, inputs);
+      refuse_existing("-o", out, options->overwrite);
+    }
     const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0;
     for (std::size_t r = first; r < last; ++r) {
       Progress progress;

@@ -19,8 +19,9 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    const int code = app.exit(e);
-    return code == 0 ? 0 : static_cast<int>(granfd::ExitCode::bad_usage);
+    if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
+    std::cerr << "granfd: " << e.what() << '\n';        // one line, naming the option
+    return static_cast<int>(granfd::ExitCode::bad_usage);
   } catch (const granfd::Error& e) {
     std::cerr << "granfd: " << e.what() << '\n';
     return static_cast<int>(e.exit_code());

@@ -1,6 +1,7 @@
 #include "reader_options.hpp"
 
 #include <charconv>
+#include <cmath>
 
 #include "granfd/formats/error.hpp"
 
@@ -13,7 +14,8 @@ void add_reader_flags(CLI::App& command, ReaderFlags& flags) {
   command.add_option("--mass", flags.masses, "LABEL=M: mass of species LABEL (repeatable), for files without masses");
   command.add_option("--species-map", flags.species_map, "FROM=TO[,FROM=TO…]: rename (or merge) species labels");
   command.add_option("--group", flags.group, "H5MD particle group (default: the only one, or 'all')");
-  command.add_option("--dimension", flags.dimension, "text formats: dimension d (default: 2 when z is flat, else 3)");
+  command.add_option("--dimension", flags.dimension, "text formats: dimension d (default: 2 when z is flat, else 3)")
+      ->check(CLI::Range(1, 3));
 }
 
 static std::pair<std::string, std::string> split_pair(const std::string& item, const std::string& option) {
@@ -31,7 +33,9 @@ ReaderOptions to_reader_options(const ReaderFlags& flags) {
     o.format = FileFormat::lammps_dump;
   else if (flags.format == "extxyz")
     o.format = FileFormat::extxyz;
-  if (flags.dt != 0.0) o.dt = flags.dt;
+  if (flags.dt && !(*flags.dt > 0.0 && std::isfinite(*flags.dt)))
+    throw InputError("--dt " + number_text(*flags.dt) + " is not a positive number");
+  o.dt = flags.dt;
   for (const auto& item : flags.masses) {
     auto [label, text] = split_pair(item, "--mass");
     double m = 0.0;
@@ -49,7 +53,7 @@ ReaderOptions to_reader_options(const ReaderFlags& flags) {
     start = end + 1;
   }
   o.particle_group = flags.group;
-  if (flags.dimension != 0) o.dimension = flags.dimension;
+  if (flags.dimension) o.dimension = *flags.dimension;
   return o;
 }
 

@@ -2,6 +2,7 @@
 // The options every subcommand that reads a trajectory shares: --format, --dt, --mass,
 // --species-map, --group, --dimension.
 #include <CLI/CLI.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,11 +12,11 @@ namespace granfd::cli {
 
 struct ReaderFlags {
   std::string format = "auto";
-  double dt = 0.0;
+  std::optional<double> dt;
   std::vector<std::string> masses;
   std::string species_map;
   std::string group;
-  int dimension = 0;
+  std::optional<int> dimension;
 };
 
 void add_reader_flags(CLI::App& command, ReaderFlags& flags);

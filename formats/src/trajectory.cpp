@@ -7,6 +7,7 @@
 #include <set>
 
 #include "granfd/formats/error.hpp"
+#include "granfd/formats/input_file.hpp"
 #include "hdf5.hpp"
 #include "readers.hpp"
 
@@ -345,8 +346,7 @@ FileFormat detect_format(const std::filesystem::path& path) {
 }
 
 std::unique_ptr<TrajectoryReader> open_trajectory(const std::filesystem::path& path, const ReaderOptions& options) {
-  if (!std::filesystem::exists(path)) throw FormatError(path.string() + ": no such file");
-  if (std::filesystem::is_directory(path)) throw FormatError(path.string() + ": is a directory");
+  if (const auto why = not_a_regular_file(path); !why.empty()) throw FormatError(why);
   const FileFormat format = options.format == FileFormat::automatic ? detect_format(path) : options.format;
   std::unique_ptr<TrajectoryReader> reader;
   switch (format) {

@@ -9,6 +9,7 @@
 #include <toml.hpp>
 
 #include "granfd/formats/error.hpp"
+#include "granfd/formats/input_file.hpp"
 
 namespace granfd {
 
@@ -379,6 +380,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
 }
 
 Scene load_scene(const std::filesystem::path& path) {
+  if (const auto why = not_a_regular_file(path); !why.empty()) throw InputError(why);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open the scene file");
   std::stringstream buffer;

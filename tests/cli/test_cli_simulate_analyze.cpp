@@ -171,7 +171,7 @@ TEST(Cli, EnsembleOfRealizations) {
   const auto scene_path = test::temp_path("scene.toml");
   std::ofstream(scene_path) << "realizations = 3\n" + scene;  // a top-level key: before the first table
   const auto out = test::temp_path("ens.h5");
-  const auto sim = test::granfd("simulate -q " + scene_path.string() + " -o " + out.string());
+  const auto sim = test::granfd("simulate -q --overwrite " + scene_path.string() + " -o " + out.string());
   ASSERT_EQ(sim.exit_code, 0) << sim.err;
   const std::string pattern = (out.parent_path() / (out.stem().string() + ".r*.h5")).string();
   const auto an = test::granfd("analyze '" + pattern + "'");

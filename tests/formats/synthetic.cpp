@@ -12,7 +12,12 @@ std::filesystem::path temp_path(const std::string& name) {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   auto dir = std::filesystem::temp_directory_path() / "granfd-tests";
   std::filesystem::create_directories(dir);
-  return dir / (std::string(info ? info->test_suite_name() : "x") + "." + (info ? info->name() : "y") + "." + name);
+  // A stale file from an earlier run of the suite is removed: outputs are never overwritten
+  // silently, so every test starts from a clean slate.
+  auto path = dir / (std::string(info ? info->test_suite_name() : "x") + "." + (info ? info->name() : "y") + "." + name);
+  std::error_code ec;
+  std::filesystem::remove_all(path, ec);
+  return path;
 }
 
 double Synthetic::velocity(std::size_t i, int a) const {

@@ -8,7 +8,7 @@
 
 namespace granfd::test {
 
-/// A unique path under the test's temporary folder.
+/// A unique path under the test's temporary folder, with nothing there (a stale file is removed).
 std::filesystem::path temp_path(const std::string& name);
 
 /// x_i(t) for the synthetic trajectory: particle i drifts with velocity (0.1 i, −0.05 i) from a
