@@ -75,6 +75,7 @@ void print_text(const TrajectoryInfo& info) {
     o << "frames:      0 (a run stopped before its first frame was written, or an empty file)\n";
   else
     o << "frames:      " << info.n_frames << ", steps " << info.step.front() << " … " << info.step.back() << '\n';
+  if (const auto why = incompleteness(info); !why.empty()) o << "status:      " << why << '\n';
   const auto [lo, hi] = spacing(info);
   if (info.has_time()) {
     o << "time:        " << number(info.time.front()) << " … " << number(info.time.back())
@@ -130,6 +131,8 @@ void print_json(const TrajectoryInfo& info) {
   for (std::size_t a = 0; a < info.box.periodic.size(); ++a)
     o << (a ? ", " : "") << (info.box.periodic[a] ? "true" : "false");
   o << "], \"varies\": " << (info.box_varies ? "true" : "false") << "},\n";
+  o << "  \"complete\": " << (info.complete ? (*info.complete ? "true" : "false") : "null")
+    << ", \"planned_frames\": " << (info.planned_frames ? std::to_string(*info.planned_frames) : "null") << ",\n";
   if (info.n_frames > 0)
     o << "  \"step\": {\"first\": " << info.step.front() << ", \"last\": " << info.step.back() << "},\n";
   else

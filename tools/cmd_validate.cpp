@@ -3,6 +3,7 @@
 
 #include "commands.hpp"
 #include "granfd/formats/error.hpp"
+#include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/validate.hpp"
 
 namespace granfd::cli {
@@ -14,7 +15,9 @@ void add_validate_command(CLI::App& app) {
   cmd->callback([file] {
     const auto problems = validate_trajectory(*file);
     if (problems.empty()) {
-      std::cout << *file << ": conforms to the granfd file contract\n";
+      // An incomplete run still conforms for the frames it has (exit 0); the line says so.
+      const auto why = incompleteness(open_trajectory(*file)->info());
+      std::cout << *file << ": conforms to the granfd file contract" << (why.empty() ? "" : "; " + why) << '\n';
       return;
     }
     for (const auto& p : problems) std::cout << p << '\n';

@@ -70,6 +70,7 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
     const auto& info = r->info();
     const std::string where = info.path.string();
     for (const auto& w : info.warnings) m_notes.push_back("warning: " + w);
+    if (const auto why = incompleteness(info); !why.empty()) m_notes.push_back("warning: " + where + ": " + why);
     if (info.dimension != m_dimension || info.species_names != m_names)
       throw FormatError(where + ": its dimension or species differ from " + first.path.string() +
                         "'s; not one ensemble");

@@ -74,7 +74,14 @@ Layout parse_properties(const std::string& properties, const std::string& where)
   int column = 0;
   for (std::size_t k = 0; k < parts.size(); k += 3) {
     const std::string& name = parts[k];
-    const int n = static_cast<int>(parse_int(parts[k + 2], where + ": Properties"));
+    const std::string& type = parts[k + 1];
+    if (type != "S" && type != "R" && type != "I" && type != "L")
+      throw FormatError(where + ": Properties " + name + " has type '" + type + "' (extxyz types: S, R, I, L)");
+    const std::int64_t count = parse_int(parts[k + 2], where + ": Properties " + name);
+    if (count < 1 || count > 1024)
+      throw FormatError(where + ": Properties " + name + " has " + std::to_string(count) +
+                        " columns (at least 1, at most 1024)");
+    const int n = static_cast<int>(count);
     if (name == "species" || name == "element")
       l.species = column;
     else if (name == "pos")
@@ -116,7 +123,7 @@ void ExtxyzReader::scan() {
   std::string line;
   std::size_t line_number = 0;
   std::vector<std::string_view> words;
-  while (std::getline(m_in, line)) {
+  while (read_line(m_in, line)) {
     ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = m_where + ":" + std::to_string(line_number);
@@ -128,7 +135,7 @@ void ExtxyzReader::scan() {
     if (n <= 0) throw FormatError(where + ": atom count " + std::to_string(n));
     XyzFrame f;
     f.n_atoms = static_cast<std::size_t>(n);
-    if (!std::getline(m_in, line))
+    if (!read_line(m_in, line))
       throw FormatError(where + ": file ends before the comment line of frame " + std::to_string(m_frames.size()));
     ++line_number;
     const std::string cwhere = m_where + ":" + std::to_string(line_number);
@@ -146,6 +153,9 @@ void ExtxyzReader::scan() {
             throw FormatError(cwhere + ": Lattice is triclinic (element " + std::to_string(3 * i + j) + " = " +
                               number_text(h[3 * i + j]) + "); only orthorhombic boxes are supported");
       for (int a = 0; a < 3; ++a) {
+        if (!(h[4 * a] > 0) || !std::isfinite(h[4 * a]))
+          throw FormatError(cwhere + ": Lattice edge " + std::to_string(a) + " is " + number_text(h[4 * a]) +
+                            " (must be positive and finite)");
         f.edges[a] = h[4 * a];
         f.periodic[a] = true;
       }
@@ -163,7 +173,7 @@ void ExtxyzReader::scan() {
     f.atoms_line = line_number + 1;
     const Layout layout = parse_properties(f.properties, cwhere);
     for (std::size_t k = 0; k < f.n_atoms; ++k) {
-      if (!std::getline(m_in, line))
+      if (!read_line(m_in, line))
         throw FormatError(m_where + ": frame " + std::to_string(m_frames.size()) + " is cut after " +
                           std::to_string(k) + " of " + std::to_string(f.n_atoms) + " atoms");
       ++line_number;
@@ -199,7 +209,7 @@ ExtxyzReader::ExtxyzReader(const std::filesystem::path& path, const ReaderOption
   std::vector<std::string> labels(f0.n_atoms, "all");
   std::vector<double> z(f0.n_atoms), masses;
   for (std::size_t k = 0; k < f0.n_atoms; ++k) {
-    std::getline(m_in, line);
+    read_line(m_in, line);
     const std::string where = m_where + ":" + std::to_string(f0.atoms_line + k);
     split_words(line, words);
     if (m_layout.species >= 0) labels[k] = std::string(words[static_cast<std::size_t>(m_layout.species)]);
@@ -267,7 +277,7 @@ void ExtxyzReader::read_frames(std::size_t first, std::size_t count, FieldSet fi
     m_in.clear();
     m_in.seekg(f.atoms_offset);
     for (std::size_t i = 0; i < N; ++i) {
-      std::getline(m_in, line);
+      read_line(m_in, line);
       const std::string where = m_where + ":" + std::to_string(f.atoms_line + i);
       split_words(line, words);
       for (std::size_t a = 0; a < d; ++a) {

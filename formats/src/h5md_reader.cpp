@@ -90,6 +90,7 @@ Element H5mdReader::open_element(hid_t file, const std::string& path, bool requi
   H5Pset_chunk_cache(dapl.id(), 0, 0, 1.0);
   e.value = hdf5::checked(H5Dopen2(file, (path + "/value").c_str(), dapl.id()), where, "cannot open value");
   hdf5::require_available_filters(e.value.id(), m_where + ": " + path + "/value");
+  hdf5::require_stored(e.value.id(), m_where + ": " + path + "/value");
   e.shape = hdf5::shape(e.value.id());
   const H5T_class_t cls = hdf5::type_class(e.value.id());
   if (cls != H5T_INTEGER && cls != H5T_FLOAT) throw FormatError(m_where + ": " + path + "/value is not numeric");
@@ -254,6 +255,15 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
       m_info.scene_text = hdf5::read_string_attribute(params.id(), "scene", w);
     if (hdf5::has_attribute(params.id(), "method"))
       m_info.method = hdf5::read_string_attribute(params.id(), "method", w);
+    if (hdf5::is_dataset(params.id(), "complete"))
+      m_info.complete = hdf5::shape(hdf5::open_dataset(params.id(), "complete", w).id()).at(0) > 0;
+    if (hdf5::is_dataset(params.id(), "planned_frames")) {
+      const auto planned =
+          hdf5::read_all<std::int64_t>(hdf5::open_dataset(params.id(), "planned_frames", w).id(), w + "/planned_frames");
+      if (planned.size() != 1 || planned[0] < 0)
+        throw FormatError(w + "/planned_frames is not one non-negative count");
+      m_info.planned_frames = static_cast<std::size_t>(planned[0]);
+    }
     if (hdf5::has_attribute(params.id(), "run_id"))
       m_info.run_id = hdf5::read_string_attribute(params.id(), "run_id", w);
     if (hdf5::has_attribute(params.id(), "realization")) {

@@ -21,6 +21,7 @@ struct Series {
   hdf5::Handle group, step, time, value;
   std::vector<hsize_t> inner;  // shape of one row of value
   std::size_t row_size = 1;
+  void release() noexcept { group.release(), step.release(), time.release(), value.release(); }
 };
 
 constexpr std::size_t target_chunk_bytes = 4U << 20U;
@@ -44,6 +45,16 @@ struct H5mdWriter::Impl {
   std::vector<std::vector<double>> obs_time, obs_value;
   hdf5::Handle drag_sign, drag_step_on, drag_time_on, drag_step_off, drag_time_off;
   hdf5::Handle kick_step, kick_time, kick_amplitude, kick_mode, kick_sign;
+  hdf5::Handle complete;  // int8 rows: none while the run goes on, one when it closed normally
+  bool failed = false;    // a write failed: the file is abandoned (guarded)
+  void abandon() noexcept {
+    failed = true;
+    for (auto* h : {&step_ds, &time_ds, &position_ds, &image_ds, &velocity_ds, &drag_sign, &drag_step_on, &drag_time_on,
+                    &drag_step_off, &drag_time_off, &kick_step, &kick_time, &kick_amplitude, &kick_mode, &kick_sign,
+                    &complete, &file})
+      h->release();
+    for (auto& o : observables) o.release();
+  }
   std::size_t drag_segments = 0;
   bool drag_is_on = false;
   std::size_t block = 1;
@@ -101,13 +112,10 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
                                : std::clamp<std::size_t>(target_chunk_bytes / (w.stride * sizeof(double)), 1, 1024);
 
   hdf5::silence_library_errors();
-  hdf5::Handle fapl = hdf5::checked(H5Pcreate(H5P_FILE_ACCESS), w.where, "property list");
   // The 1.10 file format, for single-writer/multiple-reader mode: HDF5 then orders its metadata
   // writes so that the file on disk is readable at any instant, which is what keeps a killed
   // run's flushed frames.
-  hdf5::checked(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V110, H5F_LIBVER_LATEST), w.where, "file format version");
-  w.file =
-      hdf5::checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), w.where, "cannot create the file");
+  w.file = hdf5::create_file(path, H5F_LIBVER_V110);
   const hid_t f = w.file.id();
 
   auto h5md = hdf5::create_group(f, "/h5md", w.where);
@@ -231,6 +239,12 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   hdf5::write_string_attribute(params.id(), "host", host_name(), w.where);
   hdf5::write_strings_attribute(params.id(), "species_names", c.species_names, w.where);
   if (!c.imported_from.empty()) hdf5::write_string_attribute(params.id(), "imported_from", c.imported_from, w.where);
+  if (c.planned_frames) {
+    const auto planned = static_cast<std::int64_t>(*c.planned_frames);
+    hdf5::write_fixed(f, "/parameters/granfd/planned_frames", H5T_NATIVE_INT64, H5T_STD_I64LE, {1}, &planned, w.where);
+  }
+  // Extensible, so that the SWMR writer (which cannot create objects) can mark completion at close.
+  w.complete = hdf5::create_extensible(f, "/parameters/granfd/complete", H5T_STD_I8LE, {}, 1, w.where);
   if (c.physics) {
     const auto& p = *c.physics;
     auto g = hdf5::create_group(f, "/parameters/granfd/physics", w.where);
@@ -262,10 +276,26 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   hdf5::checked(H5Fstart_swmr_write(f), w.where, "cannot start single-writer mode");
 }
 
-H5mdWriter::~H5mdWriter() {
-  if (!m_impl || m_impl->closed) return;
+namespace {
+// Runs a writer call; after a write error (disk full, file size limit) the file is abandoned: its
+// handles are released unclosed, so that HDF5 writes no metadata that points at the refused data
+// and the file keeps what the last flush wrote. Later calls fail at once.
+template <class F>
+void guarded(H5mdWriter::Impl& w, F&& f) {
+  if (w.failed) throw StateError(w.where + ": an earlier write failed; nothing more is written");
   try {
-    close();
+    f();
+  } catch (const StateError&) {
+    w.abandon();
+    throw;
+  }
+}
+}  // namespace
+
+H5mdWriter::~H5mdWriter() {
+  if (!m_impl || m_impl->closed || m_impl->failed) return;
+  try {
+    flush();  // not complete: a writer destroyed without close() is a run that did not finish
   } catch (...) {  // a destructor never throws; the flushed blocks are on disk
   }
 }
@@ -298,34 +328,35 @@ static void require_span(std::size_t got, std::size_t want, const char* name, co
 }
 
 void H5mdWriter::append_frame(std::int64_t step, double time, std::span<const double> position,
-                              std::span<const std::int32_t> image, std::span<const double> velocity) {
-  Impl& w = *m_impl;
-  if (w.closed) throw StateError(w.where + ": append after close");
-  const auto& f = w.config.fields;
-  const std::size_t row = w.buffered;
-  w.step_buf[row] = step;
-  w.time_buf[row] = time;
-  if (f.contains(Field::position)) {
-    require_span(position.size(), w.stride, "position", w.where);
-    // The contract stores wrapped positions, so a reader never has to guess (the LAMMPS
-    // `unwrap yes` trap); a position outside [0, L) is a bug in the caller.
-    if (const std::size_t k = first_outside_box(position, w.config); k != position.size()) {
-      const auto d = static_cast<std::size_t>(w.config.dimension);
-      throw StateError(w.where + ": position " + number_text(position[k]) + " of particle " + std::to_string(k / d) +
-                       " at step " + std::to_string(step) + " is outside the box [0, " +
-                       number_text(w.config.box_edges[k % d]) + ")");
+                              std::span<const std::int32_t> image, std::span<const double> velocity) {  guarded(*m_impl, [&] {
+    Impl& w = *m_impl;
+    if (w.closed) throw StateError(w.where + ": append after close");
+    const auto& f = w.config.fields;
+    const std::size_t row = w.buffered;
+    w.step_buf[row] = step;
+    w.time_buf[row] = time;
+    if (f.contains(Field::position)) {
+      require_span(position.size(), w.stride, "position", w.where);
+      // The contract stores wrapped positions, so a reader never has to guess (the LAMMPS
+      // `unwrap yes` trap); a position outside [0, L) is a bug in the caller.
+      if (const std::size_t k = first_outside_box(position, w.config); k != position.size()) {
+        const auto d = static_cast<std::size_t>(w.config.dimension);
+        throw StateError(w.where + ": position " + number_text(position[k]) + " of particle " + std::to_string(k / d) +
+                         " at step " + std::to_string(step) + " is outside the box [0, " +
+                         number_text(w.config.box_edges[k % d]) + ")");
+      }
+      std::copy(position.begin(), position.end(), w.position_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
     }
-    std::copy(position.begin(), position.end(), w.position_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
-  }
-  if (f.contains(Field::image)) {
-    require_span(image.size(), w.stride, "image", w.where);
-    std::copy(image.begin(), image.end(), w.image_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
-  }
-  if (f.contains(Field::velocity)) {
-    require_span(velocity.size(), w.stride, "velocity", w.where);
-    std::copy(velocity.begin(), velocity.end(), w.velocity_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
-  }
-  if (++w.buffered == w.block) flush();
+    if (f.contains(Field::image)) {
+      require_span(image.size(), w.stride, "image", w.where);
+      std::copy(image.begin(), image.end(), w.image_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
+    }
+    if (f.contains(Field::velocity)) {
+      require_span(velocity.size(), w.stride, "velocity", w.where);
+      std::copy(velocity.begin(), velocity.end(), w.velocity_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
+    }
+    if (++w.buffered == w.block) flush();
+  });
 }
 
 void H5mdWriter::Impl::write_block() {
@@ -360,86 +391,96 @@ void H5mdWriter::Impl::write_observables() {
 }
 
 void H5mdWriter::append_observable(std::size_t observable, std::int64_t step, double time,
-                                   std::span<const double> values) {
-  Impl& w = *m_impl;
-  if (observable >= w.observables.size())
-    throw InputError(w.where + ": observable " + std::to_string(observable) + " was not declared");
-  require_span(values.size(), w.observables[observable].row_size, w.config.observables[observable].name.c_str(),
-               w.where);
-  w.obs_step[observable].push_back(step);
-  w.obs_time[observable].push_back(time);
-  w.obs_value[observable].insert(w.obs_value[observable].end(), values.begin(), values.end());
+                                   std::span<const double> values) {  guarded(*m_impl, [&] {
+    Impl& w = *m_impl;
+    if (observable >= w.observables.size())
+      throw InputError(w.where + ": observable " + std::to_string(observable) + " was not declared");
+    require_span(values.size(), w.observables[observable].row_size, w.config.observables[observable].name.c_str(),
+                 w.where);
+    w.obs_step[observable].push_back(step);
+    w.obs_time[observable].push_back(time);
+    w.obs_value[observable].insert(w.obs_value[observable].end(), values.begin(), values.end());
+  });
 }
 
-void H5mdWriter::drag_on(std::int64_t step, double time, std::span<const std::int8_t> sign) {
-  Impl& w = *m_impl;
-  if (!w.drag_sign.valid()) throw StateError(w.where + ": drag markers were not declared");
-  if (w.drag_is_on) drag_off(step, time);
-  require_span(sign.size(), w.config.drag_tagged.size(), "drag sign", w.where);
-  const std::vector<hsize_t> inner{std::max<hsize_t>(sign.size(), 1)};
-  std::vector<std::int8_t> row(sign.begin(), sign.end());
-  row.resize(inner[0], 0);
-  hdf5::append_rows(w.drag_sign.id(), 1, inner, H5T_NATIVE_INT8, row.data(), w.where);
-  const std::int64_t never = -1;
-  const double zero = 0.0;
-  hdf5::append_rows(w.drag_time_on.id(), 1, {}, H5T_NATIVE_DOUBLE, &time, w.where);
-  hdf5::append_rows(w.drag_step_off.id(), 1, {}, H5T_NATIVE_INT64, &never, w.where);
-  hdf5::append_rows(w.drag_time_off.id(), 1, {}, H5T_NATIVE_DOUBLE, &zero, w.where);
-  hdf5::append_rows(w.drag_step_on.id(), 1, {}, H5T_NATIVE_INT64, &step, w.where);
-  ++w.drag_segments;
-  w.drag_is_on = true;
+void H5mdWriter::drag_on(std::int64_t step, double time, std::span<const std::int8_t> sign) {  guarded(*m_impl, [&] {
+    Impl& w = *m_impl;
+    if (!w.drag_sign.valid()) throw StateError(w.where + ": drag markers were not declared");
+    if (w.drag_is_on) drag_off(step, time);
+    require_span(sign.size(), w.config.drag_tagged.size(), "drag sign", w.where);
+    const std::vector<hsize_t> inner{std::max<hsize_t>(sign.size(), 1)};
+    std::vector<std::int8_t> row(sign.begin(), sign.end());
+    row.resize(inner[0], 0);
+    hdf5::append_rows(w.drag_sign.id(), 1, inner, H5T_NATIVE_INT8, row.data(), w.where);
+    const std::int64_t never = -1;
+    const double zero = 0.0;
+    hdf5::append_rows(w.drag_time_on.id(), 1, {}, H5T_NATIVE_DOUBLE, &time, w.where);
+    hdf5::append_rows(w.drag_step_off.id(), 1, {}, H5T_NATIVE_INT64, &never, w.where);
+    hdf5::append_rows(w.drag_time_off.id(), 1, {}, H5T_NATIVE_DOUBLE, &zero, w.where);
+    hdf5::append_rows(w.drag_step_on.id(), 1, {}, H5T_NATIVE_INT64, &step, w.where);
+    ++w.drag_segments;
+    w.drag_is_on = true;
+  });
 }
 
-void H5mdWriter::drag_off(std::int64_t step, double time) {
-  Impl& w = *m_impl;
-  if (!w.drag_is_on) return;
-  const std::vector<hsize_t> start{w.drag_segments - 1};
-  const std::vector<hsize_t> one{1};
-  auto overwrite = [&](hid_t ds, hid_t type, const void* value) {
-    hdf5::Handle space = hdf5::checked(H5Dget_space(ds), w.where, "dataspace");
-    H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start.data(), nullptr, one.data(), nullptr);
-    hdf5::Handle mem = hdf5::checked(H5Screate_simple(1, one.data(), nullptr), w.where, "dataspace");
-    hdf5::checked(H5Dwrite(ds, type, mem.id(), space.id(), H5P_DEFAULT, value), w.where, "cannot write drag_off");
-  };
-  overwrite(w.drag_time_off.id(), H5T_NATIVE_DOUBLE, &time);
-  overwrite(w.drag_step_off.id(), H5T_NATIVE_INT64, &step);
-  w.drag_is_on = false;
+void H5mdWriter::drag_off(std::int64_t step, double time) {  guarded(*m_impl, [&] {
+    Impl& w = *m_impl;
+    if (!w.drag_is_on) return;
+    const std::vector<hsize_t> start{w.drag_segments - 1};
+    const std::vector<hsize_t> one{1};
+    auto overwrite = [&](hid_t ds, hid_t type, const void* value) {
+      hdf5::Handle space = hdf5::checked(H5Dget_space(ds), w.where, "dataspace");
+      H5Sselect_hyperslab(space.id(), H5S_SELECT_SET, start.data(), nullptr, one.data(), nullptr);
+      hdf5::Handle mem = hdf5::checked(H5Screate_simple(1, one.data(), nullptr), w.where, "dataspace");
+      hdf5::checked(H5Dwrite(ds, type, mem.id(), space.id(), H5P_DEFAULT, value), w.where, "cannot write drag_off");
+    };
+    overwrite(w.drag_time_off.id(), H5T_NATIVE_DOUBLE, &time);
+    overwrite(w.drag_step_off.id(), H5T_NATIVE_INT64, &step);
+    w.drag_is_on = false;
+  });
 }
 
-void H5mdWriter::append_kick(const Kick& kick) {
-  Impl& w = *m_impl;
-  if (!w.kick_sign.valid()) throw StateError(w.where + ": kick markers were not declared");
-  require_span(kick.sign.size(), w.config.n_particles, "kick sign", w.where);
-  hdf5::append_rows(w.kick_sign.id(), 1, {w.config.n_particles}, H5T_NATIVE_INT8, kick.sign.data(), w.where);
-  hdf5::append_rows(w.kick_mode.id(), 1, {}, H5T_NATIVE_INT32, &kick.mode, w.where);
-  hdf5::append_rows(w.kick_amplitude.id(), 1, {}, H5T_NATIVE_DOUBLE, &kick.amplitude, w.where);
-  hdf5::append_rows(w.kick_time.id(), 1, {}, H5T_NATIVE_DOUBLE, &kick.time, w.where);
-  hdf5::append_rows(w.kick_step.id(), 1, {}, H5T_NATIVE_INT64, &kick.step, w.where);
+void H5mdWriter::append_kick(const Kick& kick) {  guarded(*m_impl, [&] {
+    Impl& w = *m_impl;
+    if (!w.kick_sign.valid()) throw StateError(w.where + ": kick markers were not declared");
+    require_span(kick.sign.size(), w.config.n_particles, "kick sign", w.where);
+    hdf5::append_rows(w.kick_sign.id(), 1, {w.config.n_particles}, H5T_NATIVE_INT8, kick.sign.data(), w.where);
+    hdf5::append_rows(w.kick_mode.id(), 1, {}, H5T_NATIVE_INT32, &kick.mode, w.where);
+    hdf5::append_rows(w.kick_amplitude.id(), 1, {}, H5T_NATIVE_DOUBLE, &kick.amplitude, w.where);
+    hdf5::append_rows(w.kick_time.id(), 1, {}, H5T_NATIVE_DOUBLE, &kick.time, w.where);
+    hdf5::append_rows(w.kick_step.id(), 1, {}, H5T_NATIVE_INT64, &kick.step, w.where);
+  });
 }
 
-void H5mdWriter::flush() {
-  Impl& w = *m_impl;
-  if (w.closed) return;
-  w.write_block();
-  w.write_observables();
-  hdf5::checked(H5Fflush(w.file.id(), H5F_SCOPE_LOCAL), w.where, "cannot flush (disk full?)");
+void H5mdWriter::flush() {  guarded(*m_impl, [&] {
+    Impl& w = *m_impl;
+    if (w.closed) return;
+    w.write_block();
+    w.write_observables();
+    hdf5::written([&] { return H5Fflush(w.file.id(), H5F_SCOPE_LOCAL); }, w.where, "cannot flush");
+  });
 }
 
-void H5mdWriter::close() {
-  Impl& w = *m_impl;
-  if (w.closed) return;
-  flush();
-  w.closed = true;
-  w.position_ds.reset();
-  w.image_ds.reset();
-  w.velocity_ds.reset();
-  w.step_ds.reset();
-  w.time_ds.reset();
-  w.observables.clear();
-  for (auto* h : {&w.drag_sign, &w.drag_step_on, &w.drag_time_on, &w.drag_step_off, &w.drag_time_off, &w.kick_step,
-                  &w.kick_time, &w.kick_amplitude, &w.kick_mode, &w.kick_sign})
-    h->reset();
-  w.file.reset();
+void H5mdWriter::close() {  guarded(*m_impl, [&] {
+    Impl& w = *m_impl;
+    if (w.closed) return;
+    flush();
+    const std::int8_t one = 1;
+    hdf5::append_rows(w.complete.id(), 1, {}, H5T_NATIVE_INT8, &one, w.where);
+    hdf5::written([&] { return H5Fflush(w.file.id(), H5F_SCOPE_LOCAL); }, w.where, "cannot flush");
+    w.closed = true;
+    w.complete.reset();
+    w.position_ds.reset();
+    w.image_ds.reset();
+    w.velocity_ds.reset();
+    w.step_ds.reset();
+    w.time_ds.reset();
+    w.observables.clear();
+    for (auto* h : {&w.drag_sign, &w.drag_step_on, &w.drag_time_on, &w.drag_step_off, &w.drag_time_off, &w.kick_step,
+                    &w.kick_time, &w.kick_amplitude, &w.kick_mode, &w.kick_sign})
+      h->reset();
+    w.file.reset();
+  });
 }
 
 std::size_t H5mdWriter::frames_written() const { return m_impl->written + m_impl->buffered; }

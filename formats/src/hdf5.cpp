@@ -39,6 +39,16 @@ void Handle::reset() noexcept {
   m_id = H5I_INVALID_HID;
 }
 
+namespace {
+// No library clean-up at exit: HDF5's would close (and so flush) a file the writer abandoned after
+// a failed write, overwriting the last good metadata. Every file granfd opens is closed by its
+// Handle; this runs before main, before any other HDF5 call.
+const bool no_cleanup_at_exit = [] {
+  H5dont_atexit();
+  return true;
+}();
+}  // namespace
+
 void silence_library_errors() { H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr); }
 
 Handle checked(hid_t id, const std::string& where, const std::string& what) {
@@ -50,6 +60,10 @@ void checked(herr_t status, const std::string& where, const std::string& what) {
   if (status < 0) throw FormatError(where + ": " + what);
 }
 
+void throw_write_error(int error, const std::string& where, const std::string& what) {
+  throw StateError(where + ": " + what + ": " + (error != 0 ? std::strerror(error) : "the HDF5 library gives no reason"));
+}
+
 bool is_hdf5(const std::filesystem::path& path) {
   silence_library_errors();
   return H5Fis_hdf5(path.c_str()) > 0;
@@ -59,20 +73,27 @@ Handle open_file(const std::filesystem::path& path) {
   silence_library_errors();
   std::ifstream probe(path, std::ios::binary);
   if (!probe) throw FormatError(path.string() + ": cannot open for reading");
-  hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  // One attempt at each metadata read: a corrupt checksum is then an error at once, where the
+  // SWMR-read default retries (with sleeps) for minutes.
+  Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), path.string(), "cannot create file access list");
+  H5Pset_metadata_read_attempts(fapl.id(), 1);
+  hid_t id = H5Fopen(path.c_str(), H5F_ACC_RDONLY, fapl.id());
   // A granfd run that was killed leaves its single-writer flag set in the superblock; such a file
   // opens in single-writer/multiple-reader read mode (or after `h5clear -s`).
-  if (id < 0) id = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
+  if (id < 0) id = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, fapl.id());
   return checked(id, path.string(), "not a readable HDF5 file (truncated or corrupt)");
 }
 
-Handle create_file(const std::filesystem::path& path) {
+Handle create_file(const std::filesystem::path& path, H5F_libver_t oldest_format) {
   silence_library_errors();
   Handle fapl = checked(H5Pcreate(H5P_FILE_ACCESS), path.string(), "cannot create file access list");
-  // File format of HDF5 1.8 or later: compact groups, and readable by every current tool.
-  checked(H5Pset_libver_bounds(fapl.id(), H5F_LIBVER_V18, H5F_LIBVER_LATEST), path.string(),
+  // File format of HDF5 1.8 or later by default (compact groups, readable by every current tool).
+  checked(H5Pset_libver_bounds(fapl.id(), oldest_format, H5F_LIBVER_LATEST), path.string(),
           "cannot set the file format version");
-  return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id()), path.string(),
+  // The root group without modification times, as every object granfd creates (create_group).
+  Handle fcpl = checked(H5Pcreate(H5P_FILE_CREATE), path.string(), "cannot create file creation list");
+  checked(H5Pset_obj_track_times(fcpl.id(), 0), path.string(), "cannot switch off object times");
+  return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()), path.string(),
                  "cannot create the file");
 }
 
@@ -113,10 +134,34 @@ Handle open_dataset(hid_t loc, const std::string& path, const std::string& where
   return checked(H5Dopen2(loc, path.c_str(), H5P_DEFAULT), where, "cannot open dataset " + path);
 }
 
+namespace {
+
+// Object creation without modification times, so that the same scene and seed give the same
+// bytes whenever they run.
+Handle untimed(hid_t property_class, const std::string& where) {
+  Handle p = checked(H5Pcreate(property_class), where, "cannot create a property list");
+  checked(H5Pset_obj_track_times(p.id(), 0), where, "cannot switch off object times");
+  return p;
+}
+
+// The missing groups on the way to `path` ("/a/b/c" → /a, /a/b), each untimed: HDF5's own
+// intermediate groups would carry times.
+void create_parents(hid_t loc, const std::string& path, const std::string& where) {
+  for (std::size_t slash = path.find('/', 1); slash != std::string::npos; slash = path.find('/', slash + 1)) {
+    const std::string parent = path.substr(0, slash);
+    if (parent.empty() || H5Lexists(loc, parent.c_str(), H5P_DEFAULT) > 0) continue;
+    Handle gcpl = untimed(H5P_GROUP_CREATE, where);
+    checked(H5Gcreate2(loc, parent.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT), where,
+            "cannot create group " + parent);
+  }
+}
+
+}  // namespace
+
 Handle create_group(hid_t loc, const std::string& path, const std::string& where) {
-  Handle lcpl = checked(H5Pcreate(H5P_LINK_CREATE), where, "cannot create a property list");
-  H5Pset_create_intermediate_group(lcpl.id(), 1);
-  return checked(H5Gcreate2(loc, path.c_str(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT), where,
+  create_parents(loc, path, where);
+  Handle gcpl = untimed(H5P_GROUP_CREATE, where);
+  return checked(H5Gcreate2(loc, path.c_str(), H5P_DEFAULT, gcpl.id(), H5P_DEFAULT), where,
                  "cannot create group " + path);
 }
 
@@ -320,8 +365,30 @@ hid_t native_type<std::int8_t>() {
   return H5T_NATIVE_INT8;
 }
 
+void require_stored(hid_t dataset, const std::string& where) {
+  const auto dims = shape(dataset);
+  double claimed = 1;
+  for (auto d : dims) claimed *= static_cast<double>(d);
+  Handle type(H5Dget_type(dataset));
+  claimed *= type.valid() ? static_cast<double>(H5Tget_size(type.id())) : 8.0;
+  if (claimed <= 64.0 * 1024 * 1024) return;
+  std::string shape_text;
+  for (auto d : dims) shape_text += (shape_text.empty() ? "" : " x ") + std::to_string(d);
+  H5D_space_status_t status{};
+  if (H5Dget_space_status(dataset, &status) >= 0 && status == H5D_SPACE_STATUS_NOT_ALLOCATED)
+    throw FormatError(where + ": its shape [" + shape_text + "] is not stored in the file (never written)");
+  Handle dcpl(H5Dget_create_plist(dataset));
+  const bool filtered = dcpl.valid() && H5Pget_nfilters(dcpl.id()) > 0;
+  const auto stored = static_cast<double>(H5Dget_storage_size(dataset));
+  if (!filtered && stored < claimed / 4)
+    throw FormatError(where + ": its shape [" + shape_text + "] claims " + std::to_string(static_cast<long long>(claimed)) +
+                      " bytes, the file stores " + std::to_string(static_cast<long long>(stored)) +
+                      " (unwritten chunks)");
+}
+
 template <class T>
 std::vector<T> read_all(hid_t dataset, const std::string& where) {
+  require_stored(dataset, where);
   const auto dims = shape(dataset);
   std::size_t n = 1;
   for (auto d : dims) n *= d;
@@ -350,11 +417,10 @@ Handle create_extensible(hid_t loc, const std::string& name, hid_t type, const s
   }
   Handle space =
       checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()), where, "dataspace");
-  Handle dcpl = checked(H5Pcreate(H5P_DATASET_CREATE), where, "property list");
+  Handle dcpl = untimed(H5P_DATASET_CREATE, where);
   checked(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), where, "cannot set chunking");
-  Handle lcpl = checked(H5Pcreate(H5P_LINK_CREATE), where, "property list");
-  H5Pset_create_intermediate_group(lcpl.id(), 1);
-  return checked(H5Dcreate2(loc, name.c_str(), type, space.id(), lcpl.id(), dcpl.id(), H5P_DEFAULT), where,
+  create_parents(loc, name, where);
+  return checked(H5Dcreate2(loc, name.c_str(), type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT), where,
                  "cannot create dataset " + name);
 }
 
@@ -363,11 +429,12 @@ Handle write_fixed(hid_t loc, const std::string& name, hid_t mem_type, hid_t fil
   Handle space = checked(
       dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
       where, "dataspace");
-  Handle lcpl = checked(H5Pcreate(H5P_LINK_CREATE), where, "property list");
-  H5Pset_create_intermediate_group(lcpl.id(), 1);
-  Handle dset = checked(H5Dcreate2(loc, name.c_str(), file_type, space.id(), lcpl.id(), H5P_DEFAULT, H5P_DEFAULT),
+  Handle dcpl = untimed(H5P_DATASET_CREATE, where);
+  create_parents(loc, name, where);
+  Handle dset = checked(H5Dcreate2(loc, name.c_str(), file_type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT),
                         where, "cannot create dataset " + name);
-  checked(H5Dwrite(dset.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), where, "cannot write dataset " + name);
+  written([&] { return H5Dwrite(dset.id(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data); }, where,
+          "cannot write dataset " + name);
   return dset;
 }
 
@@ -377,7 +444,7 @@ void append_rows(hid_t dataset, hsize_t rows, const std::vector<hsize_t>& inner,
   auto dims = shape(dataset);
   const hsize_t old_rows = dims.at(0);
   dims[0] = old_rows + rows;
-  checked(H5Dset_extent(dataset, dims.data()), where, "cannot extend dataset");
+  written([&] { return H5Dset_extent(dataset, dims.data()); }, where, "cannot extend dataset");
   Handle file_space = checked(H5Dget_space(dataset), where, "dataspace");
   std::vector<hsize_t> start(dims.size(), 0);
   start[0] = old_rows;
@@ -387,7 +454,8 @@ void append_rows(hid_t dataset, hsize_t rows, const std::vector<hsize_t>& inner,
           "cannot select rows");
   Handle mem_space =
       checked(H5Screate_simple(static_cast<int>(count.size()), count.data(), nullptr), where, "dataspace");
-  checked(H5Dwrite(dataset, mem_type, mem_space.id(), file_space.id(), H5P_DEFAULT, data), where, "cannot write rows");
+  written([&] { return H5Dwrite(dataset, mem_type, mem_space.id(), file_space.id(), H5P_DEFAULT, data); }, where,
+          "cannot write rows");
 }
 
 }  // namespace granfd::hdf5

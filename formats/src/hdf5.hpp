@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <cerrno>
 #include <string>
 #include <utility>
 #include <vector>
@@ -30,6 +31,9 @@ class Handle {
   [[nodiscard]] hid_t id() const { return m_id; }
   [[nodiscard]] bool valid() const { return m_id >= 0; }
   void reset() noexcept;
+  /// Forgets the identifier without closing it (a file abandoned after a failed write: closing
+  /// would flush metadata that points at data the disk refused).
+  void release() noexcept { m_id = H5I_INVALID_HID; }
 
  private:
   hid_t m_id = H5I_INVALID_HID;
@@ -41,10 +45,19 @@ void silence_library_errors();
 /// Throws FormatError("<where>: <what>") when id < 0, else returns the owning handle.
 Handle checked(hid_t id, const std::string& where, const std::string& what);
 void checked(herr_t status, const std::string& where, const std::string& what);
+[[noreturn]] void throw_write_error(int error, const std::string& where, const std::string& what);
+/// For calls that write to the disk: `call` run with errno cleared; a failure is a StateError
+/// (exit 4) with the system's reason, e.g. "run.h5: cannot write rows: No space left on device".
+template <class Call>
+void written(Call call, const std::string& where, const std::string& what) {
+  errno = 0;
+  const herr_t status = call();
+  if (status < 0) throw_write_error(errno, where, what);
+}
 
 [[nodiscard]] bool is_hdf5(const std::filesystem::path& path);
 Handle open_file(const std::filesystem::path& path);  ///< read-only
-Handle create_file(const std::filesystem::path& path);
+[[nodiscard]] Handle create_file(const std::filesystem::path& path, H5F_libver_t oldest_format = H5F_LIBVER_V18);
 
 /// True when every component of the relative or absolute `path` below `loc` exists.
 [[nodiscard]] bool exists(hid_t loc, const std::string& path);
@@ -81,6 +94,10 @@ void require_available_filters(hid_t dataset, const std::string& where);
 /// Reads a hyperslab [start, start+count) of a dataset into `buffer`, converted to `mem_type`.
 void read_slab(hid_t dataset, const std::vector<hsize_t>& start, const std::vector<hsize_t>& count, hid_t mem_type,
                void* buffer, const std::string& where);
+/// FormatError when a dataset claims far more data than the file stores (over 64 MiB claimed and
+/// under a quarter of it stored without compression, or nothing stored at all): memory follows
+/// what is read, never what a header claims.
+void require_stored(hid_t dataset, const std::string& where);
 /// Reads a whole dataset converted to T (double, int64, int32 or int8).
 template <class T>
 [[nodiscard]] std::vector<T> read_all(hid_t dataset, const std::string& where);

@@ -46,7 +46,9 @@ Columns parse_columns(const std::string& header, const std::string& where) {
   Columns c;
   c.count = words.size();
   std::map<std::string, int> at;
-  for (std::size_t k = 0; k < words.size(); ++k) at[std::string(words[k])] = static_cast<int>(k);
+  for (std::size_t k = 0; k < words.size(); ++k)
+    if (!at.emplace(std::string(words[k]), static_cast<int>(k)).second)
+      throw FormatError(where + ": ATOMS column '" + std::string(words[k]) + "' appears twice");
   auto find = [&](const char* name) {
     auto it = at.find(name);
     return it == at.end() ? -1 : it->second;
@@ -88,6 +90,7 @@ class LammpsDumpReader final : public TrajectoryReader {
   std::string m_where;
   std::ifstream m_in;
   std::vector<DumpFrame> m_frames;
+  std::vector<double> m_first_mass;  // per row, as the first frame gives it (before any --mass)
   std::vector<std::int64_t> m_sorted_ids;
   std::vector<std::size_t> m_dense_row;  // id → row when ids are dense
   std::int64_t m_min_id = 0;
@@ -113,7 +116,7 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
   std::vector<double> masses(c0.mass >= 0 ? f0.n_atoms : 0);
   std::vector<double> z(f0.n_atoms, 0.0);
   for (std::size_t k = 0; k < f0.n_atoms; ++k) {
-    std::getline(m_in, line);
+    read_line(m_in, line);
     const std::string where = m_where + ":" + std::to_string(f0.atoms_line + k);
     split_words(line, words);
     if (words.size() != c0.count)
@@ -138,8 +141,11 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
     if (m_sorted_ids[r] == m_sorted_ids[r - 1])
       throw FormatError(m_where + ": atom id " + std::to_string(m_sorted_ids[r]) + " appears twice in the first frame");
   m_min_id = m_sorted_ids.front();
-  const auto span = static_cast<std::size_t>(m_sorted_ids.back() - m_min_id + 1);
-  if (span <= 4 * m_sorted_ids.size() + 16) {
+  // The id range in unsigned arithmetic: ids from −2⁶³ to 2⁶³−1 span 2⁶⁴ − 1 without overflow.
+  const std::uint64_t span_minus_one =
+      static_cast<std::uint64_t>(m_sorted_ids.back()) - static_cast<std::uint64_t>(m_min_id);
+  if (span_minus_one < 4 * m_sorted_ids.size() + 16) {
+    const auto span = static_cast<std::size_t>(span_minus_one) + 1;
     m_dense_row.assign(span, SIZE_MAX);
     for (std::size_t r = 0; r < m_sorted_ids.size(); ++r)
       m_dense_row[static_cast<std::size_t>(m_sorted_ids[r] - m_min_id)] = r;
@@ -152,6 +158,7 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
   }
   m_info.id = m_sorted_ids;
   m_info.mass = sorted_masses;
+  m_first_mass = sorted_masses;
   assign_species(m_info, sorted_labels);
 
   int d = 3;
@@ -206,7 +213,7 @@ void LammpsDumpReader::scan() {
   std::string line;
   std::size_t line_number = 0;
   auto next = [&](const char* expecting) -> std::string& {
-    if (!std::getline(m_in, line))
+    if (!read_line(m_in, line))
       throw FormatError(m_where + ":" + std::to_string(line_number) + ": file ends where " + expecting +
                         " was expected");
     ++line_number;
@@ -216,7 +223,7 @@ void LammpsDumpReader::scan() {
   DumpFrame frame;
   bool in_frame = false;
   while (true) {
-    if (!std::getline(m_in, line)) break;
+    if (!read_line(m_in, line)) break;
     ++line_number;
     if (line.find_first_not_of(" \t\r") == std::string::npos) continue;
     const std::string where = m_where + ":" + std::to_string(line_number);
@@ -264,7 +271,7 @@ void LammpsDumpReader::scan() {
       frame.atoms_offset = m_in.tellg();
       frame.atoms_line = line_number + 1;
       for (std::size_t k = 0; k < frame.n_atoms; ++k) {
-        if (!std::getline(m_in, line) || line.rfind("ITEM:", 0) == 0)
+        if (!read_line(m_in, line) || line.rfind("ITEM:", 0) == 0)
           throw FormatError(m_where + ": frame " + std::to_string(m_frames.size()) + " (timestep " +
                             std::to_string(frame.timestep) + ") is cut after " + std::to_string(k) + " of " +
                             std::to_string(frame.n_atoms) + " atoms");
@@ -290,9 +297,8 @@ void LammpsDumpReader::scan() {
 
 std::size_t LammpsDumpReader::row_of(std::int64_t id, const std::string& where) const {
   if (!m_dense_row.empty()) {
-    const auto k = id - m_min_id;
-    if (k >= 0 && static_cast<std::size_t>(k) < m_dense_row.size() &&
-        m_dense_row[static_cast<std::size_t>(k)] != SIZE_MAX)
+    const std::uint64_t k = static_cast<std::uint64_t>(id) - static_cast<std::uint64_t>(m_min_id);
+    if (id >= m_min_id && k < m_dense_row.size() && m_dense_row[static_cast<std::size_t>(k)] != SIZE_MAX)
       return m_dense_row[static_cast<std::size_t>(k)];
   } else {
     auto it = std::lower_bound(m_sorted_ids.begin(), m_sorted_ids.end(), id);
@@ -320,7 +326,7 @@ void LammpsDumpReader::read_frames(std::size_t first, std::size_t count, FieldSe
     m_in.seekg(f.atoms_offset);
     std::fill(seen.begin(), seen.end(), 0);
     for (std::size_t k = 0; k < f.n_atoms; ++k) {
-      std::getline(m_in, line);
+      read_line(m_in, line);
       const std::string where = m_where + ":" + std::to_string(f.atoms_line + k);
       split_words(line, words);
       if (words.size() != c.count)
@@ -330,6 +336,13 @@ void LammpsDumpReader::read_frames(std::size_t first, std::size_t count, FieldSe
       if (seen[row])
         throw FormatError(where + ": atom id " + std::to_string(m_sorted_ids[row]) + " appears twice in one frame");
       seen[row] = 1;
+      if (c.mass >= 0 && !m_first_mass.empty()) {
+        const double m = parse_double(words[static_cast<std::size_t>(c.mass)], where);
+        if (m != m_first_mass[row])
+          throw FormatError(where + ": the mass of atom id " + std::to_string(m_sorted_ids[row]) + " is " +
+                            number_text(m) + " in frame " + std::to_string(first + t) + ", " +
+                            number_text(m_first_mass[row]) + " in the first");
+      }
       const std::size_t at = t * stride + row * d;
       for (std::size_t a = 0; a < d; ++a) {
         if (fields.contains(Field::position)) {

@@ -32,7 +32,7 @@ void write_results(const std::filesystem::path& path, const std::vector<ResultCu
     const double v[2] = {s.value, s.error};
     hdf5::write_fixed(f, "/observables/analysis/scalars/" + s.name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {2}, v, w);
   }
-  hdf5::checked(H5Fflush(f, H5F_SCOPE_LOCAL), w, "cannot flush");
+  hdf5::written([&] { return H5Fflush(f, H5F_SCOPE_LOCAL); }, w, "cannot flush");
 }
 
 }  // namespace granfd

@@ -2,6 +2,7 @@
 // Whitespace tokenising and checked number parsing for the text importers.
 #include <charconv>
 #include <cstdint>
+#include <istream>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -9,6 +10,15 @@
 #include "granfd/formats/error.hpp"
 
 namespace granfd::detail {
+
+/// One line of a text trajectory without its line end: a trailing '\r' (CRLF files, as Windows
+/// tools write them) and a UTF-8 byte-order mark at its start are dropped.
+inline bool read_line(std::istream& in, std::string& line) {
+  if (!std::getline(in, line)) return false;
+  if (!line.empty() && line.back() == '\r') line.pop_back();
+  if (line.size() >= 3 && line.compare(0, 3, "\xEF\xBB\xBF") == 0) line.erase(0, 3);
+  return true;
+}
 
 /// Splits on blanks and tabs into `out` (cleared first); views point into `line`.
 inline void split_words(std::string_view line, std::vector<std::string_view>& out) {

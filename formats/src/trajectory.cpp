@@ -2,9 +2,12 @@
 
 #include <algorithm>
 #include <bit>
+#include <charconv>
 #include <cmath>
 #include <fstream>
+#include <optional>
 #include <set>
+#include <sstream>
 
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/input_file.hpp"
@@ -147,25 +150,27 @@ FrameBlock TrajectoryReader::read_particles(std::size_t first, std::size_t count
 namespace detail {
 
 void assign_species(TrajectoryInfo& info, const std::vector<std::string>& labels) {
-  // Numeric labels sort numerically ("2" before "10"), others lexically.
-  auto numeric = [](const std::string& s) {
-    return !s.empty() && std::all_of(s.begin(), s.end(), [](char c) { return (c >= '0' && c <= '9') || c == '-'; });
+  // Integer labels first, in numeric order ("2" before "10"), then the others lexically: a strict
+  // order for any mix (a label too long for an int64 is not an integer here).
+  auto integer = [](const std::string& s) -> std::optional<std::int64_t> {
+    std::int64_t v = 0;
+    const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), v);
+    if (s.empty() || ec != std::errc() || ptr != s.data() + s.size()) return std::nullopt;
+    return v;
+  };
+  auto before = [&](const std::string& a, const std::string& b) {
+    const auto x = integer(a), y = integer(b);
+    if (x && y) return *x < *y;
+    if (x.has_value() != y.has_value()) return x.has_value();
+    return a < b;
   };
   std::vector<std::string> distinct(labels.begin(), labels.end());
-  std::sort(distinct.begin(), distinct.end(), [&](const std::string& a, const std::string& b) {
-    if (numeric(a) && numeric(b)) return std::stoll(a) < std::stoll(b);
-    return a < b;
-  });
+  std::sort(distinct.begin(), distinct.end(), before);
   distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
   info.species_names = distinct;
   info.species.resize(labels.size());
   for (std::size_t i = 0; i < labels.size(); ++i)
-    info.species[i] = static_cast<std::int32_t>(std::lower_bound(distinct.begin(), distinct.end(), labels[i],
-                                                                 [&](const std::string& a, const std::string& b) {
-                                                                   if (numeric(a) && numeric(b))
-                                                                     return std::stoll(a) < std::stoll(b);
-                                                                   return a < b;
-                                                                 }) -
+    info.species[i] = static_cast<std::int32_t>(std::lower_bound(distinct.begin(), distinct.end(), labels[i], before) -
                                                 distinct.begin());
 }
 
@@ -318,6 +323,14 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
 
 }  // namespace detail
 
+std::string incompleteness(const TrajectoryInfo& info) {
+  if (!info.complete || *info.complete) return {};
+  return "incomplete: " + std::to_string(info.n_frames) +
+         (info.planned_frames ? " of " + std::to_string(*info.planned_frames) : std::string()) +
+         " frames (the writer did not close the file: the run was killed or stopped by an error; every frame "
+         "it holds was flushed whole)";
+}
+
 FileFormat detect_format(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw FormatError(path.string() + ": cannot open for reading");
@@ -329,8 +342,15 @@ FileFormat detect_format(const std::filesystem::path& path) {
   if (got == 8 && std::equal(head, head + 8, hdf5_signature)) return FileFormat::h5md;
   in.clear();
   in.seekg(0);
+  // The first non-blank line decides, looked for in the first 64 KiB only (a file without line
+  // ends is no text trajectory, and is not read whole to find out).
+  std::string text(64 * 1024, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(text.size()));
+  text.resize(static_cast<std::size_t>(in.gcount()));
+  if (text.compare(0, 3, "\xEF\xBB\xBF") == 0) text.erase(0, 3);  // a UTF-8 byte-order mark
+  std::istringstream lines(text);
   std::string line;
-  while (std::getline(in, line)) {
+  while (std::getline(lines, line)) {
     const auto start = line.find_first_not_of(" \t\r");
     if (start == std::string::npos) continue;
     if (line.compare(start, 5, "ITEM:") == 0) return FileFormat::lammps_dump;

@@ -108,6 +108,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
     for (auto i : tagged) config.drag_tagged.push_back(static_cast<std::int64_t>(i));
   }
   config.kicks = scene.kick.enabled;
+  config.planned_frames = static_cast<std::size_t>(production / steps_of(scene.output_interval, scene.dt)) + 1;
   H5mdWriter writer(output, config);  // before equilibrating: a bad output path fails at once
 
   const std::int64_t chunk = std::max<std::int64_t>(1, (equilibration + production) / 200);

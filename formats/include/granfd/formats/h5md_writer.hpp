@@ -48,6 +48,7 @@ struct H5mdWriterConfig {
   std::string method;
   std::string thermostat;
   std::string imported_from;             ///< `granfd import`: the source file, format and creator
+  std::optional<std::size_t> planned_frames;  ///< frames the run will write (/parameters/granfd/planned_frames)
   std::optional<RunParameters> physics;  ///< /parameters/granfd/physics (simulated runs)
 };
 
@@ -55,7 +56,7 @@ class H5mdWriter {
  public:
   /// Creates (truncates) `path`. Throws FormatError naming the file when it cannot.
   H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig config);
-  ~H5mdWriter();  ///< flushes what is buffered; never throws
+  ~H5mdWriter();  ///< flushes what is buffered, without marking the file complete; never throws
   H5mdWriter(H5mdWriter&&) noexcept;
   H5mdWriter& operator=(H5mdWriter&&) noexcept;
 
@@ -73,13 +74,16 @@ class H5mdWriter {
 
   /// Writes every buffered frame, sample and marker and flushes the file.
   void flush();
-  /// flush() and close; further calls are errors.
+  /// flush(), mark the file complete (one row in /parameters/granfd/complete) and close. A file
+  /// the writer did not close (a killed or failed run) keeps every flushed frame and reads as
+  /// incomplete.
   void close();
 
   [[nodiscard]] std::size_t frames_written() const;
 
+  struct Impl;  // opaque
+
  private:
-  struct Impl;
   std::unique_ptr<Impl> m_impl;
 };
 

@@ -61,6 +61,9 @@ struct TrajectoryInfo {
   std::string method;                    ///< /parameters/granfd/method (our files)
   std::string run_id;                    ///< /parameters/granfd/run_id (our files): one id per run
   std::optional<std::uint64_t> realization;  ///< /parameters/granfd/realization (simulated runs)
+  /// granfd files: whether the writer closed normally (nullopt: a file that does not say).
+  std::optional<bool> complete;
+  std::optional<std::size_t> planned_frames;  ///< the frames the run meant to write
   std::optional<RunParameters> physics;  ///< /parameters/granfd/physics (simulated runs)
 
   std::vector<std::string> warnings;  ///< things the reader guessed or fixed, one line each
@@ -73,6 +76,10 @@ struct TrajectoryInfo {
   /// m_s when all particles of species s have one mass; NaN when masses are unknown or differ.
   [[nodiscard]] double species_mass(std::int32_t s) const;
 };
+
+/// "incomplete: 812 of 2001 frames (the writer did not close the file: …)" for a granfd file
+/// whose run did not finish; empty for a complete file or one that does not say.
+[[nodiscard]] std::string incompleteness(const TrajectoryInfo& info);
 
 /// Which file format to read; `automatic` looks at the file's first bytes, never its name.
 enum class FileFormat { automatic, h5md, lammps_dump, extxyz };
