@@ -1,0 +1,257 @@
+// Hostile input and faults, from the command line: no crash, no hang, nothing lost, nothing
+// overwritten. Every case here crashed, hung, lost data or accepted garbage before.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/stat.h>
+
+#include <algorithm>
+#include <chrono>
+#include <fstream>
+#include <thread>
+#include <sstream>
+
+#include "../formats/synthetic.hpp"
+#include "granfd/formats/h5md_writer.hpp"
+#include "run.hpp"
+
+namespace granfd {
+
+namespace {
+
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
+
+// A LAMMPS text dump of 2 atoms over 2 frames; `atoms` replaces the ATOMS rows of both frames.
+std::string dump(const std::string& columns, const std::string& frame0, const std::string& frame1) {
+  std::string s;
+  for (int t = 0; t < 2; ++t)
+    s += "ITEM: TIMESTEP\n" + std::to_string(t * 100) +
+         "\nITEM: NUMBER OF ATOMS\n2\nITEM: BOX BOUNDS pp pp pp\n0 10\n0 10\n-0.5 0.5\nITEM: ATOMS " + columns + "\n" +
+         (t == 0 ? frame0 : frame1);
+  return s;
+}
+
+std::filesystem::path file_with(const std::string& name, const std::string& text) {
+  const auto p = test::temp_path(name);
+  std::ofstream(p, std::ios::binary) << text;
+  return p;
+}
+
+const std::string xyz_head = "2\nLattice=\"10 0 0 0 10 0 0 0 10\" Properties=";
+
+const std::string scene = R"(method = "dsmc-homogeneous"
+seed = 3
+measurements = ["temperature", "msd"]
+[box]
+number_density = 0.1
+[[species]]
+name = "A"
+count = 200
+mass = 1.0
+[restitution]
+all = 0.9
+[thermostat]
+kind = "white-noise"
+xi0_squared = 0.1
+[time]
+dt = 0.05
+production = 50
+[output]
+interval = 0.1
+)";
+
+}  // namespace
+
+TEST(CliHostile, ZeroFrameFileIsDescribedNotCrashedOn) {
+  const auto path = test::temp_path("empty.h5");
+  {
+    test::Synthetic s;
+    H5mdWriter w(path, s.config());  // destroyed without a frame: a run stopped before its first
+  }
+  const auto info = test::granfd("info " + path.string());
+  EXPECT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("frames:      0"), std::string::npos) << info.out;
+  EXPECT_NE(info.out.find("incomplete: 0"), std::string::npos) << info.out;
+  EXPECT_EQ(test::granfd("info --json " + path.string()).exit_code, 0);
+  const auto an = test::granfd("analyze " + path.string());
+  EXPECT_EQ(an.exit_code, 3);
+  EXPECT_NE(an.err.find("holds no frame"), std::string::npos) << an.err;
+}
+
+TEST(CliHostile, ExtxyzPropertiesAreCheckedBeforeUse) {
+  const std::string atoms = "H 1 1 0\nH 2 2 0\n";
+  struct Case {
+    std::string properties, expect;
+  };
+  for (const Case& c : {Case{"species:S:1:pos:R:3:foo:R:-3", "foo has -3 columns"},
+                        Case{"species:S:1:pos:R:99999999999", "pos has 99999999999 columns"},
+                        Case{"species:S:1:pos:Q:3", "type 'Q'"}}) {
+    const auto p = file_with("bad.extxyz", xyz_head + c.properties + "\n" + atoms);
+    const auto r = test::granfd("info " + p.string());
+    EXPECT_EQ(r.exit_code, 3) << c.properties << ": " << r.err;
+    EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
+    EXPECT_EQ(lines(r.err), 1U) << r.err;
+  }
+  const auto lattice = file_with("lattice.extxyz", "2\nLattice=\"-10 0 0 0 10 0 0 0 10\" Properties=species:S:1:pos:R:3\n" + atoms);
+  const auto r = test::granfd("info " + lattice.string());
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("Lattice edge 0 is -10"), std::string::npos) << r.err;
+}
+
+TEST(CliHostile, LammpsDumpsAtTheEdgesOfTheirFormat) {
+  // Ids at both ends of int64, and a type label longer than any int64.
+  const auto ids = file_with("ids.lammpstrj", dump("id type x y", "-9223372036854775808 1 1 1\n9223372036854775807 1 2 2\n",
+                                                   "-9223372036854775808 1 1 1\n9223372036854775807 1 2 2\n"));
+  const auto a = test::granfd("info " + ids.string());
+  EXPECT_EQ(a.exit_code, 0) << a.err;
+  EXPECT_NE(a.out.find("N = 2"), std::string::npos) << a.out;
+  const auto big = file_with("type.lammpstrj", dump("id type x y", "1 99999999999999999999999 1 1\n2 2 2 2\n",
+                                                    "1 99999999999999999999999 1 1\n2 2 2 2\n"));
+  const auto b = test::granfd("info " + big.string());
+  EXPECT_EQ(b.exit_code, 0) << b.err;
+  // CRLF line ends and a UTF-8 byte-order mark are read like the plain file.
+  std::string text = dump("id type x y", "1 1 1 1\n2 2 2 2\n", "1 1 1.5 1\n2 2 2.5 2\n"), crlf;
+  for (char ch : text) crlf += ch == '\n' ? std::string("\r\n") : std::string(1, ch);
+  for (const auto& variant : {crlf, "\xEF\xBB\xBF" + text}) {
+    const auto p = file_with("variant.lammpstrj", variant);
+    const auto r = test::granfd("info " + p.string());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    EXPECT_NE(r.out.find("frames:      2"), std::string::npos) << r.out;
+  }
+  // A mass that changes between frames, and a column named twice, are refused.
+  const auto mass = file_with("mass.lammpstrj", dump("id type mass x y", "1 1 1.0 1 1\n2 1 1.0 2 2\n", "1 1 2.0 1 1\n2 1 1.0 2 2\n"));
+  const auto m2 = test::granfd("import " + mass.string() + " -o " + test::temp_path("mass.h5").string() + " --dt 1");
+  EXPECT_EQ(m2.exit_code, 3) << m2.err;
+  EXPECT_NE(m2.err.find("the mass of atom id 1 is 2 in frame 1"), std::string::npos) << m2.err;
+  EXPECT_FALSE(std::filesystem::exists(test::temp_path("mass.h5")));  // a failed import leaves nothing
+  const auto twice = file_with("twice.lammpstrj", dump("id type x x", "1 1 1 1\n2 1 2 2\n", "1 1 1 1\n2 1 2 2\n"));
+  const auto t = test::granfd("info " + twice.string());
+  EXPECT_EQ(t.exit_code, 3);
+  EXPECT_NE(t.err.find("column 'x' appears twice"), std::string::npos) << t.err;
+}
+
+TEST(CliHostile, WhatIsNotARegularFileIsRefusedByName) {
+  const auto fifo = test::temp_path("fifo");
+  ASSERT_EQ(::mkfifo(fifo.c_str(), 0600), 0);
+  const auto f = test::granfd("info " + fifo.string());  // it used to block forever
+  EXPECT_EQ(f.exit_code, 3);
+  EXPECT_NE(f.err.find("is not a regular file (a FIFO)"), std::string::npos) << f.err;
+  const auto z = test::granfd("analyze /dev/zero");
+  EXPECT_EQ(z.exit_code, 3);
+  EXPECT_NE(z.err.find("/dev/zero: is not a regular file (a device)"), std::string::npos) << z.err;
+  const auto dir = test::temp_path("dir");
+  std::filesystem::create_directories(dir);
+  const auto s = test::granfd("simulate " + dir.string() + " -o x.h5");
+  EXPECT_EQ(s.exit_code, 2);
+  EXPECT_NE(s.err.find("is a directory"), std::string::npos) << s.err;
+}
+
+TEST(CliHostile, NumericOptionsAreParsedStrictlyAndRangeChecked) {
+  const auto scene_path = file_with("scene.toml", scene);
+  const auto run = test::temp_path("run.h5");
+  ASSERT_EQ(test::granfd("simulate -q " + scene_path.string() + " -o " + run.string()).exit_code, 0);
+  for (const std::string& args :
+       {"analyze " + run.string() + " --threads 100000", "analyze " + run.string() + " --threads -1",
+        "analyze " + run.string() + " --blocks 0", "analyze " + run.string() + " --max-lag -1",
+        "analyze " + run.string() + " --dt 0", "info " + run.string() + " --dimension 0",
+        "simulate " + scene_path.string() + " -o x.h5 --realizations -1",
+        "simulate " + scene_path.string() + " -o x.h5 --realizations 0:-1",
+        "simulate " + scene_path.string() + " -o x.h5 --realizations 0:2x",
+        "simulate " + scene_path.string() + " -o x.h5 --realizations 0:5"}) {
+    const auto r = test::granfd(args);
+    EXPECT_EQ(r.exit_code, 2) << args << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1U) << args << ": " << r.err;
+  }
+  EXPECT_FALSE(std::filesystem::exists("x.h5"));
+}
+
+TEST(CliHostile, AnOutputIsNeverAnInputNorAnExistingTrajectory) {
+  const auto scene_path = file_with("scene.toml", scene);
+  const auto run = test::temp_path("run.h5");
+  ASSERT_EQ(test::granfd("simulate -q " + scene_path.string() + " -o " + run.string()).exit_code, 0);
+  const std::string before = slurp(run);
+  const auto json = test::granfd("analyze " + run.string() + " --json " + run.string());
+  EXPECT_EQ(json.exit_code, 2);
+  EXPECT_NE(json.err.find("is one of the inputs"), std::string::npos) << json.err;
+  EXPECT_EQ(slurp(run), before);
+  const auto self = test::granfd("simulate " + scene_path.string() + " -o " + scene_path.string());
+  EXPECT_EQ(self.exit_code, 2);
+  EXPECT_EQ(slurp(scene_path), scene);
+  const auto again = test::granfd("simulate -q " + scene_path.string() + " -o " + run.string());
+  EXPECT_EQ(again.exit_code, 2);
+  EXPECT_NE(again.err.find("exists; give --overwrite"), std::string::npos) << again.err;
+  EXPECT_EQ(test::granfd("simulate -q --overwrite " + scene_path.string() + " -o " + run.string()).exit_code, 0);
+  EXPECT_EQ(slurp(run), before);  // the same scene and seed: the same bytes
+}
+
+TEST(CliHostile, TheSameSceneAndSeedGiveTheSameBytesSecondsApart) {
+  const auto scene_path = file_with("scene.toml", scene);
+  const auto a = test::temp_path("a.h5"), b = test::temp_path("b.h5");
+  ASSERT_EQ(test::granfd("simulate -q " + scene_path.string() + " -o " + a.string()).exit_code, 0);
+  std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // HDF5 object times have 1 s resolution
+  ASSERT_EQ(test::granfd("simulate -q " + scene_path.string() + " -o " + b.string()).exit_code, 0);
+  EXPECT_TRUE(slurp(a) == slurp(b)) << "the two files differ";
+}
+
+TEST(CliHostile, AFullDiskKeepsEveryFlushedFrameAndSaysWhy) {
+  // A file size limit (RLIMIT_FSIZE, deterministic; SIGXFSZ ignored so that write() fails with
+  // EFBIG) stands for a full disk: the run fails at a block write, exit 4 with the reason.
+  auto text = scene;
+  text.replace(text.find("production = 50"), 15, "production = 2000");
+  const auto scene_path = file_with("big.toml", text);
+  const auto run = test::temp_path("full.h5");
+  // 20 MB (ulimit counts KiB) of a 160 MB run: a few blocks of 4 MiB fit.
+  const auto r = test::granfd("--version >/dev/null; (trap '' XFSZ; ulimit -f 20000; exec " + std::string(GRANFD_BINARY) +
+                              " simulate -q " + scene_path.string() + " -o " + run.string() + ")");
+  EXPECT_EQ(r.exit_code, 4) << r.err;
+  EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
+  const auto info = test::granfd("info " + run.string());
+  ASSERT_EQ(info.exit_code, 0) << info.err;
+  EXPECT_NE(info.out.find("status:      incomplete"), std::string::npos) << info.out;
+  EXPECT_EQ(info.out.find("frames:      0"), std::string::npos) << info.out;  // frames were flushed and kept
+  EXPECT_EQ(test::granfd("validate " + run.string()).exit_code, 0);
+  // A result that does not fit is not left half-written under its name (4 KiB: room for the
+  // error message, which goes to a file too, not for the MSD's series).
+  const auto json = test::temp_path("out.json");
+  const auto a = test::granfd("--version >/dev/null; (trap '' XFSZ; ulimit -f 4; exec " + std::string(GRANFD_BINARY) +
+                              " analyze " + run.string() + " --observables msd --json " + json.string() + "2 >/dev/null)");
+  EXPECT_EQ(a.exit_code, 4) << a.err;
+  EXPECT_NE(a.err.find("File too large"), std::string::npos) << a.err;
+  EXPECT_FALSE(std::filesystem::exists(json.string() + "2"));
+}
+
+TEST(CliHostile, AHeaderClaimingUnstoredDataIsRefusedAtOnce) {
+  // 10⁸ particles claimed by a chunked dataset never written: a few KB on disk.
+  const auto path = test::temp_path("claim.h5");
+  hid_t f = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
+  hid_t lcpl = H5Pcreate(H5P_LINK_CREATE);
+  H5Pset_create_intermediate_group(lcpl, 1);
+  hid_t g = H5Gcreate2(f, "/h5md/creator", lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  H5Gclose(g);
+  hsize_t dims[3] = {2, 100000000, 2}, chunk[3] = {1, 1000000, 2}, maxdims[3] = {H5S_UNLIMITED, 100000000, 2};
+  hid_t space = H5Screate_simple(3, dims, maxdims);
+  hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  H5Pset_chunk(dcpl, 3, chunk);
+  hid_t d = H5Dcreate2(f, "/particles/all/position/value", H5T_IEEE_F64LE, space, lcpl, dcpl, H5P_DEFAULT);
+  const std::int64_t steps[2] = {0, 1};
+  hsize_t two = 2;
+  hid_t s1 = H5Screate_simple(1, &two, nullptr);
+  hid_t step = H5Dcreate2(f, "/particles/all/position/step", H5T_STD_I64LE, s1, lcpl, H5P_DEFAULT, H5P_DEFAULT);
+  H5Dwrite(step, H5T_NATIVE_INT64, H5S_ALL, H5S_ALL, H5P_DEFAULT, steps);
+  H5Dclose(step), H5Sclose(s1), H5Dclose(d), H5Pclose(dcpl), H5Sclose(space), H5Pclose(lcpl), H5Fclose(f);
+  ASSERT_LT(std::filesystem::file_size(path), 100000U);
+  const auto start = std::chrono::steady_clock::now();
+  const auto r = test::granfd("info " + path.string());
+  EXPECT_LT(std::chrono::steady_clock::now() - start, std::chrono::seconds(10));
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_NE(r.err.find("/particles/all/position/value"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("not stored"), std::string::npos) << r.err;
+}
+
+}  // namespace granfd
