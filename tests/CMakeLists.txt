@@ -28,7 +28,8 @@ granfd_test(test_cli cli
   cli/test_cli_formats.cpp
   cli/test_cli_simulate_analyze.cpp
   cli/test_cli_trust.cpp
-  cli/test_cli_hostile.cpp)
+  cli/test_cli_hostile.cpp
+  cli/test_mutations.cpp)
 add_dependencies(test_cli granfd)
 
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})

@@ -23,6 +23,7 @@ struct SimulateOptions {
   std::string realizations;
   bool quiet = false;
   bool overwrite = false;
+  bool check = false;
 };
 
 // "a:b" → [a, b), "a" → [a, a+1), "" → all of the scene's realizations; strictly decimal digits,
@@ -87,12 +88,12 @@ void add_simulate_command(CLI::App& app) {
   auto options = std::make_shared<SimulateOptions>();
   auto* cmd = app.add_subcommand("simulate", "Run a scene (TOML) and write its trajectory (H5MD)");
   cmd->add_option("scene", options->scene, "scene file (TOML), see README 'Scenes'")->required();
-  cmd->add_option("-o,--output", options->output, "output H5MD file (with several realizations: OUT.r0000.h5, …)")
-      ->required();
+  cmd->add_option("-o,--output", options->output, "output H5MD file (with several realizations: OUT.r0000.h5, …)");
   cmd->add_option("--realizations", options->realizations,
                   "a:b runs realizations a … b-1 (default: all of the scene's)");
   cmd->add_flag("-q,--quiet", options->quiet, "no progress bar");
   cmd->add_flag("--overwrite", options->overwrite, "replace existing output files");
+  cmd->add_flag("--check", options->check, "parse and check the scene, print what it describes, run nothing");
   cmd->callback([options] {
     const Scene scene = load_scene(options->scene);
     const auto [first, last] = parse_range(options->realizations, scene.realizations);
@@ -100,6 +101,8 @@ void add_simulate_command(CLI::App& app) {
     std::cout << options->scene << ": " << scene.method_name() << ", d = " << scene.dimension
               << ", N = " << scene.n_particles() << ", L = " << number_text(scene.box) << ", packing fraction "
               << number_text(scene.packing_fraction()) << ", thermostat: " << scene.thermostat_description() << '\n';
+    if (options->check) return;
+    if (options->output.empty()) throw InputError("simulate: -o OUT.h5 is required (or --check)");
     std::vector<std::filesystem::path> inputs{options->scene};
     if (!scene.initial_state.empty()) inputs.push_back(scene.initial_state);
     for (std::size_t r = first; r < last; ++r) {

@@ -110,6 +110,8 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   w.stride = c.n_particles * static_cast<std::size_t>(c.dimension);
   w.block = c.block_frames > 0 ? c.block_frames
                                : std::clamp<std::size_t>(target_chunk_bytes / (w.stride * sizeof(double)), 1, 1024);
+  // A short run's chunks no longer than the run: HDF5 allocates whole chunks.
+  if (c.block_frames == 0 && c.planned_frames && *c.planned_frames > 0) w.block = std::min(w.block, *c.planned_frames);
 
   hdf5::silence_library_errors();
   // The 1.10 file format, for single-writer/multiple-reader mode: HDF5 then orders its metadata

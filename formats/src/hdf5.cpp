@@ -1,6 +1,10 @@
 #include "hdf5.hpp"
 
 #include <algorithm>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 
@@ -199,6 +203,70 @@ static std::size_t element_count(hid_t space) {
   return n < 0 ? 0 : static_cast<std::size_t>(n);
 }
 
+namespace {
+
+// HDF5 follows a variable-length string into the file's global heap without checking it: a
+// corrupt heap address crashes the library (in H5HG_read) instead of failing. The strings are
+// therefore read in a child process, which may die, and handed back through a pipe; the parent
+// sees a crash as a corrupt attribute.
+std::vector<std::string> read_variable_strings(hid_t attr, hid_t mem, hid_t space, std::size_t n,
+                                               const std::string& name, const std::string& where) {
+  int fds[2];
+  if (::pipe(fds) != 0) throw StateError(where + ": cannot read attribute " + name + ": " + std::strerror(errno));
+  std::fflush(nullptr);
+  const pid_t pid = ::fork();
+  if (pid < 0) throw StateError(where + ": cannot read attribute " + name + ": " + std::strerror(errno));
+  if (pid == 0) {
+    ::close(fds[0]);
+    std::vector<char*> raw(n, nullptr);
+    if (H5Aread(attr, mem, raw.data()) < 0) ::_exit(3);
+    std::string packed;
+    for (char* str : raw) {
+      const std::uint64_t length = str ? std::strlen(str) : 0;
+      packed.append(reinterpret_cast<const char*>(&length), sizeof length);
+      if (str) packed.append(str, length);
+    }
+    for (std::size_t done = 0; done < packed.size();) {
+      const auto k = ::write(fds[1], packed.data() + done, packed.size() - done);
+      if (k <= 0) ::_exit(4);
+      done += static_cast<std::size_t>(k);
+    }
+    ::_exit(0);
+  }
+  ::close(fds[1]);
+  std::string packed;
+  char buffer[4096];
+  for (ssize_t k; (k = ::read(fds[0], buffer, sizeof buffer)) != 0;) {
+    if (k < 0 && errno == EINTR) continue;
+    if (k < 0) break;
+    packed.append(buffer, static_cast<std::size_t>(k));
+  }
+  ::close(fds[0]);
+  int status = 0;
+  while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
+  }
+  if (WIFSIGNALED(status))
+    throw FormatError(where + ": attribute " + name + " is corrupt (reading it crashes the HDF5 library, signal " +
+                      std::to_string(WTERMSIG(status)) + ")");
+  if (!WIFEXITED(status) || WEXITSTATUS(status) != 0)
+    throw FormatError(where + ": cannot read attribute " + name + " (file truncated or corrupt?)");
+  std::vector<std::string> out;
+  for (std::size_t at = 0; at < packed.size() && out.size() < n;) {
+    std::uint64_t length = 0;
+    if (packed.size() - at < sizeof length) break;
+    std::memcpy(&length, packed.data() + at, sizeof length);
+    at += sizeof length;
+    if (packed.size() - at < length) break;
+    out.emplace_back(packed.data() + at, length);
+    at += length;
+  }
+  if (out.size() != n) throw FormatError(where + ": cannot read attribute " + name + " (file truncated or corrupt?)");
+  (void)space;
+  return out;
+}
+
+}  // namespace
+
 std::vector<std::string> read_strings_attribute(hid_t loc, const std::string& name, const std::string& where) {
   Handle attr = open_attribute(loc, name, where);
   Handle type = checked(H5Aget_type(attr.id()), where, "cannot read the type of attribute " + name);
@@ -210,10 +278,9 @@ std::vector<std::string> read_strings_attribute(hid_t loc, const std::string& na
     Handle mem = checked(H5Tcopy(H5T_C_S1), where, "string type");
     H5Tset_size(mem.id(), H5T_VARIABLE);
     H5Tset_cset(mem.id(), H5Tget_cset(type.id()));
-    std::vector<char*> raw(n, nullptr);
-    checked(H5Aread(attr.id(), mem.id(), raw.data()), where, "cannot read attribute " + name);
-    for (char* s : raw) out.emplace_back(s ? s : "");
-    H5Dvlen_reclaim(mem.id(), space.id(), H5P_DEFAULT, raw.data());
+    if (n > (std::size_t{1} << 20U))
+      throw FormatError(where + ": attribute " + name + " claims " + std::to_string(n) + " strings");
+    out = read_variable_strings(attr.id(), mem.id(), space.id(), n, name, where);
   } else {
     const std::size_t size = H5Tget_size(type.id());
     // Read with one spare byte per string: some writers (LAMMPS) store no terminating NUL.

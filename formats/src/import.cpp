@@ -40,6 +40,7 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
     fields |= periodic ? (Field::position | Field::image) : FieldSet(Field::position);
   if (info.fields.contains(Field::velocity)) fields |= Field::velocity;
   config.fields = fields;
+  config.planned_frames = info.n_frames;
   config.method = "import";
   config.imported_from =
       info.format + (info.format_version.empty() ? "" : " " + info.format_version) + " file " + where +
