@@ -11,6 +11,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(GRANFD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANFD_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
+option(GRANFD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
 
 include(cmake/warnings.cmake)
 include(cmake/version.cmake)
@@ -27,6 +28,9 @@ add_subdirectory(tools)
 
 enable_testing()
 add_subdirectory(tests)
+if(GRANFD_FUZZ)
+  add_subdirectory(fuzz)
+endif()
 
 if(GRANFD_BUILD_BENCH)
   find_package(benchmark CONFIG)

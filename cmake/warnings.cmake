@@ -11,7 +11,12 @@ add_library(granfd_warnings INTERFACE)
 target_compile_options(granfd_warnings INTERFACE -fno-math-errno -fno-trapping-math -fopenmp-simd -ffp-contract=off
   -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion -Wnon-virtual-dtor
   -Wold-style-cast -Woverloaded-virtual -Wnull-dereference -Wimplicit-fallthrough)
-if(GRANFD_SANITIZE)
+if(GRANFD_FUZZ)
+  # Coverage for libFuzzer in every library; the fuzz targets add the fuzzer's main.
+  target_compile_options(granfd_warnings INTERFACE -fsanitize=fuzzer-no-link,address,undefined
+                         -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  target_link_options(granfd_warnings INTERFACE -fsanitize=address,undefined)
+elseif(GRANFD_SANITIZE)
   target_compile_options(granfd_warnings INTERFACE -fsanitize=address,undefined -fno-omit-frame-pointer
                          -fno-sanitize-recover=undefined)
   target_link_options(granfd_warnings INTERFACE -fsanitize=address,undefined)
