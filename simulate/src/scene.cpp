@@ -249,17 +249,30 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     s.box = std::pow(N / n, 1.0 / s.dimension);
   } else {
     const double phi_max = s.method == Method::edmd ? 0.5 : 0.9;
-    const double phi = box->number("packing_fraction", std::nullopt, 0.0, phi_max, true);
+    const double phi = box->number("packing_fraction", std::nullopt, 0.0, phi_max, true);  // given: exact limit
     double particle_volume = 0.0;
     for (const auto& sp : s.species)
       particle_volume += static_cast<double>(sp.count) * ball_volume(s.dimension, 0.5 * sp.diameter);
     if (particle_volume == 0.0) throw box->error("packing_fraction", "needs species with non-zero diameter");
     s.box = std::pow(particle_volume / phi, 1.0 / s.dimension);
   }
+  if (box->has("cell_size") && s.method != Method::dsmc_cells)
+    throw box->error("cell_size", "is for dsmc-cells only (method " + std::string(s.method_name()) + " has no cells)");
   s.cell_size = box->number("cell_size", 0.0, 0.0, s.box);
+  if (s.cell_size > 0) {
+    // Cells that hold on average under 1/8 of a particle collide almost nowhere.
+    const double cells = std::pow(s.box / s.cell_size, s.dimension);
+    if (cells > 8.0 * N)
+      throw box->error("cell_size", "= " + number_text(s.cell_size) + " makes " + short_number(cells) + " cells for " +
+                                        std::to_string(s.n_particles()) + " particles (at most 8 cells per particle)");
+  }
   box->refuse_unknown();
-  if (s.method == Method::edmd && s.packing_fraction() > 0.5)
-    throw InputError(name + ": [box] packing fraction " + number_text(s.packing_fraction()) + " is above 0.5 for edmd");
+  // The limits with a relative tolerance of 1e-12: φ = 0.5 given is 0.5 after L = (V/φ)^{1/d}.
+  const double phi_limit = s.method == Method::edmd ? 0.5 : 0.9;
+  if (s.packing_fraction() > phi_limit * (1 + 1e-12))
+    throw InputError(name + ": [box] packing fraction " + number_text(s.packing_fraction()) + " is above " +
+                     number_text(phi_limit) + " for " + std::string(s.method_name()) +
+                     (s.method == Method::edmd ? "" : " (a dilute-gas method; hard disks jam near 0.9)"));
 
   // Thermostat
   auto th = top.table("thermostat");
@@ -288,6 +301,9 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   s.production = time->number("production", std::nullopt, 0.0, 1e12, true);
   require_multiple_of_dt(*time, "equilibration", s.equilibration, s.dt);
   require_multiple_of_dt(*time, "production", s.production, s.dt);
+  if ((s.equilibration + s.production) / s.dt > 1e15)
+    throw time->error("dt", "= " + number_text(s.dt) + " makes " + short_number((s.equilibration + s.production) / s.dt) +
+                                " steps (at most 10^15)");
   time->refuse_unknown();
 
   // Output
@@ -333,7 +349,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       if (!d->has("tagged")) throw d->error("tagged", "is missing (a count per species, or one count for all)");
       const auto& tagged = d->get("tagged");
       if (tagged.is_integer()) {
-        s.drag.tagged.assign(S, static_cast<std::size_t>(std::max<std::int64_t>(0, tagged.as_integer())));
+        if (tagged.as_integer() < 0) throw d->error("tagged", "= " + toml::format(tagged) + " is not a count");
+        s.drag.tagged.assign(S, static_cast<std::size_t>(tagged.as_integer()));
       } else if (tagged.is_array() && tagged.as_array().size() == S) {
         for (const auto& x : tagged.as_array()) {
           if (!x.is_integer() || x.as_integer() < 0)
@@ -343,6 +360,9 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       } else {
         throw d->error("tagged", "= " + toml::format(tagged) + " is neither a count nor one count per species");
       }
+      std::size_t any = 0;
+      for (const auto n : s.drag.tagged) any += n;
+      if (any == 0) throw d->error("tagged", "tags no particle: a drag needs at least one");
       for (std::size_t k = 0; k < S; ++k)
         if (s.drag.tagged[k] > s.species[k].count)
           throw d->error("tagged", "asks " + std::to_string(s.drag.tagged[k]) + " particles of species " +

@@ -95,3 +95,27 @@ TEST(Scene, FieldsFollowTheMeasurements) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(Scene, RefusesWhatItWouldOtherwiseMisreadOrClamp) {
+  const std::string drag = "\n[perturbation.drag]\namplitude = 0.1\ntagged = ";
+  EXPECT_NE(error_of(base + drag + "-5\n").find("tagged = -5 is not a count"), std::string::npos);
+  EXPECT_NE(error_of(base + drag + "0\n").find("tags no particle"), std::string::npos);
+  EXPECT_EQ(error_of(base + drag + "1\n"), "");  // an odd count (a single tracer) is allowed
+  EXPECT_NE(error_of(replace(base, "number_density = 0.1", "number_density = 0.1\ncell_size = 1.0"))
+                .find("cell_size is for dsmc-cells only"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(replace(base, "dsmc-homogeneous", "dsmc-cells"), "number_density = 0.1",
+                             "number_density = 0.1\ncell_size = 1e-9"))
+                .find("at most 8 cells per particle"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(base, "number_density = 0.1", "side = 1")).find("packing fraction 11.78"),
+            std::string::npos);
+  EXPECT_NE(error_of(replace(base, "dt = 0.01", "dt = 1e-300")).find("steps (at most 10^15)"), std::string::npos);
+  // The documented EDMD limit itself, φ = 0.5, is allowed despite the round-off of L = (V/φ)^{1/2}.
+  EXPECT_EQ(error_of(replace(replace(base, "dsmc-homogeneous", "edmd"), "number_density = 0.1", "packing_fraction = 0.5")),
+            "");
+}
+
+}  // namespace granfd
