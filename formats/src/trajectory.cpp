@@ -182,69 +182,80 @@ namespace {
 
 // Content that would make an analysis divide by zero, index out of range or average garbage is
 // refused here, once for every reader, naming the dataset and the value.
-void check_content(const TrajectoryInfo& info) {
+void check_content(const TrajectoryInfo& info, std::vector<std::string>* sink) {
   const std::string where = info.path.string();
-  if (info.n_particles == 0) throw FormatError(where + ": holds 0 particles");
+  // One problem: thrown, or collected (validate) and the checks go on.
+  auto problem = [sink](const std::string& message) {
+    if (!sink) throw FormatError(message);
+    if (sink->size() < 20) sink->push_back(message);
+  };
+  if (info.n_particles == 0) problem(where + ": holds 0 particles");
   if (info.species.size() != info.n_particles)
-    throw FormatError(where + ": " + std::to_string(info.species.size()) + " species ids for " +
+    problem(where + ": " + std::to_string(info.species.size()) + " species ids for " +
                       std::to_string(info.n_particles) + " particles");
+  // Each loop reports its first problem only.
   for (std::size_t i = 0; i < info.species.size(); ++i)
-    if (info.species[i] < 0 || static_cast<std::size_t>(info.species[i]) >= info.species_names.size())
-      throw FormatError(where + ": species id of particle " + std::to_string(i) + " is " +
-                        std::to_string(info.species[i]) + ", outside the " + std::to_string(info.species_names.size()) +
-                        " species the file names");
+    if (info.species[i] < 0 || static_cast<std::size_t>(info.species[i]) >= info.species_names.size()) {
+      problem(where + ": species id of particle " + std::to_string(i) + " is " + std::to_string(info.species[i]) +
+              ", outside the " + std::to_string(info.species_names.size()) + " species the file names");
+      break;
+    }
   for (std::size_t t = 1; t < info.time.size(); ++t)
-    if (!(info.time[t] > info.time[t - 1]))
-      throw FormatError(where + ": time does not increase at frame " + std::to_string(t) + " (" +
-                        number_text(info.time[t - 1]) + " then " + number_text(info.time[t]) + ")");
+    if (!(info.time[t] > info.time[t - 1])) {
+      problem(where + ": time does not increase at frame " + std::to_string(t) + " (" +
+              number_text(info.time[t - 1]) + " then " + number_text(info.time[t]) + ")");
+      break;
+    }
   const auto& m = info.markers;
   if (m.has_drag) {
     const std::string w = where + ": /observables/perturbation/drag";
     std::vector<char> seen(info.n_particles, 0);
     for (auto t : m.drag.tagged) {
-      if (t < 0 || static_cast<std::size_t>(t) >= info.n_particles)
-        throw FormatError(w + "/tagged holds particle " + std::to_string(t) + ", outside [0, N)");
-      if (seen[static_cast<std::size_t>(t)]++ != 0)
-        throw FormatError(w + "/tagged holds particle " + std::to_string(t) + " twice");
+      if (t < 0 || static_cast<std::size_t>(t) >= info.n_particles) {
+        problem(w + "/tagged holds particle " + std::to_string(t) + ", outside [0, N)");
+        break;
+      }
+      if (seen[static_cast<std::size_t>(t)]++ != 0) {
+        problem(w + "/tagged holds particle " + std::to_string(t) + " twice");
+        break;
+      }
     }
     double norm = 0;
     for (double f : m.drag.force) norm += f * f;
     if (!std::isfinite(norm) || norm == 0)
-      throw FormatError(w + "/force is " + (std::isfinite(norm) ? "zero" : "not finite") + "; the mobility divides by it");
+      problem(w + "/force is " + (std::isfinite(norm) ? "zero" : "not finite") + "; the mobility divides by it");
     for (std::size_t k = 0; k < m.drag.segments.size(); ++k) {
       const auto& seg = m.drag.segments[k];
       if (seg.step_off >= 0 && seg.step_off < seg.step_on)
-        throw FormatError(w + ": segment " + std::to_string(k) + " is switched off at step " +
+        problem(w + ": segment " + std::to_string(k) + " is switched off at step " +
                           std::to_string(seg.step_off) + ", before it is switched on (" + std::to_string(seg.step_on) +
                           ")");
       if (k > 0 && seg.step_on <= m.drag.segments[k - 1].step_on)
-        throw FormatError(w + "/step_on does not increase at segment " + std::to_string(k));
-      for (auto g : seg.sign)
-        if (g != 1 && g != -1) throw FormatError(w + "/sign holds " + std::to_string(g) + ", expected ±1");
+        problem(w + "/step_on does not increase at segment " + std::to_string(k));
+      const auto g = std::find_if(seg.sign.begin(), seg.sign.end(), [](auto x) { return x != 1 && x != -1; });
+      if (g != seg.sign.end()) problem(w + "/sign holds " + std::to_string(*g) + ", expected ±1");
     }
   }
   if (m.has_kicks) {
     const std::string w = where + ": /observables/perturbation/kick";
     if (m.kick.kick_axis < 0 || m.kick.kick_axis >= info.dimension || m.kick.wave_axis < 0 ||
         m.kick.wave_axis >= info.dimension)
-      throw FormatError(w + ": kick_axis " + std::to_string(m.kick.kick_axis) + " or wave_axis " +
+      problem(w + ": kick_axis " + std::to_string(m.kick.kick_axis) + " or wave_axis " +
                         std::to_string(m.kick.wave_axis) + " is not an axis of d = " + std::to_string(info.dimension));
     for (std::size_t k = 0; k < m.kick.kicks.size(); ++k) {
       const auto& kick = m.kick.kicks[k];
       if (!std::isfinite(kick.amplitude) || kick.amplitude == 0)
-        throw FormatError(w + "/amplitude of kick " + std::to_string(k) + " is " + number_text(kick.amplitude) +
+        problem(w + "/amplitude of kick " + std::to_string(k) + " is " + number_text(kick.amplitude) +
                           "; the response divides by it");
-      if (kick.mode < 1) throw FormatError(w + "/mode of kick " + std::to_string(k) + " is " + std::to_string(kick.mode));
-      for (auto g : kick.sign)
-        if (g != 1 && g != -1) throw FormatError(w + ": kick_sign holds " + std::to_string(g) + ", expected ±1");
+      if (kick.mode < 1) problem(w + "/mode of kick " + std::to_string(k) + " is " + std::to_string(kick.mode));
+      const auto g = std::find_if(kick.sign.begin(), kick.sign.end(), [](auto x) { return x != 1 && x != -1; });
+      if (g != kick.sign.end()) problem(w + ": kick_sign holds " + std::to_string(*g) + ", expected ±1");
     }
   }
   if (info.physics) {
     const auto& p = *info.physics;
     const std::string w = where + ": /parameters/granfd/physics";
-    auto bad = [&](const std::string& what, double x) {
-      throw FormatError(w + ": " + what + " is " + number_text(x));
-    };
+    auto bad = [&](const std::string& what, double x) { problem(w + ": " + what + " is " + number_text(x)); };
     for (const auto& row : p.alpha)
       for (double a : row)
         if (!(a >= 0 && a <= 1)) bad("a restitution coefficient (must be in [0, 1])", a);
@@ -254,7 +265,7 @@ void check_content(const TrajectoryInfo& info) {
     for (double x : {p.packing_fraction, p.xi0_squared, p.zeta, p.bath_temperature, p.bath_gamma})
       if (!(x >= 0) || !std::isfinite(x)) bad("a driving or density parameter", x);
     if (p.diameter.size() != info.species_names.size())
-      throw FormatError(w + ": describes " + std::to_string(p.diameter.size()) + " species, the file has " +
+      problem(w + ": describes " + std::to_string(p.diameter.size()) + " species, the file has " +
                         std::to_string(info.species_names.size()));
   }
 }
@@ -263,7 +274,7 @@ void check_content(const TrajectoryInfo& info) {
 
 void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
   const std::string where = info.path.string();
-  check_content(info);
+  check_content(info, options.content_problems);
   if (options.dt) {
     if (!(*options.dt > 0.0) || !std::isfinite(*options.dt))
       throw InputError("--dt " + number_text(*options.dt) + " is not positive");
@@ -310,13 +321,21 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
     info.mass = std::move(mass);
   }
   for (std::size_t i = 0; i < info.mass.size(); ++i)
-    if (!(info.mass[i] > 0.0) || !std::isfinite(info.mass[i]))
-      throw FormatError(where + ": mass of particle " + std::to_string(i) + " is " + number_text(info.mass[i]) +
-                        " (must be positive)");
+    if (!(info.mass[i] > 0.0) || !std::isfinite(info.mass[i])) {
+      const std::string message = where + ": mass of particle " + std::to_string(i) + " is " +
+                                  number_text(info.mass[i]) + " (must be positive)";
+      if (!options.content_problems) throw FormatError(message);
+      options.content_problems->push_back(message);
+      break;  // one line for the masses, not one per particle
+    }
   for (std::size_t t = 1; t < info.step.size(); ++t)
-    if (info.step[t] <= info.step[t - 1])
-      throw FormatError(where + ": step does not increase at frame " + std::to_string(t) + " (" +
-                        std::to_string(info.step[t - 1]) + " then " + std::to_string(info.step[t]) + ")");
+    if (info.step[t] <= info.step[t - 1]) {
+      const std::string message = where + ": step does not increase at frame " + std::to_string(t) + " (" +
+                                  std::to_string(info.step[t - 1]) + " then " + std::to_string(info.step[t]) + ")";
+      if (!options.content_problems) throw FormatError(message);
+      options.content_problems->push_back(message);
+      break;
+    }
   for (double t : info.time)
     if (!std::isfinite(t)) throw FormatError(where + ": time holds " + number_text(t));
 }

@@ -23,9 +23,12 @@ std::vector<std::string> validate_trajectory(const std::filesystem::path& path) 
   const std::string w = path.string();
   std::unique_ptr<TrajectoryReader> reader;
   try {
-    reader = open_trajectory(path);
+    ReaderOptions options;
+    options.content_problems = &problems;  // every content problem, not just the first
+    reader = open_trajectory(path, options);
   } catch (const Error& e) {
-    return {e.what()};
+    problems.push_back(e.what());
+    return problems;
   }
   const TrajectoryInfo& info = reader->info();
   if (info.format != "H5MD") return {w + ": is a " + info.format + " file, not H5MD; convert it with granfd import"};

@@ -14,6 +14,7 @@
 #include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"
+#include "granfd/formats/validate.hpp"
 
 namespace granfd {
 
@@ -328,6 +329,22 @@ TEST(Trust, OneParticleSkipsTheTemperatureAndKeepsTheRest) {
   bool noted = false;
   for (const auto& n : r.notes) noted = noted || n.find("skipped temperature") != std::string::npos;
   EXPECT_TRUE(noted);
+}
+
+}  // namespace granfd
+
+namespace granfd {
+
+TEST(Trust, ValidateReportsEveryContentProblemNotJustTheFirst) {
+  const auto path = test::temp_path("two_problems.h5");
+  test::Synthetic().write(path);
+  overwrite<std::int32_t>(path, "/particles/all/species", {0, 5});
+  overwrite<double>(path, "/particles/all/mass", {1.0, -1.0});
+  const auto problems = validate_trajectory(path);
+  std::string all;
+  for (const auto& p : problems) all += p + "\n";
+  EXPECT_NE(all.find("species id of particle 1 is 5"), std::string::npos) << all;
+  EXPECT_NE(all.find("mass of particle 1 is -1"), std::string::npos) << all;
 }
 
 }  // namespace granfd

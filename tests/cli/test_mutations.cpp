@@ -3,7 +3,7 @@
 // duplicated slices, numbers replaced by extreme ones), and every mutant goes through the command
 // line with a time limit. A mutant may be refused (exit 2 or 3) or read (0); a signal, a sanitizer
 // report, a hang or a failed-run exit (4) is a bug: the mutant is kept under the test's temporary
-// folder and named, to be added to the corpus once fixed. The same run is part of
+// folder and named, to be added to the corpus once fixed, as `finding-<what>.<ext>`. The same run is part of
 // `scripts/test --sanitize`. The coverage-guided fuzzers (scripts/fuzz) go further.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -94,10 +94,16 @@ void mutation_run(const std::string& format, const std::string& extension, bool 
   ASSERT_FALSE(seeds.empty()) << (corpus / format);
   for (const auto& seed_path : seeds) {
     const std::string seed = slurp(seed_path);
+    // A seed reads (exit 0); a finding (an input that once crashed or hung, kept as a seed) is
+    // refused or read, like any mutant.
     std::string first = commands.front();
     first.replace(first.find("FILE"), 4, seed_path.string());
     const Outcome unmutated = run(first, 30);
-    EXPECT_EQ(unmutated.exit_code, 0) << "the seed itself: granfd " << first << ": " << unmutated.err;
+    if (seed_path.filename().string().rfind("finding-", 0) == 0)
+      EXPECT_TRUE(unmutated.exit_code == 0 || unmutated.exit_code == 2 || unmutated.exit_code == 3)
+          << "the finding itself: granfd " << first << " exited " << unmutated.exit_code << ": " << unmutated.err;
+    else
+      EXPECT_EQ(unmutated.exit_code, 0) << "the seed itself: granfd " << first << ": " << unmutated.err;
     for (std::size_t k = 0; k < mutants_per_seed; ++k) {
       const std::string mutant = mutate(seed, text, rng);
       const auto path = test::temp_path(seed_path.stem().string() + "." + std::to_string(k) + extension);

@@ -92,6 +92,9 @@ struct ReaderOptions {
   std::map<std::string, std::string> species_map;  ///< file label → species name (merges labels)
   std::string particle_group;                      ///< H5MD group name; "" = the only / the "all" group
   std::optional<int> dimension;                    ///< text formats: d, instead of guessing 2 from a flat z
+  /// `validate`: content problems (species ids, time, masses, markers, run parameters) are
+  /// collected here, one line each, instead of stopping at the first. Analyses never set it.
+  std::vector<std::string>* content_problems = nullptr;
 };
 
 /// Streams a trajectory in blocks of frames. Implementations read only the fields asked for.
