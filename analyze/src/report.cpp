@@ -180,13 +180,17 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
       e.reset();
     }
   };
-  for (auto& sp : r.species)
-    for (auto* e : {&sp.temperature, &sp.diffusion, &sp.mobility, &sp.einstein_temperature, &sp.einstein_ratio,
-                    &sp.rc_temperature, &sp.rc_ratio})
-      drop_nonfinite(*e, "a number of species " + sp.name);
-  for (auto* e : {&r.global.temperature, &r.global.diffusion, &r.global.mobility, &r.global.einstein_temperature,
-                  &r.global.einstein_prediction, &r.global.rc_temperature, &r.global.rc_curvature})
-    drop_nonfinite(*e, "a global number");
+  for (auto& sp : r.species) {
+    const std::string n = "_" + sp.name;
+    drop_nonfinite(sp.temperature, "T" + n), drop_nonfinite(sp.diffusion, "D" + n);
+    drop_nonfinite(sp.mobility, "mu" + n), drop_nonfinite(sp.einstein_temperature, "T_Einstein" + n);
+    drop_nonfinite(sp.einstein_ratio, "T_Einstein/T" + n), drop_nonfinite(sp.rc_temperature, "T_RC" + n);
+    drop_nonfinite(sp.rc_ratio, "T_RC/T" + n);
+  }
+  drop_nonfinite(r.global.temperature, "T"), drop_nonfinite(r.global.diffusion, "D");
+  drop_nonfinite(r.global.mobility, "mu"), drop_nonfinite(r.global.einstein_temperature, "D/mu");
+  drop_nonfinite(r.global.einstein_prediction, "Eq. (global)"), drop_nonfinite(r.global.rc_temperature, "T_RC");
+  drop_nonfinite(r.global.rc_curvature, "the R(C) curvature");
 
   // What the numbers decide.
   for (const auto& sp : r.species) {

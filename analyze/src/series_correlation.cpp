@@ -108,7 +108,11 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     shortest_span = std::min(shortest_span, ens.info(k).time[b - 1] - ens.info(k).time[a]);
   }
   const std::size_t T0 = ens.frames(0).second - ens.frames(0).first;
-  const std::size_t K = one_file ? std::clamp<std::size_t>(options.blocks, 1, std::max<std::size_t>(1, T0 / 2)) : 1;
+  // Origin blocks of at least 8 frames: a shorter block gives no error bar at any useful lag.
+  const std::size_t K = one_file ? std::clamp<std::size_t>(options.blocks, 1, std::max<std::size_t>(1, T0 / 8)) : 1;
+  if (one_file && K < options.blocks)
+    out.notes.push_back("--blocks " + std::to_string(options.blocks) + ": " + std::to_string(K) +
+                        " origin blocks used (at least 8 frames each)");
   const double block_span = shortest_span / static_cast<double>(K);
   out.trusted_lag = one_file ? (K > 1 ? 0.5 * block_span : 0.0) : shortest_span;
   const auto lags_of = [&](double tau) { return static_cast<std::size_t>(std::floor(tau / bin + 1e-9)); };
