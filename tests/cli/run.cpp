@@ -9,8 +9,8 @@
 
 namespace granfd::test {
 
-static std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
+std::string slurp(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
   std::stringstream s;
   s << in.rdbuf();
   return s.str();

@@ -18,13 +18,6 @@ namespace granfd {
 
 namespace {
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 
 // A LAMMPS text dump of 2 atoms over 2 frames; `atoms` replaces the ATOMS rows of both frames.
@@ -175,19 +168,19 @@ TEST(CliHostile, AnOutputIsNeverAnInputNorAnExistingTrajectory) {
   const auto scene_path = file_with("scene.toml", scene);
   const auto run = test::temp_path("run.h5");
   ASSERT_EQ(test::granfd("simulate -q " + scene_path.string() + " -o " + run.string()).exit_code, 0);
-  const std::string before = slurp(run);
+  const std::string before = test::slurp(run);
   const auto json = test::granfd("analyze " + run.string() + " --json " + run.string());
   EXPECT_EQ(json.exit_code, 2);
   EXPECT_NE(json.err.find("is one of the inputs"), std::string::npos) << json.err;
-  EXPECT_EQ(slurp(run), before);
+  EXPECT_EQ(test::slurp(run), before);
   const auto self = test::granfd("simulate " + scene_path.string() + " -o " + scene_path.string());
   EXPECT_EQ(self.exit_code, 2);
-  EXPECT_EQ(slurp(scene_path), scene);
+  EXPECT_EQ(test::slurp(scene_path), scene);
   const auto again = test::granfd("simulate -q " + scene_path.string() + " -o " + run.string());
   EXPECT_EQ(again.exit_code, 2);
   EXPECT_NE(again.err.find("exists; give --overwrite"), std::string::npos) << again.err;
   EXPECT_EQ(test::granfd("simulate -q --overwrite " + scene_path.string() + " -o " + run.string()).exit_code, 0);
-  EXPECT_EQ(slurp(run), before);  // the same scene and seed: the same bytes
+  EXPECT_EQ(test::slurp(run), before);  // the same scene and seed: the same bytes
 }
 
 TEST(CliHostile, TheSameSceneAndSeedGiveTheSameBytesSecondsApart) {
@@ -196,7 +189,7 @@ TEST(CliHostile, TheSameSceneAndSeedGiveTheSameBytesSecondsApart) {
   ASSERT_EQ(test::granfd("simulate -q " + scene_path.string() + " -o " + a.string()).exit_code, 0);
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));  // HDF5 object times have 1 s resolution
   ASSERT_EQ(test::granfd("simulate -q " + scene_path.string() + " -o " + b.string()).exit_code, 0);
-  EXPECT_TRUE(slurp(a) == slurp(b)) << "the two files differ";
+  EXPECT_TRUE(test::slurp(a) == test::slurp(b)) << "the two files differ";
 }
 
 TEST(CliHostile, AFullDiskKeepsEveryFlushedFrameAndSaysWhy) {

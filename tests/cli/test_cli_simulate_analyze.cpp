@@ -45,12 +45,6 @@ amplitude = 0.05
 mode = 1
 interval = 5.0
 )";
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 }  // namespace
 
 TEST(Cli, SimulateThenAnalyze) {
@@ -65,7 +59,7 @@ TEST(Cli, SimulateThenAnalyze) {
   const auto an = test::granfd("analyze " + out.string() + " --json " + json.string() + " -o " + results.string());
   ASSERT_EQ(an.exit_code, 0) << an.err;
   EXPECT_NE(an.out.find("Eq. (global) prediction"), std::string::npos) << an.out;
-  const std::string j = slurp(json);
+  const std::string j = test::slurp(json);
   for (const char* key : {"\"species\"", "\"einstein_temperature\"", "\"rc_temperature\"", "\"series\"", "\"msd_A\"",
                           "\"chi_B\"", "\"response_global\"", "\"correlation_A\"", "\"einstein_prediction\""})
     EXPECT_NE(j.find(key), std::string::npos) << key;
@@ -158,7 +152,7 @@ segment = 20.0
   const auto r = test::granfd("analyze " + out.string() + " --json " + json.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("tracer        1"), std::string::npos) << r.out;
-  const std::string j = slurp(json);
+  const std::string j = test::slurp(json);
   // The tracer's temperature, diffusion, mobility and Einstein temperature all carry errors.
   const auto at = j.find("\"name\": \"tracer\"");
   ASSERT_NE(at, std::string::npos);

@@ -33,45 +33,45 @@ std::filesystem::path simulate(const std::string& name, const std::string& text)
   return out;
 }
 
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
+// Simulates, analyses with --json, and returns the run's outcome and the species' D object.
+struct Analysed {
+  test::Run run;
+  std::string diffusion;  // {"value": …, "error": …, "samples": …[, "warning": …]}
+  std::filesystem::path trajectory;
+};
+Analysed analyse(const std::string& name, const std::string& scene) {
+  const auto trajectory = simulate(name, scene);
+  const auto json = test::temp_path(name + ".json");
+  Analysed a{test::granfd("analyze " + trajectory.string() + " --json " + json.string()), {}, trajectory};
+  const std::string j = test::slurp(json);
+  const auto at = j.find("\"diffusion\": {");
+  if (at != std::string::npos) a.diffusion = j.substr(at, j.find('}', at) - at + 1);
+  a.run.out += j;  // the checks are looked for in the JSON too
+  return a;
 }
 
 }  // namespace
 
 TEST(CliTrust, BallisticRunFlagsItsDiffusionEverywhere) {
   // γ = 0.01: the velocity relaxes over 100 time units, the run lasts 40: B(τ) ∝ τ² throughout.
-  const auto run = simulate("ballistic", ou_scene(0.01, 40, 0.1));
-  const auto json = test::temp_path("ballistic.json");
-  const auto r = test::granfd("analyze " + run.string() + " --json " + json.string());
+  const auto [r, diffusion, trajectory] = analyse("ballistic", ou_scene(0.01, 40, 0.1));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: D_P: no linear regime"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find(" *"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("* D_P: no linear regime"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("NOT TRUSTED"), std::string::npos) << r.out;
-  const std::string j = slurp(json);
-  const auto diffusion = j.find("\"diffusion\": {");
-  ASSERT_NE(diffusion, std::string::npos);
-  EXPECT_NE(j.substr(diffusion, 400).find("\"warning\": \"no linear regime"), std::string::npos) << j.substr(diffusion, 400);
-  EXPECT_NE(j.find("\"checks\": [\n    {\"subject\": \"P\", \"relation\": \"D/mu = T\""), std::string::npos);
+  EXPECT_NE(diffusion.find("\"warning\": \"no linear regime"), std::string::npos) << diffusion;
+  EXPECT_NE(r.out.find("\"checks\": [\n    {\"subject\": \"P\", \"relation\": \"D/mu = T\""), std::string::npos);
 }
 
 TEST(CliTrust, LongRunNeedsNoFlagOnItsDiffusion) {
   // γ = 2: τ_c = 0.5, lags to 1/16 of 400 = 25 ≫ 5 τ_c.
-  const auto run = simulate("diffusive", ou_scene(2.0, 400, 0.25));
-  const auto json = test::temp_path("diffusive.json");
-  const auto r = test::granfd("analyze " + run.string() + " --json " + json.string());
+  const auto [r, diffusion, run] = analyse("diffusive", ou_scene(2.0, 400, 0.25));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("warning: D_P"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("warning: mu_P"), std::string::npos) << r.err;
-  const std::string j = slurp(json);
-  const auto diffusion = j.find("\"diffusion\": {");
-  ASSERT_NE(diffusion, std::string::npos);
-  const auto end = j.find('}', diffusion);
-  EXPECT_EQ(j.substr(diffusion, end - diffusion).find("warning"), std::string::npos) << j.substr(diffusion, 200);
+  ASSERT_FALSE(diffusion.empty());
+  EXPECT_EQ(diffusion.find("warning"), std::string::npos) << diffusion;
   EXPECT_NE(r.out.find("P: D/mu = T within"), std::string::npos) << r.out;  // exactly true in equilibrium
   // The same file twice, and a fit window beyond the curve.
   const auto twice = test::granfd("analyze " + run.string() + " " + run.string());

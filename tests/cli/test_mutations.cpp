@@ -13,19 +13,13 @@
 #include <sstream>
 
 #include "../formats/synthetic.hpp"
+#include "run.hpp"
 
 namespace granfd {
 
 namespace {
 
 const std::filesystem::path corpus = std::filesystem::path(GRANFD_SOURCE_DIR) / "tests" / "corpus";
-
-std::string slurp(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 std::string mutate(const std::string& seed, bool text, std::mt19937_64& rng) {
   std::string m = seed;
@@ -78,7 +72,7 @@ Outcome run(const std::string& args, int seconds) {
   const std::string command = "timeout -k 2 " + std::to_string(seconds) + " " + std::string(GRANFD_BINARY) + " " +
                               args + " >/dev/null 2>" + err.string();
   const int status = std::system(command.c_str());
-  Outcome o{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), slurp(err)};
+  Outcome o{WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status), test::slurp(err)};
   return o;
 }
 
@@ -93,7 +87,7 @@ void mutation_run(const std::string& format, const std::string& extension, bool 
   std::sort(seeds.begin(), seeds.end());
   ASSERT_FALSE(seeds.empty()) << (corpus / format);
   for (const auto& seed_path : seeds) {
-    const std::string seed = slurp(seed_path);
+    const std::string seed = test::slurp(seed_path);
     // A seed reads (exit 0); a finding (an input that once crashed or hung, kept as a seed) is
     // refused or read, like any mutant.
     std::string first = commands.front();
