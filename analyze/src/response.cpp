@@ -142,7 +142,18 @@ ResponseResult compute_response(Ensemble& ens) {
     CurveSamples Rs, Cs;
     for (const auto& v : R_samples[s]) Rs.add(v, std::vector<double>(v.size(), 1.0));
     for (std::size_t k = 0; k < C_samples[s].size(); ++k) Cs.add(C_samples[s][k], corr.samples[k].weight);
-    const Estimate T = jackknife(Rs, Cs, rc_temperature);
+    Estimate T = jackknife(Rs, Cs, rc_temperature);
+    // The lags the fit uses (C > C(0)/10) must have trustworthy error bars on C.
+    const auto Cm = Cs.mean();
+    std::size_t used = 0;
+    while (used < Cm.size() && Cm[used] > 0.1 * Cm[0]) ++used;
+    const std::string beyond =
+        used > 0 && static_cast<double>(used - 1) * corr.lag_step > corr.trusted_lag * (1 + 1e-9) && Cs.samples() >= 2
+            ? "the R-C fit reaches lag " + short_number(static_cast<double>(used - 1) * corr.lag_step) + ", beyond " +
+                  short_number(corr.trusted_lag) + " where the error bars of C come from blocks sharing frames: the "
+                  "error is too small"
+            : std::string();
+    add_warning(T, beyond);
     if (s < S) {
       r.response.push_back(Rs.result(*spacing));
       r.correlation.push_back(Cs.result(corr.lag_step));
@@ -152,6 +163,7 @@ ResponseResult compute_response(Ensemble& ens) {
       r.global_correlation = Cs.result(corr.lag_step);
       r.global_rc_temperature = T;
       r.global_rc_curvature = jackknife(Rs, Cs, rc_curvature);
+      add_warning(r.global_rc_curvature, beyond);
     }
   }
   r.method = "R over " + std::to_string(r.kicks) + " kicks (fresh signs each), C " + corr.method +

@@ -24,6 +24,8 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
       return s;
     }() + ")");
   if (info.box_varies) throw FormatError(where + ": the box changes in time; the granfd contract needs a fixed box");
+  if (!info.box.any_periodic())
+    throw FormatError(where + ": the box is open (no periodic axis); the granfd contract needs a periodic box");
 
   H5mdWriterConfig config;
   config.author = info.author.empty() ? "granfd import" : info.author;

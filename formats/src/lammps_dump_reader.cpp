@@ -234,11 +234,16 @@ void LammpsDumpReader::scan() {
         throw FormatError(where + ": frame at timestep " + std::to_string(frame.timestep) + " has no ATOMS section");
       frame = DumpFrame{};
       in_frame = true;
-      frame.timestep = parse_int(next("a timestep"), m_where + ":" + std::to_string(line_number));
+      // The value line is read first, so that the message names its line, not the ITEM line
+      // (the order in which a call's arguments are evaluated is unspecified).
+      const std::string& value = next("a timestep");
+      frame.timestep = parse_int(value, m_where + ":" + std::to_string(line_number));
     } else if (line.rfind("ITEM: TIME", 0) == 0) {
-      frame.time = parse_double(next("a time"), m_where + ":" + std::to_string(line_number));
+      const std::string& value = next("a time");
+      frame.time = parse_double(value, m_where + ":" + std::to_string(line_number));
     } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
-      const auto n = parse_int(next("an atom count"), m_where + ":" + std::to_string(line_number));
+      const std::string& value = next("an atom count");
+      const auto n = parse_int(value, m_where + ":" + std::to_string(line_number));
       if (n <= 0)
         throw FormatError(m_where + ":" + std::to_string(line_number) + ": number of atoms " + std::to_string(n));
       frame.n_atoms = static_cast<std::size_t>(n);

@@ -248,3 +248,21 @@ TEST(CliHostile, AHeaderClaimingUnstoredDataIsRefusedAtOnce) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(CliHostile, MessagesNameTheValueLineAndImportRefusesAnOpenBox) {
+  const auto bad = file_with("step.lammpstrj", "ITEM: TIMESTEP\nabc\n");
+  const auto r = test::granfd("info " + bad.string());
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("step.lammpstrj:2: 'abc' is not an integer"), std::string::npos) << r.err;
+  // No Lattice: an open box, which validate would refuse, so import refuses it at once.
+  const auto open = file_with("open.extxyz", "2\nProperties=species:S:1:pos:R:3\nH 1 1 0\nH 2 2 0\n2\n\nH 1 1 0\nH 2 2.5 0\n");
+  const auto out = test::temp_path("open.h5");
+  const auto i = test::granfd("import " + open.string() + " -o " + out.string() + " --dt 1 --mass H=1");
+  EXPECT_EQ(i.exit_code, 3) << i.err;
+  EXPECT_NE(i.err.find("the box is open"), std::string::npos) << i.err;
+  EXPECT_FALSE(std::filesystem::exists(out));
+}
+
+}  // namespace granfd
