@@ -1,9 +1,12 @@
 #include "hdf5.hpp"
 
 #include <algorithm>
+#include <poll.h>
 #include <sys/wait.h>
+#include <csignal>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -234,17 +237,36 @@ std::vector<std::string> read_variable_strings(hid_t attr, hid_t mem, hid_t spac
     ::_exit(0);
   }
   ::close(fds[1]);
+  // A corrupt heap can also make HDF5 loop forever: the child gets 5 s.
   std::string packed;
   char buffer[4096];
-  for (ssize_t k; (k = ::read(fds[0], buffer, sizeof buffer)) != 0;) {
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
+  bool hung = false;
+  for (;;) {
+    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    if (left.count() <= 0) {
+      hung = true;
+      break;
+    }
+    pollfd p{fds[0], POLLIN, 0};
+    const int ready = ::poll(&p, 1, static_cast<int>(left.count()));
+    if (ready < 0 && errno == EINTR) continue;
+    if (ready <= 0) {
+      hung = ready == 0;
+      break;
+    }
+    const ssize_t k = ::read(fds[0], buffer, sizeof buffer);
     if (k < 0 && errno == EINTR) continue;
-    if (k < 0) break;
+    if (k <= 0) break;
     packed.append(buffer, static_cast<std::size_t>(k));
   }
   ::close(fds[0]);
+  if (hung) ::kill(pid, SIGKILL);
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
+  if (hung)
+    throw FormatError(where + ": attribute " + name + " is corrupt (reading it hangs the HDF5 library)");
   if (WIFSIGNALED(status))
     throw FormatError(where + ": attribute " + name + " is corrupt (reading it crashes the HDF5 library, signal " +
                       std::to_string(WTERMSIG(status)) + ")");

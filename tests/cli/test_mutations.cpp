@@ -3,11 +3,13 @@
 // duplicated slices, numbers replaced by extreme ones), and every mutant goes through the command
 // line with a time limit. A mutant may be refused (exit 2 or 3) or read (0); a signal, a sanitizer
 // report, a hang or a failed-run exit (4) is a bug: the mutant is kept under the test's temporary
-// folder and named, to be added to the corpus once fixed, as `finding-<what>.<ext>`. The same run is part of
+// folder and named, to be added to tests/corpus/findings/ once fixed (those are run one by one
+// below, not mutated: a mutant of a hang is mostly a hang). The same run is part of
 // `scripts/test --sanitize`. The coverage-guided fuzzers (scripts/fuzz) go further.
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <fstream>
 #include <random>
 #include <sstream>
@@ -88,16 +90,10 @@ void mutation_run(const std::string& format, const std::string& extension, bool 
   ASSERT_FALSE(seeds.empty()) << (corpus / format);
   for (const auto& seed_path : seeds) {
     const std::string seed = test::slurp(seed_path);
-    // A seed reads (exit 0); a finding (an input that once crashed or hung, kept as a seed) is
-    // refused or read, like any mutant.
     std::string first = commands.front();
     first.replace(first.find("FILE"), 4, seed_path.string());
     const Outcome unmutated = run(first, 30);
-    if (seed_path.filename().string().rfind("finding-", 0) == 0)
-      EXPECT_TRUE(unmutated.exit_code == 0 || unmutated.exit_code == 2 || unmutated.exit_code == 3)
-          << "the finding itself: granfd " << first << " exited " << unmutated.exit_code << ": " << unmutated.err;
-    else
-      EXPECT_EQ(unmutated.exit_code, 0) << "the seed itself: granfd " << first << ": " << unmutated.err;
+    EXPECT_EQ(unmutated.exit_code, 0) << "the seed itself: granfd " << first << ": " << unmutated.err;
     for (std::size_t k = 0; k < mutants_per_seed; ++k) {
       const std::string mutant = mutate(seed, text, rng);
       const auto path = test::temp_path(seed_path.stem().string() + "." + std::to_string(k) + extension);
@@ -134,6 +130,22 @@ TEST(Mutations, ExtxyzFilesNeverCrashHangOrFail) {
   mutation_run("extxyz", ".extxyz", true, 120,
                {"info FILE", "analyze FILE --dt 1", "import FILE --dt 1 --mass H=1 --mass He=4 -o " +
                                                         test::temp_path("m.h5").string() + " --overwrite"});
+}
+
+TEST(Mutations, EveryFindingIsRefusedInTime) {
+  std::size_t findings = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(corpus / "findings")) {
+    for (const std::string command : {"info", "analyze"}) {
+      const auto start = std::chrono::steady_clock::now();
+      const Outcome o = run(command + " " + entry.path().string(), 60);
+      const auto seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+      EXPECT_TRUE(o.exit_code == 0 || o.exit_code == 2 || o.exit_code == 3)
+          << "granfd " << command << " " << entry.path() << " exited " << o.exit_code << ": " << o.err;
+      EXPECT_LT(seconds, 30.0) << entry.path();
+    }
+    ++findings;
+  }
+  EXPECT_GE(findings, 3U);
 }
 
 TEST(Mutations, ScenesNeverCrashHangOrFail) {
