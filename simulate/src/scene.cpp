@@ -155,7 +155,43 @@ std::string Scene::thermostat_description() const {
   return "";
 }
 
+namespace {
+
+// TOML is UTF-8 text without control characters other than tab and line ends. Checked before
+// toml11 sees the text: on malformed UTF-8 inside a literal string its parser reads past its
+// buffer (found by scripts/fuzz scene; tests/corpus/findings/scene-invalid-utf8.toml).
+void require_utf8_text(const std::string& text, const std::string& name) {
+  std::size_t line = 1;
+  for (std::size_t i = 0; i < text.size();) {
+    const auto c = static_cast<unsigned char>(text[i]);
+    const std::string where = name + ":" + std::to_string(line) + ": ";
+    if (c < 0x80) {
+      if (c == '\n') ++line;
+      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
+        throw InputError(where + "control character " + std::to_string(c) + " (a scene is text)");
+      ++i;
+      continue;
+    }
+    const std::size_t length = c >= 0xf0 && c <= 0xf4 ? 4 : c >= 0xe0 ? 3 : c >= 0xc2 && c <= 0xdf ? 2 : 0;
+    bool valid = length > 0 && i + length <= text.size();
+    for (std::size_t k = 1; valid && k < length; ++k) valid = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
+    if (valid && length == 3) {  // no overlong forms, no surrogates
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      valid = !(c == 0xe0 && c1 < 0xa0) && !(c == 0xed && c1 >= 0xa0);
+    }
+    if (valid && length == 4) {  // no overlong forms, nothing above U+10FFFF
+      const auto c1 = static_cast<unsigned char>(text[i + 1]);
+      valid = !(c == 0xf0 && c1 < 0x90) && !(c == 0xf4 && c1 >= 0x90);
+    }
+    if (!valid) throw InputError(where + "byte " + std::to_string(i) + " is not UTF-8 (a scene is UTF-8 text)");
+    i += length;
+  }
+}
+
+}  // namespace
+
 Scene parse_scene(const std::string& text, const std::string& name) {
+  require_utf8_text(text, name);
   toml::value root;
   try {
     std::istringstream in(text);

@@ -135,7 +135,9 @@ TEST(Mutations, ExtxyzFilesNeverCrashHangOrFail) {
 TEST(Mutations, EveryFindingIsRefusedInTime) {
   std::size_t findings = 0;
   for (const auto& entry : std::filesystem::directory_iterator(corpus / "findings")) {
-    for (const std::string command : {"info", "analyze"}) {
+    const bool scene = entry.path().extension() == ".toml";
+    for (const std::string& command : scene ? std::vector<std::string>{"simulate --check"}
+                                           : std::vector<std::string>{"info", "analyze"}) {
       const auto start = std::chrono::steady_clock::now();
       const Outcome o = run(command + " " + entry.path().string(), 60);
       const auto seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -145,7 +147,7 @@ TEST(Mutations, EveryFindingIsRefusedInTime) {
     }
     ++findings;
   }
-  EXPECT_GE(findings, 3U);
+  EXPECT_GE(findings, 4U);
 }
 
 TEST(Mutations, ScenesNeverCrashHangOrFail) {

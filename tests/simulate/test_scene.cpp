@@ -113,6 +113,9 @@ TEST(Scene, RefusesWhatItWouldOtherwiseMisreadOrClamp) {
   EXPECT_NE(error_of(replace(base, "number_density = 0.1", "side = 1")).find("packing fraction 11.78"),
             std::string::npos);
   EXPECT_NE(error_of(replace(base, "dt = 0.01", "dt = 1e-300")).find("steps (at most 10^15)"), std::string::npos);
+  EXPECT_NE(error_of(replace(base, "name = \"A\"", "name = 'A\xf0\xf0'")).find("is not UTF-8"), std::string::npos);
+  EXPECT_NE(error_of(replace(base, "seed = 3", "seed = 3\x01")).find("control character 1"), std::string::npos);
+  EXPECT_EQ(error_of(replace(base, "seed = 3", "seed = 3  # α is fine")), "");
   // The documented EDMD limit itself, φ = 0.5, is allowed despite the round-off of L = (V/φ)^{1/2}.
   EXPECT_EQ(error_of(replace(replace(base, "dsmc-homogeneous", "edmd"), "number_density = 0.1", "packing_fraction = 0.5")),
             "");
