@@ -365,15 +365,17 @@ void write_strings_attribute(hid_t loc, const std::string& name, const std::vect
 }
 
 void write_string_attribute(hid_t loc, const std::string& name, const std::string& value, const std::string& where) {
-  // A scalar variable-length UTF-8 string: arbitrary length (scene text), as h5py writes them.
+  // A scalar fixed-length UTF-8 string, NUL-terminated, sized to the value (the scene text too):
+  // fixed-length strings are read in place, without the guarded child a variable-length one
+  // needs (read_variable_strings), so reading granfd's own files forks nothing.
   Handle type = checked(H5Tcopy(H5T_C_S1), where, "string type");
-  H5Tset_size(type.id(), H5T_VARIABLE);
+  H5Tset_size(type.id(), value.size() + 1);
+  H5Tset_strpad(type.id(), H5T_STR_NULLTERM);
   H5Tset_cset(type.id(), H5T_CSET_UTF8);
   Handle space = checked(H5Screate(H5S_SCALAR), where, "dataspace");
   Handle attr = checked(H5Acreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), where,
                         "cannot create attribute " + name);
-  const char* text = value.c_str();
-  checked(H5Awrite(attr.id(), type.id(), &text), where, "cannot write attribute " + name);
+  checked(H5Awrite(attr.id(), type.id(), value.c_str()), where, "cannot write attribute " + name);
 }
 
 void write_int_attribute(hid_t loc, const std::string& name, const std::vector<std::int32_t>& values, bool scalar,
