@@ -5,7 +5,9 @@ add_library(granfd_test_support STATIC formats/synthetic.cpp simulate/observable
 target_link_libraries(granfd_test_support PUBLIC granfd::formats GTest::gtest granfd_warnings ${HDF5_C_LIBRARIES})
 target_include_directories(granfd_test_support SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
 
-set(GRANFD_SAMPLES ${CMAKE_SOURCE_DIR}/../shared/samples)
+# Foreign trajectory files (LAMMPS, pyh5md, ASE, MDTraj), kept in the repository: the suite needs
+# nothing beside the clone.
+set(GRANFD_SAMPLES ${CMAKE_SOURCE_DIR}/tests/data/samples)
 
 function(granfd_test name label)
   add_executable(${name} ${ARGN})

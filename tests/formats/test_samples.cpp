@@ -1,4 +1,4 @@
-// Every trajectory in ../shared/samples (written by LAMMPS, pyh5md, ASE, MDTraj) reads as its
+// Every trajectory in tests/data/samples (written by LAMMPS, pyh5md, ASE, MDTraj) reads as its
 // README says, or is refused in one line.
 #include <gtest/gtest.h>
 
