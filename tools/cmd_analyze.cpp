@@ -2,6 +2,7 @@
 // options to an Ensemble, one call to analyze(), then the table, JSON and results file.
 #include <glob.h>
 
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -37,17 +38,22 @@ struct AnalyzeOptions {
   ReaderFlags reader;
 };
 
+// "a:b" with a < b, either side empty (−∞ or +∞); each side a whole number text ("2x" is not 2).
 std::pair<double, double> parse_interval(const std::string& text, const std::string& option) {
   const auto colon = text.find(':');
-  try {
-    if (colon == std::string::npos) throw std::invalid_argument("");
-    const double a = colon == 0 ? -INFINITY : std::stod(text.substr(0, colon));
-    const double b = colon + 1 == text.size() ? INFINITY : std::stod(text.substr(colon + 1));
-    if (!(b > a)) throw std::invalid_argument("");
-    return {a, b};
-  } catch (const std::logic_error&) {
-    throw InputError(option + " '" + text + "' is not a:b with a < b (either side may be empty)");
-  }
+  const std::string usage = option + " '" + text + "' is not a:b with a < b (either side may be empty)";
+  auto number = [&](const std::string& part, double empty) {
+    if (part.empty()) return empty;
+    double x = 0;
+    const char* begin = part.data() + (part.front() == '+' ? 1 : 0);
+    const auto [ptr, ec] = std::from_chars(begin, part.data() + part.size(), x);
+    if (ec != std::errc() || ptr != part.data() + part.size() || !std::isfinite(x)) throw InputError(usage);
+    return x;
+  };
+  if (colon == std::string::npos) throw InputError(usage);
+  const double a = number(text.substr(0, colon), -INFINITY), b = number(text.substr(colon + 1), INFINITY);
+  if (!(b > a)) throw InputError(usage);
+  return {a, b};
 }
 
 // Quoted globs ('runs/*.h5') are expanded here: the files are one ensemble of realizations.

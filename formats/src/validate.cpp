@@ -43,7 +43,10 @@ std::vector<std::string> validate_trajectory(const std::filesystem::path& path) 
   if (info.particle_group != "/particles/all")
     problems.push_back(w + ": the particle group is " + info.particle_group + ", not /particles/all");
   const std::string g = info.particle_group;
-  if (!info.has_time()) problems.push_back(w + ": " + g + " has no time");
+  if (info.n_frames == 0)
+    problems.push_back(w + ": holds no frame" + (incompleteness(info).empty() ? "" : " (" + incompleteness(info) + ")"));
+  else if (!info.has_time())
+    problems.push_back(w + ": " + g + " has no time");
   if (!info.box.any_periodic()) problems.push_back(w + ": " + g + "/box is not periodic");
   if (!info.has_mass()) problems.push_back(w + ": " + g + "/mass is missing");
   if (!hdf5::is_dataset(f, g + "/species"))

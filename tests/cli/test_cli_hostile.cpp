@@ -75,6 +75,9 @@ TEST(CliHostile, ZeroFrameFileIsDescribedNotCrashedOn) {
   const auto an = test::granfd("analyze " + path.string());
   EXPECT_EQ(an.exit_code, 3);
   EXPECT_NE(an.err.find("holds no frame"), std::string::npos) << an.err;
+  const auto va = test::granfd("validate " + path.string());  // it used to say "has no time"
+  EXPECT_EQ(va.exit_code, 3);
+  EXPECT_NE(va.out.find("holds no frame"), std::string::npos) << va.out;
 }
 
 TEST(CliHostile, ExtxyzPropertiesAreCheckedBeforeUse) {
@@ -153,6 +156,7 @@ TEST(CliHostile, NumericOptionsAreParsedStrictlyAndRangeChecked) {
        {"analyze " + run.string() + " --threads 100000", "analyze " + run.string() + " --threads -1",
         "analyze " + run.string() + " --blocks 0", "analyze " + run.string() + " --max-lag -1",
         "analyze " + run.string() + " --dt 0", "info " + run.string() + " --dimension 0",
+        "analyze " + run.string() + " --window 0:2x", "msd " + run.string() + " --fit 1:2x",
         "simulate " + scene_path.string() + " -o x.h5 --realizations -1",
         "simulate " + scene_path.string() + " -o x.h5 --realizations 0:-1",
         "simulate " + scene_path.string() + " -o x.h5 --realizations 0:2x",
