@@ -107,7 +107,8 @@ std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens)
   return out;
 }
 
-void print_table(const AnalysisReport& r) {
+// The table goes to `out`: stdout, or stderr when the JSON itself goes to stdout (--json -).
+void print_table(const AnalysisReport& r, std::ostream& out) {
   std::ostringstream o;
   char line[512];
   std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n", "species", "N",
@@ -138,8 +139,8 @@ void print_table(const AnalysisReport& r) {
   for (const auto& w : flagged) o << "* " << w << '\n';
   for (const auto& c : r.checks) o << c.text << '\n';
   for (const auto& n : r.notes) o << n << '\n';
-  std::cout << o.str();
-  std::cout.flush();
+  out << o.str();
+  out.flush();
   for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
 }
 
@@ -193,6 +194,11 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
   o << (r.checks.empty() ? "" : "\n  ") << "],\n  \"notes\": [";
   for (std::size_t k = 0; k < r.notes.size(); ++k) o << (k ? ", " : "") << json_string(r.notes[k]);
   o << "]\n}\n";
+  if (path == "-") {
+    std::cout << o.str() << std::flush;
+    if (!std::cout) throw StateError("--json -: cannot write to standard output");
+    return;
+  }
   write_text("--json", path, o.str());
 }
 
@@ -240,13 +246,13 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
     }
   }
   const auto files = expand(o.files);
-  if (!o.json.empty()) refuse_input_as_output("--json", o.json, files);
+  if (!o.json.empty() && o.json != "-") refuse_input_as_output("--json", o.json, files);
   if (!o.results.empty()) refuse_input_as_output("-o", o.results, files);
   if (!o.plot.empty()) refuse_input_as_output("--plot", o.plot, files);
   Ensemble ensemble(files, a);
   const AnalysisReport report = analyze(ensemble, wanted, strict);
   const auto curves = curves_of(report, ensemble);
-  print_table(report);
+  print_table(report, o.json == "-" ? std::cerr : std::cout);
   if (!o.json.empty()) write_json(o.json, report, curves, files);
   if (!o.plot.empty()) write_plots(o.plot, report);
   if (!o.results.empty()) {
@@ -281,13 +287,14 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
 void add_one(CLI::App& app, const std::string& name, const std::string& help, ObservableSet wanted, bool strict) {
   auto options = std::make_shared<AnalyzeOptions>();
   auto* cmd = app.add_subcommand(name, help);
+  if (name == "analyze") cmd->alias("analyse");
   cmd->add_option("files", options->files,
                   "trajectories; several files (or a quoted glob) are one ensemble of realizations")
       ->required();
   if (name == "analyze")
     cmd->add_option("--observables", options->observables,
                     "comma list of temperature, msd, mobility, response (default: what the input allows)");
-  cmd->add_option("--json", options->json, "write the results as JSON (README: JSON schema)");
+  cmd->add_option("--json", options->json, "write the results as JSON (README: JSON schema); '-': to stdout, the table to stderr");
   cmd->add_option("-o,--output", options->results, "write the curves and numbers as H5MD observables/analysis/<name>");
   cmd->add_option("--plot", options->plot, "write PNG plots (chi vs B, 2mR vs mC, B(t)) and their gnuplot scripts to this folder");
   cmd->add_option("--window", options->window, "a:b time window of the steady part (either side may be empty)");

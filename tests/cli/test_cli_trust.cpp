@@ -73,6 +73,11 @@ TEST(CliTrust, LongRunNeedsNoFlagOnItsDiffusion) {
   ASSERT_FALSE(diffusion.empty());
   EXPECT_EQ(diffusion.find("warning"), std::string::npos) << diffusion;
   EXPECT_NE(r.out.find("P: D/mu = T within"), std::string::npos) << r.out;  // exactly true in equilibrium
+  // The JSON on stdout with --json - (the table then goes to stderr), under either spelling.
+  const auto piped = test::granfd("analyse " + run.string() + " --json -");
+  EXPECT_EQ(piped.exit_code, 0) << piped.err;
+  EXPECT_EQ(piped.out.rfind("{\n  \"files\"", 0), 0U) << piped.out.substr(0, 200);
+  EXPECT_NE(piped.err.find("P: D/mu = T within"), std::string::npos) << piped.err;
   // The same file twice, and a fit window beyond the curve.
   const auto twice = test::granfd("analyze " + run.string() + " " + run.string());
   EXPECT_EQ(twice.exit_code, 3) << twice.err;
