@@ -2,6 +2,7 @@
 #include <charconv>
 #include <unistd.h>
 
+#include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
@@ -114,15 +115,25 @@ void add_simulate_command(CLI::App& app) {
     for (std::size_t r = first; r < last; ++r) {
       Progress progress;
       if (bar) {
-        progress = [r](double f) {
+        // Redrawn when the percentage changes and at most five times a second, with the time left
+        // estimated from the rate so far.
+        progress = [r, start = std::chrono::steady_clock::now(), last_percent = -1,
+                    last_draw = std::chrono::steady_clock::time_point{}](double f) mutable {
+          const auto now = std::chrono::steady_clock::now();
+          const int percent = static_cast<int>(100 * f);
+          if (percent == last_percent || now - last_draw < std::chrono::milliseconds(200)) return;
+          last_percent = percent, last_draw = now;
+          const double elapsed = std::chrono::duration<double>(now - start).count();
           const int width = 40, filled = static_cast<int>(f * width);
-          std::fprintf(stderr, "\r  realization %zu [%.*s%*s] %3d%%", r, filled,
-                       "########################################", width - filled, "", static_cast<int>(100 * f));
+          char eta[32] = "";
+          if (f > 0.01) std::snprintf(eta, sizeof eta, ", %.0f s left", elapsed * (1 - f) / f);
+          std::fprintf(stderr, "\r  realization %zu [%.*s%*s] %3d%%%-16s", r, filled,
+                       "########################################", width - filled, "", percent, eta);
           std::fflush(stderr);
         };
       }
       const auto summary = run_realization(scene, r, output_for(options->output, r, several), progress);
-      if (bar) std::fprintf(stderr, "\r%*s\r", 60, "");
+      if (bar) std::fprintf(stderr, "\r%*s\r", 76, "");
       print_summary(scene, summary);
     }
   });
