@@ -13,6 +13,7 @@
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/results_writer.hpp"
+#include "granfd/version.hpp"
 #include "json.hpp"
 #include "output_files.hpp"
 #include "plots.hpp"
@@ -149,7 +150,7 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
   std::ostringstream o;
   o << "{\n  \"files\": [";
   for (std::size_t k = 0; k < files.size(); ++k) o << (k ? ", " : "") << json_string(files[k].string());
-  o << "],\n  \"conventions\": {\"diffusion\": \"<|dr|^2> = 2 d D t\", \"einstein_temperature\": \"D / mobility\"},\n  "
+  o << "],\n  \"granfd_version\": " << json_string(code_version) << ", \"schema_version\": 2,\n  \"conventions\": {\"diffusion\": \"<|dr|^2> = 2 d D t\", \"einstein_temperature\": \"D / mobility\"},\n  "
        "\"species\": [\n";
   for (std::size_t s = 0; s < r.species.size(); ++s) {
     const auto& sp = r.species[s];
@@ -182,7 +183,27 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
       << ", \"error\": " << list(c.error) << ", \"count\": " << list(c.count) << "}"
       << (k + 1 < curves.size() ? "," : "") << '\n';
   }
-  o << "  },\n  \"checks\": [";
+  // The fit windows as data: lags [begin, end], the crossover τ_c, and the window's own flag.
+  auto window = [](const LinearFitWindow& w) {
+    std::string out = "{\"begin\": " + json_number(w.begin) + ", \"end\": " + json_number(w.end) +
+                      ", \"crossover\": " + json_number(w.crossover);
+    if (!w.warning.empty()) out += ", \"warning\": " + json_string(w.warning);
+    return out + "}";
+  };
+  auto fits = [&](const char* name, const std::vector<LinearFitWindow>& per_species, const LinearFitWindow& global,
+                  bool with_global) {
+    std::string out = std::string("\"") + name + "\": {";
+    for (std::size_t s = 0; s < per_species.size() && s < r.species.size(); ++s)
+      out += (s ? ", " : "") + json_string(r.species[s].name) + ": " + window(per_species[s]);
+    if (with_global) out += std::string(per_species.empty() ? "" : ", ") + "\"global\": " + window(global);
+    return out + "}";
+  };
+  o << "  },\n  \"fits\": {";
+  if (r.msd) o << fits("diffusion", r.msd->fits, r.msd->global_fit, true);
+  if (r.mobility)
+    o << (r.msd ? ", " : "")
+      << fits("mobility", r.mobility->fits, r.mobility->global_fit, std::isfinite(r.mobility->global_mobility.value));
+  o << "},\n  \"checks\": [";
   for (std::size_t k = 0; k < r.checks.size(); ++k) {
     const auto& c = r.checks[k];
     o << (k ? "," : "") << "\n    {\"subject\": " << json_string(c.subject) << ", \"relation\": " << json_string(c.relation)

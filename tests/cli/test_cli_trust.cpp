@@ -61,6 +61,8 @@ TEST(CliTrust, BallisticRunFlagsItsDiffusionEverywhere) {
   EXPECT_NE(r.out.find("* D_P: no linear regime"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("NOT TRUSTED"), std::string::npos) << r.out;
   EXPECT_NE(diffusion.find("\"warning\": \"no linear regime"), std::string::npos) << diffusion;
+  EXPECT_NE(r.out.find("\"schema_version\": 2"), std::string::npos);
+  EXPECT_NE(r.out.find("\"fits\": {\"diffusion\": {\"P\": {\"begin\": "), std::string::npos);
   EXPECT_NE(r.out.find("\"checks\": [\n    {\"subject\": \"P\", \"relation\": \"D/mu = T\""), std::string::npos);
 }
 
