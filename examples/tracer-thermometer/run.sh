@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# The paper's Fig. 4 cases A–D: scene.toml (case B) with the tracer's mass, restitution and
+# The paper's Fig. 6 cases A–D: scene.toml (case B) with the tracer's mass, restitution and
 # coupling changed; prints the gas's and the tracer's temperatures, their ratio beside the
 # Gaussian theory's and the paper's, and the tracer's Einstein temperature D/μ.
 set -euo pipefail
