@@ -163,6 +163,28 @@ TEST(AnalysisValidation, ErrorBarsCoverTheExactAnswerAtTheStatedRate) {
   std::cout << "T within 2σ in " << covered << " of " << runs << " runs\n";
 }
 
+TEST(AnalysisValidation, DiffusionErrorBarsFromOriginBlocksCoverTheExactAnswer) {
+  // 40 independent runs of free OU particles, D = T/γ exactly; one file each, so the error comes
+  // from the 8 origin blocks by jackknife (Student-t widened). Within 2σ in 95.4 % of runs:
+  // binomial spread √(40·0.954·0.046) = 1.3, so at least 38.2 − 3·1.3 = 34 must cover it.
+  int covered = 0, flagged = 0;
+  const int runs = 40;
+  for (int seed = 0; seed < runs; ++seed) {
+    const auto path = run(ou_scene(300 + seed, 50, "measurements = [\"msd\"]\n[output]\ninterval = 0.5",
+                                   "dt = 0.1\nequilibration = 10\nproduction = 800"),
+                          "coverage_d");
+    AnalysisOptions o;
+    Ensemble e({path}, o);
+    const auto r = compute_msd(e);
+    const Estimate& D = r.diffusion[0];
+    if (std::abs(D.value - T / gamma_) <= 2 * D.error) ++covered;
+    if (!D.warning.empty()) ++flagged;
+  }
+  EXPECT_GE(covered, 34) << covered << " of " << runs;
+  EXPECT_EQ(flagged, 0);
+  std::cout << "D within 2σ in " << covered << " of " << runs << " runs\n";
+}
+
 TEST(AnalysisValidation, LammpsTextDumpAndH5mdGiveTheSameMsd) {
   const std::filesystem::path samples = GRANFD_SAMPLES;
   AnalysisOptions text_options;
