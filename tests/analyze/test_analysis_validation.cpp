@@ -145,44 +145,45 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckResponseAndCorrelation) {
       << r.rc_temperature[0].value << " ± " << r.rc_temperature[0].error;
 }
 
+namespace {
+// Over `runs` independent runs (seeds from `seed0`), how many put `exact` within 2σ of the
+// estimate, and how many flag it.
+template <class F>
+std::pair<int, int> coverage(int runs, int seed0, std::size_t n, const std::string& extra, const std::string& time,
+                             F estimate, double exact) {
+  int covered = 0, flagged = 0;
+  for (int seed = seed0; seed < seed0 + runs; ++seed) {
+    const auto path = run(ou_scene(static_cast<std::uint64_t>(seed), n, extra, time), "coverage");
+    AnalysisOptions o;
+    Ensemble e({path}, o);
+    const Estimate x = estimate(e);
+    covered += std::abs(x.value - exact) <= 2 * x.error ? 1 : 0;
+    flagged += x.warning.empty() ? 0 : 1;
+  }
+  return {covered, flagged};
+}
+}  // namespace
+
 TEST(AnalysisValidation, ErrorBarsCoverTheExactAnswerAtTheStatedRate) {
   // 60 independent runs: T within 2σ in 95.4 % of them; binomial spread √(60·0.954·0.046) = 1.6,
   // so at least 57.2 − 3·1.6 = 52 must cover it.
-  int covered = 0;
-  const int runs = 60;
-  for (int seed = 0; seed < runs; ++seed) {
-    const auto path = run(ou_scene(100 + seed, 20, "measurements = [\"temperature\"]\n[output]\ninterval = 0.5",
-                                   "dt = 0.1\nequilibration = 10\nproduction = 200"),
-                          "coverage");
-    AnalysisOptions o;
-    Ensemble e({path}, o);
-    const auto t = compute_temperature(e);
-    if (std::abs(t.species[0].value - T) <= 2 * t.species[0].error) ++covered;
-  }
-  EXPECT_GE(covered, 52) << covered << " of " << runs;
-  std::cout << "T within 2σ in " << covered << " of " << runs << " runs\n";
+  const auto [covered, flagged] = coverage(
+      60, 100, 20, "measurements = [\"temperature\"]\n[output]\ninterval = 0.5", "dt = 0.1\nequilibration = 10\nproduction = 200",
+      [](Ensemble& e) { return compute_temperature(e).species[0]; }, T);
+  EXPECT_GE(covered, 52) << covered << " of 60";
+  std::cout << "T within 2σ in " << covered << " of 60 runs (" << flagged << " flagged)\n";
 }
 
 TEST(AnalysisValidation, DiffusionErrorBarsFromOriginBlocksCoverTheExactAnswer) {
   // 40 independent runs of free OU particles, D = T/γ exactly; one file each, so the error comes
   // from the 8 origin blocks by jackknife (Student-t widened). Within 2σ in 95.4 % of runs:
   // binomial spread √(40·0.954·0.046) = 1.3, so at least 38.2 − 3·1.3 = 34 must cover it.
-  int covered = 0, flagged = 0;
-  const int runs = 40;
-  for (int seed = 0; seed < runs; ++seed) {
-    const auto path = run(ou_scene(300 + seed, 50, "measurements = [\"msd\"]\n[output]\ninterval = 0.5",
-                                   "dt = 0.1\nequilibration = 10\nproduction = 800"),
-                          "coverage_d");
-    AnalysisOptions o;
-    Ensemble e({path}, o);
-    const auto r = compute_msd(e);
-    const Estimate& D = r.diffusion[0];
-    if (std::abs(D.value - T / gamma_) <= 2 * D.error) ++covered;
-    if (!D.warning.empty()) ++flagged;
-  }
-  EXPECT_GE(covered, 34) << covered << " of " << runs;
+  const auto [covered, flagged] = coverage(
+      40, 300, 50, "measurements = [\"msd\"]\n[output]\ninterval = 0.5", "dt = 0.1\nequilibration = 10\nproduction = 800",
+      [](Ensemble& e) { return compute_msd(e).diffusion[0]; }, T / gamma_);
+  EXPECT_GE(covered, 34) << covered << " of 40";
   EXPECT_EQ(flagged, 0);
-  std::cout << "D within 2σ in " << covered << " of " << runs << " runs\n";
+  std::cout << "D within 2σ in " << covered << " of 40 runs\n";
 }
 
 TEST(AnalysisValidation, LammpsTextDumpAndH5mdGiveTheSameMsd) {
