@@ -34,6 +34,11 @@ granfd_test(test_cli cli
   cli/test_mutations.cpp)
 add_dependencies(test_cli granfd)
 
+# The install rules: granfd installed under a fresh prefix runs from there.
+add_test(NAME install_runs_from_its_prefix
+         COMMAND bash -c "prefix=$(mktemp -d) && ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix $prefix >/dev/null && $prefix/bin/granfd --version && test -f $prefix/share/doc/granfd/README.md && rm -rf $prefix")
+set_tests_properties(install_runs_from_its_prefix PROPERTIES LABELS cli)
+
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(dependency_rule PROPERTIES LABELS unit)
 

@@ -9,3 +9,10 @@ add_executable(granfd
   cmd_analyze.cpp
   plots.cpp)
 target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd::analyze granfd_version CLI11::CLI11 granfd_warnings)
+
+# `cmake --install build --prefix ~/.local` puts granfd on ~/.local/bin (the libraries are
+# static), with the README, the docs and the examples under share/doc/granfd.
+include(GNUInstallDirs)
+install(TARGETS granfd RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(FILES ${CMAKE_SOURCE_DIR}/README.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/ ${CMAKE_SOURCE_DIR}/examples DESTINATION ${CMAKE_INSTALL_DOCDIR})
