@@ -76,10 +76,11 @@ std::vector<std::filesystem::path> expand(const std::vector<std::string>& patter
   return out;
 }
 
-// A flagged number is marked "*" in the table; the footnotes below the table say why.
+// A flagged number is marked "*" in the table, attached to its error so that the columns stay
+// whitespace-separated fields for scripts; the footnotes below the table say why.
 std::string cell(const std::optional<Estimate>& e) {
   if (!e) return "-";
-  return format_estimate(*e) + (e->warning.empty() ? "" : " *");
+  return format_estimate(*e) + (e->warning.empty() ? "" : "*");
 }
 
 std::string json_estimate(const std::optional<Estimate>& e) {

@@ -25,6 +25,7 @@ struct SimulateOptions {
   bool quiet = false;
   bool overwrite = false;
   bool check = false;
+  std::vector<std::string> overrides;
 };
 
 // "a:b" → [a, b), "a" → [a, a+1), "" → all of the scene's realizations; strictly decimal digits,
@@ -95,8 +96,10 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_flag("-q,--quiet", options->quiet, "no progress bar");
   cmd->add_flag("--overwrite", options->overwrite, "replace existing output files");
   cmd->add_flag("--check", options->check, "parse and check the scene, print what it describes, run nothing");
+  cmd->add_option("--set", options->overrides,
+                  "KEY=VALUE: override a scene value (time.dt=0.1, seed=7, species.1.mass=5.0); repeatable");
   cmd->callback([options] {
-    const Scene scene = load_scene(options->scene);
+    const Scene scene = load_scene(options->scene, options->overrides);
     const auto [first, last] = parse_range(options->realizations, scene.realizations);
     const bool several = last - first > 1 || (!options->realizations.empty() && scene.realizations > 1);
     std::cout << options->scene << ": " << scene.method_name() << ", d = " << scene.dimension

@@ -6,8 +6,7 @@ granfd="${GRANFD:-$here/../../build/bin/granfd}"
 out="${OUT:-$(mktemp -d)}"
 printf "%-8s %-8s %-22s %-22s\n" dt "nu*dt" T_A T_B
 for dt in 0.4 0.2 0.1 0.05 0.025; do  # all divide the output interval 0.8
-  sed "s/^dt = .*/dt = $dt/" "$here/scene.toml" > "$out/scene_$dt.toml"
-  "$granfd" simulate "$out/scene_$dt.toml" -o "$out/run_$dt.h5" -q > "$out/log_$dt.txt"
+  "$granfd" simulate "$here/scene.toml" --set time.dt="$dt" -o "$out/run_$dt.h5" -q --overwrite > "$out/log_$dt.txt"
   ta=$(awk '$1 == "A" && NF >= 5 {print $4, $5, $6}' "$out/log_$dt.txt")
   tb=$(awk '$1 == "B" && NF >= 5 {print $4, $5, $6}' "$out/log_$dt.txt")
   # collision probability per particle per step: 2 · collisions / (N · production steps)

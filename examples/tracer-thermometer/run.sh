@@ -14,11 +14,9 @@ D 4 0.7 0.7 false 0.74 0.57"
 printf "%-4s %-3s %-5s %-6s %-7s | %-19s %-19s %-17s %-7s %-6s | %-17s %-15s\n" case m_t alpha alpha_t coupled \
   T_gas T_tracer T_tracer/T_gas theory paper T_Einstein T_Einstein/T_tr
 while read -r name mass alpha alpha_t coupled paper_g paper_t; do
-  sed -e "/^name = \"tracer\"/,/^coupled/ s/^mass = .*/mass = $mass/" \
-      -e "s/^coupled = .*/coupled = $coupled/" \
-      -e "s/^gas-gas = .*/gas-gas = $alpha/" -e "s/^gas-tracer = .*/gas-tracer = $alpha_t/" \
-      "$here/scene.toml" > "$out/case_$name.toml"
-  "$granfd" simulate "$out/case_$name.toml" -o "$out/case_$name.h5" -q > /dev/null
+  "$granfd" simulate "$here/scene.toml" -o "$out/case_$name.h5" -q --overwrite \
+    --set species.1.mass="$mass" --set species.1.coupled="$coupled" \
+    --set restitution.gas-gas="$alpha" --set restitution.gas-tracer="$alpha_t" > /dev/null
   # A single particle's MSD has few independent samples at long lags: fit D over τ ≤ 200.
   "$granfd" analyze "$out/case_$name.r*.h5" --max-lag 200 > "$out/case_$name.txt"
   awk -v name="$name" -v mass="$mass" -v alpha="$alpha" -v alpha_t="$alpha_t" -v coupled="$coupled" \

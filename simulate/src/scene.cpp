@@ -1,5 +1,6 @@
 #include "granfd/simulate/scene.hpp"
 
+#include <charconv>
 #include <cmath>
 #include <fstream>
 #include <map>
@@ -435,13 +436,80 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   return s;
 }
 
-Scene load_scene(const std::filesystem::path& path) {
+namespace {
+
+// One "dotted.key=value" onto the parsed scene: tables by name (created when missing), arrays of
+// tables ([[species]]) by index.
+void apply_override(toml::value& root, const std::string& assignment, const std::string& name) {
+  const auto eq = assignment.find('=');
+  const std::string usage = "--set '" + assignment + "' is not KEY=VALUE (e.g. time.dt=0.1, species.1.mass=5.0)";
+  if (eq == std::string::npos || eq == 0 || eq + 1 == assignment.size()) throw InputError(usage);
+  const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  toml::value value;
+  try {
+    std::istringstream in("v = " + text);
+    value = toml::find(toml::parse(in, "--set"), "v");
+  } catch (const std::exception&) {
+    throw InputError("--set " + key + ": '" + text + "' is not a TOML value (strings need quotes: name=\"A\")");
+  }
+  std::vector<std::string> parts;
+  for (std::size_t start = 0;;) {
+    const auto dot = key.find('.', start);
+    parts.push_back(key.substr(start, dot == std::string::npos ? std::string::npos : dot - start));
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  toml::value* at = &root;
+  for (std::size_t k = 0; k < parts.size(); ++k) {
+    const std::string& part = parts[k];
+    if (part.empty()) throw InputError(usage);
+    const bool last = k + 1 == parts.size();
+    if (at->is_array()) {
+      std::size_t index = 0;
+      const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), index);
+      if (ec != std::errc() || ptr != part.data() + part.size() || index >= at->as_array().size())
+        throw InputError("--set " + key + ": '" + part + "' is not an index of the " +
+                         std::to_string(at->as_array().size()) + " entries there in " + name);
+      at = &at->as_array()[index];
+    } else if (at->is_table()) {
+      auto& table = at->as_table();
+      if (!last && table.find(part) == table.end()) table[part] = toml::table{};
+      at = &table[part];
+    } else {
+      throw InputError("--set " + key + ": " + part + " is inside a value, not a table, in " + name);
+    }
+    if (last) *at = value;
+  }
+}
+
+}  // namespace
+
+Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   if (const auto why = not_a_regular_file(path); !why.empty()) throw InputError(why);
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path.string() + ": cannot open the scene file");
   std::stringstream buffer;
   buffer << in.rdbuf();
-  Scene s = parse_scene(buffer.str(), path.string());
+  std::string text = buffer.str();
+  if (!overrides.empty()) {
+    require_utf8_text(text, path.string());
+    toml::value root;
+    try {
+      std::istringstream stream(text);
+      root = toml::parse(stream, path.string());
+    } catch (const toml::syntax_error& e) {
+      std::string what = e.what();
+      std::replace(what.begin(), what.end(), '\n', ' ');
+      throw InputError(path.string() + ": TOML syntax error: " + what.substr(0, 300));
+    }
+    std::string header = "# " + path.filename().string() + " with";
+    for (const auto& o : overrides) {
+      apply_override(root, o, path.string());
+      header += " --set " + o;
+    }
+    text = header + "\n" + toml::format(root);
+  }
+  Scene s = parse_scene(text, path.string());
   s.source = path;
   return s;
 }

@@ -57,7 +57,7 @@ TEST(CliTrust, BallisticRunFlagsItsDiffusionEverywhere) {
   const auto [r, diffusion, trajectory] = analyse("ballistic", ou_scene(0.01, 40, 0.1));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: D_P: no linear regime"), std::string::npos) << r.err;
-  EXPECT_NE(r.out.find(" *"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("* "), std::string::npos) << r.out;  // a flagged cell
   EXPECT_NE(r.out.find("* D_P: no linear regime"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("NOT TRUSTED"), std::string::npos) << r.out;
   EXPECT_NE(diffusion.find("\"warning\": \"no linear regime"), std::string::npos) << diffusion;

@@ -1,6 +1,9 @@
 // Scenes: every key validated, unknown keys refused, messages name the file, key and value.
 #include <gtest/gtest.h>
 
+#include <filesystem>
+#include <fstream>
+
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
@@ -119,6 +122,39 @@ TEST(Scene, RefusesWhatItWouldOtherwiseMisreadOrClamp) {
   // The documented EDMD limit itself, φ = 0.5, is allowed despite the round-off of L = (V/φ)^{1/2}.
   EXPECT_EQ(error_of(replace(replace(base, "dsmc-homogeneous", "edmd"), "number_density = 0.1", "packing_fraction = 0.5")),
             "");
+}
+
+}  // namespace granfd
+
+namespace granfd {
+
+TEST(Scene, OverridesFromTheCommandLineAreCheckedAndKeptInTheText) {
+  const auto path = std::filesystem::temp_directory_path() / "granfd-scene-overrides.toml";
+  std::ofstream(path) << base;
+  const Scene s = load_scene(path, {"time.production=2.0", "seed=7", "species.1.mass=5.0", "restitution.AB=0.6"});
+  EXPECT_DOUBLE_EQ(s.production, 2.0);
+  EXPECT_EQ(s.seed, 7U);
+  EXPECT_DOUBLE_EQ(s.species[1].mass, 5.0);
+  EXPECT_DOUBLE_EQ(s.alpha[0][1], 0.6);
+  // The text kept is the overridden scene: parsed again, it is the same scene.
+  EXPECT_EQ(s.text.rfind("# granfd-scene-overrides.toml with --set time.production=2.0", 0), 0U) << s.text;
+  const Scene again = parse_scene(s.text, "kept");
+  EXPECT_DOUBLE_EQ(again.production, 2.0);
+  EXPECT_DOUBLE_EQ(again.species[1].mass, 5.0);
+  EXPECT_DOUBLE_EQ(again.alpha[0][1], 0.6);
+  auto refused = [&](const std::string& o) {
+    try {
+      (void)load_scene(path, {o});
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  EXPECT_NE(refused("time.dt").find("is not KEY=VALUE"), std::string::npos);
+  EXPECT_NE(refused("species.9.mass=1.0").find("'9' is not an index of the 2 entries"), std::string::npos);
+  EXPECT_NE(refused("time.foo=1").find("[time] foo is not a known key"), std::string::npos);
+  EXPECT_NE(refused("restitution.AB=1.5").find("AB = 1.5 is outside [0, 1]"), std::string::npos);
+  std::filesystem::remove(path);
 }
 
 }  // namespace granfd

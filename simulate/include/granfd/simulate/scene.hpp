@@ -99,7 +99,11 @@ struct Scene {
 };
 
 /// Reads and validates a scene file. Throws InputError "file: [table] key = value …".
-[[nodiscard]] Scene load_scene(const std::filesystem::path& path);
+/// Reads a scene file. `overrides` ("time.dt=0.1", "seed=7", "species.1.mass=5.0": a dotted key,
+/// array elements by index, and a TOML value) are applied before the scene is checked, as
+/// `granfd simulate --set` does; the scene text kept (and written to the output) is then the
+/// overridden scene as toml11 writes it, headed by a comment naming the file and the overrides.
+[[nodiscard]] Scene load_scene(const std::filesystem::path& path, const std::vector<std::string>& overrides = {});
 /// Same, from text; `name` appears in messages.
 [[nodiscard]] Scene parse_scene(const std::string& text, const std::string& name);
 
