@@ -78,11 +78,13 @@ LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, 
     return f.slope > 0 ? -f.intercept / f.slope : std::nan("");
   };
   auto crossover = [&](double b, double e) { return crossover_of(curve, b, e); };
-  // τ_c less two standard errors (jackknife): the smallest crossover the data allow.
-  auto lower_crossover = [&](double b, double e) {
+  // τ_c ∓ two standard errors (jackknife): the smallest and largest crossovers the data allow.
+  auto crossover_bound = [&](double b, double e, double sign) {
     const Estimate tc = jackknife_curve(samples, [&](const std::vector<double>& c) { return crossover_of(c, b, e); });
-    return std::isfinite(tc.error) ? tc.value - 2 * tc.error : tc.value;
+    return std::isfinite(tc.error) ? tc.value + sign * 2 * tc.error : tc.value;
   };
+  auto lower_crossover = [&](double b, double e) { return crossover_bound(b, e, -1.0); };
+  auto upper_crossover = [&](double b, double e) { return crossover_bound(b, e, +1.0); };
   if (begin) {
     w.begin = *begin;
     w.end = std::min(end.value_or(last), last);
@@ -105,7 +107,9 @@ LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, 
     for (int iteration = 0; iteration < 50; ++iteration) {
       w.crossover = crossover(b, w.end);
       if (!std::isfinite(w.crossover)) break;
-      const double next = std::max(5 * w.crossover, lag_step);
+      // From 5 times the largest crossover the data allow (τ_c + 2σ): a noisy curve, whose τ_c
+      // is poorly known, is fitted over its later lags rather than from where it still bends.
+      const double next = std::max(5 * upper_crossover(b, w.end), lag_step);
       if (next > 0.5 * last * (1 + 1e-12)) break;
       linear = true;
       if (std::abs(next - b) < 0.5 * lag_step) break;
@@ -131,7 +135,10 @@ LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, 
       const auto x = lags(c.size(), lag_step);
       return fit_line(x, c, mid, w.end).slope / fit_line(x, c, w.begin, mid).slope - 1.0;
     });
-    if (std::isfinite(bend.value) && std::isfinite(bend.error) && std::abs(bend.value) > 3 * bend.error)
+    // Significant at the two-sided 0.1 % level of Student's t with the samples' degrees of freedom
+    // (3.3σ for many samples, 5σ for 8): a handful of fits per analysis stay clear of false flags.
+    const double threshold = student_t_quantile(bend.samples, 0.9995) / student_t_factor(bend.samples);
+    if (std::isfinite(bend.value) && std::isfinite(bend.error) && std::abs(bend.value) > threshold * bend.error)
       w.warning = "not linear over the fit window [" + short_number(w.begin) + ", " + short_number(w.end) +
                   "]: the slope of its second half differs from the first's by " +
                   short_number(100 * bend.value) + " % (" + short_number(std::abs(bend.value) / bend.error) + " σ)";

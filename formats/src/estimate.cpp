@@ -7,11 +7,13 @@
 
 namespace granfd {
 
-double student_t_factor(std::size_t samples) {
+double student_t_quantile(std::size_t samples, double p) {
   if (samples < 2) return std::nan("");
   const boost::math::students_t t(static_cast<double>(samples - 1));
-  return boost::math::quantile(t, 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0)));
+  return boost::math::quantile(t, p);
 }
+
+double student_t_factor(std::size_t samples) { return student_t_quantile(samples, 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0))); }
 
 Estimate sample_mean(std::span<const double> samples) {
   Estimate e{std::nan(""), std::nan(""), samples.size(), {}};

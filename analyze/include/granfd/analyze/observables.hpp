@@ -78,12 +78,13 @@ struct LineFit {
 };
 [[nodiscard]] LineFit fit_line(const std::vector<double>& x, const std::vector<double>& y, double x0, double x1);
 /// The fit window of a curve f(τ) ≈ a(τ − τ_c) at long τ (an exponentially decaying velocity
-/// correlation leaves the slope biased by e^{−τ/τ_c}). Automatic (no `begin`): from 5 τ_c to the
-/// last lag, τ_c estimated from the data as −intercept/slope of the line through the window
-/// itself (iterated from the curve's second half); flagged when 5 τ_c lies beyond half the last
-/// lag (no linear regime yet: the warning gives the lags needed, 10 τ_c). Given: [begin, end]
+/// correlation leaves the slope biased by e^{−τ/τ_c}). Automatic (no `begin`): from 5 (τ_c + 2σ)
+/// to the last lag, τ_c estimated from the data as −intercept/slope of the line through the
+/// window itself (iterated from the curve's second half; σ by jackknife over the samples), at
+/// most from half the last lag; flagged when even 5 (τ_c − 2σ) lies beyond half the last lag (no
+/// linear regime yet: the warning gives the lags needed, 10 τ_c). Given: [begin, end]
 /// (end capped at the last lag), flagged when it starts before 5 τ_c. Either way flagged when the
-/// slopes of the window's two halves differ by more than 3 standard errors, or when the window
+/// slopes of the window's two halves differ significantly (two-sided 0.1 %, Student's t), or when the window
 /// reaches beyond `trusted_lag` (error bars from samples that share frames there). InputError
 /// when a given window holds fewer than 3 lags of the curve.
 [[nodiscard]] LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step,

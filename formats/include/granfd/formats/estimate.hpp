@@ -24,6 +24,9 @@ struct Estimate {
 /// "value ± error" covers the truth as often as one Gaussian standard error would. NaN for n < 2.
 [[nodiscard]] double student_t_factor(std::size_t samples);
 
+/// The Student-t quantile t_{n−1}(p) of n samples (NaN for n < 2).
+[[nodiscard]] double student_t_quantile(std::size_t samples, double p);
+
 /// Mean ± widened standard error of independent samples (NaN error and a warning for fewer than 2).
 [[nodiscard]] Estimate sample_mean(std::span<const double> samples);
 
