@@ -7,7 +7,8 @@
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   try {
-    const granfd::Scene scene = granfd::parse_scene(std::string(reinterpret_cast<const char*>(data), size), "fuzz.toml");
+    const granfd::Scene scene =
+        granfd::parse_scene(std::string(reinterpret_cast<const char*>(data), size), "fuzz.toml");
     (void)scene.n_particles();
     (void)scene.packing_fraction();
   } catch (const granfd::Error&) {

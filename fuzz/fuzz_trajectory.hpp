@@ -36,7 +36,8 @@ inline int read_trajectory(const std::uint8_t* data, std::size_t size, FileForma
     FieldSet fields = info.fields;
     if (info.n_frames > 0) {
       const FrameBlock block = reader->read(0, info.n_frames, fields);
-      if (info.fields.contains(Field::position)) (void)unwrapper.unwrap(reader->read(0, info.n_frames, unwrapper.required_fields()));
+      if (info.fields.contains(Field::position))
+        (void)unwrapper.unwrap(reader->read(0, info.n_frames, unwrapper.required_fields()));
       (void)block;
     }
   } catch (const Error&) {

@@ -151,7 +151,9 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
   std::ostringstream o;
   o << "{\n  \"files\": [";
   for (std::size_t k = 0; k < files.size(); ++k) o << (k ? ", " : "") << json_string(files[k].string());
-  o << "],\n  \"granfd_version\": " << json_string(code_version) << ", \"schema_version\": 2,\n  \"conventions\": {\"diffusion\": \"<|dr|^2> = 2 d D t\", \"einstein_temperature\": \"D / mobility\"},\n  "
+  o << "],\n  \"granfd_version\": " << json_string(code_version)
+    << ", \"schema_version\": 2,\n  \"conventions\": {\"diffusion\": \"<|dr|^2> = 2 d D t\", \"einstein_temperature\": "
+       "\"D / mobility\"},\n  "
        "\"species\": [\n";
   for (std::size_t s = 0; s < r.species.size(); ++s) {
     const auto& sp = r.species[s];
@@ -207,9 +209,9 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
   o << "},\n  \"checks\": [";
   for (std::size_t k = 0; k < r.checks.size(); ++k) {
     const auto& c = r.checks[k];
-    o << (k ? "," : "") << "\n    {\"subject\": " << json_string(c.subject) << ", \"relation\": " << json_string(c.relation)
-      << ", \"sigmas\": " << json_number(c.sigmas) << ", \"verdict\": " << json_string(c.verdict)
-      << ", \"text\": " << json_string(c.text);
+    o << (k ? "," : "") << "\n    {\"subject\": " << json_string(c.subject)
+      << ", \"relation\": " << json_string(c.relation) << ", \"sigmas\": " << json_number(c.sigmas)
+      << ", \"verdict\": " << json_string(c.verdict) << ", \"text\": " << json_string(c.text);
     if (!c.warning.empty()) o << ", \"warning\": " << json_string(c.warning);
     o << "}";
   }
@@ -316,16 +318,20 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
   if (name == "analyze")
     cmd->add_option("--observables", options->observables,
                     "comma list of temperature, msd, mobility, response (default: what the input allows)");
-  cmd->add_option("--json", options->json, "write the results as JSON (README: JSON schema); '-': to stdout, the table to stderr");
+  cmd->add_option("--json", options->json,
+                  "write the results as JSON (README: JSON schema); '-': to stdout, the table to stderr");
   cmd->add_option("-o,--output", options->results, "write the curves and numbers as H5MD observables/analysis/<name>");
   cmd->add_option("--plot", options->plot, "write PNG plots (chi vs B, 2mR vs mC, B(t)) and their gnuplot scripts to this folder");
   cmd->add_option("--window", options->window, "a:b time window of the steady part (either side may be empty)");
-  cmd->add_option("--max-lag", options->max_lag, "longest lag time of the curves (default: half an origin block for one file, a quarter of the window for several)");
+  cmd->add_option("--max-lag", options->max_lag,
+                  "longest lag time of the curves (default: half an origin block for one file, a quarter of the window "
+                  "for several)");
   cmd->add_option("--fit", options->fit, "a:b lag window of the D and mu fits (default: automatic, reported)");
   cmd->add_option("--unwrap", options->unwrap, "auto, images, minimum-image or none");
   cmd->add_flag("--direct", options->direct, "MSD and C by the direct sum instead of FFT (for checks)");
   cmd->add_option("--threads", options->threads, "threads for the FFT correlations")->check(CLI::Range(1, 256));
-  cmd->add_option("--blocks", options->blocks, "origin blocks for the error bars of B and C from a single file (the values use every origin)")
+  cmd->add_option("--blocks", options->blocks,
+                  "origin blocks for the error bars of B and C from a single file (the values use every origin)")
       ->check(CLI::Range(1, 1000000));
   add_reader_flags(*cmd, options->reader);
   cmd->callback([options, wanted, strict] { run(*options, wanted, strict); });

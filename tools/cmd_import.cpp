@@ -2,8 +2,8 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "output_files.hpp"
 #include "granfd/formats/import.hpp"
+#include "output_files.hpp"
 #include "reader_options.hpp"
 
 namespace granfd::cli {

@@ -1,18 +1,18 @@
 // granfd simulate SCENE.toml -o OUT.h5 [--realizations a:b]: run a scene, write its trajectory.
-#include <charconv>
 #include <unistd.h>
 
+#include <charconv>
 #include <chrono>
 #include <cstdio>
 #include <iostream>
 #include <sstream>
 
 #include "commands.hpp"
-#include "output_files.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/integrator.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
+#include "output_files.hpp"
 
 namespace granfd::cli {
 
@@ -44,8 +44,8 @@ std::pair<std::size_t, std::size_t> parse_range(const std::string& text, std::si
   const std::size_t b = colon == std::string::npos ? a + 1 : number(text.substr(colon + 1));
   if (b <= a) throw InputError("--realizations " + text + ": the range is empty");
   if (b > count)
-    throw InputError("--realizations " + text + ": the scene has " + std::to_string(count) +
-                     " realizations (0 … " + std::to_string(count - 1) + "); raise its realizations key for more");
+    throw InputError("--realizations " + text + ": the scene has " + std::to_string(count) + " realizations (0 … " +
+                     std::to_string(count - 1) + "); raise its realizations key for more");
   return {a, b};
 }
 

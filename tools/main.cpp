@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << "granfd: " << e.what() << '\n';        // one line, naming the option
+    std::cerr << "granfd: " << e.what() << '\n';     // one line, naming the option
     return static_cast<int>(granfd::ExitCode::bad_usage);
   } catch (const granfd::Error& e) {
     std::cerr << "granfd: " << e.what() << '\n';

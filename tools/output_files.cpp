@@ -35,21 +35,21 @@ void publish(const std::filesystem::path& partial, const std::filesystem::path& 
   if (std::rename(partial.c_str(), output.c_str()) != 0) {
     const std::string why = std::strerror(errno);
     std::remove(partial.c_str());
-    throw StateError(output.string() + ": cannot write: " + why);
+    throw WriteError(output.string() + ": cannot write: " + why);
   }
 }
 
 void write_text(const std::string& option, const std::filesystem::path& output, const std::string& text) {
   const auto partial = partial_path(output);
   std::FILE* f = std::fopen(partial.c_str(), "wb");
-  if (!f) throw StateError(option + " " + output.string() + ": cannot write: " + std::strerror(errno));
-  const bool written = std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 &&
-                       ::fsync(::fileno(f)) == 0;
+  if (!f) throw WriteError(option + " " + output.string() + ": cannot write: " + std::strerror(errno));
+  const bool written =
+      std::fwrite(text.data(), 1, text.size(), f) == text.size() && std::fflush(f) == 0 && ::fsync(::fileno(f)) == 0;
   const int error = errno;
   const bool closed = std::fclose(f) == 0;
   if (!written || !closed) {
     std::remove(partial.c_str());
-    throw StateError(option + " " + output.string() + ": cannot write: " + std::strerror(written ? errno : error));
+    throw WriteError(option + " " + output.string() + ": cannot write: " + std::strerror(written ? errno : error));
   }
   publish(partial, output);
 }

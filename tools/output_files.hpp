@@ -15,9 +15,9 @@ void refuse_input_as_output(const std::string& option, const std::filesystem::pa
 void refuse_existing(const std::string& option, const std::filesystem::path& output, bool overwrite);
 /// "OUT.partial-<pid>" beside `output`: where a result is written before it is renamed.
 [[nodiscard]] std::filesystem::path partial_path(const std::filesystem::path& output);
-/// Renames the partial file onto `output`; StateError (exit 4) with the system's reason.
+/// Renames the partial file onto `output`; WriteError (exit 4) with the system's reason.
 void publish(const std::filesystem::path& partial, const std::filesystem::path& output);
-/// Writes `text` to `output` through a partial file; every write error is a StateError (exit 4)
+/// Writes `text` to `output` through a partial file; every write error is a WriteError (exit 4)
 /// naming the option, the file and the system's reason ("No space left on device").
 void write_text(const std::string& option, const std::filesystem::path& output, const std::string& text);
 

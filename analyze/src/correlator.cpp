@@ -63,10 +63,10 @@ struct FftCorrelator::Impl {
   std::vector<std::size_t> origin;  // o_0 … o_K
   Buffer time, freq;
   Plan forward, backward;
-  std::vector<double> power;                     // [j][ω]: Σ |X_j(ω)|²
+  std::vector<double> power;                               // [j][ω]: Σ |X_j(ω)|²
   std::vector<std::pair<std::size_t, std::size_t>> pairs;  // (j, q > j) whose cross sums lags ≤ L reach
-  std::vector<std::complex<double>> cross;       // [pair][ω]: Σ X_j*(ω) X_q(ω)
-  std::vector<std::complex<double>> current;     // [j][ω]: this series' block spectra (only with pairs)
+  std::vector<std::complex<double>> cross;                 // [pair][ω]: Σ X_j*(ω) X_q(ω)
+  std::vector<std::complex<double>> current;               // [j][ω]: this series' block spectra (only with pairs)
 
   Impl(std::size_t length, Kind k, std::size_t blocks, std::size_t max_lag)
       : T(length),

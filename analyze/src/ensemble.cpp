@@ -163,10 +163,10 @@ Curve CurveSamples::result(double lag_step) const {
       spread += m_weights[k][m] * m_weights[k][m] * (m_values[k][m] - mean) * (m_values[k][m] - mean);
     }
     // Weighted standard error of the mean of independent samples.
-    const double se = k_count > 1 ? student_t_factor(k_count) *
-                                        std::sqrt(spread / (w * w) * static_cast<double>(k_count) /
-                                                  static_cast<double>(k_count - 1))
-                                  : std::nan("");
+    const double se =
+        k_count > 1 ? student_t_factor(k_count) *
+                          std::sqrt(spread / (w * w) * static_cast<double>(k_count) / static_cast<double>(k_count - 1))
+                    : std::nan("");
     c.lag_time.push_back(static_cast<double>(m) * lag_step);
     c.value.push_back(mean);
     c.error.push_back(se);

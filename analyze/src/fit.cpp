@@ -45,12 +45,8 @@ Estimate jackknife_curve(const CurveSamples& samples, F statistic) {
     return e;
   }
   std::vector<double> leave(n);
-  double mean = 0;
-  for (std::size_t k = 0; k < n; ++k) mean += leave[k] = statistic(samples.mean(k));
-  mean /= static_cast<double>(n);
-  double var = 0;
-  for (double x : leave) var += (x - mean) * (x - mean);
-  e.error = student_t_factor(n) * std::sqrt(var * static_cast<double>(n - 1) / static_cast<double>(n));
+  for (std::size_t k = 0; k < n; ++k) leave[k] = statistic(samples.mean(k));
+  e.error = student_t_factor(n) * jackknife_error(leave);
   return e;
 }
 
@@ -91,8 +87,8 @@ LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, 
     std::size_t points = 0;
     for (double x : t) points += (x >= w.begin && x <= w.end) ? 1 : 0;
     if (points < 3)
-      throw InputError("--fit " + short_number(*begin) + ":" + (end ? short_number(*end) : std::string()) + ": " + what +
-                       " has lags 0 … " + short_number(last) + ", " + std::to_string(points) +
+      throw InputError("--fit " + short_number(*begin) + ":" + (end ? short_number(*end) : std::string()) + ": " +
+                       what + " has lags 0 … " + short_number(last) + ", " + std::to_string(points) +
                        " of them in the fit window (at least 3 needed)");
     w.crossover = crossover(w.begin, w.end);
     // The crossover seen from the curve's own tail, to judge a window that starts earlier.
@@ -140,12 +136,13 @@ LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, 
     const double threshold = student_t_quantile(bend.samples, 0.9995) / student_t_factor(bend.samples);
     if (std::isfinite(bend.value) && std::isfinite(bend.error) && std::abs(bend.value) > threshold * bend.error)
       w.warning = "not linear over the fit window [" + short_number(w.begin) + ", " + short_number(w.end) +
-                  "]: the slope of its second half differs from the first's by " +
-                  short_number(100 * bend.value) + " % (" + short_number(std::abs(bend.value) / bend.error) + " σ)";
+                  "]: the slope of its second half differs from the first's by " + short_number(100 * bend.value) +
+                  " % (" + short_number(std::abs(bend.value) / bend.error) + " σ)";
   }
   if (w.end > trusted_lag * (1 + 1e-9) && samples.samples() >= 2) {
     const std::string why = "the fit window reaches lag " + short_number(w.end) + ", beyond " +
-                            short_number(trusted_lag) + " where the error bars come from blocks sharing frames: "
+                            short_number(trusted_lag) +
+                            " where the error bars come from blocks sharing frames: "
                             "the error is too small";
     w.warning += (w.warning.empty() ? "" : "; ") + why;
   }

@@ -60,7 +60,20 @@ Check make_check(const std::string& subject, const std::string& lhs, const std::
   return c;
 }
 
-bool usable(const std::optional<Estimate>& e) { return e && std::isfinite(e->value) && std::isfinite(e->error) && e->error > 0; }
+bool usable(const std::optional<Estimate>& e) {
+  return e && std::isfinite(e->value) && std::isfinite(e->error) && e->error > 0;
+}
+
+// A ratio's distance from 1, with the ratio's error, samples and flags.
+Estimate minus_one(const Estimate& ratio) { return {ratio.value - 1, ratio.error, ratio.samples, ratio.warning}; }
+
+// The paper's Eq. (global), D/μ = Σ x_s D_s / Σ x_s D_s/T_s, of v = [D_1, T_1, D_2, T_2, …]
+// (anything after the species is not read).
+double eq_global(const std::vector<double>& x, const std::vector<double>& v) {
+  double num = 0, den = 0;
+  for (std::size_t s = 0; s < x.size(); ++s) num += x[s] * v[2 * s], den += x[s] * v[2 * s] / v[2 * s + 1];
+  return num / den;
+}
 
 }  // namespace
 
@@ -110,22 +123,22 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
     for (std::size_t s = 0; s < S && s < fits.size(); ++s)
       text += (s ? ", " : "") + ens.species_name(s) + " [" + short_number(fits[s].begin) + ", " +
               short_number(fits[s].end) + "] (τ_c " + short_number(fits[s].crossover) + ")";
-    if (with_global)
-      text += ", global [" + short_number(global.begin) + ", " + short_number(global.end) + "]";
+    if (with_global) text += ", global [" + short_number(global.begin) + ", " + short_number(global.end) + "]";
     return text;
   };
   if (r.msd) {
     r.notes.push_back("msd: " + r.msd->method +
                       "; D from B(τ) ≈ 2D(τ − τ_c) (standard convention ⟨|Δr|²⟩ = 2dDτ; the paper's D is half), "
-                      "fitted over τ in " + windows(r.msd->fits, r.msd->global_fit, true));
+                      "fitted over τ in " +
+                      windows(r.msd->fits, r.msd->global_fit, true));
     for (const auto& n : r.msd->notes) r.notes.push_back("msd: " + n);
     for (std::size_t s = 0; s < S; ++s) r.species[s].diffusion = r.msd->diffusion[s];
     r.global.diffusion = r.msd->global_diffusion;
   }
   if (r.mobility) {
-    r.notes.push_back("mobility: " + r.mobility->method + ", μ from χ(τ) ≈ μ(τ − τ_c) over τ in " +
-                      windows(r.mobility->fits, r.mobility->global_fit,
-                              std::isfinite(r.mobility->global_mobility.value)));
+    r.notes.push_back(
+        "mobility: " + r.mobility->method + ", μ from χ(τ) ≈ μ(τ − τ_c) over τ in " +
+        windows(r.mobility->fits, r.mobility->global_fit, std::isfinite(r.mobility->global_mobility.value)));
     for (std::size_t s = 0; s < S; ++s)
       if (std::isfinite(r.mobility->mobility[s].value)) r.species[s].mobility = r.mobility->mobility[s];
     if (std::isfinite(r.mobility->global_mobility.value)) r.global.mobility = r.mobility->global_mobility;
@@ -164,19 +177,15 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
     all = all && sp.diffusion && sp.temperature;
     if (sp.diffusion && sp.temperature) inputs.push_back(*sp.diffusion), inputs.push_back(*sp.temperature);
   }
-  if (all && !inputs.empty()) {
-    std::vector<double> x;
-    for (const auto& sp : r.species) x.push_back(sp.fraction);
-    r.global.einstein_prediction = propagate(inputs, [x](const std::vector<double>& v) {
-      double num = 0, den = 0;
-      for (std::size_t s = 0; s < x.size(); ++s) num += x[s] * v[2 * s], den += x[s] * v[2 * s] / v[2 * s + 1];
-      return num / den;
-    });
-  }
+  std::vector<double> x;
+  for (const auto& sp : r.species) x.push_back(sp.fraction);
+  if (all && !inputs.empty())
+    r.global.einstein_prediction = propagate(inputs, [&x](const std::vector<double>& v) { return eq_global(x, v); });
   // Nothing that is not a number is reported as a result.
   auto drop_nonfinite = [&](std::optional<Estimate>& e, const std::string& name) {
     if (e && !std::isfinite(e->value)) {
-      r.notes.push_back("skipped " + name + ": it is not a number (" + (e->warning.empty() ? "no fit" : e->warning) + ")");
+      r.notes.push_back("skipped " + name + ": it is not a number (" + (e->warning.empty() ? "no fit" : e->warning) +
+                        ")");
       e.reset();
     }
   };
@@ -195,38 +204,33 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   // What the numbers decide.
   for (const auto& sp : r.species) {
     if (usable(sp.einstein_ratio))
-      r.checks.push_back(make_check(sp.name, "D/mu", "T", {sp.einstein_ratio->value - 1, sp.einstein_ratio->error, sp.einstein_ratio->samples, sp.einstein_ratio->warning},
+      r.checks.push_back(make_check(sp.name, "D/mu", "T", minus_one(*sp.einstein_ratio),
                                     "T_Einstein/T = " + format_estimate(*sp.einstein_ratio)));
     if (usable(sp.rc_ratio))
-      r.checks.push_back(make_check(sp.name, "T_RC", "T", {sp.rc_ratio->value - 1, sp.rc_ratio->error, sp.rc_ratio->samples, sp.rc_ratio->warning},
-                                    "T_RC/T = " + format_estimate(*sp.rc_ratio)));
+      r.checks.push_back(
+          make_check(sp.name, "T_RC", "T", minus_one(*sp.rc_ratio), "T_RC/T = " + format_estimate(*sp.rc_ratio)));
   }
   bool inputs_usable = usable(r.global.mobility);
   for (const auto& sp : r.species) inputs_usable = inputs_usable && usable(sp.diffusion) && usable(sp.temperature);
   if (inputs_usable && usable(r.global.einstein_temperature)) {
     // The differences propagated from D_s, T_s and μ jointly (D/μ and Eq. (global) share the D_s).
+    // in = [D_1, T_1, D_2, T_2, …, μ]
     std::vector<Estimate> in;
-    std::vector<double> x;
-    for (const auto& sp : r.species) in.push_back(*sp.diffusion), in.push_back(*sp.temperature), x.push_back(sp.fraction);
+    for (const auto& sp : r.species) in.push_back(*sp.diffusion), in.push_back(*sp.temperature);
     in.push_back(*r.global.mobility);
     const std::size_t n = x.size();
-    auto einstein = [x, n](const std::vector<double>& v) {
+    auto einstein = [&x, n](const std::vector<double>& v) {  // D/μ with D = Σ x_s D_s
       double D = 0;
       for (std::size_t s = 0; s < n; ++s) D += x[s] * v[2 * s];
       return D / v[2 * n];
     };
-    auto temperature = [x, n](const std::vector<double>& v) {
+    auto temperature = [&x, n](const std::vector<double>& v) {
       double T = 0;
       for (std::size_t s = 0; s < n; ++s) T += x[s] * v[2 * s + 1];
       return T;
     };
-    auto prediction = [x, n](const std::vector<double>& v) {
-      double num = 0, den = 0;
-      for (std::size_t s = 0; s < n; ++s) num += x[s] * v[2 * s], den += x[s] * v[2 * s] / v[2 * s + 1];
-      return num / den;
-    };
     const Estimate vs_T = propagate(in, [&](const std::vector<double>& v) { return einstein(v) - temperature(v); });
-    const Estimate vs_eq = propagate(in, [&](const std::vector<double>& v) { return einstein(v) - prediction(v); });
+    const Estimate vs_eq = propagate(in, [&](const std::vector<double>& v) { return einstein(v) - eq_global(x, v); });
     Check a = make_check("global", "D/mu", "T", vs_T,
                          "D/mu = " + format_estimate(*r.global.einstein_temperature) +
                              ", T = " + format_estimate(*r.global.temperature));

@@ -53,12 +53,7 @@ Estimate jackknife(const CurveSamples& R, const CurveSamples& C, F statistic) {
     }
     std::vector<double> leave(n);
     for (std::size_t k = 0; k < n; ++k) leave[k] = set == &R ? statistic(R.mean(k), Cm) : statistic(Rm, C.mean(k));
-    double mean = 0;
-    for (double x : leave) mean += x;
-    mean /= static_cast<double>(n);
-    double var = 0;
-    for (double x : leave) var += (x - mean) * (x - mean);
-    e.error = std::hypot(e.error, std::sqrt(var * static_cast<double>(n - 1) / static_cast<double>(n)));
+    e.error = std::hypot(e.error, jackknife_error(leave));
   }
   e.error *= student_t_factor(e.samples);
   if (!std::isfinite(e.value)) e.warning = "R and C give no positive slope where C > C(0)/10";
@@ -150,7 +145,8 @@ ResponseResult compute_response(Ensemble& ens) {
     const std::string beyond =
         used > 0 && static_cast<double>(used - 1) * corr.lag_step > corr.trusted_lag * (1 + 1e-9) && Cs.samples() >= 2
             ? "the R-C fit reaches lag " + short_number(static_cast<double>(used - 1) * corr.lag_step) + ", beyond " +
-                  short_number(corr.trusted_lag) + " where the error bars of C come from blocks sharing frames: the "
+                  short_number(corr.trusted_lag) +
+                  " where the error bars of C come from blocks sharing frames: the "
                   "error is too small"
             : std::string();
     add_warning(T, beyond);

@@ -20,7 +20,7 @@ struct Sample {
 struct Partial {
   std::vector<FftCorrelator> correlators;    // per species (FFT mode)
   std::vector<std::vector<double>> squares;  // [s][t]: Σ u(t)² (displacement, FFT mode)
-  std::vector<std::vector<double>> direct;   // [j·S + s][m]: Σ_{t in origin block j} of the lag-m product (direct mode)
+  std::vector<std::vector<double>> direct;  // [j·S + s][m]: Σ_{t in origin block j} of the lag-m product (direct mode)
 };
 
 using SeriesBuffer = std::vector<double, HugePageAllocator<double>>;
@@ -130,10 +130,11 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
                           "there are flagged");
   } else {
     L = one_file ? lags_of(K > 1 ? 0.5 * block_span : 0.5 * shortest_span) : lags_of(0.25 * shortest_span);
-    out.notes.push_back("curves to lag " + number_text(static_cast<double>(std::max<std::size_t>(L, 1)) * bin) +
-                        (one_file ? (K > 1 ? " (half of one of the " + std::to_string(K) + " origin blocks; --max-lag for more)"
-                                           : " (half the window)")
-                                  : " (a quarter of the shortest window; --max-lag for more)"));
+    out.notes.push_back(
+        "curves to lag " + number_text(static_cast<double>(std::max<std::size_t>(L, 1)) * bin) +
+        (one_file ? (K > 1 ? " (half of one of the " + std::to_string(K) + " origin blocks; --max-lag for more)"
+                           : " (half the window)")
+                  : " (a quarter of the shortest window; --max-lag for more)"));
   }
   L = std::max<std::size_t>(L, 1);
 
@@ -315,8 +316,9 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
                                   : "one file without blocks: no error bars")
                          : "error bars over " + std::to_string(ens.size()) + " realizations (files)");
   if (minimum_image)
-    out.method += "; positions unwrapped by minimum image between frames (the file has no images): a displacement "
-                  "over L/2 between two frames is taken for a shorter one the other way";
+    out.method +=
+        "; positions unwrapped by minimum image between frames (the file has no images): a displacement "
+        "over L/2 between two frames is taken for a shorter one the other way";
   const auto& names = ens.info(0).species_names;
   std::string left, kept;
   for (std::size_t s = 0; s < S; ++s) {

@@ -13,7 +13,9 @@ double student_t_quantile(std::size_t samples, double p) {
   return boost::math::quantile(t, p);
 }
 
-double student_t_factor(std::size_t samples) { return student_t_quantile(samples, 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0))); }
+double student_t_factor(std::size_t samples) {
+  return student_t_quantile(samples, 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0)));
+}
 
 Estimate sample_mean(std::span<const double> samples) {
   Estimate e{std::nan(""), std::nan(""), samples.size(), {}};
@@ -34,6 +36,17 @@ Estimate sample_mean(std::span<const double> samples) {
   e.error = student_t_factor(samples.size()) *
             std::sqrt(v / static_cast<double>(samples.size() - 1) / static_cast<double>(samples.size()));
   return e;
+}
+
+double jackknife_error(std::span<const double> leave_one_out) {
+  const std::size_t n = leave_one_out.size();
+  if (n < 2) return std::nan("");
+  double mean = 0;
+  for (double x : leave_one_out) mean += x;
+  mean /= static_cast<double>(n);
+  double var = 0;
+  for (double x : leave_one_out) var += (x - mean) * (x - mean);
+  return std::sqrt(var * static_cast<double>(n - 1) / static_cast<double>(n));
 }
 
 void add_warning(Estimate& e, const std::string& why) {

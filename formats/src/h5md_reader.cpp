@@ -258,10 +258,9 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     if (hdf5::is_dataset(params.id(), "complete"))
       m_info.complete = hdf5::shape(hdf5::open_dataset(params.id(), "complete", w).id()).at(0) > 0;
     if (hdf5::is_dataset(params.id(), "planned_frames")) {
-      const auto planned =
-          hdf5::read_all<std::int64_t>(hdf5::open_dataset(params.id(), "planned_frames", w).id(), w + "/planned_frames");
-      if (planned.size() != 1 || planned[0] < 0)
-        throw FormatError(w + "/planned_frames is not one non-negative count");
+      const auto planned = hdf5::read_all<std::int64_t>(hdf5::open_dataset(params.id(), "planned_frames", w).id(),
+                                                        w + "/planned_frames");
+      if (planned.size() != 1 || planned[0] < 0) throw FormatError(w + "/planned_frames is not one non-negative count");
       m_info.planned_frames = static_cast<std::size_t>(planned[0]);
     }
     if (hdf5::has_attribute(params.id(), "run_id"))

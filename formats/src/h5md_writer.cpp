@@ -1,13 +1,12 @@
 #include "granfd/formats/h5md_writer.hpp"
 
-#include "granfd/formats/digest.hpp"
-
 #include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 
+#include "granfd/formats/digest.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/version.hpp"
 #include "hdf5.hpp"
@@ -279,7 +278,7 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
 }
 
 namespace {
-// Runs a writer call; after a write error (disk full, file size limit) the file is abandoned: its
+// Runs a writer call; after a WriteError (disk full, file size limit) the file is abandoned: its
 // handles are released unclosed, so that HDF5 writes no metadata that points at the refused data
 // and the file keeps what the last flush wrote. Later calls fail at once.
 template <class F>
@@ -287,7 +286,7 @@ void guarded(H5mdWriter::Impl& w, F&& f) {
   if (w.failed) throw StateError(w.where + ": an earlier write failed; nothing more is written");
   try {
     f();
-  } catch (const StateError&) {
+  } catch (const WriteError&) {
     w.abandon();
     throw;
   }
@@ -297,7 +296,7 @@ void guarded(H5mdWriter::Impl& w, F&& f) {
 H5mdWriter::~H5mdWriter() {
   if (!m_impl || m_impl->closed || m_impl->failed) return;
   try {
-    flush();  // not complete: a writer destroyed without close() is a run that did not finish
+    flush();       // not complete: a writer destroyed without close() is a run that did not finish
   } catch (...) {  // a destructor never throws; the flushed blocks are on disk
   }
 }
@@ -330,7 +329,8 @@ static void require_span(std::size_t got, std::size_t want, const char* name, co
 }
 
 void H5mdWriter::append_frame(std::int64_t step, double time, std::span<const double> position,
-                              std::span<const std::int32_t> image, std::span<const double> velocity) {  guarded(*m_impl, [&] {
+                              std::span<const std::int32_t> image, std::span<const double> velocity) {
+  guarded(*m_impl, [&] {
     Impl& w = *m_impl;
     if (w.closed) throw StateError(w.where + ": append after close");
     const auto& f = w.config.fields;
@@ -393,7 +393,8 @@ void H5mdWriter::Impl::write_observables() {
 }
 
 void H5mdWriter::append_observable(std::size_t observable, std::int64_t step, double time,
-                                   std::span<const double> values) {  guarded(*m_impl, [&] {
+                                   std::span<const double> values) {
+  guarded(*m_impl, [&] {
     Impl& w = *m_impl;
     if (observable >= w.observables.size())
       throw InputError(w.where + ": observable " + std::to_string(observable) + " was not declared");
@@ -405,7 +406,8 @@ void H5mdWriter::append_observable(std::size_t observable, std::int64_t step, do
   });
 }
 
-void H5mdWriter::drag_on(std::int64_t step, double time, std::span<const std::int8_t> sign) {  guarded(*m_impl, [&] {
+void H5mdWriter::drag_on(std::int64_t step, double time, std::span<const std::int8_t> sign) {
+  guarded(*m_impl, [&] {
     Impl& w = *m_impl;
     if (!w.drag_sign.valid()) throw StateError(w.where + ": drag markers were not declared");
     if (w.drag_is_on) drag_off(step, time);
@@ -425,7 +427,8 @@ void H5mdWriter::drag_on(std::int64_t step, double time, std::span<const std::in
   });
 }
 
-void H5mdWriter::drag_off(std::int64_t step, double time) {  guarded(*m_impl, [&] {
+void H5mdWriter::drag_off(std::int64_t step, double time) {
+  guarded(*m_impl, [&] {
     Impl& w = *m_impl;
     if (!w.drag_is_on) return;
     const std::vector<hsize_t> start{w.drag_segments - 1};
@@ -442,7 +445,8 @@ void H5mdWriter::drag_off(std::int64_t step, double time) {  guarded(*m_impl, [&
   });
 }
 
-void H5mdWriter::append_kick(const Kick& kick) {  guarded(*m_impl, [&] {
+void H5mdWriter::append_kick(const Kick& kick) {
+  guarded(*m_impl, [&] {
     Impl& w = *m_impl;
     if (!w.kick_sign.valid()) throw StateError(w.where + ": kick markers were not declared");
     require_span(kick.sign.size(), w.config.n_particles, "kick sign", w.where);
@@ -454,7 +458,8 @@ void H5mdWriter::append_kick(const Kick& kick) {  guarded(*m_impl, [&] {
   });
 }
 
-void H5mdWriter::flush() {  guarded(*m_impl, [&] {
+void H5mdWriter::flush() {
+  guarded(*m_impl, [&] {
     Impl& w = *m_impl;
     if (w.closed) return;
     w.write_block();
@@ -463,7 +468,8 @@ void H5mdWriter::flush() {  guarded(*m_impl, [&] {
   });
 }
 
-void H5mdWriter::close() {  guarded(*m_impl, [&] {
+void H5mdWriter::close() {
+  guarded(*m_impl, [&] {
     Impl& w = *m_impl;
     if (w.closed) return;
     flush();

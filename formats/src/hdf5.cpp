@@ -1,12 +1,12 @@
 #include "hdf5.hpp"
 
-#include <algorithm>
 #include <poll.h>
 #include <sys/wait.h>
-#include <csignal>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
+#include <csignal>
 #include <cstdio>
 #include <cstring>
 #include <fstream>
@@ -68,7 +68,8 @@ void checked(herr_t status, const std::string& where, const std::string& what) {
 }
 
 void throw_write_error(int error, const std::string& where, const std::string& what) {
-  throw StateError(where + ": " + what + ": " + (error != 0 ? std::strerror(error) : "the HDF5 library gives no reason"));
+  throw WriteError(where + ": " + what + ": " +
+                   (error != 0 ? std::strerror(error) : "the HDF5 library gives no reason"));
 }
 
 bool is_hdf5(const std::filesystem::path& path) {
@@ -100,8 +101,7 @@ Handle create_file(const std::filesystem::path& path, H5F_libver_t oldest_format
   // The root group without modification times, as every object granfd creates (create_group).
   Handle fcpl = checked(H5Pcreate(H5P_FILE_CREATE), path.string(), "cannot create file creation list");
   checked(H5Pset_obj_track_times(fcpl.id(), 0), path.string(), "cannot switch off object times");
-  return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()), path.string(),
-                 "cannot create the file");
+  return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()), path.string(), "cannot create the file");
 }
 
 bool exists(hid_t loc, const std::string& path) {
@@ -212,8 +212,8 @@ namespace {
 // corrupt heap address crashes the library (in H5HG_read) instead of failing. The strings are
 // therefore read in a child process, which may die, and handed back through a pipe; the parent
 // sees a crash as a corrupt attribute.
-std::vector<std::string> read_variable_strings(hid_t attr, hid_t mem, hid_t space, std::size_t n,
-                                               const std::string& name, const std::string& where) {
+std::vector<std::string> read_variable_strings(hid_t attr, hid_t mem, std::size_t n, const std::string& name,
+                                               const std::string& where) {
   int fds[2];
   if (::pipe(fds) != 0) throw StateError(where + ": cannot read attribute " + name + ": " + std::strerror(errno));
   std::fflush(nullptr);
@@ -243,7 +243,8 @@ std::vector<std::string> read_variable_strings(hid_t attr, hid_t mem, hid_t spac
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(5);
   bool hung = false;
   for (;;) {
-    const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
+    const auto left =
+        std::chrono::duration_cast<std::chrono::milliseconds>(deadline - std::chrono::steady_clock::now());
     if (left.count() <= 0) {
       hung = true;
       break;
@@ -265,8 +266,7 @@ std::vector<std::string> read_variable_strings(hid_t attr, hid_t mem, hid_t spac
   int status = 0;
   while (::waitpid(pid, &status, 0) < 0 && errno == EINTR) {
   }
-  if (hung)
-    throw FormatError(where + ": attribute " + name + " is corrupt (reading it hangs the HDF5 library)");
+  if (hung) throw FormatError(where + ": attribute " + name + " is corrupt (reading it hangs the HDF5 library)");
   if (WIFSIGNALED(status))
     throw FormatError(where + ": attribute " + name + " is corrupt (reading it crashes the HDF5 library, signal " +
                       std::to_string(WTERMSIG(status)) + ")");
@@ -283,7 +283,6 @@ std::vector<std::string> read_variable_strings(hid_t attr, hid_t mem, hid_t spac
     at += length;
   }
   if (out.size() != n) throw FormatError(where + ": cannot read attribute " + name + " (file truncated or corrupt?)");
-  (void)space;
   return out;
 }
 
@@ -302,7 +301,7 @@ std::vector<std::string> read_strings_attribute(hid_t loc, const std::string& na
     H5Tset_cset(mem.id(), H5Tget_cset(type.id()));
     if (n > (std::size_t{1} << 20U))
       throw FormatError(where + ": attribute " + name + " claims " + std::to_string(n) + " strings");
-    out = read_variable_strings(attr.id(), mem.id(), space.id(), n, name, where);
+    out = read_variable_strings(attr.id(), mem.id(), n, name, where);
   } else {
     const std::size_t size = H5Tget_size(type.id());
     // Read with one spare byte per string: some writers (LAMMPS) store no terminating NUL.
@@ -472,9 +471,9 @@ void require_stored(hid_t dataset, const std::string& where) {
   const bool filtered = dcpl.valid() && H5Pget_nfilters(dcpl.id()) > 0;
   const auto stored = static_cast<double>(H5Dget_storage_size(dataset));
   if (!filtered && stored < claimed / 4)
-    throw FormatError(where + ": its shape [" + shape_text + "] claims " + std::to_string(static_cast<long long>(claimed)) +
-                      " bytes, the file stores " + std::to_string(static_cast<long long>(stored)) +
-                      " (unwritten chunks)");
+    throw FormatError(where + ": its shape [" + shape_text + "] claims " +
+                      std::to_string(static_cast<long long>(claimed)) + " bytes, the file stores " +
+                      std::to_string(static_cast<long long>(stored)) + " (unwritten chunks)");
 }
 
 template <class T>

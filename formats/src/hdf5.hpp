@@ -4,9 +4,9 @@
 // object it was about. HDF5's own error printing is switched off: granfd reports in one line.
 #include <hdf5.h>
 
+#include <cerrno>
 #include <cstdint>
 #include <filesystem>
-#include <cerrno>
 #include <string>
 #include <utility>
 #include <vector>
@@ -46,7 +46,7 @@ void silence_library_errors();
 Handle checked(hid_t id, const std::string& where, const std::string& what);
 void checked(herr_t status, const std::string& where, const std::string& what);
 [[noreturn]] void throw_write_error(int error, const std::string& where, const std::string& what);
-/// For calls that write to the disk: `call` run with errno cleared; a failure is a StateError
+/// For calls that write to the disk: `call` run with errno cleared; a failure is a WriteError
 /// (exit 4) with the system's reason, e.g. "run.h5: cannot write rows: No space left on device".
 template <class Call>
 void written(Call call, const std::string& where, const std::string& what) {

@@ -192,7 +192,7 @@ void check_content(const TrajectoryInfo& info, std::vector<std::string>* sink) {
   if (info.n_particles == 0) problem(where + ": holds 0 particles");
   if (info.species.size() != info.n_particles)
     problem(where + ": " + std::to_string(info.species.size()) + " species ids for " +
-                      std::to_string(info.n_particles) + " particles");
+            std::to_string(info.n_particles) + " particles");
   // Each loop reports its first problem only.
   for (std::size_t i = 0; i < info.species.size(); ++i)
     if (info.species[i] < 0 || static_cast<std::size_t>(info.species[i]) >= info.species_names.size()) {
@@ -202,8 +202,8 @@ void check_content(const TrajectoryInfo& info, std::vector<std::string>* sink) {
     }
   for (std::size_t t = 1; t < info.time.size(); ++t)
     if (!(info.time[t] > info.time[t - 1])) {
-      problem(where + ": time does not increase at frame " + std::to_string(t) + " (" +
-              number_text(info.time[t - 1]) + " then " + number_text(info.time[t]) + ")");
+      problem(where + ": time does not increase at frame " + std::to_string(t) + " (" + number_text(info.time[t - 1]) +
+              " then " + number_text(info.time[t]) + ")");
       break;
     }
   const auto& m = info.markers;
@@ -227,9 +227,8 @@ void check_content(const TrajectoryInfo& info, std::vector<std::string>* sink) {
     for (std::size_t k = 0; k < m.drag.segments.size(); ++k) {
       const auto& seg = m.drag.segments[k];
       if (seg.step_off >= 0 && seg.step_off < seg.step_on)
-        problem(w + ": segment " + std::to_string(k) + " is switched off at step " +
-                          std::to_string(seg.step_off) + ", before it is switched on (" + std::to_string(seg.step_on) +
-                          ")");
+        problem(w + ": segment " + std::to_string(k) + " is switched off at step " + std::to_string(seg.step_off) +
+                ", before it is switched on (" + std::to_string(seg.step_on) + ")");
       if (k > 0 && seg.step_on <= m.drag.segments[k - 1].step_on)
         problem(w + "/step_on does not increase at segment " + std::to_string(k));
       const auto g = std::find_if(seg.sign.begin(), seg.sign.end(), [](auto x) { return x != 1 && x != -1; });
@@ -241,12 +240,12 @@ void check_content(const TrajectoryInfo& info, std::vector<std::string>* sink) {
     if (m.kick.kick_axis < 0 || m.kick.kick_axis >= info.dimension || m.kick.wave_axis < 0 ||
         m.kick.wave_axis >= info.dimension)
       problem(w + ": kick_axis " + std::to_string(m.kick.kick_axis) + " or wave_axis " +
-                        std::to_string(m.kick.wave_axis) + " is not an axis of d = " + std::to_string(info.dimension));
+              std::to_string(m.kick.wave_axis) + " is not an axis of d = " + std::to_string(info.dimension));
     for (std::size_t k = 0; k < m.kick.kicks.size(); ++k) {
       const auto& kick = m.kick.kicks[k];
       if (!std::isfinite(kick.amplitude) || kick.amplitude == 0)
         problem(w + "/amplitude of kick " + std::to_string(k) + " is " + number_text(kick.amplitude) +
-                          "; the response divides by it");
+                "; the response divides by it");
       if (kick.mode < 1) problem(w + "/mode of kick " + std::to_string(k) + " is " + std::to_string(kick.mode));
       const auto g = std::find_if(kick.sign.begin(), kick.sign.end(), [](auto x) { return x != 1 && x != -1; });
       if (g != kick.sign.end()) problem(w + ": kick_sign holds " + std::to_string(*g) + ", expected ±1");
@@ -266,7 +265,7 @@ void check_content(const TrajectoryInfo& info, std::vector<std::string>* sink) {
       if (!(x >= 0) || !std::isfinite(x)) bad("a driving or density parameter", x);
     if (p.diameter.size() != info.species_names.size())
       problem(w + ": describes " + std::to_string(p.diameter.size()) + " species, the file has " +
-                        std::to_string(info.species_names.size()));
+              std::to_string(info.species_names.size()));
   }
 }
 

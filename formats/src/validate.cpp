@@ -44,7 +44,8 @@ std::vector<std::string> validate_trajectory(const std::filesystem::path& path) 
     problems.push_back(w + ": the particle group is " + info.particle_group + ", not /particles/all");
   const std::string g = info.particle_group;
   if (info.n_frames == 0)
-    problems.push_back(w + ": holds no frame" + (incompleteness(info).empty() ? "" : " (" + incompleteness(info) + ")"));
+    problems.push_back(w + ": holds no frame" +
+                       (incompleteness(info).empty() ? "" : " (" + incompleteness(info) + ")"));
   else if (!info.has_time())
     problems.push_back(w + ": " + g + " has no time");
   if (!info.box.any_periodic()) problems.push_back(w + ": " + g + "/box is not periodic");

@@ -339,8 +339,8 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   require_multiple_of_dt(*time, "equilibration", s.equilibration, s.dt);
   require_multiple_of_dt(*time, "production", s.production, s.dt);
   if ((s.equilibration + s.production) / s.dt > 1e15)
-    throw time->error("dt", "= " + number_text(s.dt) + " makes " + short_number((s.equilibration + s.production) / s.dt) +
-                                " steps (at most 10^15)");
+    throw time->error("dt", "= " + number_text(s.dt) + " makes " +
+                                short_number((s.equilibration + s.production) / s.dt) + " steps (at most 10^15)");
   time->refuse_unknown();
 
   // Output

@@ -168,8 +168,9 @@ TEST(AnalysisValidation, ErrorBarsCoverTheExactAnswerAtTheStatedRate) {
   // 60 independent runs: T within 2σ in 95.4 % of them; binomial spread √(60·0.954·0.046) = 1.6,
   // so at least 57.2 − 3·1.6 = 52 must cover it.
   const auto [covered, flagged] = coverage(
-      60, 100, 20, "measurements = [\"temperature\"]\n[output]\ninterval = 0.5", "dt = 0.1\nequilibration = 10\nproduction = 200",
-      [](Ensemble& e) { return compute_temperature(e).species[0]; }, T);
+      60, 100, 20, "measurements = [\"temperature\"]\n[output]\ninterval = 0.5",
+      "dt = 0.1\nequilibration = 10\nproduction = 200", [](Ensemble& e) { return compute_temperature(e).species[0]; },
+      T);
   EXPECT_GE(covered, 52) << covered << " of 60";
   std::cout << "T within 2σ in " << covered << " of 60 runs (" << flagged << " flagged)\n";
 }
@@ -179,8 +180,9 @@ TEST(AnalysisValidation, DiffusionErrorBarsFromOriginBlocksCoverTheExactAnswer) 
   // from the 8 origin blocks by jackknife (Student-t widened). Within 2σ in 95.4 % of runs:
   // binomial spread √(40·0.954·0.046) = 1.3, so at least 38.2 − 3·1.3 = 34 must cover it.
   const auto [covered, flagged] = coverage(
-      40, 300, 50, "measurements = [\"msd\"]\n[output]\ninterval = 0.5", "dt = 0.1\nequilibration = 10\nproduction = 800",
-      [](Ensemble& e) { return compute_msd(e).diffusion[0]; }, T / gamma_);
+      40, 300, 50, "measurements = [\"msd\"]\n[output]\ninterval = 0.5",
+      "dt = 0.1\nequilibration = 10\nproduction = 800", [](Ensemble& e) { return compute_msd(e).diffusion[0]; },
+      T / gamma_);
   EXPECT_GE(covered, 34) << covered << " of 40";
   EXPECT_EQ(flagged, 0);
   std::cout << "D within 2σ in " << covered << " of 40 runs\n";

@@ -212,8 +212,9 @@ TEST(Trust, DiffusiveCurveFromTheCrossoverOnIsNotFlagged) {
 
 TEST(Trust, FitWindowOutsideTheCurveIsAnError) {
   const auto samples = noisy_samples([](double t) { return t; }, 1.0, 50, 4, 0.01);
-  EXPECT_NE(message_of([&] { (void)linear_fit_window(samples, 1.0, 100.0, 200.0, INFINITY, "B(τ)"); })
-                .find("InputError: --fit 100:200"),
+  EXPECT_NE(message_of([&] {
+              (void)linear_fit_window(samples, 1.0, 100.0, 200.0, INFINITY, "B(τ)");
+            }).find("InputError: --fit 100:200"),
             std::string::npos);
 }
 
@@ -251,7 +252,8 @@ TEST(Trust, MinimumImageUnwrappingOfSparseFramesWarns) {
     std::vector<double> x(s.n_particles * 2);
     for (std::size_t t = 0; t < s.n_frames; ++t) {
       for (std::size_t i = 0; i < s.n_particles; ++i)
-        for (int a = 0; a < 2; ++a) x[i * 2 + static_cast<std::size_t>(a)] = fold_into_box(s.unwrapped(t, i, a), s.box).x;
+        for (int a = 0; a < 2; ++a)
+          x[i * 2 + static_cast<std::size_t>(a)] = fold_into_box(s.unwrapped(t, i, a), s.box).x;
       w.append_frame(static_cast<std::int64_t>(t), s.dt * static_cast<double>(t), x, {}, {});
     }
   }
@@ -290,11 +292,17 @@ TEST(Trust, BadDragMarkersAreRefused) {
     for (std::size_t t = 0; t < 3; ++t) w.append_frame(static_cast<std::int64_t>(t), static_cast<double>(t), x, n, v);
     return path;
   };
-  EXPECT_NE(message_of([&] { (void)open_trajectory(make("twice", {1, 1}, {0.1, 0.0})); }).find("twice"),
+  EXPECT_NE(message_of([&] {
+              (void)open_trajectory(make("twice", {1, 1}, {0.1, 0.0}));
+            }).find("twice"),
             std::string::npos);
-  EXPECT_NE(message_of([&] { (void)open_trajectory(make("zero", {1, 2}, {0.0, 0.0})); }).find("force is zero"),
+  EXPECT_NE(message_of([&] {
+              (void)open_trajectory(make("zero", {1, 2}, {0.0, 0.0}));
+            }).find("force is zero"),
             std::string::npos);
-  EXPECT_NE(message_of([&] { (void)open_trajectory(make("nan", {1, 2}, {NAN, 0.0})); }).find("not finite"),
+  EXPECT_NE(message_of([&] {
+              (void)open_trajectory(make("nan", {1, 2}, {NAN, 0.0}));
+            }).find("not finite"),
             std::string::npos);
 }
 

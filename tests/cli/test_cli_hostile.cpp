@@ -7,8 +7,8 @@
 #include <algorithm>
 #include <chrono>
 #include <fstream>
-#include <thread>
 #include <sstream>
+#include <thread>
 
 #include "../formats/synthetic.hpp"
 #include "granfd/formats/h5md_writer.hpp"
@@ -94,7 +94,8 @@ TEST(CliHostile, ExtxyzPropertiesAreCheckedBeforeUse) {
     EXPECT_NE(r.err.find(c.expect), std::string::npos) << r.err;
     EXPECT_EQ(lines(r.err), 1U) << r.err;
   }
-  const auto lattice = file_with("lattice.extxyz", "2\nLattice=\"-10 0 0 0 10 0 0 0 10\" Properties=species:S:1:pos:R:3\n" + atoms);
+  const auto lattice =
+      file_with("lattice.extxyz", "2\nLattice=\"-10 0 0 0 10 0 0 0 10\" Properties=species:S:1:pos:R:3\n" + atoms);
   const auto r = test::granfd("info " + lattice.string());
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("Lattice edge 0 is -10"), std::string::npos) << r.err;
@@ -102,8 +103,9 @@ TEST(CliHostile, ExtxyzPropertiesAreCheckedBeforeUse) {
 
 TEST(CliHostile, LammpsDumpsAtTheEdgesOfTheirFormat) {
   // Ids at both ends of int64, and a type label longer than any int64.
-  const auto ids = file_with("ids.lammpstrj", dump("id type x y", "-9223372036854775808 1 1 1\n9223372036854775807 1 2 2\n",
-                                                   "-9223372036854775808 1 1 1\n9223372036854775807 1 2 2\n"));
+  const auto ids =
+      file_with("ids.lammpstrj", dump("id type x y", "-9223372036854775808 1 1 1\n9223372036854775807 1 2 2\n",
+                                      "-9223372036854775808 1 1 1\n9223372036854775807 1 2 2\n"));
   const auto a = test::granfd("info " + ids.string());
   EXPECT_EQ(a.exit_code, 0) << a.err;
   EXPECT_NE(a.out.find("N = 2"), std::string::npos) << a.out;
@@ -121,7 +123,8 @@ TEST(CliHostile, LammpsDumpsAtTheEdgesOfTheirFormat) {
     EXPECT_NE(r.out.find("frames:      2"), std::string::npos) << r.out;
   }
   // A mass that changes between frames, and a column named twice, are refused.
-  const auto mass = file_with("mass.lammpstrj", dump("id type mass x y", "1 1 1.0 1 1\n2 1 1.0 2 2\n", "1 1 2.0 1 1\n2 1 1.0 2 2\n"));
+  const auto mass =
+      file_with("mass.lammpstrj", dump("id type mass x y", "1 1 1.0 1 1\n2 1 1.0 2 2\n", "1 1 2.0 1 1\n2 1 1.0 2 2\n"));
   const auto m2 = test::granfd("import " + mass.string() + " -o " + test::temp_path("mass.h5").string() + " --dt 1");
   EXPECT_EQ(m2.exit_code, 3) << m2.err;
   EXPECT_NE(m2.err.find("the mass of atom id 1 is 2 in frame 1"), std::string::npos) << m2.err;
@@ -204,8 +207,9 @@ TEST(CliHostile, AFullDiskKeepsEveryFlushedFrameAndSaysWhy) {
   const auto scene_path = file_with("big.toml", text);
   const auto run = test::temp_path("full.h5");
   // 20 MB (ulimit counts KiB) of a 160 MB run: a few blocks of 4 MiB fit.
-  const auto r = test::granfd("--version >/dev/null; (trap '' XFSZ; ulimit -f 20000; exec " + std::string(GRANFD_BINARY) +
-                              " simulate -q " + scene_path.string() + " -o " + run.string() + ")");
+  const auto r =
+      test::granfd("--version >/dev/null; (trap '' XFSZ; ulimit -f 20000; exec " + std::string(GRANFD_BINARY) +
+                   " simulate -q " + scene_path.string() + " -o " + run.string() + ")");
   EXPECT_EQ(r.exit_code, 4) << r.err;
   EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
   const auto info = test::granfd("info " + run.string());
@@ -216,8 +220,9 @@ TEST(CliHostile, AFullDiskKeepsEveryFlushedFrameAndSaysWhy) {
   // A result that does not fit is not left half-written under its name (4 KiB: room for the
   // error message, which goes to a file too, not for the MSD's series).
   const auto json = test::temp_path("out.json");
-  const auto a = test::granfd("--version >/dev/null; (trap '' XFSZ; ulimit -f 4; exec " + std::string(GRANFD_BINARY) +
-                              " analyze " + run.string() + " --observables msd --json " + json.string() + "2 >/dev/null)");
+  const auto a =
+      test::granfd("--version >/dev/null; (trap '' XFSZ; ulimit -f 4; exec " + std::string(GRANFD_BINARY) +
+                   " analyze " + run.string() + " --observables msd --json " + json.string() + "2 >/dev/null)");
   EXPECT_EQ(a.exit_code, 4) << a.err;
   EXPECT_NE(a.err.find("File too large"), std::string::npos) << a.err;
   EXPECT_FALSE(std::filesystem::exists(json.string() + "2"));
@@ -261,7 +266,8 @@ TEST(CliHostile, MessagesNameTheValueLineAndImportRefusesAnOpenBox) {
   EXPECT_EQ(r.exit_code, 3);
   EXPECT_NE(r.err.find("step.lammpstrj:2: 'abc' is not an integer"), std::string::npos) << r.err;
   // No Lattice: an open box, which validate would refuse, so import refuses it at once.
-  const auto open = file_with("open.extxyz", "2\nProperties=species:S:1:pos:R:3\nH 1 1 0\nH 2 2 0\n2\n\nH 1 1 0\nH 2 2.5 0\n");
+  const auto open =
+      file_with("open.extxyz", "2\nProperties=species:S:1:pos:R:3\nH 1 1 0\nH 2 2 0\n2\n\nH 1 1 0\nH 2 2.5 0\n");
   const auto out = test::temp_path("open.h5");
   const auto i = test::granfd("import " + open.string() + " -o " + out.string() + " --dt 1 --mass H=1");
   EXPECT_EQ(i.exit_code, 3) << i.err;

@@ -51,8 +51,9 @@ std::string mutate(const std::string& seed, bool text, std::mt19937_64& rng) {
       break;
     }
     default: {  // a number replaced by an extreme one
-      static const char* extremes[] = {"-1", "0", "1e308", "-1e308", "nan", "inf", "99999999999999999999",
-                                       "-9223372036854775808", "1e-300", "4294967296"};
+      static const char* extremes[] = {
+          "-1",     "0",         "1e308", "-1e308", "nan", "inf", "99999999999999999999", "-9223372036854775808",
+          "1e-300", "4294967296"};
       std::size_t at = position();
       while (at < m.size() && !std::isdigit(static_cast<unsigned char>(m[at]))) ++at;
       std::size_t end = at;
@@ -128,16 +129,16 @@ TEST(Mutations, LammpsDumpsNeverCrashHangOrFail) {
 
 TEST(Mutations, ExtxyzFilesNeverCrashHangOrFail) {
   mutation_run("extxyz", ".extxyz", true, 120,
-               {"info FILE", "analyze FILE --dt 1", "import FILE --dt 1 --mass H=1 --mass He=4 -o " +
-                                                        test::temp_path("m.h5").string() + " --overwrite"});
+               {"info FILE", "analyze FILE --dt 1",
+                "import FILE --dt 1 --mass H=1 --mass He=4 -o " + test::temp_path("m.h5").string() + " --overwrite"});
 }
 
 TEST(Mutations, EveryFindingIsRefusedInTime) {
   std::size_t findings = 0;
   for (const auto& entry : std::filesystem::directory_iterator(corpus / "findings")) {
     const bool scene = entry.path().extension() == ".toml";
-    for (const std::string& command : scene ? std::vector<std::string>{"simulate --check"}
-                                           : std::vector<std::string>{"info", "analyze"}) {
+    for (const std::string& command :
+         scene ? std::vector<std::string>{"simulate --check"} : std::vector<std::string>{"info", "analyze"}) {
       const auto start = std::chrono::steady_clock::now();
       const Outcome o = run(command + " " + entry.path().string(), 60);
       const auto seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -150,8 +151,6 @@ TEST(Mutations, EveryFindingIsRefusedInTime) {
   EXPECT_GE(findings, 4U);
 }
 
-TEST(Mutations, ScenesNeverCrashHangOrFail) {
-  mutation_run("scene", ".toml", true, 75, {"simulate --check FILE"});
-}
+TEST(Mutations, ScenesNeverCrashHangOrFail) { mutation_run("scene", ".toml", true, 75, {"simulate --check FILE"}); }
 
 }  // namespace granfd

@@ -14,7 +14,8 @@ std::filesystem::path temp_path(const std::string& name) {
   std::filesystem::create_directories(dir);
   // A stale file from an earlier run of the suite is removed: outputs are never overwritten
   // silently, so every test starts from a clean slate.
-  auto path = dir / (std::string(info ? info->test_suite_name() : "x") + "." + (info ? info->name() : "y") + "." + name);
+  auto path =
+      dir / (std::string(info ? info->test_suite_name() : "x") + "." + (info ? info->name() : "y") + "." + name);
   std::error_code ec;
   std::filesystem::remove_all(path, ec);
   return path;

@@ -120,8 +120,9 @@ TEST(Scene, RefusesWhatItWouldOtherwiseMisreadOrClamp) {
   EXPECT_NE(error_of(replace(base, "seed = 3", "seed = 3\x01")).find("control character 1"), std::string::npos);
   EXPECT_EQ(error_of(replace(base, "seed = 3", "seed = 3  # α is fine")), "");
   // The documented EDMD limit itself, φ = 0.5, is allowed despite the round-off of L = (V/φ)^{1/2}.
-  EXPECT_EQ(error_of(replace(replace(base, "dsmc-homogeneous", "edmd"), "number_density = 0.1", "packing_fraction = 0.5")),
-            "");
+  EXPECT_EQ(
+      error_of(replace(replace(base, "dsmc-homogeneous", "edmd"), "number_density = 0.1", "packing_fraction = 0.5")),
+      "");
 }
 
 }  // namespace granfd

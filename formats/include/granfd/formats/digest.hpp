@@ -31,7 +31,8 @@ class Digest {
 /// The run id of a simulated realization: a digest of the scene's digest, the seed and the
 /// realization index. Not random, so a rerun of the same scene and seed has the same id (and
 /// the same bytes), and two files with one id are one run.
-[[nodiscard]] inline std::string run_id(const std::string& scene_digest, std::uint64_t seed, std::uint64_t realization) {
+[[nodiscard]] inline std::string run_id(const std::string& scene_digest, std::uint64_t seed,
+                                        std::uint64_t realization) {
   return Digest().add(scene_digest + ":" + std::to_string(seed) + ":" + std::to_string(realization)).hex();
 }
 

@@ -46,6 +46,14 @@ class StateError : public Error {
   [[nodiscard]] ExitCode exit_code() const noexcept override { return ExitCode::failed_run; }
 };
 
+/// Writing to the disk failed (disk full, file size limit, I/O error); the message carries the
+/// system's reason. A StateError (exit 4), and its own type so that the trajectory writer can
+/// abandon its file on it alone.
+class WriteError : public StateError {
+ public:
+  using StateError::StateError;
+};
+
 /// A number as a message shows it: shortest round-trip-ish form (%.10g), "nan", "inf".
 [[nodiscard]] inline std::string number_text(double x) {
   char buffer[32];

@@ -13,9 +13,9 @@ namespace granfd {
 /// A number, its error bar and how far it can be trusted.
 struct Estimate {
   double value = 0.0;
-  double error = 0.0;        ///< one standard error (Student-t widened for few samples, see below)
-  std::size_t samples = 0;   ///< independent samples behind the error (0: not from samples)
-  std::string warning;       ///< empty when the number can be trusted, else why it cannot
+  double error = 0.0;       ///< one standard error (Student-t widened for few samples, see below)
+  std::size_t samples = 0;  ///< independent samples behind the error (0: not from samples)
+  std::string warning;      ///< empty when the number can be trusted, else why it cannot
 };
 
 /// The factor that turns the standard error of a mean of n independent samples into the
@@ -30,11 +30,15 @@ struct Estimate {
 /// Mean ± widened standard error of independent samples (NaN error and a warning for fewer than 2).
 [[nodiscard]] Estimate sample_mean(std::span<const double> samples);
 
+/// The jackknife standard error of a statistic from its n leave-one-out values θ_k:
+/// √((n−1)/n · Σ (θ_k − θ̄)²), not widened (NaN for n < 2).
+[[nodiscard]] double jackknife_error(std::span<const double> leave_one_out);
+
 /// Joins a warning onto an estimate's own ("; " between reasons).
 void add_warning(Estimate& e, const std::string& why);
 
 struct BlockingResult {
-  Estimate mean;  ///< error widened by student_t_factor(blocks); samples = blocks
+  Estimate mean;               ///< error widened by student_t_factor(blocks); samples = blocks
   std::size_t block_size = 1;  ///< samples per block at the chosen level
   std::size_t blocks = 0;      ///< number of blocks at that level
   bool plateau = false;        ///< false: too few samples to reach the criterion; the error is a lower bound
