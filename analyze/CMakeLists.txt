@@ -10,6 +10,7 @@ add_library(granfd_analyze
   src/temperature.cpp
   src/msd.cpp
   src/mobility.cpp
+  src/zero_field_mobility.cpp
   src/response.cpp
   src/report.cpp
   src/kinetic_theory.cpp)

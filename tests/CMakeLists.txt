@@ -60,7 +60,8 @@ granfd_test(test_analyze unit
 target_link_libraries(test_analyze PRIVATE granfd::analyze)
 
 granfd_test(test_analyze_validation validation
-  analyze/test_analysis_validation.cpp)
+  analyze/test_analysis_validation.cpp
+  analyze/test_zero_field_mobility.cpp)
 target_link_libraries(test_analyze_validation PRIVATE granfd::analyze granfd::simulate)
 
 granfd_test(test_edmd_validation validation

@@ -33,6 +33,7 @@ struct AnalyzeOptions {
   std::string fit;
   std::optional<double> max_lag;
   std::string unwrap = "auto";
+  std::string mobility = "auto";
   bool direct = false;
   std::size_t threads = 1;
   std::size_t blocks = 8;
@@ -249,6 +250,14 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   if (o.threads < 1) throw InputError("--threads 0: at least one thread");
   if (o.blocks < 1) throw InputError("--blocks 0: at least one block");
   a.direct = o.direct;
+  if (o.mobility == "auto")
+    a.mobility = MobilityMethod::automatic;
+  else if (o.mobility == "drag")
+    a.mobility = MobilityMethod::drag;
+  else if (o.mobility == "zero-field")
+    a.mobility = MobilityMethod::zero_field;
+  else
+    throw InputError("--mobility '" + o.mobility + "' is not one of auto, drag, zero-field");
   a.threads = o.threads;
   a.blocks = o.blocks;
   if (!o.observables.empty()) {
@@ -328,6 +337,9 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
                   "for several)");
   cmd->add_option("--fit", options->fit, "a:b lag window of the D and mu fits (default: automatic, reported)");
   cmd->add_option("--unwrap", options->unwrap, "auto, images, minimum-image or none");
+  cmd->add_option("--mobility", options->mobility,
+                  "where mu comes from: drag (markers), zero-field (Malliavin weights), auto (the weights when the "
+                  "files have them)");
   cmd->add_flag("--direct", options->direct, "MSD and C by the direct sum instead of FFT (for checks)");
   cmd->add_option("--threads", options->threads, "threads for the FFT correlations")->check(CLI::Range(1, 256));
   cmd->add_option("--blocks", options->blocks,

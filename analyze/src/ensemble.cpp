@@ -123,10 +123,13 @@ double Ensemble::fraction(std::size_t s) const {
 void Ensemble::require(FieldSet fields, const std::string& what) const {
   for (const auto& r : m_readers) {
     const auto& info = r->info();
-    for (Field f : {Field::position, Field::velocity}) {
+    for (Field f : {Field::position, Field::velocity, Field::malliavin_weight}) {
       if (fields.contains(f) && !info.fields.contains(f))
         throw InputError(info.path.string() + ": " + what + " needs " + FieldSet(f).names() +
-                         ", which the file lacks (fields: " + info.fields.names() + ")");
+                         ", which the file lacks (fields: " + info.fields.names() + ")" +
+                         (f == Field::malliavin_weight
+                              ? "; granfd simulate writes it for measurements = [\"zero-field-mobility\"]"
+                              : ""));
     }
   }
 }

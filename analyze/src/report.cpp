@@ -110,7 +110,15 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   };
   attempt(wanted.temperature, "temperature", compute_temperature, r.temperature);
   attempt(wanted.msd, "msd", compute_msd, r.msd);
-  attempt(wanted.mobility, "mobility", compute_mobility, r.mobility);
+  auto mobility = [](Ensemble& e) {
+    bool weights = true;
+    for (std::size_t k = 0; k < e.size(); ++k) weights = weights && e.info(k).fields.contains(Field::malliavin_weight);
+    const MobilityMethod m = e.options().mobility;
+    return m == MobilityMethod::zero_field || (m == MobilityMethod::automatic && weights)
+               ? compute_zero_field_mobility(e)
+               : compute_mobility(e);
+  };
+  attempt(wanted.mobility, "mobility", mobility, r.mobility);
   attempt(wanted.response, "response", compute_response, r.response);
 
   if (r.temperature) {

@@ -27,14 +27,17 @@ using SeriesBuffer = std::vector<double, HugePageAllocator<double>>;
 
 // The series of particles [p0, p0 + np) over the sample's frames, [particle][component][t]:
 // displacements from each particle's first position (so no precision is lost far from the
-// origin), or v_y cos(kx), v_y sin(kx).
+// origin), or v_y cos(kx), v_y sin(kx), or the displacements plus and minus the Malliavin weights
+// (components u_a + Q_a for a < d, then u_a − Q_a).
 void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind, double wave_number,
                  Unwrapper& unwrapper, bool from_start, std::size_t p0, std::size_t np, SeriesBuffer& series) {
   const auto d = static_cast<std::size_t>(reader.info().dimension);
   const std::size_t T = sample.last - sample.first;
-  const std::size_t components = kind == SeriesKind::displacement ? d : 2;
-  const FieldSet read_fields =
-      kind == SeriesKind::displacement ? unwrapper.required_fields() : (Field::position | Field::velocity);
+  const bool displacement = kind != SeriesKind::transverse;
+  const std::size_t components = kind == SeriesKind::displacement ? d : kind == SeriesKind::transverse ? 2 : 2 * d;
+  const FieldSet read_fields = kind == SeriesKind::displacement ? unwrapper.required_fields()
+                               : kind == SeriesKind::transverse ? (Field::position | Field::velocity)
+                                                                : unwrapper.required_fields() | Field::malliavin_weight;
   // [particle][component][t]; every element is written below, so the buffer of the previous
   // batch is reused as it is (zeroing it cost as much as the FFTs: bench_msd, perf).
   series.resize(np * components * T);
@@ -43,8 +46,7 @@ void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind
   for (std::size_t first = from_start ? 0 : sample.first; first < sample.last; first += chunk) {
     const std::size_t count = std::min(chunk, sample.last - first);
     block = reader.read_particles(first, count, read_fields, p0, np, std::move(block));
-    std::span<const double> x =
-        kind == SeriesKind::displacement ? unwrapper.unwrap(block) : std::span<const double>(block.position);
+    std::span<const double> x = displacement ? unwrapper.unwrap(block) : std::span<const double>(block.position);
     const std::size_t skip = sample.first > first ? sample.first - first : 0;  // frames before the sample
     if (skip >= count) continue;
     const std::size_t t0 = first + skip - sample.first;
@@ -57,6 +59,18 @@ void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind
         const double* in = x.data() + skip * stride + c;
         for (std::size_t t = 0; t + skip < count; ++t) out_series[t] = in[t * stride];
       }
+    } else if (kind == SeriesKind::displacement_weight) {
+      const double* q = block.malliavin_weight.data();
+      for (std::size_t i = 0; i < np; ++i)
+        for (std::size_t a = 0; a < d; ++a) {
+          double* plus = series.data() + (i * 2 * d + a) * T + t0;
+          double* minus = series.data() + (i * 2 * d + d + a) * T + t0;
+          for (std::size_t t = 0; t + skip < count; ++t) {
+            const std::size_t k = (t + skip) * stride + i * d + a;
+            plus[t] = x[k] + q[k];
+            minus[t] = x[k] - q[k];
+          }
+        }
     } else {
       for (std::size_t i = 0; i < np; ++i) {
         double* re = series.data() + (i * 2) * T + t0;
@@ -71,8 +85,8 @@ void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind
       }
     }
   }
-  if (kind == SeriesKind::displacement)  // relative to each particle's own origin: no precision lost
-    for (std::size_t c = 0; c < np * d; ++c) {
+  if (displacement)  // relative to each particle's own origin: no precision lost
+    for (std::size_t c = 0; c < np * components; ++c) {
       const double origin = series[c * T];
       for (std::size_t t = 0; t < T; ++t) series[c * T + t] -= origin;
     }
@@ -96,7 +110,10 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     }
   out.lag_step = bin;
   const bool one_file = ens.size() == 1;
-  const std::size_t components = kind == SeriesKind::displacement ? d : 2;
+  const bool displacement = kind != SeriesKind::transverse;  // the MSD engine (S1 − 2A)
+  const std::size_t components = kind == SeriesKind::displacement ? d : kind == SeriesKind::transverse ? 2 : 2 * d;
+  // The sums per slot: one per species, or two (u + Q in slot s, u − Q in slot S + s).
+  const std::size_t slots = kind == SeriesKind::displacement_weight ? 2 * S : S;
   const std::size_t threads = std::max<std::size_t>(1, options.threads);
 
   // The longest lag: asked for, else half an origin block of a single file (the longest lag whose
@@ -165,7 +182,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
           if (m <= Lf) pairs[block_of(f1)][m] += 1;
         }
     Unwrapper unwrapper(info, options.unwrap);
-    const bool from_start = kind == SeriesKind::displacement && unwrapper.mode() == UnwrapMode::minimum_image;
+    const bool from_start = displacement && unwrapper.mode() == UnwrapMode::minimum_image;
     minimum_image = minimum_image || from_start;
     const std::size_t budget_particles =
         std::max<std::size_t>(1, options.memory_budget / (sizeof(double) * T * components));
@@ -176,7 +193,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     std::vector<char> left_out(N, 0);
     std::vector<std::size_t> included(S);
     for (std::size_t s = 0; s < S; ++s) included[s] = ens.count(s);
-    if (kind == SeriesKind::displacement && info.markers.has_drag) {
+    if (displacement && info.markers.has_drag) {
       const auto tagged = info.markers.drag.tagged_per_species(info.species, S);
       for (const auto i : info.markers.drag.tagged) {
         const auto s = static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)]);
@@ -190,12 +207,11 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
     std::vector<Partial> partials(threads);
     for (auto& p : partials) {
       if (fft) {
-        for (std::size_t s = 0; s < S; ++s)
-          p.correlators.emplace_back(
-              T, kind == SeriesKind::displacement ? FftCorrelator::Kind::real : FftCorrelator::Kind::complex, K, Lf);
-        if (kind == SeriesKind::displacement) p.squares.assign(S, std::vector<double>(T, 0.0));
+        for (std::size_t s = 0; s < slots; ++s)
+          p.correlators.emplace_back(T, displacement ? FftCorrelator::Kind::real : FftCorrelator::Kind::complex, K, Lf);
+        if (displacement) p.squares.assign(slots, std::vector<double>(T, 0.0));
       } else {
-        p.direct.assign(K * S, std::vector<double>(Lf + 1, 0.0));  // [j·S + s][m]
+        p.direct.assign(K * slots, std::vector<double>(Lf + 1, 0.0));  // [j·slots + slot][m]
       }
     }
     SeriesBuffer series;
@@ -212,10 +228,10 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
           const auto s = static_cast<std::size_t>(info.species[p0 + i]);
           const double* base = series.data() + i * components * T;
           // The direct sums, pair (t, t+m) to the origin block of t.
-          auto direct = [&](auto product) {
+          auto direct = [&](std::size_t slot, auto product) {
             if (spacing) {
               for (std::size_t j = 0; j < K; ++j) {
-                auto& acc = p.direct[j * S + s];
+                auto& acc = p.direct[j * slots + slot];
                 for (std::size_t m = 0; m <= Lf; ++m) {
                   double sum = 0;
                   const std::size_t end = std::min(origin[j + 1], T - m);
@@ -225,7 +241,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
               }
             } else {
               for (std::size_t f1 = 0; f1 < T; ++f1) {
-                auto& acc = p.direct[block_of(f1) * S + s];
+                auto& acc = p.direct[block_of(f1) * slots + slot];
                 for (std::size_t f2 = f1; f2 < T; ++f2) {
                   const auto m = static_cast<std::size_t>(
                       std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
@@ -234,14 +250,15 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
               }
             }
           };
-          if (kind == SeriesKind::displacement) {
-            for (std::size_t a = 0; a < d; ++a) {
-              const double* u = base + a * T;
+          if (displacement) {
+            for (std::size_t c = 0; c < components; ++c) {
+              const double* u = base + c * T;
+              const std::size_t slot = c < d ? s : S + s;
               if (fft) {
-                p.correlators[s].add({u, T});
-                for (std::size_t t = 0; t < T; ++t) p.squares[s][t] += u[t] * u[t];
+                p.correlators[slot].add({u, T});
+                for (std::size_t t = 0; t < T; ++t) p.squares[slot][t] += u[t] * u[t];
               } else {
-                direct([u](std::size_t t1, std::size_t t2) { return (u[t2] - u[t1]) * (u[t2] - u[t1]); });
+                direct(slot, [u](std::size_t t1, std::size_t t2) { return (u[t2] - u[t1]) * (u[t2] - u[t1]); });
               }
             }
           } else {
@@ -250,7 +267,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
             if (fft)
               p.correlators[s].add({re, T}, {im, T});
             else
-              direct([re, im](std::size_t t1, std::size_t t2) { return re[t1] * re[t2] + im[t1] * im[t2]; });
+              direct(s, [re, im](std::size_t t1, std::size_t t2) { return re[t1] * re[t2] + im[t1] * im[t2]; });
           }
         }
       };
@@ -271,19 +288,20 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
         blocks[j].weight.push_back(spacing ? static_cast<double>(end > origin[j] ? end - origin[j] : 0) : pairs[j][m]);
       }
     }
-    for (std::size_t s = 0; s < S; ++s) {
-      const double norm =
-          static_cast<double>(included[s]) * (kind == SeriesKind::displacement ? static_cast<double>(d) : 1.0);
+    for (std::size_t slot = 0; slot < slots; ++slot) {
+      const std::size_t s = slot % S;
+      const double norm = static_cast<double>(included[s]) * (displacement ? static_cast<double>(d) : 1.0);
       std::vector<std::vector<double>> total(K, std::vector<double>(Lf + 1, 0.0));
       if (fft) {
-        for (std::size_t th = 1; th < threads; ++th) partials[0].correlators[s].merge(partials[th].correlators[s]);
-        const auto A = partials[0].correlators[s].block_sums();
-        if (kind == SeriesKind::displacement) {
+        for (std::size_t th = 1; th < threads; ++th)
+          partials[0].correlators[slot].merge(partials[th].correlators[slot]);
+        const auto A = partials[0].correlators[slot].block_sums();
+        if (displacement) {
           // S1_j(m) = Σ_{t ∈ block j, t+m < T} [D(t) + D(t+m)] from the running sums of D.
           std::vector<double> prefix(T + 1, 0.0);
           for (std::size_t t = 0; t < T; ++t) {
             double D = 0;
-            for (const auto& p : partials) D += p.squares[s][t];
+            for (const auto& p : partials) D += p.squares[slot][t];
             prefix[t + 1] = prefix[t] + D;
           }
           for (std::size_t j = 0; j < K; ++j)
@@ -299,12 +317,14 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
       } else {
         for (const auto& p : partials)
           for (std::size_t j = 0; j < K; ++j)
-            for (std::size_t m = 0; m <= Lf; ++m) total[j][m] += p.direct[j * S + s][m];
+            for (std::size_t m = 0; m <= Lf; ++m) total[j][m] += p.direct[j * slots + slot][m];
       }
+      // The weight kind: slot s adds MSD(u + Q)/4, slot S + s subtracts MSD(u − Q)/4.
+      const double sign = kind != SeriesKind::displacement_weight ? 1.0 : slot < S ? 0.25 : -0.25;
       for (std::size_t j = 0; j < K; ++j)
         for (std::size_t m = 0; m <= Lf; ++m)
-          blocks[j].per_species[s][m] =
-              blocks[j].weight[m] > 0 ? total[j][m] / (blocks[j].weight[m] * norm) : std::nan("");
+          blocks[j].per_species[s][m] +=
+              blocks[j].weight[m] > 0 ? sign * total[j][m] / (blocks[j].weight[m] * norm) : std::nan("");
     }
     for (auto& b : blocks) out.samples.push_back(std::move(b));
   }

@@ -15,6 +15,9 @@ namespace granfd::detail {
 enum class SeriesKind {
   displacement,  ///< u_a(t) = r_a(t) − r_a(t0), every axis: Σ ⟨(u(t+m) − u(t))²⟩
   transverse,    ///< z(t) = v_y(t) e^{i k x(t)}: Σ Re ⟨z*(t) z(t+m)⟩
+  /// u_a(t) as above and the Malliavin weight Q_a(t) − Q_a(t0): Σ ⟨(u(t+m) − u(t))(Q(t+m) − Q(t))⟩,
+  /// as [MSD of u + Q − MSD of u − Q] / 4 (the displacement engine on the series u ± Q)
+  displacement_weight,
 };
 
 struct SampleCorrelation {

@@ -71,7 +71,7 @@ class H5mdReader final : public TrajectoryReader {
 
   std::string m_where;
   hdf5::Handle m_file;
-  hdf5::Handle m_position, m_image, m_velocity;
+  hdf5::Handle m_position, m_image, m_velocity, m_weight;
   std::vector<double> m_edges;  // [T][d] when the box varies, else [d]
   std::size_t m_frames_in_value = 0;
 };
@@ -170,6 +170,9 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   Element position = open_element(f, base + "/position", has_position_group);
   Element image = hdf5::is_group(f, base + "/image") ? open_element(f, base + "/image", true) : Element{};
   Element velocity = hdf5::is_group(f, base + "/velocity") ? open_element(f, base + "/velocity", true) : Element{};
+  Element weight = hdf5::is_group(f, base + "/granfd_malliavin_weight")
+                       ? open_element(f, base + "/granfd_malliavin_weight", true)
+                       : Element{};
   Element* lead = position.value.valid() ? &position : (velocity.value.valid() ? &velocity : nullptr);
   if (lead == nullptr)
     throw FormatError(m_where + ": " + base + "/position/value is missing (and there is no velocity)");
@@ -184,7 +187,7 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     // across datasets). The frames complete in every dataset are the common prefix.
     std::size_t complete = std::min(frames, m_frames_in_value);
     if (!lead->time.empty()) complete = std::min(complete, lead->time.size());
-    for (const Element* e : {&position, &image, &velocity})
+    for (const Element* e : {&position, &image, &velocity, &weight})
       if (e->value.valid() && !e->shape.empty())
         complete = std::min(complete, std::min<std::size_t>(e->shape[0], e->step.size()));
     if (complete < std::max(frames, m_frames_in_value))
@@ -238,10 +241,12 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     adopt(velocity, Field::velocity, m_velocity);
   }
 
+  adopt(weight, Field::malliavin_weight, m_weight);
+
   read_box(f, base);
   read_fixed_particle_data(f, base);
   if (m_info.fields.contains(Field::image) && !m_info.fields.contains(Field::position))
-    m_info.fields = m_info.fields & FieldSet(Field::velocity);
+    m_info.fields = m_info.fields & (Field::velocity | Field::malliavin_weight);
   if (!m_info.box.any_periodic())
     m_info.positions = PositionConvention::open;
   else if (m_info.creator != "granfd")
@@ -609,6 +614,11 @@ void H5mdReader::read_frames(std::size_t first, std::size_t count, FieldSet fiel
     out.velocity.resize(values);
     hdf5::read_slab(m_velocity.id(), start, extent, H5T_NATIVE_DOUBLE, out.velocity.data(),
                     m_where + ": " + m_info.particle_group + "/velocity/value");
+  }
+  if (fields.contains(Field::malliavin_weight)) {
+    out.malliavin_weight.resize(values);
+    hdf5::read_slab(m_weight.id(), start, extent, H5T_NATIVE_DOUBLE, out.malliavin_weight.data(),
+                    m_where + ": " + m_info.particle_group + "/granfd_malliavin_weight/value");
   }
   if (!m_info.box.edges.empty()) {
     out.box_edges.resize(count * d);

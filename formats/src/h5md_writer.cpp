@@ -38,7 +38,7 @@ struct H5mdWriter::Impl {
   H5mdWriterConfig config;
   hdf5::Handle file;
   hdf5::Handle step_ds, time_ds;  // shared by every per-frame field (hard links)
-  hdf5::Handle position_ds, image_ds, velocity_ds;
+  hdf5::Handle position_ds, image_ds, velocity_ds, weight_ds;
   std::vector<Series> observables;
   std::vector<std::vector<std::int64_t>> obs_step;
   std::vector<std::vector<double>> obs_time, obs_value;
@@ -48,7 +48,7 @@ struct H5mdWriter::Impl {
   bool failed = false;    // a write failed: the file is abandoned (guarded)
   void abandon() noexcept {
     failed = true;
-    for (auto* h : {&step_ds, &time_ds, &position_ds, &image_ds, &velocity_ds, &drag_sign, &drag_step_on, &drag_time_on,
+    for (auto* h : {&step_ds, &time_ds, &position_ds, &image_ds, &velocity_ds, &weight_ds, &drag_sign, &drag_step_on, &drag_time_on,
                     &drag_step_off, &drag_time_off, &kick_step, &kick_time, &kick_amplitude, &kick_mode, &kick_sign,
                     &complete, &file})
       h->release();
@@ -61,7 +61,7 @@ struct H5mdWriter::Impl {
   std::size_t buffered = 0;
   std::size_t written = 0;
   std::vector<std::int64_t> step_buf;
-  std::vector<double> time_buf, position_buf, velocity_buf;
+  std::vector<double> time_buf, position_buf, velocity_buf, weight_buf;
   std::vector<std::int32_t> image_buf;
   bool closed = false;
 
@@ -171,6 +171,8 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   if (c.fields.contains(Field::position)) make_field("position", H5T_IEEE_F64LE, w.position_ds);
   if (c.fields.contains(Field::image)) make_field("image", H5T_STD_I32LE, w.image_ds);
   if (c.fields.contains(Field::velocity)) make_field("velocity", H5T_IEEE_F64LE, w.velocity_ds);
+  if (c.fields.contains(Field::malliavin_weight))
+    make_field("granfd_malliavin_weight", H5T_IEEE_F64LE, w.weight_ds);
 
   for (const auto& spec : c.observables) {
     Series s;
@@ -273,6 +275,7 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   if (c.fields.contains(Field::position)) w.position_buf.resize(w.block * w.stride);
   if (c.fields.contains(Field::image)) w.image_buf.resize(w.block * w.stride);
   if (c.fields.contains(Field::velocity)) w.velocity_buf.resize(w.block * w.stride);
+  if (c.fields.contains(Field::malliavin_weight)) w.weight_buf.resize(w.block * w.stride);
 
   hdf5::checked(H5Fstart_swmr_write(f), w.where, "cannot start single-writer mode");
 }
@@ -329,7 +332,8 @@ static void require_span(std::size_t got, std::size_t want, const char* name, co
 }
 
 void H5mdWriter::append_frame(std::int64_t step, double time, std::span<const double> position,
-                              std::span<const std::int32_t> image, std::span<const double> velocity) {
+                              std::span<const std::int32_t> image, std::span<const double> velocity,
+                              std::span<const double> malliavin_weight) {
   guarded(*m_impl, [&] {
     Impl& w = *m_impl;
     if (w.closed) throw StateError(w.where + ": append after close");
@@ -357,6 +361,11 @@ void H5mdWriter::append_frame(std::int64_t step, double time, std::span<const do
       require_span(velocity.size(), w.stride, "velocity", w.where);
       std::copy(velocity.begin(), velocity.end(), w.velocity_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
     }
+    if (f.contains(Field::malliavin_weight)) {
+      require_span(malliavin_weight.size(), w.stride, "granfd_malliavin_weight", w.where);
+      std::copy(malliavin_weight.begin(), malliavin_weight.end(),
+                w.weight_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
+    }
     if (++w.buffered == w.block) flush();
   });
 }
@@ -372,6 +381,7 @@ void H5mdWriter::Impl::write_block() {
   if (image_ds.valid()) hdf5::append_rows(image_ds.id(), rows, inner, H5T_NATIVE_INT32, image_buf.data(), where);
   if (velocity_ds.valid())
     hdf5::append_rows(velocity_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, velocity_buf.data(), where);
+  if (weight_ds.valid()) hdf5::append_rows(weight_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, weight_buf.data(), where);
   hdf5::append_rows(time_ds.id(), rows, {}, H5T_NATIVE_DOUBLE, time_buf.data(), where);
   hdf5::append_rows(step_ds.id(), rows, {}, H5T_NATIVE_INT64, step_buf.data(), where);
   written += buffered;
@@ -481,6 +491,7 @@ void H5mdWriter::close() {
     w.position_ds.reset();
     w.image_ds.reset();
     w.velocity_ds.reset();
+    w.weight_ds.reset();
     w.step_ds.reset();
     w.time_ds.reset();
     w.observables.clear();

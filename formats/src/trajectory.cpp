@@ -26,6 +26,7 @@ std::string FieldSet::names() const {
   add(Field::position, "position");
   add(Field::image, "image");
   add(Field::velocity, "velocity");
+  add(Field::malliavin_weight, "malliavin_weight");
   return out.empty() ? "none" : out;
 }
 
@@ -100,6 +101,7 @@ void TrajectoryReader::read_frames(std::size_t first, std::size_t count, FieldSe
   if (fields.contains(Field::position)) slice(all.position, out.position);
   if (fields.contains(Field::image)) slice(all.image, out.image);
   if (fields.contains(Field::velocity)) slice(all.velocity, out.velocity);
+  if (fields.contains(Field::malliavin_weight)) slice(all.malliavin_weight, out.malliavin_weight);
   out.box_edges = std::move(all.box_edges);
 }
 
@@ -109,8 +111,8 @@ FrameBlock TrajectoryReader::read_particles(std::size_t first, std::size_t count
     throw InputError(m_info.path.string() + ": particles [" + std::to_string(first_particle) + ", " +
                      std::to_string(first_particle + n_particles) +
                      ") are past N = " + std::to_string(m_info.n_particles));
-  const auto missing = fields & FieldSet(Field::position | Field::image | Field::velocity);
-  for (Field f : {Field::position, Field::image, Field::velocity}) {
+  const auto missing = fields & (FieldSet(Field::position | Field::image | Field::velocity) | Field::malliavin_weight);
+  for (Field f : {Field::position, Field::image, Field::velocity, Field::malliavin_weight}) {
     if (missing.contains(f) && !m_info.fields.contains(f))
       throw InputError(m_info.path.string() + ": has no " + FieldSet(f).names() +
                        " (fields present: " + m_info.fields.names() + ")");
@@ -135,6 +137,7 @@ FrameBlock TrajectoryReader::read_particles(std::size_t first, std::size_t count
   if (!fields.contains(Field::position)) b.position.clear();
   if (!fields.contains(Field::image)) b.image.clear();
   if (!fields.contains(Field::velocity)) b.velocity.clear();
+  if (!fields.contains(Field::malliavin_weight)) b.malliavin_weight.clear();
   b.box_edges.clear();
   if (count > 0) {
     if (first_particle == 0 && n_particles == m_info.n_particles)
@@ -144,6 +147,7 @@ FrameBlock TrajectoryReader::read_particles(std::size_t first, std::size_t count
   }
   if (fields.contains(Field::position)) require_finite(b.position, b, m_info, "position");
   if (fields.contains(Field::velocity)) require_finite(b.velocity, b, m_info, "velocity");
+  if (fields.contains(Field::malliavin_weight)) require_finite(b.malliavin_weight, b, m_info, "granfd_malliavin_weight");
   return b;
 }
 

@@ -56,6 +56,15 @@ void Driving::prepare(double h) {
     c.sv = std::sqrt(var_v);
     c.cx = c.sv > 0.0 ? cov / c.sv : 0.0;
     c.sx = std::sqrt(std::max(0.0, var_x - c.cx * c.cx));
+    // The shift of the mean per unit force, b = (drift, (h − drift)/a)/m; (h − drift)/a cancels to
+    // O(y) for small y = ah: its series h²(1/2 − y/6 + y²/24 − y³/120).
+    const double b_v = c.drift / m;
+    const double b_x = (y < 1e-2 ? h * h * (0.5 - y * (1.0 / 6.0 - y * (1.0 / 24.0 - y / 120.0))) : (h - c.drift) / c.a) / m;
+    if (c.sv > 0.0) {
+      c.u1 = b_v / c.sv;
+      // a = 0: b_x = cx u1 exactly (the position noise is the integral of the velocity's), u2 = 0.
+      c.u2 = y > 0.0 && c.sx > 0.0 ? (b_x - c.cx * c.u1) / c.sx : 0.0;
+    }
   }
 }
 
@@ -159,6 +168,16 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& veloci
       m_normals.resize(positions ? 2 * count : count);
       velocity_noise.fill_normals({m_normals.data(), count});
       if (positions) position_noise.fill_normals({m_normals.data() + count, count});
+      if (!m_weight.empty()) {  // before the step, which overwrites the normals
+        double* q = m_weight.data() + begin;
+        const double* n1 = m_normals.data();
+        if (positions && c.u2 != 0.0) {
+          const double* n2 = m_normals.data() + count;
+          for (std::size_t k = 0; k < count; ++k) q[k] += c.u1 * n1[k] + c.u2 * n2[k];
+        } else {
+          for (std::size_t k = 0; k < count; ++k) q[k] += c.u1 * n1[k];
+        }
+      }
     }
     const double* normals = m_normals.data() - begin;  // normals[k], normals[count + k] for component k
     if (c.coupled && !m_drag) {
@@ -217,11 +236,15 @@ double Driving::kick(std::span<double> v, std::size_t i, std::size_t species, do
     before += v[a] * v[a];
     if (!c.coupled) {
       v[a] += f * h;
-    } else if (c.a == 0.0) {
-      v[a] += f * h + c.sv * noise.normal();
     } else {
-      const double v_inf = f / c.a;
-      v[a] = v_inf + (v[a] - v_inf) * c.decay + c.sv * noise.normal();
+      const double n1 = noise.normal();
+      if (c.a == 0.0) {
+        v[a] += f * h + c.sv * n1;
+      } else {
+        const double v_inf = f / c.a;
+        v[a] = v_inf + (v[a] - v_inf) * c.decay + c.sv * n1;
+      }
+      if (!m_weight.empty()) m_weight[i * v.size() + a] += c.u1 * n1;
     }
     after += v[a] * v[a];
   }
@@ -273,6 +296,10 @@ void Driving::drag_on(std::span<const std::size_t> tagged, std::span<const std::
   std::fill(m_force_x.begin(), m_force_x.end(), 0.0);
   for (std::size_t k = 0; k < tagged.size(); ++k) m_force_x[tagged[k]] = sign[k] * amplitude / m_mass[tagged[k]];
   m_drag = true;
+}
+
+void Driving::accumulate_malliavin_weights() {
+  m_weight.assign(m_mass.size() * static_cast<std::size_t>(m_dimension), 0.0);
 }
 
 void Driving::drag_off() {

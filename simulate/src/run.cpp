@@ -19,6 +19,7 @@ FieldSet fields_needed(const Measurements& m) {
   if (m.temperature) f |= Field::velocity;
   if (m.msd || m.mobility) f |= Field::position | Field::image;
   if (m.response) f |= Field::position | Field::velocity;
+  if (m.zero_field_mobility) f |= Field::position | Field::image | Field::malliavin_weight;
   return f.empty() ? FieldSet(Field::velocity) : f;
 }
 
@@ -126,6 +127,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   const std::int64_t kick_every = scene.kick.enabled ? steps_of(scene.kick.interval, scene.dt) : 0;
   RandomStream kick_rng(scene.seed, StreamPurpose::kick_signs, realization);
 
+  if (config.fields.contains(Field::malliavin_weight)) engine->driving().accumulate_malliavin_weights();
   const std::int64_t origin = state.step;  // production steps and times are counted from here
   const EngineCounters at_start = engine->counters();
   std::vector<std::vector<double>> temperatures(S);
@@ -168,7 +170,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
       writer.append_kick(kick);
     }
     if (c % output_every == 0) {
-      writer.append_frame(c, t, state.position, state.image, state.velocity);
+      writer.append_frame(c, t, state.position, state.image, state.velocity, engine->driving().malliavin_weights());
       ++summary.frames;
     }
     if (c % observables_every == 0) {

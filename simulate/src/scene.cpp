@@ -369,8 +369,11 @@ Scene parse_scene(const std::string& text, const std::string& name) {
         s.measurements.mobility = true;
       else if (w == "response")
         s.measurements.response = true;
+      else if (w == "zero-field-mobility")
+        s.measurements.zero_field_mobility = true;
       else
-        throw InputError(name + ": measurements has \"" + w + "\", not one of temperature, msd, mobility, response");
+        throw InputError(name + ": measurements has \"" + w +
+                         "\", not one of temperature, msd, mobility, zero-field-mobility, response");
     }
   } else {
     s.measurements.temperature = true;
@@ -430,6 +433,14 @@ Scene parse_scene(const std::string& text, const std::string& name) {
         throw InputError(name + ": species " + sp.name + " has diameter 0, which edmd cannot simulate");
   if (s.measurements.mobility && !s.drag.enabled)
     throw InputError(name + ": measurements has \"mobility\" but [perturbation.drag] is missing");
+  if (s.measurements.zero_field_mobility) {
+    bool driven = false;
+    for (const auto& sp : s.species) driven = driven || sp.coupled;
+    if (s.thermostat.kind == ThermostatKind::none || !driven)
+      throw InputError(name +
+                       ": measurements has \"zero-field-mobility\", which weighs the thermostat's noise, but no "
+                       "species is coupled to a thermostat");
+  }
   if (s.measurements.response && !s.kick.enabled)
     throw InputError(name + ": measurements has \"response\" but [perturbation.kick] is missing");
   top.refuse_unknown();

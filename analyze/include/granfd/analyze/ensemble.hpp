@@ -14,6 +14,13 @@
 
 namespace granfd {
 
+/// Where χ_s comes from: the drag markers, or the Malliavin weights of an unperturbed run.
+enum class MobilityMethod {
+  automatic,   ///< the weights when every file has them, else the drag
+  drag,        ///< compute_mobility
+  zero_field,  ///< compute_zero_field_mobility
+};
+
 struct AnalysisOptions {
   ReaderOptions reader;
   UnwrapMode unwrap = UnwrapMode::automatic;
@@ -21,6 +28,7 @@ struct AnalysisOptions {
   std::optional<double> max_lag;                   ///< longest lag τ of MSD, χ, R, C
   std::optional<double> fit_begin, fit_end;        ///< lag window of the D and μ fits (default: automatic)
   bool direct = false;                             ///< MSD and C by the direct O(T·τ_max) sum, not FFT
+  MobilityMethod mobility = MobilityMethod::automatic;
   std::size_t threads = 1;
   std::size_t blocks = 8;                               ///< time blocks, for error bars from a single file
   std::size_t memory_budget = std::size_t{192} << 20U;  ///< bytes of per-particle time series held at once

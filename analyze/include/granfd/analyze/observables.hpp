@@ -6,6 +6,7 @@
 //   B_s(τ) = (1/(d N_s)) Σ_{i∈s} ⟨|r_i(t+τ) − r_i(t)|²⟩ over all origins t (FFT: S1 − 2 S2)
 //   D_s from B_s ≈ 2 D_s τ at long τ: the standard convention ⟨|Δr|²⟩ = 2dDτ (the paper's D is half)
 //   χ_s(τ) = (1/ξ) ⟨γ_i (x_i(t'+τ) − x_i(t'))⟩ over tagged i ∈ s and switch-on times t'; χ_s ≈ μ_s τ
+//            (or, without a drag, from the Malliavin weights: compute_zero_field_mobility)
 //   R_s(τ) = (1/(ξ N_s)) Σ_{i∈s} ⟨γ_i ẏ_i(t_k+τ) cos(k x_i(t_k+τ))⟩ over kicks t_k; R_s(0) = 1/(2 m_s)
 //   C_s(τ) = (1/N_s) Σ_{i∈s} ⟨ẏ_i(t+τ) ẏ_i(t) cos(k [x_i(t+τ) − x_i(t)])⟩ over origins; C_s(0) = T_s/m_s
 // Errors: over realizations (files; kicks or drag segments with fresh signs) where there are
@@ -56,7 +57,13 @@ struct MobilityResult {
   std::size_t segments = 0;
   std::string method;
 };
+/// χ_s from the drag markers (above).
 [[nodiscard]] MobilityResult compute_mobility(Ensemble& ensemble);
+/// χ_s(τ) = (1/(d N_s)) Σ_{i∈s} Σ_a ⟨Δx_i,a(τ) ΔQ_i,a(τ)⟩ over all origins, from the Malliavin weights
+/// of an unperturbed run (Field::malliavin_weight): the response to a force never applied. Errors
+/// and fit windows as for the MSD (origin blocks or files); species not driven by the thermostat
+/// get NaN with a warning.
+[[nodiscard]] MobilityResult compute_zero_field_mobility(Ensemble& ensemble);
 
 struct ResponseResult {
   std::vector<Curve> response;     ///< R_s(τ)

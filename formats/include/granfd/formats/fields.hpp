@@ -10,6 +10,10 @@ enum class Field : std::uint8_t {
   position = 1U << 0U,  ///< r_i(t), as stored (wrapped into the box, or already unwrapped)
   image = 1U << 1U,     ///< periodic image counts n_i(t): unwrapped r = r + L n
   velocity = 1U << 2U,  ///< v_i(t)
+  /// Q_i(t): the Malliavin weights of the noise, Σ over the steps in (0, t] of ∂ ln P(step)/∂F_i,a,
+  /// the derivative of a path's log-likelihood with respect to a constant force F on particle i
+  /// along axis a (granfd files only: /particles/all/granfd_malliavin_weight, docs/file-format.md).
+  malliavin_weight = 1U << 3U,
 };
 
 class FieldSet {

@@ -23,6 +23,7 @@ struct FrameBlock {
   std::vector<double> position;     ///< [frame][particle][axis]
   std::vector<std::int32_t> image;  ///< [frame][particle][axis]
   std::vector<double> velocity;     ///< [frame][particle][axis]
+  std::vector<double> malliavin_weight;  ///< [frame][particle][axis], Q_i,a(t) (fields.hpp)
 
   [[nodiscard]] std::size_t frame_stride() const { return n_particles * static_cast<std::size_t>(dimension); }
   [[nodiscard]] std::span<const double> position_of(std::size_t frame) const {
@@ -33,6 +34,9 @@ struct FrameBlock {
   }
   [[nodiscard]] std::span<const double> velocity_of(std::size_t frame) const {
     return {velocity.data() + frame * frame_stride(), frame_stride()};
+  }
+  [[nodiscard]] std::span<const double> malliavin_weight_of(std::size_t frame) const {
+    return {malliavin_weight.data() + frame * frame_stride(), frame_stride()};
   }
   [[nodiscard]] std::span<const double> box_edges_of(std::size_t frame) const {
     return {box_edges.data() + frame * static_cast<std::size_t>(dimension), static_cast<std::size_t>(dimension)};

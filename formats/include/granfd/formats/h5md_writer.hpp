@@ -62,7 +62,8 @@ class H5mdWriter {
 
   /// Appends one frame. Spans hold [N][d] values of the fields in config.fields (others empty).
   void append_frame(std::int64_t step, double time, std::span<const double> position,
-                    std::span<const std::int32_t> image, std::span<const double> velocity);
+                    std::span<const std::int32_t> image, std::span<const double> velocity,
+                    std::span<const double> malliavin_weight = {});
   /// Appends one sample of a declared observable.
   void append_observable(std::size_t observable, std::int64_t step, double time, std::span<const double> values);
   /// Records a drag segment switched on (signs γ_i for the tagged particles).

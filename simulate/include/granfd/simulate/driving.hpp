@@ -12,6 +12,15 @@
 // ξ_v = sv N1 and ξ_x = cx N1 + sx N2: N1 comes from the velocity-noise stream and N2 from the
 // position-noise stream, so that the velocities a run produces do not depend on whether its
 // positions are streamed (stream_positions).
+//
+// Malliavin weights (accumulate_malliavin_weights): a constant force F_i,a on particle i along axis
+// a would shift the step's Gaussian mean by b = ∂(v', x')/∂F = (drift/m, (h − drift)/(m a))
+// ((h/m, h²/(2m)) for a = 0; EDMD's kick: the velocity alone), so the step's log-likelihood
+// changes by ∂ ln P/∂F = bᵀ Σ⁻¹ ξ = u1 N1 + u2 N2 with (u1, u2) = L⁻¹ b, L the Cholesky factor
+// above. Summed over the steps, Q_i,a(t) gives the response of any observable A to that force
+// from the unperturbed run alone: ∂⟨A(t)⟩/∂F = ⟨A(t) [Q(t) − Q(t0)]⟩ for a force switched on at t0
+// (Warren & Allen, PRL 109, 250601 (2012)). Collisions add nothing: their law depends on the state
+// only. White noise with ζ = 0 gives u1 N1 = ΔW/(m ξ0²) and u2 = 0.
 #include <cstddef>
 #include <cstdint>
 #include <span>
@@ -52,11 +61,17 @@ class Driving {
   void drag_on(std::span<const std::size_t> tagged, std::span<const std::int8_t> sign, double amplitude);
   void drag_off();
 
+  /// From now on, accumulate every coupled particle's Malliavin weights Q_i,a (above) into
+  /// malliavin_weights(), [N][d] in identity order, starting from 0; uncoupled particles keep 0.
+  void accumulate_malliavin_weights();
+  [[nodiscard]] std::span<const double> malliavin_weights() const { return m_weight; }
+
  private:
   struct Coefficients {  // per species, for the current h
     bool coupled = false;
     double a = 0.0, decay = 1.0, drift = 0.0;  // a, e^{−ah}, (1 − e^{−ah})/a
     double sv = 0.0, cx = 0.0, sx = 0.0;       // Cholesky of the noise: ξ_v = sv N1, ξ_x = cx N1 + sx N2
+    double u1 = 0.0, u2 = 0.0;  // Malliavin weight of the step per unit force: u1 N1 + u2 N2 (a kick: u1 N1)
   };
   void prepare(double h);
 
@@ -70,6 +85,7 @@ class Driving {
   bool m_drag = false;
   bool m_stream_positions = true;
   std::vector<double> m_normals;  ///< scratch: the normals of one species block, drawn in a batch
+  std::vector<double> m_weight;   ///< Q_i,a, [N][d]; empty when not accumulated
 };
 
 }  // namespace granfd

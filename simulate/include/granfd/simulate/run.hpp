@@ -38,7 +38,8 @@ struct RunSummary {
 };
 
 /// The per-frame fields a scene's measurements need (temperature: velocity; msd, mobility:
-/// position + image; response: position + velocity).
+/// position + image; zero-field mobility: position + image + Malliavin weights; response:
+/// position + velocity).
 [[nodiscard]] FieldSet fields_needed(const Measurements& m);
 
 /// Whether anything in a run of `scene` reads the positions: every engine but homogeneous DSMC

@@ -62,6 +62,8 @@ struct Measurements {
   bool msd = false;
   bool mobility = false;
   bool response = false;
+  /// χ_s from the Malliavin weights of the unperturbed run (driving.hpp): no drag needed.
+  bool zero_field_mobility = false;
 };
 
 struct Scene {
