@@ -129,6 +129,9 @@ void print_table(const AnalysisReport& r, std::ostream& out) {
                 cell(r.global.temperature).c_str(), cell(r.global.diffusion).c_str(), cell(r.global.mobility).c_str(),
                 cell(r.global.einstein_temperature).c_str(), "", cell(r.global.rc_temperature).c_str());
   o << line;
+  for (const auto& sp : r.species)
+    if (sp.temperature_ratio)
+      o << "T_" << sp.name << "/T_" << r.species.front().name << " = " << cell(sp.temperature_ratio) << '\n';
   if (r.global.einstein_prediction)
     o << "Eq. (global) prediction of D/mu from D_s, T_s: " << format_estimate(*r.global.einstein_prediction)
       << (r.global.einstein_temperature ? ", measured " + format_estimate(*r.global.einstein_temperature)
@@ -160,7 +163,9 @@ void write_json(const std::string& path, const AnalysisReport& r, const std::vec
     const auto& sp = r.species[s];
     o << "    {\"name\": " << json_string(sp.name) << ", \"count\": " << sp.count
       << ", \"mass\": " << json_number(sp.mass) << ", \"fraction\": " << json_number(sp.fraction)
-      << ", \"temperature\": " << json_estimate(sp.temperature) << ", \"diffusion\": " << json_estimate(sp.diffusion)
+      << ", \"temperature\": " << json_estimate(sp.temperature)
+      << ", \"temperature_ratio\": " << json_estimate(sp.temperature_ratio)
+      << ", \"diffusion\": " << json_estimate(sp.diffusion)
       << ", \"mobility\": " << json_estimate(sp.mobility)
       << ", \"einstein_temperature\": " << json_estimate(sp.einstein_temperature)
       << ", \"einstein_ratio\": " << json_estimate(sp.einstein_ratio)

@@ -84,6 +84,7 @@ std::vector<std::string> AnalysisReport::warnings() const {
   };
   for (const auto& sp : species) {
     add("T_" + sp.name, sp.temperature), add("D_" + sp.name, sp.diffusion), add("mu_" + sp.name, sp.mobility);
+    if (!species.empty()) add("T_" + sp.name + "/T_" + species.front().name, sp.temperature_ratio);
     add("T_RC_" + sp.name, sp.rc_temperature);
   }
   add("T", global.temperature), add("D", global.diffusion), add("mu", global.mobility);
@@ -124,6 +125,8 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   if (r.temperature) {
     r.notes.push_back("temperature: " + r.temperature->method);
     for (std::size_t s = 0; s < S; ++s) r.species[s].temperature = r.temperature->species[s];
+    if (S > 1)
+      for (std::size_t s = 1; s < S; ++s) r.species[s].temperature_ratio = r.temperature->ratio[s];
     r.global.temperature = r.temperature->global;
   }
   auto windows = [&](const std::vector<LinearFitWindow>& fits, const LinearFitWindow& global, bool with_global) {
@@ -200,6 +203,7 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   for (auto& sp : r.species) {
     const std::string n = "_" + sp.name;
     drop_nonfinite(sp.temperature, "T" + n), drop_nonfinite(sp.diffusion, "D" + n);
+    drop_nonfinite(sp.temperature_ratio, "T" + n + "/T_" + r.species[0].name);
     drop_nonfinite(sp.mobility, "mu" + n), drop_nonfinite(sp.einstein_temperature, "T_Einstein" + n);
     drop_nonfinite(sp.einstein_ratio, "T_Einstein/T" + n), drop_nonfinite(sp.rc_temperature, "T_RC" + n);
     drop_nonfinite(sp.rc_ratio, "T_RC/T" + n);

@@ -24,6 +24,7 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   for (std::size_t s = 0; s < S; ++s) counts.push_back(ens.count(s)), masses.push_back(ens.mass(s));
   const std::vector<double> unbias = peculiar_temperature_correction(counts, masses);
   std::vector<double> raw(S);
+  std::vector<std::vector<double>> all_series(S);  // one file: the frames' T_s, for the ratios
   for (std::size_t k = 0; k < ens.size(); ++k) {
     auto& reader = ens.reader(k);
     const auto& info = reader.info();
@@ -65,6 +66,23 @@ TemperatureResult compute_temperature(Ensemble& ens) {
       last[s] = blocking_mean(series[s]);
       file_means[s].push_back(last[s].mean.value);
     }
+    if (ens.size() == 1)
+      for (std::size_t s = 0; s < S; ++s) all_series[s] = std::move(series[s]);
+  }
+  // The ratios by the delta method on the series z = (T_s − r T_0)/⟨T_0⟩ (frames of one file, or
+  // the files' means).
+  for (std::size_t s = 0; s < S; ++s) {
+    const auto& num = ens.size() > 1 ? file_means[s] : all_series[s];
+    const auto& den = ens.size() > 1 ? file_means[0] : all_series[0];
+    double a = 0, b = 0;
+    for (std::size_t t = 0; t < num.size(); ++t) a += num[t], b += den[t];
+    const double r = a / b, mean_den = b / static_cast<double>(den.size());
+    std::vector<double> z(num.size());
+    for (std::size_t t = 0; t < num.size(); ++t) z[t] = (num[t] - r * den[t]) / mean_den;
+    Estimate e = ens.size() > 1 ? sample_mean(z) : blocking_mean(z).mean;
+    e.value = r;
+    if (s == 0) e.error = 0, e.warning.clear();
+    result.ratio.push_back(e);
   }
   for (std::size_t s = 0; s <= S; ++s) {
     const Estimate e = ens.size() > 1 ? sample_mean(file_means[s]) : last[s].mean;

@@ -90,6 +90,29 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckMobilityAndEinsteinTemperature) {
       << r.mobility[0].value << " ± " << r.mobility[0].error;
 }
 
+TEST(AnalysisValidation, TemperatureRatioOfAnElasticMixtureUnderAHeatBathIsOne) {
+  // Equipartition: T_B/T_A = 1 exactly. The ratio's error, from the linearised series, is smaller
+  // than the one propagated from T_A and T_B as if they were independent (their fluctuations
+  // are correlated through the collisions and the common centre of mass).
+  const std::string scene =
+      "method = \"dsmc-homogeneous\"\nseed = 8\n[box]\nnumber_density = 0.2\n[[species]]\nname = \"A\"\ncount = "
+      "300\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = 300\nmass = 3.0\n[restitution]\nall = 1.0\n"
+      "[thermostat]\nkind = \"heat-bath\"\ntemperature = 1.5\ngamma = 0.2\n[time]\ndt = 0.05\nequilibration = 60\n"
+      "production = 400\n[output]\ninterval = 0.5\n";
+  AnalysisOptions o;
+  Ensemble e({run(scene, "ratio_equipartition")}, o);
+  const auto r = compute_temperature(e);
+  ASSERT_EQ(r.ratio.size(), 2U);
+  EXPECT_EQ(r.ratio[0].value, 1.0);
+  const Estimate& q = r.ratio[1];
+  EXPECT_LE(std::abs(q.value - 1.0), 4 * q.error) << q.value << " ± " << q.error;
+  EXPECT_NEAR(q.value, r.species[1].value / r.species[0].value, 1e-12);
+  const double independent = q.value * std::hypot(r.species[0].error / r.species[0].value,
+                                                  r.species[1].error / r.species[1].value);
+  EXPECT_LT(q.error, independent);
+  EXPECT_GT(q.error, 0.0);
+}
+
 TEST(AnalysisValidation, MsdLeavesOutTheDraggedParticles) {
   // Half of the free OU particles are pulled by a strong drag (drift ξ/γ = 1 in segments of 20,
   // against a thermal displacement of √(2Tτ/γ) ≈ 3.7 at τ = 10): the MSD of the others, which the

@@ -22,6 +22,10 @@ namespace granfd {
 
 struct TemperatureResult {
   std::vector<Estimate> species;  ///< T_s
+  /// T_s / T_0 (the first species; T_0/T_0 = 1 exactly), with the error of the linearised series
+  /// (T_s(t) − r T_0(t)) / ⟨T_0⟩ (blocking, or over files): the correlated fluctuations of T_s and T_0
+  /// cancel, which propagating their two error bars as independent would miss.
+  std::vector<Estimate> ratio;
   Estimate global;                ///< T = Σ x_s T_s
   std::string method;
 };

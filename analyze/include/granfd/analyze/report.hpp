@@ -26,6 +26,7 @@ struct SpeciesReport {
   double fraction = 0;
   std::optional<Estimate> temperature, diffusion, mobility, einstein_temperature, einstein_ratio, rc_temperature,
       rc_ratio;
+  std::optional<Estimate> temperature_ratio;  ///< T_s / T_0, the first species' (TemperatureResult::ratio)
   std::optional<double> theory_temperature;  ///< Gaussian kinetic theory (kinetic_theory.hpp), for simulated runs
 };
 
