@@ -6,7 +6,10 @@ add_executable(granfd
   cmd_validate.cpp
   cmd_import.cpp
   cmd_simulate.cpp
+  cmd_measure.cpp
+  parallel_runs.cpp
   cmd_analyze.cpp
+  report_output.cpp
   plots.cpp)
 target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd::analyze granfd_version CLI11::CLI11 granfd_warnings)
 

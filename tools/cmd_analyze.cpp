@@ -17,6 +17,7 @@
 #include "json.hpp"
 #include "output_files.hpp"
 #include "plots.hpp"
+#include "report_output.hpp"
 #include "reader_options.hpp"
 
 namespace granfd::cli {
@@ -75,161 +76,6 @@ std::vector<std::filesystem::path> expand(const std::vector<std::string>& patter
     globfree(&g);
   }
   return out;
-}
-
-// A flagged number is marked "*" in the table, attached to its error so that the columns stay
-// whitespace-separated fields for scripts; the footnotes below the table say why.
-std::string cell(const std::optional<Estimate>& e) {
-  if (!e) return "-";
-  return format_estimate(*e) + (e->warning.empty() ? "" : "*");
-}
-
-std::string json_estimate(const std::optional<Estimate>& e) {
-  if (!e) return "null";
-  std::string out = "{\"value\": " + json_number(e->value) + ", \"error\": " + json_number(e->error) +
-                    ", \"samples\": " + std::to_string(e->samples);
-  if (!e->warning.empty()) out += ", \"warning\": " + json_string(e->warning);
-  return out + "}";
-}
-
-std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens) {
-  std::vector<ResultCurve> out;
-  auto add = [&](const std::string& name, const Curve& c) {
-    out.push_back({name, c.lag_time, c.value, c.error, c.count});
-  };
-  for (std::size_t s = 0; s < ens.n_species(); ++s) {
-    const std::string n = ens.species_name(s);
-    if (r.msd) add("msd_" + n, r.msd->msd[s]);
-    if (r.mobility) add("chi_" + n, r.mobility->chi[s]);
-    if (r.response) add("response_" + n, r.response->response[s]), add("correlation_" + n, r.response->correlation[s]);
-  }
-  if (r.msd) add("msd_global", r.msd->global_msd);
-  if (r.mobility && !r.mobility->global_chi.value.empty()) add("chi_global", r.mobility->global_chi);
-  if (r.response)
-    add("response_global", r.response->global_response), add("correlation_global", r.response->global_correlation);
-  return out;
-}
-
-// The table goes to `out`: stdout, or stderr when the JSON itself goes to stdout (--json -).
-void print_table(const AnalysisReport& r, std::ostream& out) {
-  std::ostringstream o;
-  char line[512];
-  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n", "species", "N",
-                "mass", "T", "D", "mu", "T_Einstein=D/mu", "T_Einstein/T", "T_RC", "T_RC/T", "T_theory");
-  o << line;
-  for (const auto& sp : r.species) {
-    std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n", sp.name.c_str(),
-                  sp.count, std::isnan(sp.mass) ? "-" : number_text(sp.mass).c_str(), cell(sp.temperature).c_str(),
-                  cell(sp.diffusion).c_str(), cell(sp.mobility).c_str(), cell(sp.einstein_temperature).c_str(),
-                  cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(), cell(sp.rc_ratio).c_str(),
-                  sp.theory_temperature ? number_text(*sp.theory_temperature).substr(0, 9).c_str() : "-");
-    o << line;
-  }
-  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s\n", "global", "", "",
-                cell(r.global.temperature).c_str(), cell(r.global.diffusion).c_str(), cell(r.global.mobility).c_str(),
-                cell(r.global.einstein_temperature).c_str(), "", cell(r.global.rc_temperature).c_str());
-  o << line;
-  for (const auto& sp : r.species)
-    if (sp.temperature_ratio)
-      o << "T_" << sp.name << "/T_" << r.species.front().name << " = " << cell(sp.temperature_ratio) << '\n';
-  if (r.global.einstein_prediction)
-    o << "Eq. (global) prediction of D/mu from D_s, T_s: " << format_estimate(*r.global.einstein_prediction)
-      << (r.global.einstein_temperature ? ", measured " + format_estimate(*r.global.einstein_temperature)
-                                        : std::string())
-      << '\n';
-  if (r.global.rc_curvature)
-    o << "global R(C) curvature (0 for a straight line): " << format_estimate(*r.global.rc_curvature) << '\n';
-  o << "D in the standard convention <|dr|^2> = 2dD t (the paper's D is half); T_Einstein = D/mu (= 2D/mu in the "
-       "paper's).\n";
-  const auto flagged = r.warnings();
-  for (const auto& w : flagged) o << "* " << w << '\n';
-  for (const auto& c : r.checks) o << c.text << '\n';
-  for (const auto& n : r.notes) o << n << '\n';
-  out << o.str();
-  out.flush();
-  for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
-}
-
-void write_json(const std::string& path, const AnalysisReport& r, const std::vector<ResultCurve>& curves,
-                const std::vector<std::filesystem::path>& files) {
-  std::ostringstream o;
-  o << "{\n  \"files\": [";
-  for (std::size_t k = 0; k < files.size(); ++k) o << (k ? ", " : "") << json_string(files[k].string());
-  o << "],\n  \"granfd_version\": " << json_string(code_version)
-    << ", \"schema_version\": 2,\n  \"conventions\": {\"diffusion\": \"<|dr|^2> = 2 d D t\", \"einstein_temperature\": "
-       "\"D / mobility\"},\n  "
-       "\"species\": [\n";
-  for (std::size_t s = 0; s < r.species.size(); ++s) {
-    const auto& sp = r.species[s];
-    o << "    {\"name\": " << json_string(sp.name) << ", \"count\": " << sp.count
-      << ", \"mass\": " << json_number(sp.mass) << ", \"fraction\": " << json_number(sp.fraction)
-      << ", \"temperature\": " << json_estimate(sp.temperature)
-      << ", \"temperature_ratio\": " << json_estimate(sp.temperature_ratio)
-      << ", \"diffusion\": " << json_estimate(sp.diffusion)
-      << ", \"mobility\": " << json_estimate(sp.mobility)
-      << ", \"einstein_temperature\": " << json_estimate(sp.einstein_temperature)
-      << ", \"einstein_ratio\": " << json_estimate(sp.einstein_ratio)
-      << ", \"rc_temperature\": " << json_estimate(sp.rc_temperature)
-      << ", \"rc_ratio\": " << json_estimate(sp.rc_ratio) << ", \"theory_temperature\": "
-      << (sp.theory_temperature ? json_number(*sp.theory_temperature) : std::string("null")) << "}"
-      << (s + 1 < r.species.size() ? "," : "") << '\n';
-  }
-  const auto& g = r.global;
-  o << "  ],\n  \"global\": {\"temperature\": " << json_estimate(g.temperature)
-    << ", \"diffusion\": " << json_estimate(g.diffusion) << ", \"mobility\": " << json_estimate(g.mobility)
-    << ", \"einstein_temperature\": " << json_estimate(g.einstein_temperature)
-    << ", \"einstein_prediction\": " << json_estimate(g.einstein_prediction)
-    << ", \"rc_temperature\": " << json_estimate(g.rc_temperature)
-    << ", \"rc_curvature\": " << json_estimate(g.rc_curvature) << "},\n  \"series\": {\n";
-  for (std::size_t k = 0; k < curves.size(); ++k) {
-    const auto& c = curves[k];
-    auto list = [&](const auto& v) {
-      std::string s = "[";
-      for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(static_cast<double>(v[i]));
-      return s + "]";
-    };
-    o << "    " << json_string(c.name) << ": {\"lag_time\": " << list(c.lag_time) << ", \"value\": " << list(c.value)
-      << ", \"error\": " << list(c.error) << ", \"count\": " << list(c.count) << "}"
-      << (k + 1 < curves.size() ? "," : "") << '\n';
-  }
-  // The fit windows as data: lags [begin, end], the crossover τ_c, and the window's own flag.
-  auto window = [](const LinearFitWindow& w) {
-    std::string out = "{\"begin\": " + json_number(w.begin) + ", \"end\": " + json_number(w.end) +
-                      ", \"crossover\": " + json_number(w.crossover);
-    if (!w.warning.empty()) out += ", \"warning\": " + json_string(w.warning);
-    return out + "}";
-  };
-  auto fits = [&](const char* name, const std::vector<LinearFitWindow>& per_species, const LinearFitWindow& global,
-                  bool with_global) {
-    std::string out = std::string("\"") + name + "\": {";
-    for (std::size_t s = 0; s < per_species.size() && s < r.species.size(); ++s)
-      out += (s ? ", " : "") + json_string(r.species[s].name) + ": " + window(per_species[s]);
-    if (with_global) out += std::string(per_species.empty() ? "" : ", ") + "\"global\": " + window(global);
-    return out + "}";
-  };
-  o << "  },\n  \"fits\": {";
-  if (r.msd) o << fits("diffusion", r.msd->fits, r.msd->global_fit, true);
-  if (r.mobility)
-    o << (r.msd ? ", " : "")
-      << fits("mobility", r.mobility->fits, r.mobility->global_fit, std::isfinite(r.mobility->global_mobility.value));
-  o << "},\n  \"checks\": [";
-  for (std::size_t k = 0; k < r.checks.size(); ++k) {
-    const auto& c = r.checks[k];
-    o << (k ? "," : "") << "\n    {\"subject\": " << json_string(c.subject)
-      << ", \"relation\": " << json_string(c.relation) << ", \"sigmas\": " << json_number(c.sigmas)
-      << ", \"verdict\": " << json_string(c.verdict) << ", \"text\": " << json_string(c.text);
-    if (!c.warning.empty()) o << ", \"warning\": " << json_string(c.warning);
-    o << "}";
-  }
-  o << (r.checks.empty() ? "" : "\n  ") << "],\n  \"notes\": [";
-  for (std::size_t k = 0; k < r.notes.size(); ++k) o << (k ? ", " : "") << json_string(r.notes[k]);
-  o << "]\n}\n";
-  if (path == "-") {
-    std::cout << o.str() << std::flush;
-    if (!std::cout) throw StateError("--json -: cannot write to standard output");
-    return;
-  }
-  write_text("--json", path, o.str());
 }
 
 void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
@@ -291,7 +137,15 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   const AnalysisReport report = analyze(ensemble, wanted, strict);
   const auto curves = curves_of(report, ensemble);
   print_table(report, o.json == "-" ? std::cerr : std::cout);
-  if (!o.json.empty()) write_json(o.json, report, curves, files);
+  if (!o.json.empty()) {
+    const std::string text = report_json(report, curves, files);
+    if (o.json == "-") {
+      std::cout << text << std::flush;
+      if (!std::cout) throw StateError("--json -: cannot write to standard output");
+    } else {
+      write_text("--json", o.json, text);
+    }
+  }
   if (!o.plot.empty()) write_plots(o.plot, report);
   if (!o.results.empty()) {
     std::vector<ResultScalar> scalars;

@@ -1,4 +1,5 @@
-// granfd simulate SCENE.toml -o OUT.h5 [--realizations a:b]: run a scene, write its trajectory.
+// granfd simulate SCENE.toml -o OUT.h5 [--realizations a:b] [--jobs N]: run a scene, write its
+// trajectories (realizations in parallel processes, parallel_runs.hpp).
 #include <unistd.h>
 
 #include <charconv>
@@ -13,6 +14,7 @@
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
 #include "output_files.hpp"
+#include "parallel_runs.hpp"
 
 namespace granfd::cli {
 
@@ -25,6 +27,7 @@ struct SimulateOptions {
   bool quiet = false;
   bool overwrite = false;
   bool check = false;
+  std::size_t jobs = 0;  // 0: every available core
   std::vector<std::string> overrides;
 };
 
@@ -58,7 +61,7 @@ std::filesystem::path output_for(const std::filesystem::path& base, std::size_t 
   return p;
 }
 
-void print_summary(const Scene& scene, const RunSummary& s) {
+std::string describe_run(const Scene& scene, const RunSummary& s) {
   std::ostringstream o;
   o << "realization " << s.realization << " -> " << s.output.string() << ": " << s.frames << " frames ("
     << s.fields.names() << "), " << number_text(s.wall_seconds) << " s\n";
@@ -81,7 +84,7 @@ void print_summary(const Scene& scene, const RunSummary& s) {
                   number_text(sp.mass).c_str(), format_estimate(sp.temperature).c_str());
     o << line;
   }
-  std::cout << o.str() << std::flush;
+  return o.str();
 }
 
 }  // namespace
@@ -93,6 +96,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("-o,--output", options->output, "output H5MD file (with several realizations: OUT.r0000.h5, …)");
   cmd->add_option("--realizations", options->realizations,
                   "a:b runs realizations a … b-1 (default: all of the scene's)");
+  cmd->add_option("-j,--jobs", options->jobs,
+                  "realizations run at once, each in its own process (default: every available core)")
+      ->check(CLI::Range(1, 1024));
   cmd->add_flag("-q,--quiet", options->quiet, "no progress bar");
   cmd->add_flag("--overwrite", options->overwrite, "replace existing output files");
   cmd->add_flag("--check", options->check, "parse and check the scene, print what it describes, run nothing");
@@ -115,7 +121,10 @@ void add_simulate_command(CLI::App& app) {
       refuse_existing("-o", out, options->overwrite);
     }
     const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0;
-    for (std::size_t r = first; r < last; ++r) {
+    const std::size_t jobs = std::min(options->jobs > 0 ? options->jobs : available_cores(), last - first);
+    std::vector<RealizationRun> runs;
+    for (std::size_t r = first; r < last; ++r) runs.push_back({r, output_for(options->output, r, several)});
+    auto progress_of = [bar](std::size_t r) {
       Progress progress;
       if (bar) {
         // Redrawn when the percentage changes and at most five times a second, with the time left
@@ -135,10 +144,27 @@ void add_simulate_command(CLI::App& app) {
           std::fflush(stderr);
         };
       }
-      const auto summary = run_realization(scene, r, output_for(options->output, r, several), progress);
-      if (bar) std::fprintf(stderr, "\r%*s\r", 76, "");
-      print_summary(scene, summary);
-    }
+      return progress;
+    };
+    std::size_t done = 0;
+    const auto started = std::chrono::steady_clock::now();
+    if (jobs > 1 && bar)
+      std::fprintf(stderr, "  %zu realizations, %zu at a time\r", runs.size(), jobs), std::fflush(stderr);
+    run_realizations(
+        scene, runs, jobs, [&scene](const RunSummary& s) { return describe_run(scene, s); },
+        [&](const FinishedRun& f) {
+          ++done;
+          if (bar) std::fprintf(stderr, "\r%*s\r", 76, "");
+          std::cout << f.summary << std::flush;
+          if (jobs > 1 && bar) {
+            const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
+            std::fprintf(stderr, "  %zu of %zu realizations done, %.0f s left\r", done, runs.size(),
+                         elapsed * static_cast<double>(runs.size() - done) / static_cast<double>(done));
+            std::fflush(stderr);
+          }
+        },
+        progress_of);
+    if (jobs > 1 && bar) std::fprintf(stderr, "\r%*s\r", 76, "");
   });
 }
 

@@ -10,5 +10,6 @@ void add_validate_command(CLI::App& app);
 void add_import_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_analyze_commands(CLI::App& app);
+void add_measure_command(CLI::App& app);
 
 }  // namespace granfd::cli

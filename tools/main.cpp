@@ -16,6 +16,7 @@ int main(int argc, char** argv) {
   granfd::cli::add_import_command(app);
   granfd::cli::add_simulate_command(app);
   granfd::cli::add_analyze_commands(app);
+  granfd::cli::add_measure_command(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,350 @@
+// granfd measure SCENE.toml --target NAME=GOAL … [--max-time S] -o DIR: realizations of a scene in
+// batches on every core, the ensemble analysed after each batch, until every target is met or the
+// time is up. The composition of simulate and analyze; neither knows of the other.
+#include <sys/resource.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <optional>
+#include <sstream>
+
+#include "commands.hpp"
+#include "granfd/analyze/report.hpp"
+#include "granfd/formats/error.hpp"
+#include "json.hpp"
+#include "output_files.hpp"
+#include "parallel_runs.hpp"
+#include "report_output.hpp"
+
+namespace granfd::cli {
+
+namespace {
+
+struct MeasureOptions {
+  std::string scene;
+  std::string output;
+  std::vector<std::string> targets;
+  std::vector<std::string> overrides;
+  double max_time = 600;
+  std::size_t jobs = 0;
+  std::size_t min_realizations = 8;
+  std::size_t max_realizations = 100000;
+  bool overwrite = false;
+  bool quiet = false;
+};
+
+// One goal: a relative standard error, or a check decided at a number of sigmas.
+struct Target {
+  std::string text;     // as given
+  std::string name;     // temperature, einstein_ratio, global.mobility, global_einstein, …
+  std::string species;  // "" = every species (per-species names), or one
+  double goal = 0;
+  bool sigmas = false;  // goal is "Zsigma": |ratio − 1| / error ≥ Z (a check decided as violated)
+};
+
+const std::vector<std::string> species_names{"temperature",          "temperature_ratio", "diffusion",
+                                             "mobility",             "einstein_temperature",
+                                             "einstein_ratio",       "rc_temperature",    "rc_ratio"};
+const std::vector<std::string> global_names{"global.temperature",          "global.diffusion",
+                                            "global.mobility",             "global.einstein_temperature",
+                                            "global.einstein_prediction",  "global.rc_temperature"};
+const std::vector<std::string> check_names{"global_einstein", "global_equation"};
+
+bool one_of(const std::string& s, const std::vector<std::string>& list) {
+  return std::find(list.begin(), list.end(), s) != list.end();
+}
+
+Target parse_target(const std::string& text) {
+  const auto eq = text.find('=');
+  const std::string usage = "--target '" + text +
+                            "' is not NAME[:SPECIES]=GOAL (GOAL a relative error such as 0.01, or Zsigma for a "
+                            "check; README: granfd measure)";
+  if (eq == std::string::npos || eq == 0 || eq + 1 == text.size()) throw InputError(usage);
+  Target t;
+  t.text = text;
+  std::string name = text.substr(0, eq), goal = text.substr(eq + 1);
+  if (const auto colon = name.find(':'); colon != std::string::npos)
+    t.species = name.substr(colon + 1), name = name.substr(0, colon);
+  t.name = name;
+  if (goal.size() > 5 && goal.compare(goal.size() - 5, 5, "sigma") == 0) t.sigmas = true, goal.resize(goal.size() - 5);
+  std::size_t used = 0;
+  try {
+    t.goal = std::stod(goal, &used);
+  } catch (const std::exception&) {
+    throw InputError(usage);
+  }
+  if (used != goal.size() || !std::isfinite(t.goal) || !(t.goal > 0)) throw InputError(usage);
+  const bool per_species = one_of(name, species_names), global = one_of(name, global_names),
+             check = one_of(name, check_names);
+  if (!per_species && !global && !check) {
+    std::string all;
+    for (const auto* list : {&species_names, &global_names, &check_names})
+      for (const auto& n : *list) all += (all.empty() ? "" : ", ") + n;
+    throw InputError("--target '" + text + "': " + name + " is not one of " + all);
+  }
+  if (!t.species.empty() && !per_species)
+    throw InputError("--target '" + text + "': " + name + " has no species (it is global)");
+  if (t.sigmas && !(check || name == "einstein_ratio" || name == "rc_ratio"))
+    throw InputError("--target '" + text + "': a goal in sigmas is for a check (einstein_ratio, rc_ratio, " +
+                     "global_einstein, global_equation); give " + name + " a relative error");
+  if (check && !t.sigmas)
+    throw InputError("--target '" + text + "': " + name + " is a check; give its goal in sigmas (" + name +
+                     "=5sigma)");
+  return t;
+}
+
+// Where a target stands after a batch: one line per number it covers.
+struct Standing {
+  std::string label;     // "einstein_ratio:A"
+  std::string reached;   // "1.4 % (goal 1 %)", "6.2 sigma (goal 5)"
+  bool met = false;
+  double shortfall = 1;  // (reached error / goal)², the factor of realizations still needed (≥ 1 when unmet)
+  std::string why;       // not met although the number is there: a warning, or missing
+};
+
+std::string percent(double x) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.3g %%", 100 * x);
+  return b;
+}
+
+std::optional<Estimate> species_value(const SpeciesReport& sp, const std::string& name) {
+  if (name == "temperature") return sp.temperature;
+  if (name == "temperature_ratio") return sp.temperature_ratio;
+  if (name == "diffusion") return sp.diffusion;
+  if (name == "mobility") return sp.mobility;
+  if (name == "einstein_temperature") return sp.einstein_temperature;
+  if (name == "einstein_ratio") return sp.einstein_ratio;
+  if (name == "rc_temperature") return sp.rc_temperature;
+  return sp.rc_ratio;
+}
+
+std::optional<Estimate> global_value(const GlobalReport& g, const std::string& name) {
+  if (name == "global.temperature") return g.temperature;
+  if (name == "global.diffusion") return g.diffusion;
+  if (name == "global.mobility") return g.mobility;
+  if (name == "global.einstein_temperature") return g.einstein_temperature;
+  if (name == "global.einstein_prediction") return g.einstein_prediction;
+  return g.rc_temperature;
+}
+
+Standing judge_relative(const std::string& label, const std::optional<Estimate>& e, double goal) {
+  Standing s{label, "-", false, 4.0, ""};
+  if (!e || !std::isfinite(e->error)) {
+    s.why = "no number (see the notes)";
+    return s;
+  }
+  const double rel = e->error / std::abs(e->value);
+  s.reached = percent(rel) + " (goal " + percent(goal) + ")";
+  s.shortfall = (rel / goal) * (rel / goal);
+  s.met = rel <= goal && e->warning.empty();
+  if (!e->warning.empty()) s.why = "flagged: " + e->warning;
+  return s;
+}
+
+Standing judge_sigmas(const std::string& label, const std::optional<Check>& c, double goal) {
+  Standing s{label, "-", false, 4.0, ""};
+  if (!c) {
+    s.why = "no check (see the notes)";
+    return s;
+  }
+  char b[64];
+  std::snprintf(b, sizeof b, "%.3g sigma (goal %.3g)", c->sigmas, goal);
+  s.reached = b;
+  // σ grows like √n: (goal/sigmas)² more realizations, if the difference is real.
+  s.shortfall = c->sigmas > 0 ? (goal / c->sigmas) * (goal / c->sigmas) : 4.0;
+  s.met = c->sigmas >= goal && c->warning.empty();
+  if (!c->warning.empty()) s.why = "flagged: " + c->warning;
+  return s;
+}
+
+std::optional<Check> find_check(const AnalysisReport& r, const std::string& subject, const std::string& relation) {
+  for (const auto& c : r.checks)
+    if (c.subject == subject && c.relation == relation) return c;
+  return std::nullopt;
+}
+
+std::vector<Standing> judge(const Target& t, const AnalysisReport& r) {
+  std::vector<Standing> out;
+  if (t.name == "global_einstein") {
+    out.push_back(judge_sigmas(t.name, find_check(r, "global", "D/mu = T"), t.goal));
+  } else if (t.name == "global_equation") {
+    out.push_back(judge_sigmas(t.name, find_check(r, "global", "D/mu = Eq. (global)"), t.goal));
+  } else if (one_of(t.name, global_names)) {
+    out.push_back(judge_relative(t.name, global_value(r.global, t.name), t.goal));
+  } else {
+    bool found = false;
+    for (std::size_t s = 0; s < r.species.size(); ++s) {
+      const auto& sp = r.species[s];
+      if (!t.species.empty() && sp.name != t.species) continue;
+      if (t.name == "temperature_ratio" && s == 0) continue;  // T_0/T_0 = 1 exactly
+      found = true;
+      const std::string label = t.name + ":" + sp.name;
+      if (t.sigmas)
+        out.push_back(judge_sigmas(label, find_check(r, sp.name, t.name == "einstein_ratio" ? "D/mu" : "T_RC"),
+                                   t.goal));
+      else
+        out.push_back(judge_relative(label, species_value(sp, t.name), t.goal));
+    }
+    if (!found) throw InputError("--target '" + t.text + "': the scene has no species " + t.species);
+  }
+  return out;
+}
+
+double cpu_seconds_of_this_process() {
+  rusage u{};
+  getrusage(RUSAGE_SELF, &u);
+  return static_cast<double>(u.ru_utime.tv_sec + u.ru_stime.tv_sec) +
+         1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
+}
+
+void run(const MeasureOptions& o) {
+  if (o.targets.empty()) throw InputError("measure: give at least one --target NAME=GOAL");
+  std::vector<Target> targets;
+  for (const auto& t : o.targets) targets.push_back(parse_target(t));
+  if (!(o.max_time > 0) || !std::isfinite(o.max_time))
+    throw InputError("--max-time " + number_text(o.max_time) + " is not a positive number of seconds");
+  if (o.min_realizations < 2) throw InputError("--min-realizations " + std::to_string(o.min_realizations) +
+                                               ": an error bar over realizations needs at least 2");
+  if (o.max_realizations < o.min_realizations)
+    throw InputError("--max-realizations " + std::to_string(o.max_realizations) + " is below --min-realizations " +
+                     std::to_string(o.min_realizations));
+  if (o.output.empty()) throw InputError("measure: -o DIR is required");
+  Scene scene = load_scene(o.scene, o.overrides);
+  scene.realizations = o.max_realizations;
+  const std::filesystem::path dir = o.output;
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec || !std::filesystem::is_directory(dir))
+    throw InputError("-o " + dir.string() + ": cannot create the folder (" + ec.message() + ")");
+  const std::string stem = std::filesystem::path(o.scene).stem().string();
+  auto file_of = [&](std::size_t r) {
+    char name[64];
+    std::snprintf(name, sizeof name, ".r%04zu.h5", r);
+    return dir / (stem + name);
+  };
+  const auto json_path = dir / "measure.json";
+  refuse_existing("-o", json_path, o.overwrite);
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : available_cores();
+  const auto start = std::chrono::steady_clock::now();
+  auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  const double cpu_at_start = cpu_seconds_of_this_process();
+  double run_cpu = 0;  // the realizations' processes
+  std::vector<std::filesystem::path> files;
+  std::optional<AnalysisReport> report;
+  std::vector<ResultCurve> curves;
+  std::vector<Standing> standing;
+  bool met = false;
+  std::string stop_reason;
+  std::size_t batch = std::max(o.min_realizations, jobs);
+  batch = (batch + jobs - 1) / jobs * jobs;
+  double seconds_per_realization = 0;  // wall, with `jobs` at a time
+  for (std::size_t round = 1;; ++round) {
+    batch = std::min(batch, o.max_realizations - files.size());
+    std::vector<RealizationRun> runs;
+    for (std::size_t k = 0; k < batch; ++k) {
+      const std::size_t r = files.size() + k;
+      refuse_existing("-o", file_of(r), o.overwrite);
+      runs.push_back({r, file_of(r)});
+    }
+    const double batch_start = elapsed();
+    run_realizations(
+        scene, runs, jobs, [](const RunSummary&) { return std::string(); },
+        [&](const FinishedRun& f) { run_cpu += f.cpu_seconds; });
+    for (const auto& r : runs) files.push_back(r.output);
+    seconds_per_realization = (elapsed() - batch_start) / static_cast<double>(batch);
+    {
+      AnalysisOptions a;
+      Ensemble ensemble(files, a);
+      report = analyze(ensemble, {true, true, true, true}, false);
+      curves = curves_of(*report, ensemble);
+    }
+    standing.clear();
+    for (const auto& t : targets)
+      for (auto& s : judge(t, *report)) standing.push_back(std::move(s));
+    met = std::all_of(standing.begin(), standing.end(), [](const Standing& s) { return s.met; });
+    if (!o.quiet) {
+      std::ostringstream line;
+      line << "round " << round << ": " << files.size() << " realizations, " << short_number(elapsed()) << " s:";
+      for (const auto& s : standing) line << "  " << s.label << " " << s.reached << (s.met ? " met" : "");
+      std::cerr << line.str() << '\n';
+    }
+    if (met) break;
+    if (files.size() >= o.max_realizations) {
+      stop_reason = "--max-realizations " + std::to_string(o.max_realizations) + " reached";
+      break;
+    }
+    // The next batch: the realizations the worst target still needs (errors fall as 1/√n), at
+    // least one per core, at most as many as there are, and no more than the time left allows.
+    double factor = 1;
+    for (const auto& s : standing)
+      if (!s.met) factor = std::max(factor, s.shortfall);
+    auto needed = static_cast<std::size_t>(std::ceil(static_cast<double>(files.size()) * (std::min(factor, 2.0) - 1)));
+    needed = std::max(needed, jobs);
+    needed = (needed + jobs - 1) / jobs * jobs;
+    const double left = o.max_time - elapsed();
+    const auto affordable = static_cast<std::size_t>(std::floor(left / std::max(seconds_per_realization, 1e-9)));
+    const std::size_t affordable_batch = affordable / jobs * jobs;
+    if (affordable_batch == 0) {
+      stop_reason = "--max-time " + number_text(o.max_time) + " s: another " + std::to_string(jobs) +
+                    " realizations would take about " + short_number(seconds_per_realization * static_cast<double>(jobs)) +
+                    " s, and " + short_number(std::max(0.0, left)) + " s are left";
+      break;
+    }
+    batch = std::min(needed, affordable_batch);
+  }
+  const double wall = elapsed();
+  const double cpu = run_cpu + cpu_seconds_of_this_process() - cpu_at_start;
+  print_table(*report, std::cout);
+  std::ostringstream o_text;
+  o_text << (met ? "measure: every target met" : "measure: targets NOT met (" + stop_reason + ")") << " with "
+         << files.size() << " realizations in " << short_number(wall) << " s wall, " << short_number(cpu)
+         << " s CPU (" << jobs << " at a time)\n";
+  for (const auto& s : standing)
+    o_text << "  " << s.label << ": " << s.reached << (s.met ? ", met" : ", NOT met") << (s.why.empty() ? "" : "; " + s.why)
+           << '\n';
+  std::cout << o_text.str() << std::flush;
+  std::ostringstream j;
+  j << "{\"met\": " << (met ? "true" : "false") << ", \"stopped\": " << json_string(met ? "targets met" : stop_reason)
+    << ", \"realizations\": " << files.size() << ", \"wall_seconds\": " << json_number(wall)
+    << ", \"cpu_seconds\": " << json_number(cpu) << ", \"jobs\": " << jobs << ", \"targets\": [";
+  for (std::size_t k = 0; k < standing.size(); ++k) {
+    const auto& s = standing[k];
+    j << (k ? ", " : "") << "{\"name\": " << json_string(s.label) << ", \"reached\": " << json_string(s.reached)
+      << ", \"met\": " << (s.met ? "true" : "false");
+    if (!s.why.empty()) j << ", \"why\": " << json_string(s.why);
+    j << "}";
+  }
+  j << "]}";
+  write_text("-o", json_path, report_json(*report, curves, files, j.str()));
+  std::cout << "files: " << dir.string() << "/" << stem << ".r*.h5, results: " << json_path.string() << '\n';
+}
+
+}  // namespace
+
+void add_measure_command(CLI::App& app) {
+  auto options = std::make_shared<MeasureOptions>();
+  auto* cmd = app.add_subcommand(
+      "measure", "Run realizations of a scene in batches on every core until each target precision is reached");
+  cmd->add_option("scene", options->scene, "scene file (TOML); each realization is one run of it")->required();
+  cmd->add_option("-o,--output", options->output, "folder for the trajectories and measure.json")->required();
+  cmd->add_option("--target", options->targets,
+                  "NAME[:SPECIES]=GOAL: a relative standard error (einstein_ratio=0.01, temperature_ratio:B=0.003), "
+                  "or Zsigma for a check (global_einstein=5sigma); repeatable")
+      ->required();
+  cmd->add_option("--max-time", options->max_time, "wall-clock seconds after which no new batch starts (default 600)");
+  cmd->add_option("-j,--jobs", options->jobs, "realizations run at once (default: every available core)")
+      ->check(CLI::Range(1, 1024));
+  cmd->add_option("--min-realizations", options->min_realizations,
+                  "realizations before the first verdict (default 8: error bars over files need a few)");
+  cmd->add_option("--max-realizations", options->max_realizations, "at most this many realizations (default 100000)");
+  cmd->add_option("--set", options->overrides, "KEY=VALUE: override a scene value, as for simulate; repeatable");
+  cmd->add_flag("--overwrite", options->overwrite, "replace existing files in the folder");
+  cmd->add_flag("-q,--quiet", options->quiet, "no line per round on stderr");
+  cmd->callback([options] { run(*options); });
+}
+
+}  // namespace granfd::cli
