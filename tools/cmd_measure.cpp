@@ -286,8 +286,9 @@ void run(const MeasureOptions& o) {
     needed = std::max(needed, jobs);
     needed = (needed + jobs - 1) / jobs * jobs;
     const double left = o.max_time - elapsed();
-    const auto affordable = static_cast<std::size_t>(std::floor(left / std::max(seconds_per_realization, 1e-9)));
-    const std::size_t affordable_batch = affordable / jobs * jobs;
+    const double affordable = left > 0 ? std::floor(left / std::max(seconds_per_realization, 1e-9)) : 0.0;
+    const std::size_t affordable_batch =
+        static_cast<std::size_t>(std::min(affordable, static_cast<double>(o.max_realizations))) / jobs * jobs;
     if (affordable_batch == 0) {
       stop_reason = "--max-time " + number_text(o.max_time) + " s: another " + std::to_string(jobs) +
                     " realizations would take about " + short_number(seconds_per_realization * static_cast<double>(jobs)) +
