@@ -36,6 +36,7 @@ struct AnalyzeOptions {
   std::string unwrap = "auto";
   std::string mobility = "auto";
   bool direct = false;
+  bool plain_response = false;
   std::size_t threads = 1;
   std::size_t blocks = 8;
   ReaderFlags reader;
@@ -101,6 +102,7 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   if (o.threads < 1) throw InputError("--threads 0: at least one thread");
   if (o.blocks < 1) throw InputError("--blocks 0: at least one block");
   a.direct = o.direct;
+  a.response_control_variate = !o.plain_response;
   if (o.mobility == "auto")
     a.mobility = MobilityMethod::automatic;
   else if (o.mobility == "drag")
@@ -199,6 +201,8 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
   cmd->add_option("--mobility", options->mobility,
                   "where mu comes from: drag (markers), zero-field (Malliavin weights), auto (the weights when the "
                   "files have them)");
+  cmd->add_flag("--plain-response", options->plain_response,
+                "R_s without the control variate (the pre-kick part of each kick is not subtracted)");
   cmd->add_flag("--direct", options->direct, "MSD and C by the direct sum instead of FFT (for checks)");
   cmd->add_option("--threads", options->threads, "threads for the FFT correlations")->check(CLI::Range(1, 256));
   cmd->add_option("--blocks", options->blocks,

@@ -74,6 +74,10 @@ ResponseResult compute_response(Ensemble& ens) {
   const auto& options = ens.options();
   ResponseResult r;
   std::vector<std::vector<std::vector<double>>> R_samples(S + 1);  // [s or global][kick][m]
+  // The control variate of each kick: the pre-kick part Y = (1/ξN_s) Σ γ_i ẏ_i(t_k⁻) cos(k x_i), of
+  // mean zero (the signs are drawn independently of the state), [s or global][kick].
+  std::vector<std::vector<double>> Y_samples(S + 1);
+  bool control_variate = options.response_control_variate;
   const double L = ens.info(0).box.edges.empty() ? 0.0 : ens.info(0).box.edges[0];
   int mode = 0;
   for (std::size_t k = 0; k < ens.size(); ++k) {
@@ -104,6 +108,18 @@ ResponseResult compute_response(Ensemble& ens) {
           2.0 * std::numbers::pi * kick.mode / info.box.edges[static_cast<std::size_t>(info.markers.kick.wave_axis)];
       const auto block = reader.read(origin, end - origin, Field::position | Field::velocity);
       std::vector<std::vector<double>> curve(S + 1, std::vector<double>(end - origin, 0.0));
+      // ẏ(t_k⁻) = ẏ(t_k⁺) − ξγ cos(kx)/m: the frame at a granfd kick shows the velocities just
+      // after it (run.hpp), so Y = R(0) − (1/N_s) Σ cos²(k x_i)/m_i.
+      control_variate = control_variate && info.creator == "granfd" && info.has_mass();
+      std::vector<double> Y(S + 1, 0.0);
+      if (control_variate) {
+        const double* x = block.position.data();
+        for (std::size_t i = 0; i < info.n_particles; ++i) {
+          const auto s = static_cast<std::size_t>(info.species[i]);
+          const double c = std::cos(k_x * x[i * d + static_cast<std::size_t>(info.markers.kick.wave_axis)]);
+          Y[s] -= c * c / (info.mass[i] * static_cast<double>(ens.count(s)));
+        }
+      }
       for (std::size_t t = 0; t < block.n_frames; ++t) {
         const double* x = block.position.data() + t * block.frame_stride();
         const double* v = block.velocity.data() + t * block.frame_stride();
@@ -116,11 +132,40 @@ ResponseResult compute_response(Ensemble& ens) {
       }
       for (std::size_t s = 0; s < S; ++s)
         for (std::size_t t = 0; t < curve[S].size(); ++t) curve[S][t] += ens.fraction(s) * curve[s][t];
-      for (std::size_t s = 0; s <= S; ++s) R_samples[s].push_back(std::move(curve[s]));
+      for (std::size_t s = 0; s < S; ++s) {
+        Y[s] += curve[s][0];
+        Y[S] += ens.fraction(s) * Y[s];
+      }
+      for (std::size_t s = 0; s <= S; ++s) R_samples[s].push_back(std::move(curve[s])), Y_samples[s].push_back(Y[s]);
       ++r.kicks;
     }
   }
   if (r.kicks == 0) throw InputError(ens.info(0).path.string() + ": no kick has a frame at its time inside the window");
+  // R_j(τ) − β(τ) Y_j with β(τ) = Cov(R(τ), Y)/Var(Y) over the kicks that reach lag τ: unbiased for
+  // any fixed β since ⟨Y⟩ = 0 (β fitted from the same kicks: a bias of order 1/kicks), and at
+  // τ = 0 (β = 1) it leaves the exact (1/N_s) Σ cos²(kx_i)/m_i ≈ 1/(2m_s).
+  control_variate = control_variate && r.kicks >= 8;
+  if (control_variate)
+    for (std::size_t s = 0; s <= S; ++s) {
+      auto& Rs = R_samples[s];
+      const auto& Ys = Y_samples[s];
+      std::size_t longest = 0;
+      for (const auto& c : Rs) longest = std::max(longest, c.size());
+      for (std::size_t m = 0; m < longest; ++m) {
+        double n = 0, mr = 0, my = 0;
+        for (std::size_t j = 0; j < Rs.size(); ++j)
+          if (m < Rs[j].size()) n += 1, mr += Rs[j][m], my += Ys[j];
+        if (n < 8) break;
+        mr /= n, my /= n;
+        double cov = 0, var = 0;
+        for (std::size_t j = 0; j < Rs.size(); ++j)
+          if (m < Rs[j].size()) cov += (Rs[j][m] - mr) * (Ys[j] - my), var += (Ys[j] - my) * (Ys[j] - my);
+        if (!(var > 0)) break;
+        const double beta = cov / var;
+        for (std::size_t j = 0; j < Rs.size(); ++j)
+          if (m < Rs[j].size()) Rs[j][m] -= beta * Ys[j];
+      }
+    }
   r.mode = mode;
   const double k_x = 2.0 * std::numbers::pi * mode / L;
   const auto corr = detail::correlate_series(ens, detail::SeriesKind::transverse, k_x);
@@ -162,8 +207,12 @@ ResponseResult compute_response(Ensemble& ens) {
       add_warning(r.global_rc_curvature, beyond);
     }
   }
-  r.method = "R over " + std::to_string(r.kicks) + " kicks (fresh signs each), C " + corr.method +
-             ", n_k = " + std::to_string(mode);
+  r.method = "R over " + std::to_string(r.kicks) + " kicks (fresh signs each" +
+             (control_variate ? "; control variate: the pre-kick part subtracted with its coefficient fitted per lag"
+                              : options.response_control_variate ? "; no control variate (needs a granfd file with "
+                                                                   "masses and at least 8 kicks)"
+                                                                 : "; plain, no control variate") +
+             "), C " + corr.method + ", n_k = " + std::to_string(mode);
   return r;
 }
 

@@ -150,22 +150,39 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckResponseAndCorrelation) {
                    "mode = 2\ninterval = 8.0",
                    "dt = 0.1\nequilibration = 20\nproduction = 800"),
           "ou_rc");
-  AnalysisOptions o;
-  o.max_lag = 6.0;
-  Ensemble e({path}, o);
-  const auto r = compute_response(e);
-  EXPECT_EQ(r.kicks, 100U);
-  const double k = 2.0 * std::numbers::pi * mode / 20.0;
-  auto shape = [k](double tau) { return std::exp(-a * tau) * std::exp(-0.5 * k * k * exact_msd(tau)); };
-  expect_curve(
-      r.response[0], [&](double tau) { return shape(tau) / (2 * m); }, "R(τ)");
-  expect_curve(
-      r.correlation[0], [&](double tau) { return T / m * shape(tau); }, "C(τ)");
-  // R(0) = 1/(2m), C(0) = T/m
-  EXPECT_LE(std::abs(r.response[0].value[0] - 1.0 / (2 * m)), 4 * r.response[0].error[0]);
-  EXPECT_LE(std::abs(r.correlation[0].value[0] - T / m), 4 * r.correlation[0].error[0]);
-  EXPECT_LE(std::abs(r.rc_temperature[0].value - T), 4 * r.rc_temperature[0].error)
-      << r.rc_temperature[0].value << " ± " << r.rc_temperature[0].error;
+  // Both estimators of R: the plain average over kicks, and the one with the pre-kick part
+  // subtracted as a control variate (the default), which must be as exact and less noisy.
+  std::vector<ResponseResult> results;
+  for (bool control_variate : {false, true}) {
+    AnalysisOptions o;
+    o.max_lag = 6.0;
+    o.response_control_variate = control_variate;
+    Ensemble e({path}, o);
+    const auto r = compute_response(e);
+    EXPECT_EQ(r.kicks, 100U);
+    EXPECT_EQ(r.method.find("control variate: the pre-kick part subtracted") != std::string::npos, control_variate)
+        << r.method;
+    const double k = 2.0 * std::numbers::pi * mode / 20.0;
+    auto shape = [k](double tau) { return std::exp(-a * tau) * std::exp(-0.5 * k * k * exact_msd(tau)); };
+    expect_curve(
+        r.response[0], [&](double tau) { return shape(tau) / (2 * m); }, "R(τ)");
+    expect_curve(
+        r.correlation[0], [&](double tau) { return T / m * shape(tau); }, "C(τ)");
+    // R(0) = 1/(2m), C(0) = T/m
+    EXPECT_LE(std::abs(r.response[0].value[0] - 1.0 / (2 * m)), 4 * r.response[0].error[0]);
+    EXPECT_LE(std::abs(r.correlation[0].value[0] - T / m), 4 * r.correlation[0].error[0]);
+    EXPECT_LE(std::abs(r.rc_temperature[0].value - T), 4 * r.rc_temperature[0].error)
+        << r.rc_temperature[0].value << " ± " << r.rc_temperature[0].error;
+    results.push_back(r);
+  }
+  const auto &plain = results[0], &cv = results[1];
+  // The control variate removes most of R's noise where the pre-kick part dominates (small lags)
+  // and never adds any; the two agree within their errors (they share the kicks: the difference
+  // is bounded by the plain one's error).
+  EXPECT_LT(cv.response[0].error[0], 0.2 * plain.response[0].error[0]);
+  EXPECT_LT(cv.response[0].error[5], plain.response[0].error[5]);
+  EXPECT_LT(cv.rc_temperature[0].error, plain.rc_temperature[0].error);
+  EXPECT_LE(std::abs(cv.rc_temperature[0].value - plain.rc_temperature[0].value), 3 * plain.rc_temperature[0].error);
 }
 
 namespace {

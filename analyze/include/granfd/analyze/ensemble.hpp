@@ -29,6 +29,8 @@ struct AnalysisOptions {
   std::optional<double> fit_begin, fit_end;        ///< lag window of the D and μ fits (default: automatic)
   bool direct = false;                             ///< MSD and C by the direct O(T·τ_max) sum, not FFT
   MobilityMethod mobility = MobilityMethod::automatic;
+  /// R_s with the pre-kick part of each kick subtracted as a control variate (response.cpp).
+  bool response_control_variate = true;
   std::size_t threads = 1;
   std::size_t blocks = 8;                               ///< time blocks, for error bars from a single file
   std::size_t memory_budget = std::size_t{192} << 20U;  ///< bytes of per-particle time series held at once
