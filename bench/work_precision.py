@@ -206,7 +206,15 @@ def pair(e):
 
 
 LENGTHS = {"dsmc-homogeneous": [500.0, 1000.0, 2000.0], "dsmc-cells": [500.0, 1000.0, 2000.0],
-           "edmd": [100.0, 200.0, 400.0]}
+           "edmd": [200.0, 400.0, 800.0]}
+# One estimand at every run length: the curves to a fixed longest lag, with 4 origin blocks (half
+# a block of the shortest run reaches that lag, so no fit is flagged for it). With the default
+# lags (a sixteenth of the window) a longer run buys longer lags instead of a smaller error, and
+# in EDMD and DSMC with cells D_s and μ_s themselves drift with the window (the 2-D velocity
+# correlations' long-time tail): the error would not fall as 1/√t.
+ANALYSIS = {"dsmc-homogeneous": ["--max-lag", "60", "--blocks", "4"],
+            "dsmc-cells": ["--max-lag", "60", "--blocks", "4"],
+            "edmd": ["--max-lag", "25", "--blocks", "4"]}
 
 
 def precision(runner, replicas, quick):
@@ -223,7 +231,7 @@ def precision(runner, replicas, quick):
             for r in range(replicas):
                 (auto, drag), sim_cpu, costs = runner.run(
                     scene_text(engine), ["seed=%d" % (r + 1), "time.production=%g" % length],
-                    [["--mobility", "zero-field"], ["--mobility", "drag"]])
+                    [["--mobility", "zero-field"] + ANALYSIS[engine], ["--mobility", "drag"] + ANALYSIS[engine]])
                 j = dict(auto)
                 j["zero-field"] = auto
                 j["drag"] = drag
@@ -264,13 +272,19 @@ def bias_runs(runner, replicas, scene, parameter, values, overrides, extract, an
     return out
 
 
+def without_drag(scene):
+    i = scene.index("[perturbation.drag]")
+    j = scene.find("\n[", i + 1)
+    return scene[:i] + (scene[j + 1:] if j >= 0 else "")
+
+
 def bias(runner, replicas, quick):
     studies = []
     temp_only = lambda js: {"T_A": value(species(js[0], "A")["temperature"]),
                             "T_B/T_A": value(species(js[0], "B")["temperature_ratio"])}
     # DSMC time step (homogeneous): the collision and driving phases are split at dt.
-    base = scene_text("dsmc-homogeneous").replace(
-        'measurements = ["temperature", "msd", "mobility", "zero-field-mobility"]', 'measurements = ["temperature"]')
+    base = without_drag(scene_text("dsmc-homogeneous").replace(
+        'measurements = ["temperature", "msd", "mobility", "zero-field-mobility"]', 'measurements = ["temperature"]'))
     studies.append(("DSMC time step dt (homogeneous; output every 1.0)", "dt",
                     bias_runs(runner, replicas, base, "dt", [0.2, 0.1, 0.05, 0.025],
                               lambda v: ["time.dt=%g" % v], temp_only, analyses=([],))))
@@ -300,17 +314,16 @@ def bias(runner, replicas, quick):
     zf_scene = scene_text("dsmc-homogeneous").replace(
         'measurements = ["temperature", "msd", "mobility", "zero-field-mobility"]',
         'measurements = ["zero-field-mobility"]')
-    i = zf_scene.index("[perturbation.drag]")
     studies.append(("zero field (xi = 0 exactly): the reference for the drag", "xi",
-                    bias_runs(runner, replicas, zf_scene[:i], "xi", [0.0], lambda v: [], mob,
+                    bias_runs(runner, replicas, without_drag(zf_scene), "xi", [0.0], lambda v: [], mob,
                               analyses=(["--mobility", "zero-field"],))))
     if not quick:
         # EDMD kick interval (the thermostat's dt) on md-mixture's temperatures.
         md = scene_text("edmd").replace(
             'measurements = ["temperature", "msd", "mobility", "zero-field-mobility", "response"]',
             'measurements = ["temperature"]')
-        md = md.replace("[perturbation.drag]\namplitude = 0.05\ntagged = 200\nsegment = 20.0\n", "")
-        md = md.replace("[perturbation.kick]\namplitude = 0.1\nmode = 4\ninterval = 2.0\n", "")
+        md = without_drag(md)
+        md = md[:md.index("[perturbation.kick]")]
         studies.append(("EDMD thermostat kick interval dt (md-mixture, output every 0.5)", "dt",
                         bias_runs(runner, replicas, md, "dt", [0.5, 0.25, 0.05, 0.01],
                                   lambda v: ["time.dt=%g" % v, "output.interval=0.5"], temp_only,
@@ -319,7 +332,7 @@ def bias(runner, replicas, quick):
         rc = scene_text("edmd").replace(
             'measurements = ["temperature", "msd", "mobility", "zero-field-mobility", "response"]',
             'measurements = ["temperature", "response"]')
-        rc = rc.replace("[perturbation.drag]\namplitude = 0.05\ntagged = 200\nsegment = 20.0\n", "")
+        rc = without_drag(rc)
         ratio = lambda js: {"T_RC,A/T_A": value(species(js[0], "A")["rc_ratio"]),
                             "T_RC,B/T_B": value(species(js[0], "B")["rc_ratio"])}
         studies.append(("kick amplitude xi of R and C (md-mixture, n_k = 4)", "xi",
@@ -385,7 +398,10 @@ def write_markdown(path, rows, global_sigmas, studies, replicas, args, seconds):
              "segments of 200, and the Malliavin weights); `edmd` examples/md-mixture (N = 2000, φ = 0.1, "
              "α = 0.7/0.8/0.9, output every 0.1, kicks ξ = 0.1 every 2.0 with n_k = 4, a drag of 0.05 on 200 "
              "particles per species in segments of 20). The mobility is measured both ways on the same files "
-             "(`--mobility zero-field` and `--mobility drag`).", ""]
+             "(`--mobility zero-field` and `--mobility drag`), with the curves to a fixed longest lag (60 for DSMC, "
+             "25 for EDMD) and 4 origin blocks at every run length, so that each row is one estimand (with the "
+             "default lags, a sixteenth of the window, a longer run buys longer lags rather than a smaller error).",
+             ""]
     for engine, table in rows.items():
         lines += ["## %s" % engine, "", "![%s](work-precision/%s.png)" % (engine, engine), "",
                   "| observable | estimator | production | mean | spread | relative | printed/spread | CPU s | K |",
@@ -432,15 +448,38 @@ def main():
         sys.exit("--replicas: at least 3 for a spread")
     start = time.time()
     work = tempfile.mkdtemp(prefix="granfd-wp-")
+    # Each part's numbers are kept in docs/work-precision/raw.json, so that --only redoes one part
+    # and the document still holds both.
+    raw_path = os.path.join(args.out, "work-precision", "raw.json")
+    os.makedirs(os.path.dirname(raw_path), exist_ok=True)
+    raw = {}
+    if os.path.exists(raw_path):
+        with open(raw_path) as f:
+            raw = json.load(f)
+
+    def save():
+        with open(raw_path, "w") as f:
+            json.dump(raw, f, indent=1)
+
     try:
         runner = Runner(args.granfd, work)
-        rows, sig = ({}, {}) if args.only == "bias" else precision(runner, args.replicas, args.quick)
-        studies = [] if args.only == "precision" else bias(runner, args.replicas, args.quick)
+        if args.only != "bias":
+            rows, sig = precision(runner, args.replicas, args.quick)
+            raw["precision"] = {"rows": rows, "global_sigmas": [[e, l, s, c] for (e, l), (s, c) in sig.items()],
+                                "seconds": time.time() - start}
+            save()
+        if args.only != "precision":
+            t0 = time.time()
+            raw["bias"] = {"studies": bias(runner, args.replicas, args.quick), "seconds": time.time() - t0}
+            save()
     finally:
         shutil.rmtree(work, ignore_errors=True)
+    rows = raw.get("precision", {}).get("rows", {})
+    sig = {(e, l): (s, c) for e, l, s, c in raw.get("precision", {}).get("global_sigmas", [])}
+    studies = raw.get("bias", {}).get("studies", [])
     plots(rows, os.path.join(args.out, "work-precision"))
-    write_markdown(os.path.join(args.out, "work-precision.md"), rows, sig, studies, args.replicas, args,
-                   time.time() - start)
+    seconds = raw.get("precision", {}).get("seconds", 0) + raw.get("bias", {}).get("seconds", 0)
+    write_markdown(os.path.join(args.out, "work-precision.md"), rows, sig, studies, args.replicas, args, seconds)
     print("wrote %s" % os.path.join(args.out, "work-precision.md"))
 
 

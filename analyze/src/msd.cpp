@@ -13,16 +13,7 @@ DiffusionResult compute_msd(Ensemble& ens) {
   DiffusionResult r;
   r.method = corr.method;
   r.notes = corr.notes;
-  std::vector<CurveSamples> per_species(S);
-  CurveSamples global;
-  for (const auto& sample : corr.samples) {
-    std::vector<double> g(sample.weight.size(), 0.0);
-    for (std::size_t s = 0; s < S; ++s) {
-      per_species[s].add(sample.per_species[s], sample.weight);
-      for (std::size_t m = 0; m < g.size(); ++m) g[m] += ens.fraction(s) * sample.per_species[s][m];
-    }
-    global.add(g, sample.weight);
-  }
+  const auto [per_species, global] = detail::species_curves(corr, ens);
   const auto& options = ens.options();
   // D from the slope of the all-origins curve over its window (B ≈ 2Dτ), the error by jackknife
   // over the independent samples; each curve its own window.

@@ -94,6 +94,21 @@ void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind
 
 }  // namespace
 
+SpeciesCurves species_curves(const CorrelationSamples& corr, const Ensemble& ens) {
+  const std::size_t S = ens.n_species();
+  SpeciesCurves out;
+  out.species.resize(S);
+  for (const auto& sample : corr.samples) {
+    std::vector<double> g(sample.weight.size(), 0.0);
+    for (std::size_t s = 0; s < S; ++s) {
+      out.species[s].add(sample.per_species[s], sample.weight);
+      for (std::size_t m = 0; m < g.size(); ++m) g[m] += ens.fraction(s) * sample.per_species[s][m];
+    }
+    out.global.add(g, sample.weight);
+  }
+  return out;
+}
+
 CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_number) {
   const auto& options = ens.options();
   const std::size_t S = ens.n_species();

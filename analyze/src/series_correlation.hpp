@@ -39,4 +39,12 @@ struct CorrelationSamples {
 /// Runs the engine over every sample of the ensemble up to the longest lag asked for.
 [[nodiscard]] CorrelationSamples correlate_series(Ensemble& ensemble, SeriesKind kind, double wave_number);
 
+/// The engine's samples as curves per species and of the global Σ x_s (…)_s, each sample weighted
+/// by its origins.
+struct SpeciesCurves {
+  std::vector<CurveSamples> species;
+  CurveSamples global;
+};
+[[nodiscard]] SpeciesCurves species_curves(const CorrelationSamples& correlation, const Ensemble& ensemble);
+
 }  // namespace granfd::detail

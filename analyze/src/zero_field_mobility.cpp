@@ -19,16 +19,7 @@ MobilityResult compute_zero_field_mobility(Ensemble& ens) {
       for (std::size_t s = 0; s < S; ++s) driven[s] = driven[s] && physics->coupled[s] != 0;
   const auto corr = detail::correlate_series(ens, detail::SeriesKind::displacement_weight, 0.0);
   MobilityResult r;
-  std::vector<CurveSamples> per_species(S);
-  CurveSamples global;
-  for (const auto& sample : corr.samples) {
-    std::vector<double> g(sample.weight.size(), 0.0);
-    for (std::size_t s = 0; s < S; ++s) {
-      per_species[s].add(sample.per_species[s], sample.weight);
-      for (std::size_t m = 0; m < g.size(); ++m) g[m] += ens.fraction(s) * sample.per_species[s][m];
-    }
-    global.add(g, sample.weight);
-  }
+  const auto [per_species, global] = detail::species_curves(corr, ens);
   const auto& options = ens.options();
   auto mobility = [&](const CurveSamples& samples, const std::string& name, LinearFitWindow& fit) {
     fit = linear_fit_window(samples, corr.lag_step, options.fit_begin, options.fit_end, corr.trusted_lag,

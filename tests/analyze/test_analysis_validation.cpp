@@ -13,6 +13,7 @@
 #include <numbers>
 
 #include "../formats/synthetic.hpp"
+#include "curve_checks.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/run.hpp"
@@ -42,19 +43,7 @@ std::filesystem::path run(const std::string& text, const std::string& name) {
 
 double exact_msd(double tau) { return 2.0 * (T / m) / (a * a) * (a * tau - 1.0 + std::exp(-a * tau)); }
 
-// |curve(τ) − exact(τ)| ≤ 4σ at every lag with a finite error.
-template <class F>
-void expect_curve(const Curve& c, F exact, const char* what, std::size_t stride = 1) {
-  std::size_t checked = 0;
-  for (std::size_t k = 0; k < c.value.size(); k += stride) {
-    if (!std::isfinite(c.error[k]) || c.error[k] == 0) continue;
-    EXPECT_LE(std::abs(c.value[k] - exact(c.lag_time[k])), 4 * c.error[k])
-        << what << " at τ = " << c.lag_time[k] << ": " << c.value[k] << " ± " << c.error[k] << " vs "
-        << exact(c.lag_time[k]);
-    ++checked;
-  }
-  EXPECT_GT(checked, 3U) << what;
-}
+using test::expect_curve;
 
 }  // namespace
 

@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "../formats/synthetic.hpp"
+#include "curve_checks.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/run.hpp"
@@ -37,18 +38,7 @@ std::string free_particles(std::uint64_t seed, const std::string& thermostat, co
          thermostat + "\n[time]\n" + time + "\n";
 }
 
-template <class F>
-void expect_curve(const Curve& c, F exact, const char* what) {
-  std::size_t checked = 0;
-  for (std::size_t k = 0; k < c.value.size(); ++k) {
-    if (!std::isfinite(c.error[k]) || c.error[k] == 0) continue;
-    EXPECT_LE(std::abs(c.value[k] - exact(c.lag_time[k])), 4 * c.error[k])
-        << what << " at τ = " << c.lag_time[k] << ": " << c.value[k] << " ± " << c.error[k] << " vs "
-        << exact(c.lag_time[k]);
-    ++checked;
-  }
-  EXPECT_GT(checked, 3U) << what;
-}
+using test::expect_curve;
 
 double exact_chi(double tau) { return (tau - (1.0 - std::exp(-a * tau)) / a) / gamma_; }
 
