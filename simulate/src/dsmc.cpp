@@ -84,6 +84,11 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
     for (std::size_t s = 0; s <= m_species; ++s) m_start[s] = static_cast<std::uint32_t>(m_state.species_begin[s]);
   }
   m_counters.collisions.assign(m_pairs, 0);
+  if (m_cells) {
+    m_avoid_repeats = scene.avoid_repeat_collisions;
+    m_last_partner.resize(m_state.n);
+    for (std::size_t i = 0; i < m_state.n; ++i) m_last_partner[i] = static_cast<std::uint32_t>(i);
+  }
 }
 
 std::string Dsmc::describe() const {
@@ -97,6 +102,14 @@ std::string Dsmc::describe() const {
   }
   if (!m_driving->streams_positions()) o << ", positions not streamed (no measurement reads them)";
   o << ", majorant exceeded by " << m_counters.majorant_exceeded << " of " << m_counters.candidates << " candidates";
+  if (m_cells) {
+    std::uint64_t all = 0;
+    for (auto c : m_counters.collisions) all += c;
+    o << ", " << short_number(all > 0 ? 100.0 * static_cast<double>(m_counters.repeated_collisions) /
+                                            static_cast<double>(all)
+                                      : 0.0)
+      << " % of collisions repeat the pair's last one" << (m_avoid_repeats ? " (repeats avoided where the cell allows)" : "");
+  }
   return o.str();
 }
 
@@ -194,6 +207,19 @@ void Dsmc::collide_candidates(const SpeciesPair& pair, std::uint64_t candidates)
     } else {
       b_index = RandomStream::below(draw[1], pair.n_s);
     }
+    if (m_avoid_repeats) {
+      // The two collided with each other last: take the next particle of the list for b, when
+      // there is another (never a itself).
+      const std::uint32_t a = pair.list_r[a_index];
+      if (const std::uint32_t b = pair.list_s[b_index]; m_last_partner[a] == b && m_last_partner[b] == a) {
+        if (pair.same_species && pair.n_r > 2) {
+          b_index = (b_index + 1) % pair.n_r;
+          if (b_index == a_index) b_index = (b_index + 1) % pair.n_r;
+        } else if (!pair.same_species && pair.n_s > 1) {
+          b_index = (b_index + 1) % pair.n_s;
+        }
+      }
+    }
     draw[0] = pair.list_r[a_index], draw[1] = pair.list_s[b_index];
     __builtin_prefetch(velocity + draw[0] * D, 1);
     __builtin_prefetch(velocity + draw[1] * D, 1);
@@ -250,6 +276,11 @@ void Dsmc::collide_candidates(const SpeciesPair& pair, std::uint64_t candidates)
       m_counters.energy_dissipated += collide({vi, D}, {vj, D}, mi, mj, alpha, {sigma_hat, D});
     }
     ++m_counters.collisions[p];
+    if (!m_last_partner.empty()) {
+      const auto a = static_cast<std::uint32_t>(draw[0]), b = static_cast<std::uint32_t>(draw[1]);
+      m_counters.repeated_collisions += m_last_partner[a] == b && m_last_partner[b] == a ? 1 : 0;
+      m_last_partner[a] = b, m_last_partner[b] = a;
+    }
   }
   m_g_max[p] = g_max;
   m_g_seen[p] = std::sqrt(g2_seen);

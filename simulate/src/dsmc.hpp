@@ -11,7 +11,14 @@
 //                passively for MSD and staggered observables, and not at all when the
 //                scene's measurements need none (positions_needed, run.hpp).
 //   cells:       a periodic grid of cells no larger than the mean free path; collisions within
-//                each cell.
+//                each cell. Each particle's last collision partner is kept, and collisions of
+//                two particles that last collided with each other are counted
+//                (EngineCounters::repeated_collisions): in cells of about one particle such a
+//                pair stays in its cell, correlated (after an inelastic collision their relative
+//                velocity is small), and collides again, which dissipates less than a collision
+//                with an uncorrelated partner. With avoid_repeat_collisions a candidate pair of
+//                such partners is replaced by the next pair of its cell (another partner for the
+//                second particle in the cell's list) when the cell has one.
 #include <cstdint>
 #include <vector>
 
@@ -71,6 +78,8 @@ class Dsmc final : public Integrator {
   RandomStream m_position_noise;  // the free flight's position noise (N2)
   RandomStream m_random;
   std::vector<std::uint64_t> m_bits;  // scratch: the draws of one (cell, pair) batch of candidates
+  bool m_avoid_repeats = false;
+  std::vector<std::uint32_t> m_last_partner;  // cells: each particle's last collision partner (or itself)
   std::int64_t m_steps_since_adaptation = 0;
 };
 

@@ -303,6 +303,10 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       throw box->error("cell_size", "= " + number_text(s.cell_size) + " makes " + short_number(cells) + " cells for " +
                                         std::to_string(s.n_particles()) + " particles (at most 8 cells per particle)");
   }
+  if (box->has("avoid_repeat_collisions") && s.method != Method::dsmc_cells)
+    throw box->error("avoid_repeat_collisions", "is for dsmc-cells only (method " + std::string(s.method_name()) +
+                                                    " has no cells)");
+  s.avoid_repeat_collisions = box->boolean("avoid_repeat_collisions", false);
   box->refuse_unknown();
   // The limits with a relative tolerance of 1e-12: φ = 0.5 given is 0.5 after L = (V/φ)^{1/d}.
   const double phi_limit = s.method == Method::edmd ? 0.5 : 0.9;

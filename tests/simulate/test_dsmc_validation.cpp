@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "../formats/synthetic.hpp"
+#include "granfd/formats/error.hpp"
 #include "granfd/formats/estimate.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"
@@ -238,6 +239,49 @@ TEST(DsmcValidation, VelocitiesDoNotDependOnWhetherPositionsAreStreamed) {
   // The positions did move where they are streamed.
   EXPECT_NE(std::vector<double>(vb.position.begin(), vb.position.begin() + 140),
             std::vector<double>(vb.position.end() - 140, vb.position.end()));
+}
+
+}  // namespace granfd
+
+namespace granfd {
+
+namespace {
+// "… 9.92 % of collisions repeat the pair's last one …" → 9.92
+double repeat_percent(const std::string& describe) {
+  const auto at = describe.find(" % of collisions repeat");
+  EXPECT_NE(at, std::string::npos) << describe;
+  const auto begin = describe.rfind(' ', at - 1) + 1;
+  return std::stod(describe.substr(begin, at - begin));
+}
+}  // namespace
+
+TEST(DsmcValidation, CellsCountRepeatedPairsAndCanAvoidThem) {
+  // Inelastic mixture in cells of about one particle: a pair that collided stays in its cell with
+  // a small relative velocity and collides again. The engine counts such repeats; with
+  // avoid_repeat_collisions a candidate pair of last partners is replaced where the cell has
+  // another particle, which must cut the repeats.
+  const std::string time = "dt = 0.05\nequilibration = 20\nproduction = 100";
+  const std::string base = mixture("dsmc-cells", 3.0, "AA = 0.3\nAB = 0.5\nBB = 0.7",
+                                   "kind = \"white-noise\"\nxi0_squared = 0.01", 0.1, 200, 200, 1.0, time);
+  const auto plain = run(base, "repeats_plain");
+  const auto again = run(base, "repeats_again");
+  const double p = repeat_percent(plain.engine);
+  EXPECT_EQ(repeat_percent(again.engine), p);  // the count is reproducible
+  // The rule goes into [box], which precedes the species.
+  const auto with_rule =
+      run(std::string(base).insert(base.find("[[species]]"), "avoid_repeat_collisions = true\n"), "repeats_rule");
+  const double q = repeat_percent(with_rule.engine);
+  EXPECT_GT(p, 2.0);
+  EXPECT_LT(q, 0.8 * p) << plain.engine << "\n" << with_rule.engine;
+  EXPECT_NE(with_rule.engine.find("repeats avoided"), std::string::npos);
+}
+
+TEST(DsmcValidation, AvoidingRepeatsIsForCellsOnly) {
+  const std::string scene = mixture("dsmc-homogeneous", 3.0, "all = 0.5", "kind = \"white-noise\"\nxi0_squared = 0.01",
+                                    0.1, 20, 20, 1.0, "dt = 0.05\nproduction = 1");
+  EXPECT_THROW((void)parse_scene(std::string(scene).insert(scene.find("[[species]]"), "avoid_repeat_collisions = true\n"),
+                                 "homogeneous.toml"),
+               InputError);
 }
 
 }  // namespace granfd

@@ -21,6 +21,8 @@ struct EngineCounters {
   double energy_dissipated = 0.0;         ///< by inelastic collisions
   std::uint64_t majorant_exceeded = 0;    ///< DSMC: candidate pairs with g above the majorant
   std::uint64_t candidates = 0;           ///< DSMC: candidate pairs tried
+  /// DSMC with cells: collisions of two particles whose last collisions were with each other.
+  std::uint64_t repeated_collisions = 0;
 };
 
 /// Index of the species pair (r, s), r ≤ s, in S(S+1)/2 pair tables.

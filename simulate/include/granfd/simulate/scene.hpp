@@ -82,7 +82,10 @@ struct Scene {
   double observables_interval = 0.1;  ///< time between /observables samples
   double initial_temperature = 1.0;
   std::filesystem::path initial_state;  ///< a trajectory whose last frame starts the run ("" = random)
-  double cell_size = 0.0;               ///< dsmc-cells: cell side (0 = automatic, half the mean free path)
+  double cell_size = 0.0;               ///< dsmc-cells: cell side (0 = automatic, the mean free path)
+  /// dsmc-cells: a candidate pair whose last collisions were with each other is replaced by
+  /// another pair of its cell when the cell has one (Bird's no-repeat rule; dsmc.hpp).
+  bool avoid_repeat_collisions = false;
   Measurements measurements;
   DragSpec drag;
   KickSpec kick;
