@@ -206,7 +206,7 @@ def pair(e):
 
 
 LENGTHS = {"dsmc-homogeneous": [500.0, 1000.0, 2000.0], "dsmc-cells": [500.0, 1000.0, 2000.0],
-           "edmd": [200.0, 400.0, 800.0]}
+           "edmd": [800.0, 1600.0, 3200.0]}
 # One estimand at every run length: the curves to a fixed longest lag, with 4 origin blocks (half
 # a block of the shortest run reaches that lag, so no fit is flagged for it). With the default
 # lags (a sixteenth of the window) a longer run buys longer lags instead of a smaller error, and
@@ -214,13 +214,16 @@ LENGTHS = {"dsmc-homogeneous": [500.0, 1000.0, 2000.0], "dsmc-cells": [500.0, 10
 # correlations' long-time tail): the error would not fall as 1/√t.
 ANALYSIS = {"dsmc-homogeneous": ["--max-lag", "60", "--blocks", "4"],
             "dsmc-cells": ["--max-lag", "60", "--blocks", "4"],
-            "edmd": ["--max-lag", "25", "--blocks", "4"]}
+            "edmd": ["--max-lag", "100", "--blocks", "4"]}
 
 
-def precision(runner, replicas, quick):
+ENGINES = ("dsmc-homogeneous", "dsmc-cells", "edmd")
+
+
+def precision(runner, replicas, quick, engines=ENGINES):
     rows = {}  # engine → list of (observable, estimator, length, mean, spread, mean printed error, cpu)
     global_sigmas = {}
-    for engine in ("dsmc-homogeneous", "dsmc-cells", "edmd"):
+    for engine in engines:
         lengths = LENGTHS[engine][:2] if quick else LENGTHS[engine]
         obs = observables(engine)
         table = []
@@ -399,9 +402,15 @@ def write_markdown(path, rows, global_sigmas, studies, replicas, args, seconds):
              "α = 0.7/0.8/0.9, output every 0.1, kicks ξ = 0.1 every 2.0 with n_k = 4, a drag of 0.05 on 200 "
              "particles per species in segments of 20). The mobility is measured both ways on the same files "
              "(`--mobility zero-field` and `--mobility drag`), with the curves to a fixed longest lag (60 for DSMC, "
-             "25 for EDMD) and 4 origin blocks at every run length, so that each row is one estimand (with the "
+             "100 for EDMD) and 4 origin blocks at every run length, so that each row is one estimand (with the "
              "default lags, a sixteenth of the window, a longer run buys longer lags rather than a smaller error).",
              ""]
+    # The findings and the targets, written by hand from the run they quote (kept beside the script,
+    # so that regenerating the tables keeps them; check them against the new tables).
+    summary = os.path.join(HERE, "work_precision_summary.md")
+    if os.path.exists(summary):
+        with open(summary) as f:
+            lines += [f.read().rstrip(), ""]
     for engine, table in rows.items():
         lines += ["## %s" % engine, "", "![%s](work-precision/%s.png)" % (engine, engine), "",
                   "| observable | estimator | production | mean | spread | relative | printed/spread | CPU s | K |",
@@ -441,7 +450,9 @@ def main():
     p.add_argument("--granfd", default=os.path.join(ROOT, "build", "bin", "granfd"))
     p.add_argument("--replicas", type=int, default=8)
     p.add_argument("--quick", action="store_true", help="two run lengths, no EDMD bias studies")
-    p.add_argument("--only", choices=["precision", "bias"])
+    p.add_argument("--only", choices=["precision", "bias", "render"],
+                   help="one part (the other keeps its numbers from raw.json), or render the document from raw.json")
+    p.add_argument("--engines", default=",".join(ENGINES), help="comma list of the engines of the precision part")
     p.add_argument("--out", default=os.path.join(ROOT, "docs"))
     args = p.parse_args()
     if args.replicas < 3:
@@ -463,22 +474,34 @@ def main():
 
     try:
         runner = Runner(args.granfd, work)
-        if args.only != "bias":
-            rows, sig = precision(runner, args.replicas, args.quick)
-            raw["precision"] = {"rows": rows, "global_sigmas": [[e, l, s, c] for (e, l), (s, c) in sig.items()],
-                                "seconds": time.time() - start}
+        if args.only not in ("bias", "render"):
+            engines = [e for e in args.engines.split(",") if e]
+            for e in engines:
+                if e not in ENGINES:
+                    sys.exit("--engines: %s is not one of %s" % (e, ", ".join(ENGINES)))
+            rows, sig = precision(runner, args.replicas, args.quick, engines)
+            # Engines not rerun keep their earlier rows.
+            old = raw.get("precision", {})
+            kept_rows = {e: r for e, r in old.get("rows", {}).items() if e not in engines}
+            kept_sig = [x for x in old.get("global_sigmas", []) if x[0] not in engines]
+            seconds = old.get("seconds", {}) if isinstance(old.get("seconds"), dict) else {}
+            seconds.update({e: (time.time() - start) / len(engines) for e in engines})
+            raw["precision"] = {"rows": {**kept_rows, **rows},
+                                "global_sigmas": kept_sig + [[e, l, s, c] for (e, l), (s, c) in sig.items()],
+                                "seconds": seconds}
             save()
-        if args.only != "precision":
+        if args.only not in ("precision", "render"):
             t0 = time.time()
             raw["bias"] = {"studies": bias(runner, args.replicas, args.quick), "seconds": time.time() - t0}
             save()
     finally:
         shutil.rmtree(work, ignore_errors=True)
-    rows = raw.get("precision", {}).get("rows", {})
+    rows = {e: raw["precision"]["rows"][e] for e in ENGINES if e in raw.get("precision", {}).get("rows", {})}
     sig = {(e, l): (s, c) for e, l, s, c in raw.get("precision", {}).get("global_sigmas", [])}
     studies = raw.get("bias", {}).get("studies", [])
     plots(rows, os.path.join(args.out, "work-precision"))
-    seconds = raw.get("precision", {}).get("seconds", 0) + raw.get("bias", {}).get("seconds", 0)
+    ps = raw.get("precision", {}).get("seconds", 0)
+    seconds = (sum(ps.values()) if isinstance(ps, dict) else ps) + raw.get("bias", {}).get("seconds", 0)
     write_markdown(os.path.join(args.out, "work-precision.md"), rows, sig, studies, args.replicas, args, seconds)
     print("wrote %s" % os.path.join(args.out, "work-precision.md"))
 
