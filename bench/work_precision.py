@@ -391,7 +391,7 @@ def write_markdown(path, rows, global_sigmas, studies, replicas, args, seconds):
     lines = ["# Work against precision, and bias", "",
              "Regenerate with `python3 bench/work_precision.py` (about %.0f minutes on this machine; "
              "`--quick` for fewer lengths). Written %s by granfd `%s` on %s, %d replicas per point." %
-             (seconds / 60, time.strftime("%Y-%m-%d"), version(args.granfd), os.uname().nodename, replicas), "",
+             (seconds / 60, time.strftime("%Y-%m-%d"), args.run_version, os.uname().nodename, replicas), "",
              "Error = the spread (standard deviation) of the values over the replicas, not the printed error bar. "
              "`printed/spread` = the mean printed error bar over the spread (1 when the bars are right; the spread "
              "of 8 replicas is itself uncertain by ±27 %). CPU = user + system seconds per replica (simulate + "
@@ -472,6 +472,8 @@ def main():
         with open(raw_path, "w") as f:
             json.dump(raw, f, indent=1)
 
+    if args.only != "render":
+        raw["version"] = version(args.granfd)
     try:
         runner = Runner(args.granfd, work)
         if args.only not in ("bias", "render"):
@@ -502,6 +504,7 @@ def main():
     plots(rows, os.path.join(args.out, "work-precision"))
     ps = raw.get("precision", {}).get("seconds", 0)
     seconds = (sum(ps.values()) if isinstance(ps, dict) else ps) + raw.get("bias", {}).get("seconds", 0)
+    args.run_version = raw.get("version", "58986d2")  # the runs of 2026-12-16 were made with 58986d2
     write_markdown(os.path.join(args.out, "work-precision.md"), rows, sig, studies, args.replicas, args, seconds)
     print("wrote %s" % os.path.join(args.out, "work-precision.md"))
 
