@@ -14,15 +14,10 @@ DiffusionResult compute_msd(Ensemble& ens) {
   r.method = corr.method;
   r.notes = corr.notes;
   const auto [per_species, global] = detail::species_curves(corr, ens);
-  const auto& options = ens.options();
   // D from the slope of the all-origins curve over its window (B ≈ 2Dτ), the error by jackknife
   // over the independent samples; each curve its own window.
   auto diffusion = [&](const CurveSamples& samples, const std::string& name, LinearFitWindow& fit) {
-    fit = linear_fit_window(samples, corr.lag_step, options.fit_begin, options.fit_end, corr.trusted_lag,
-                            "B_" + name + "(τ)");
-    Estimate D = fitted_slope(samples, corr.lag_step, fit, 0.5);
-    for (const auto& w : corr.warnings) add_warning(D, w);
-    return D;
+    return detail::long_time_slope(corr, samples, ens.options(), "B_" + name + "(τ)", 0.5, fit);
   };
   r.fits.resize(S);
   for (std::size_t s = 0; s < S; ++s) {

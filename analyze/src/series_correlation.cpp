@@ -5,6 +5,7 @@
 #include <thread>
 
 #include "granfd/analyze/correlator.hpp"
+#include "granfd/analyze/observables.hpp"
 #include "granfd/formats/error.hpp"
 #include "huge_page_allocator.hpp"
 
@@ -107,6 +108,14 @@ SpeciesCurves species_curves(const CorrelationSamples& corr, const Ensemble& ens
     out.global.add(g, sample.weight);
   }
   return out;
+}
+
+Estimate long_time_slope(const CorrelationSamples& corr, const CurveSamples& samples, const AnalysisOptions& options,
+                         const std::string& what, double factor, LinearFitWindow& fit) {
+  fit = linear_fit_window(samples, corr.lag_step, options.fit_begin, options.fit_end, corr.trusted_lag, what);
+  Estimate slope = fitted_slope(samples, corr.lag_step, fit, factor);
+  for (const auto& w : corr.warnings) add_warning(slope, w);
+  return slope;
 }
 
 CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_number) {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "granfd/analyze/ensemble.hpp"
+#include "granfd/analyze/observables.hpp"
 
 namespace granfd::detail {
 
@@ -46,5 +47,12 @@ struct SpeciesCurves {
   CurveSamples global;
 };
 [[nodiscard]] SpeciesCurves species_curves(const CorrelationSamples& correlation, const Ensemble& ensemble);
+
+/// factor × the long-time slope of one of the engine's curves (`what`, e.g. "B_A(τ)"): its fit
+/// window (the options' --fit, else automatic, into `fit`), the jackknifed slope, and the
+/// engine's warnings (unwrapping) on it.
+[[nodiscard]] Estimate long_time_slope(const CorrelationSamples& correlation, const CurveSamples& samples,
+                                       const AnalysisOptions& options, const std::string& what, double factor,
+                                       LinearFitWindow& fit);
 
 }  // namespace granfd::detail

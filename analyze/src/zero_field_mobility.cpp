@@ -20,13 +20,8 @@ MobilityResult compute_zero_field_mobility(Ensemble& ens) {
   const auto corr = detail::correlate_series(ens, detail::SeriesKind::displacement_weight, 0.0);
   MobilityResult r;
   const auto [per_species, global] = detail::species_curves(corr, ens);
-  const auto& options = ens.options();
   auto mobility = [&](const CurveSamples& samples, const std::string& name, LinearFitWindow& fit) {
-    fit = linear_fit_window(samples, corr.lag_step, options.fit_begin, options.fit_end, corr.trusted_lag,
-                            "χ_" + name + "(τ)");
-    Estimate mu = fitted_slope(samples, corr.lag_step, fit, 1.0);
-    for (const auto& w : corr.warnings) add_warning(mu, w);
-    return mu;
+    return detail::long_time_slope(corr, samples, ens.options(), "χ_" + name + "(τ)", 1.0, fit);
   };
   bool all_driven = true;
   r.fits.resize(S);
