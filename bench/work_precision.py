@@ -344,6 +344,32 @@ def bias(runner, replicas, quick):
     return studies
 
 
+def bias_perturbations(runner, replicas):
+    """The drag's tagged count and segment length, and the staggered kick's mode n_k."""
+    studies = []
+    drag_scene = scene_text("dsmc-homogeneous").replace(
+        'measurements = ["temperature", "msd", "mobility", "zero-field-mobility"]', 'measurements = ["mobility"]')
+    drag_scene = drag_scene.replace("amplitude = 0.01", "amplitude = 0.02")
+    mob = lambda js: {"mu_A": value(species(js[0], "A")["mobility"]), "mu_B": value(species(js[0], "B")["mobility"])}
+    studies.append(("drag: tagged particles per species (xi = 0.02, segments of 200), mu_s by the drag", "tagged",
+                    bias_runs(runner, replicas, drag_scene, "tagged", [25, 100, 400],
+                              lambda v: ["perturbation.drag.tagged=%d" % v], mob,
+                              analyses=(["--mobility", "drag"],))))
+    studies.append(("drag: segment length (xi = 0.02, 100 tagged per species), mu_s by the drag", "segment",
+                    bias_runs(runner, replicas, drag_scene, "segment", [50.0, 200.0, 1000.0],
+                              lambda v: ["perturbation.drag.segment=%g" % v], mob,
+                              analyses=(["--mobility", "drag"],))))
+    rc = without_drag(scene_text("edmd").replace(
+        'measurements = ["temperature", "msd", "mobility", "zero-field-mobility", "response"]',
+        'measurements = ["temperature", "response"]'))
+    ratio = lambda js: {"T_RC,A/T_A": value(species(js[0], "A")["rc_ratio"]),
+                        "T_RC,B/T_B": value(species(js[0], "B")["rc_ratio"])}
+    studies.append(("staggered kick mode n_k (md-mixture, xi = 0.1; k = 2 pi n_k / L, L = 125)", "n_k",
+                    bias_runs(runner, replicas, rc, "n_k", [1, 2, 4, 8],
+                              lambda v: ["perturbation.kick.mode=%d" % v], ratio)))
+    return studies
+
+
 def fmt(x, e=None):
     if x is None or (isinstance(x, float) and math.isnan(x)):
         return "-"
@@ -450,7 +476,7 @@ def main():
     p.add_argument("--granfd", default=os.path.join(ROOT, "build", "bin", "granfd"))
     p.add_argument("--replicas", type=int, default=8)
     p.add_argument("--quick", action="store_true", help="two run lengths, no EDMD bias studies")
-    p.add_argument("--only", choices=["precision", "bias", "render"],
+    p.add_argument("--only", choices=["precision", "bias", "perturbations", "render"],
                    help="one part (the other keeps its numbers from raw.json), or render the document from raw.json")
     p.add_argument("--engines", default=",".join(ENGINES), help="comma list of the engines of the precision part")
     p.add_argument("--out", default=os.path.join(ROOT, "docs"))
@@ -492,9 +518,17 @@ def main():
                                 "global_sigmas": kept_sig + [[e, l, s, c] for (e, l), (s, c) in sig.items()],
                                 "seconds": seconds}
             save()
-        if args.only not in ("precision", "render"):
+        if args.only not in ("precision", "render", "perturbations"):
             t0 = time.time()
             raw["bias"] = {"studies": bias(runner, args.replicas, args.quick), "seconds": time.time() - t0}
+            save()
+        if args.only in (None, "perturbations"):
+            t0 = time.time()
+            new = bias_perturbations(runner, args.replicas)
+            old = raw.setdefault("bias", {"studies": [], "seconds": 0})
+            titles = {s[0] for s in new}
+            old["studies"] = [s for s in old["studies"] if s[0] not in titles] + new
+            old["seconds"] = old.get("seconds", 0) + time.time() - t0
             save()
     finally:
         shutil.rmtree(work, ignore_errors=True)
