@@ -502,7 +502,7 @@ def main():
         raw["version"] = version(args.granfd)
     try:
         runner = Runner(args.granfd, work)
-        if args.only not in ("bias", "render"):
+        if args.only in (None, "precision"):
             engines = [e for e in args.engines.split(",") if e]
             for e in engines:
                 if e not in ENGINES:
@@ -518,7 +518,7 @@ def main():
                                 "global_sigmas": kept_sig + [[e, l, s, c] for (e, l), (s, c) in sig.items()],
                                 "seconds": seconds}
             save()
-        if args.only not in ("precision", "render", "perturbations"):
+        if args.only in (None, "bias"):
             t0 = time.time()
             raw["bias"] = {"studies": bias(runner, args.replicas, args.quick), "seconds": time.time() - t0}
             save()
