@@ -13,6 +13,7 @@ option(GRANFD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitiz
 option(GRANFD_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(GRANFD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
 
+include(GNUInstallDirs)
 include(cmake/warnings.cmake)
 include(cmake/version.cmake)
 
@@ -25,6 +26,7 @@ add_subdirectory(formats)
 add_subdirectory(simulate)
 add_subdirectory(analyze)
 add_subdirectory(tools)
+include(cmake/package.cmake)
 
 enable_testing()
 add_subdirectory(tests)

@@ -15,5 +15,8 @@ add_library(granfd_analyze
   src/report.cpp
   src/kinetic_theory.cpp)
 add_library(granfd::analyze ALIAS granfd_analyze)
-target_include_directories(granfd_analyze PUBLIC include PRIVATE src)
-target_link_libraries(granfd_analyze PUBLIC granfd::formats granfd_warnings PRIVATE PkgConfig::FFTW3 Threads::Threads)
+target_include_directories(granfd_analyze PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                 $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
+target_link_libraries(granfd_analyze PUBLIC granfd::formats $<BUILD_INTERFACE:granfd_warnings>
+                      PRIVATE PkgConfig::FFTW3 Threads::Threads)
+set_target_properties(granfd_analyze PROPERTIES EXPORT_NAME analyze)

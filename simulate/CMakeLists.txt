@@ -10,5 +10,7 @@ add_library(granfd_simulate
   src/integrator.cpp
   src/run.cpp)
 add_library(granfd::simulate ALIAS granfd_simulate)
-target_include_directories(granfd_simulate PUBLIC include PRIVATE src)
-target_link_libraries(granfd_simulate PUBLIC granfd::formats granfd_warnings PRIVATE toml11::toml11)
+target_include_directories(granfd_simulate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
+target_link_libraries(granfd_simulate PUBLIC granfd::formats $<BUILD_INTERFACE:granfd_warnings> PRIVATE toml11::toml11)
+set_target_properties(granfd_simulate PROPERTIES EXPORT_NAME simulate)

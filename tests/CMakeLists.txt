@@ -39,6 +39,15 @@ add_dependencies(test_cli granfd)
 add_test(NAME install_runs_from_its_prefix
          COMMAND bash -c "prefix=$(mktemp -d) && ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix $prefix >/dev/null && $prefix/bin/granfd --version && test -f $prefix/share/doc/granfd/README.md && rm -rf $prefix")
 set_tests_properties(install_runs_from_its_prefix PROPERTIES LABELS cli)
+# The CMake package: a small program configured and built against the installed tree
+# (find_package(granfd)), then run; a sanitized tree needs a sanitized consumer.
+set(GRANFD_CONSUMER_FLAGS "")
+if(GRANFD_SANITIZE)
+  set(GRANFD_CONSUMER_FLAGS "-DCMAKE_CXX_FLAGS=-fsanitize=address,undefined -DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+endif()
+add_test(NAME installed_package_builds_a_consumer
+         COMMAND bash -c "set -e; prefix=$(mktemp -d); trap 'rm -rf $prefix' EXIT; ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix $prefix >/dev/null; ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer -B $prefix/consumer-build -DCMAKE_PREFIX_PATH=$prefix -DCMAKE_BUILD_TYPE=Release ${GRANFD_CONSUMER_FLAGS} >/dev/null; ${CMAKE_COMMAND} --build $prefix/consumer-build >/dev/null; $prefix/consumer-build/consumer $prefix/consumer.h5")
+set_tests_properties(installed_package_builds_a_consumer PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "consumer ok: T_A = ")
 
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(dependency_rule PROPERTIES LABELS unit)
