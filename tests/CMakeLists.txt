@@ -37,7 +37,7 @@ add_dependencies(test_cli granfd)
 
 # The install rules: granfd installed under a fresh prefix runs from there.
 add_test(NAME install_runs_from_its_prefix
-         COMMAND bash -c "prefix=$(mktemp -d) && ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix $prefix >/dev/null && $prefix/bin/granfd --version && test -f $prefix/share/doc/granfd/README.md && rm -rf $prefix")
+         COMMAND bash -c "prefix=$(mktemp -d) && ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix $prefix >/dev/null && $prefix/bin/granfd --version && test -f $prefix/share/doc/granfd/README.md && test -f $prefix/share/doc/granfd/LICENSE && rm -rf $prefix")
 set_tests_properties(install_runs_from_its_prefix PROPERTIES LABELS cli)
 # The CMake package: a small program configured and built against the installed tree
 # (find_package(granfd)), then run; a sanitized tree needs a sanitized consumer.
