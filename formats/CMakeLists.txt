@@ -7,6 +7,7 @@ add_library(granfd_formats
   src/extxyz_reader.cpp
   src/unwrap.cpp
   src/import.cpp
+  src/export.cpp
   src/validate.cpp
   src/estimate.cpp
   src/results_writer.cpp

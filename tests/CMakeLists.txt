@@ -32,7 +32,8 @@ granfd_test(test_cli cli
   cli/test_cli_trust.cpp
   cli/test_cli_hostile.cpp
   cli/test_mutations.cpp
-  cli/test_cli_measure.cpp)
+  cli/test_cli_measure.cpp
+  cli/test_cli_export.cpp)
 add_dependencies(test_cli granfd)
 
 # The install rules: granfd installed under a fresh prefix runs from there.

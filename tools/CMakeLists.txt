@@ -5,6 +5,7 @@ add_executable(granfd
   cmd_info.cpp
   cmd_validate.cpp
   cmd_import.cpp
+  cmd_export.cpp
   cmd_simulate.cpp
   cmd_measure.cpp
   parallel_runs.cpp

@@ -8,6 +8,7 @@ namespace granfd::cli {
 void add_info_command(CLI::App& app);
 void add_validate_command(CLI::App& app);
 void add_import_command(CLI::App& app);
+void add_export_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_analyze_commands(CLI::App& app);
 void add_measure_command(CLI::App& app);

@@ -14,6 +14,7 @@ int main(int argc, char** argv) {
   granfd::cli::add_info_command(app);
   granfd::cli::add_validate_command(app);
   granfd::cli::add_import_command(app);
+  granfd::cli::add_export_command(app);
   granfd::cli::add_simulate_command(app);
   granfd::cli::add_analyze_commands(app);
   granfd::cli::add_measure_command(app);
