@@ -4,6 +4,7 @@
 #include <spawn.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstring>
 #include <fstream>
 #include <iostream>
@@ -50,13 +51,41 @@ void render(const std::filesystem::path& dir, const std::string& name, const std
     throw StateError("--plot: gnuplot failed on " + (dir / gp).string() + (first.empty() ? "" : ": " + first));
 }
 
-// Pairs two curves on their common lags: columns x ± dx, y ± dy.
-void pair_columns(std::ostringstream& out, const Curve& x, const Curve& y, double x_scale, double y_scale) {
-  for (std::size_t m = 0; m < x.value.size() && m < y.value.size(); ++m)
-    out << x_scale * x.value[m] << ' ' << y_scale * y.value[m] << ' ' << x_scale * x.error[m] << ' '
-        << y_scale * y.error[m] << '\n';
-  out << "\n\n";
-}
+// The data sets of one .dat file, gnuplot's `index` blocks: a set without points is not
+// written (an empty block would shift the index of every later one), so each set's index is
+// returned, or −1 for none.
+class DataBlocks {
+ public:
+  // y(x) with its errors: columns x y dy.
+  int curve(const Curve& c) {
+    std::ostringstream block;
+    for (std::size_t m = 1; m < c.value.size(); ++m)
+      if (std::isfinite(c.value[m])) block << c.lag_time[m] << ' ' << c.value[m] << ' ' << c.error[m] << '\n';
+    return add(block.str());
+  }
+  // Two curves on their common lags: columns x y dx dy.
+  int pair(const Curve& x, const Curve& y, double x_scale, double y_scale) {
+    std::ostringstream block;
+    for (std::size_t m = 0; m < x.value.size() && m < y.value.size(); ++m)
+      if (std::isfinite(x.value[m]) && std::isfinite(y.value[m]))
+        block << x_scale * x.value[m] << ' ' << y_scale * y.value[m] << ' ' << x_scale * x.error[m] << ' '
+              << y_scale * y.error[m] << '\n';
+    return add(block.str());
+  }
+  [[nodiscard]] std::string text() const { return m_text.str(); }
+
+ private:
+  int add(const std::string& block) {
+    if (block.empty()) return -1;
+    m_text << block << "\n\n";
+    return m_count++;
+  }
+  std::ostringstream m_text;
+  int m_count = 0;
+};
+
+// ", " between the items of a plot command.
+void append(std::string& plot, const std::string& item) { plot += (plot.empty() ? "" : ", ") + item; }
 
 }  // namespace
 
@@ -65,64 +94,65 @@ void write_plots(const std::filesystem::path& dir, const AnalysisReport& r) {
   std::filesystem::create_directories(dir, ec);
   if (ec) throw StateError("--plot " + dir.string() + ": cannot create the folder: " + ec.message());
   const std::size_t S = r.species.size();
+  auto temperature = [](const std::optional<Estimate>& T) { return std::to_string(T->value); };
   if (r.msd) {
-    std::ostringstream data;
-    for (std::size_t s = 0; s < S; ++s) {
-      const auto& c = r.msd->msd[s];
-      for (std::size_t m = 1; m < c.value.size(); ++m) data << c.lag_time[m] << ' ' << c.value[m] << ' ' << c.error[m] << '\n';
-      data << "\n\n";
-    }
-    write_text("--plot", dir / "msd.dat", data.str());
-    std::string plot = "set logscale xy\nset xlabel 'τ'\nset ylabel 'B_s(τ)'\nset key top left\nplot ";
+    DataBlocks data;
+    std::string plot;
     for (std::size_t s = 0; s < S; ++s)
-      plot += (s ? ", " : "") + std::string("'msd.dat' index ") + std::to_string(s) +
-              " using 1:2:3 with yerrorbars title '" + r.species[s].name + "'";
-    render(dir, "msd", plot + "\n");
+      if (const int k = data.curve(r.msd->msd[s]); k >= 0)
+        append(plot, "'msd.dat' index " + std::to_string(k) + " using 1:2:3 with yerrorbars title '" +
+                         r.species[s].name + "'");
+    write_text("--plot", dir / "msd.dat", data.text());
+    if (!plot.empty())
+      render(dir, "msd", "set logscale xy\nset xlabel 'τ'\nset ylabel 'B_s(τ)'\nset key top left\nplot " + plot + "\n");
   }
   if (r.msd && r.mobility) {
-    std::ostringstream data;
-    for (std::size_t s = 0; s < S; ++s) pair_columns(data, r.msd->msd[s], r.mobility->chi[s], 1.0, 1.0);
-    if (!r.mobility->global_chi.value.empty()) pair_columns(data, r.msd->global_msd, r.mobility->global_chi, 1.0, 1.0);
-    write_text("--plot", dir / "einstein.dat", data.str());
-    std::string plot = "set xlabel 'B(τ)'\nset ylabel 'χ(τ)'\nset key top left\nplot ";
+    DataBlocks data;
+    std::string plot;
     for (std::size_t s = 0; s < S; ++s) {
-      plot += (s ? ", " : "") + std::string("'einstein.dat' index ") + std::to_string(s) +
-              " using 1:2:3:4 with xyerrorbars title '" + r.species[s].name + "'";
+      const int k = data.pair(r.msd->msd[s], r.mobility->chi[s], 1.0, 1.0);
+      if (k < 0) continue;  // no χ for this species (not dragged, or not driven at zero field)
+      append(plot, "'einstein.dat' index " + std::to_string(k) + " using 1:2:3:4 with xyerrorbars title '" +
+                       r.species[s].name + "'");
       if (r.species[s].temperature)
-        plot += ", x/(2*" + std::to_string(r.species[s].temperature->value) + ") with lines dt 2 title 'slope 1/(2T_{" +
-                r.species[s].name + "})'";
+        append(plot, "x/(2*" + temperature(r.species[s].temperature) + ") with lines dt 2 title 'slope 1/(2T_{" +
+                         r.species[s].name + "})'");
     }
-    if (!r.mobility->global_chi.value.empty()) {
-      plot += ", 'einstein.dat' index " + std::to_string(S) + " using 1:2:3:4 with xyerrorbars title 'global'";
+    if (const int k = data.pair(r.msd->global_msd, r.mobility->global_chi, 1.0, 1.0); k >= 0) {
+      append(plot, "'einstein.dat' index " + std::to_string(k) + " using 1:2:3:4 with xyerrorbars title 'global'");
       if (r.global.temperature)
-        plot += ", x/(2*" + std::to_string(r.global.temperature->value) + ") with lines lw 2 title 'slope 1/(2T)'";
+        append(plot, "x/(2*" + temperature(r.global.temperature) + ") with lines lw 2 title 'slope 1/(2T)'");
       if (r.global.einstein_prediction)
-        plot += ", x/(2*" + std::to_string(r.global.einstein_prediction->value) +
-                ") with lines dt 3 lw 2 title 'Eq. (global)'";
+        append(plot, "x/(2*" + temperature(r.global.einstein_prediction) +
+                         ") with lines dt 3 lw 2 title 'Eq. (global)'");
     }
-    render(dir, "einstein", plot + "\n");
+    write_text("--plot", dir / "einstein.dat", data.text());
+    if (!plot.empty())
+      render(dir, "einstein", "set xlabel 'B(τ)'\nset ylabel 'χ(τ)'\nset key top left\nplot " + plot + "\n");
   }
   if (r.response) {
-    std::ostringstream data;
+    DataBlocks data;
+    std::string plot;
     for (std::size_t s = 0; s < S; ++s) {
       const double m = r.species[s].mass;
-      pair_columns(data, r.response->correlation[s], r.response->response[s], m, 2 * m);
-    }
-    pair_columns(data, r.response->global_correlation, r.response->global_response, 1.0, 2.0);
-    write_text("--plot", dir / "response.dat", data.str());
-    std::string plot =
-        "set xlabel 'm_s C_s(τ)   (global: C)'\nset ylabel '2 m_s R_s(τ)   (global: 2R)'\nset key top left\nplot ";
-    for (std::size_t s = 0; s < S; ++s) {
-      plot += (s ? ", " : "") + std::string("'response.dat' index ") + std::to_string(s) +
-              " using 1:2:3:4 with xyerrorbars title '" + r.species[s].name + "'";
+      const int k = data.pair(r.response->correlation[s], r.response->response[s], m, 2 * m);
+      if (k < 0) continue;
+      append(plot, "'response.dat' index " + std::to_string(k) + " using 1:2:3:4 with xyerrorbars title '" +
+                       r.species[s].name + "'");
       if (r.species[s].temperature)
-        plot += ", x/" + std::to_string(r.species[s].temperature->value) + " with lines dt 2 title 'slope 1/T_{" +
-                r.species[s].name + "}'";
+        append(plot, "x/" + temperature(r.species[s].temperature) + " with lines dt 2 title 'slope 1/T_{" +
+                         r.species[s].name + "}'");
     }
-    plot += ", 'response.dat' index " + std::to_string(S) + " using 1:2:3:4 with xyerrorbars title 'global'";
-    if (r.global.temperature)
-      plot += ", x/" + std::to_string(r.global.temperature->value) + " with lines lw 2 title 'slope 1/T'";
-    render(dir, "response", plot + "\n");
+    if (const int k = data.pair(r.response->global_correlation, r.response->global_response, 1.0, 2.0); k >= 0) {
+      append(plot, "'response.dat' index " + std::to_string(k) + " using 1:2:3:4 with xyerrorbars title 'global'");
+      if (r.global.temperature)
+        append(plot, "x/" + temperature(r.global.temperature) + " with lines lw 2 title 'slope 1/T'");
+    }
+    write_text("--plot", dir / "response.dat", data.text());
+    if (!plot.empty())
+      render(dir, "response",
+             "set xlabel 'm_s C_s(τ)   (global: C)'\nset ylabel '2 m_s R_s(τ)   (global: 2R)'\nset key top left\nplot " +
+                 plot + "\n");
   }
 }
 

@@ -159,6 +159,13 @@ segment = 20.0
   const std::string tracer = j.substr(at, j.find('}', j.find("\"rc_ratio\"", at)) - at);
   for (const char* key : {"\"temperature\": {", "\"diffusion\": {", "\"mobility\": {", "\"einstein_temperature\": {"})
     EXPECT_NE(tracer.find(key), std::string::npos) << key << " in " << tracer;
+  // The χ–B plot has only the tracer's data (the gas is not dragged), under the tracer's name.
+  const auto plots = test::temp_path("tracer plots, it's here");  // a space and a quote in the folder
+  const auto p = test::granfd("analyze " + out.string() + " --plot \"" + plots.string() + "\"");
+  ASSERT_EQ(p.exit_code, 0) << p.err;
+  const std::string gp = test::slurp(plots / "einstein.gp");
+  EXPECT_NE(gp.find("index 0 using 1:2:3:4 with xyerrorbars title 'tracer'"), std::string::npos) << gp;
+  EXPECT_EQ(gp.find("title 'gas'"), std::string::npos) << gp;
 }
 
 TEST(Cli, EnsembleOfRealizations) {
