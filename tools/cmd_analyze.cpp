@@ -139,8 +139,8 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   const AnalysisReport report = analyze(ensemble, wanted, strict);
   const auto curves = curves_of(report, ensemble);
   print_table(report, o.json == "-" ? std::cerr : std::cout);
+  const std::string text = report_json(report, curves, files);
   if (!o.json.empty()) {
-    const std::string text = report_json(report, curves, files);
     if (o.json == "-") {
       std::cout << text << std::flush;
       if (!std::cout) throw StateError("--json -: cannot write to standard output");
@@ -152,24 +152,27 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   if (!o.results.empty()) {
     std::vector<ResultScalar> scalars;
     auto add = [&](const std::string& name, const std::optional<Estimate>& e) {
-      if (e) scalars.push_back({name, e->value, e->error});
+      if (e) scalars.push_back({name, e->value, e->error, e->samples, e->warning});
     };
     for (const auto& sp : report.species) {
       add("temperature_" + sp.name, sp.temperature), add("diffusion_" + sp.name, sp.diffusion),
           add("mobility_" + sp.name, sp.mobility);
       add("einstein_temperature_" + sp.name, sp.einstein_temperature),
           add("rc_temperature_" + sp.name, sp.rc_temperature);
+      add("temperature_ratio_" + sp.name, sp.temperature_ratio), add("einstein_ratio_" + sp.name, sp.einstein_ratio),
+          add("rc_ratio_" + sp.name, sp.rc_ratio);
     }
     add("temperature_global", report.global.temperature), add("diffusion_global", report.global.diffusion);
     add("mobility_global", report.global.mobility),
         add("einstein_temperature_global", report.global.einstein_temperature);
     add("einstein_prediction_global", report.global.einstein_prediction),
         add("rc_temperature_global", report.global.rc_temperature);
+    add("rc_curvature_global", report.global.rc_curvature);
     std::string provenance;
     for (const auto& n : report.notes) provenance += n + "\n";
     const auto partial = partial_path(o.results);
     try {
-      write_results(partial, curves, scalars, provenance);
+      write_results(partial, curves, scalars, provenance, text);
     } catch (...) {
       std::filesystem::remove(partial);
       throw;

@@ -1,12 +1,15 @@
 #include "granfd/formats/results_writer.hpp"
 
+#include <algorithm>
+#include <cstdint>
+
 #include "granfd/version.hpp"
 #include "hdf5.hpp"
 
 namespace granfd {
 
 void write_results(const std::filesystem::path& path, const std::vector<ResultCurve>& curves,
-                   const std::vector<ResultScalar>& scalars, const std::string& provenance) {
+                   const std::vector<ResultScalar>& scalars, const std::string& provenance, const std::string& json) {
   const std::string w = path.string();
   hdf5::Handle file = hdf5::create_file(path);
   const hid_t f = file.id();
@@ -30,8 +33,14 @@ void write_results(const std::filesystem::path& path, const std::vector<ResultCu
   }
   for (const auto& s : scalars) {
     const double v[2] = {s.value, s.error};
-    hdf5::write_fixed(f, "/observables/analysis/scalars/" + s.name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {2}, v, w);
+    const auto ds =
+        hdf5::write_fixed(f, "/observables/analysis/scalars/" + s.name, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {2}, v, w);
+    hdf5::write_int_attribute(ds.id(), "samples", {static_cast<std::int32_t>(std::min<std::size_t>(s.samples, INT32_MAX))},
+                              true, w);
+    if (!s.warning.empty()) hdf5::write_string_attribute(ds.id(), "warning", s.warning, w);
   }
+  if (!json.empty())
+    hdf5::write_fixed(params.id(), "analysis_json", H5T_NATIVE_UINT8, H5T_STD_U8LE, {json.size()}, json.data(), w);
   hdf5::written([&] { return H5Fflush(f, H5F_SCOPE_LOCAL); }, w, "cannot flush");
 }
 

@@ -78,8 +78,18 @@ TEST(Cli, SimulateThenAnalyze) {
   ASSERT_GE(f, 0);
   for (const char* path : {"/observables/analysis/msd_A/value", "/observables/analysis/chi_B/error",
                            "/observables/analysis/response_A/count", "/observables/analysis/scalars/temperature_A",
-                           "/observables/analysis/scalars/einstein_prediction_global"})
+                           "/observables/analysis/scalars/einstein_prediction_global",
+                           "/observables/analysis/scalars/temperature_ratio_B", "/observables/analysis/scalars/rc_ratio_A"})
     EXPECT_GT(H5Lexists(f, path, H5P_DEFAULT), 0) << path;
+  // The results file holds everything the JSON does: the document itself, byte for byte, and the
+  // samples behind each number.
+  const hid_t doc = H5Dopen2(f, "/parameters/granfd/analysis_json", H5P_DEFAULT);
+  ASSERT_GE(doc, 0);
+  std::string bytes(static_cast<std::size_t>(H5Dget_storage_size(doc)), '\0');
+  ASSERT_GE(H5Dread(doc, H5T_NATIVE_UINT8, H5S_ALL, H5S_ALL, H5P_DEFAULT, bytes.data()), 0);
+  H5Dclose(doc);
+  EXPECT_TRUE(bytes == j) << bytes.size() << " bytes against " << j.size();
+  EXPECT_GT(H5Aexists_by_name(f, "/observables/analysis/scalars/temperature_A", "samples", H5P_DEFAULT), 0);
   H5Fclose(f);
 }
 
