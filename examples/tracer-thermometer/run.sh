@@ -5,7 +5,8 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 granfd="${GRANFD:-$here/../../build/bin/granfd}"
-out="${OUT:-$(mktemp -d)}"
+out="${OUT:-$(cd "$here/../.." && pwd)/out/tracer-thermometer}"  # git-ignored; printed at the end
+mkdir -p "$out"
 # case  m_tracer  alpha  alpha_tracer  coupled  paper: T_g  T_tracer
 cases="A 1 0.9 0.4 true 0.86 0.70
 B 1 0.9 0.4 false 0.86 0.46
@@ -30,3 +31,4 @@ while read -r name mass alpha alpha_t coupled paper_g paper_t; do
         te " ± " ete, ratio_e " ± " eratio_e
     }' "$out/case_$name.txt"
 done <<< "$cases"
+echo "files (about 13 GB: 32 runs of 501 particles): $out" >&2
