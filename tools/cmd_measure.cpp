@@ -265,6 +265,17 @@ void run(const MeasureOptions& o) {
     standing.clear();
     for (const auto& t : targets)
       for (auto& s : judge(t, *report)) standing.push_back(std::move(s));
+    // A number the scene's files cannot give (no drag, no kicks, …) will not come with more of
+    // them: say so after the first round instead of running to the time limit.
+    if (round == 1)
+      for (const auto& s : standing)
+        if (s.reached == "-") {
+          std::string skipped;
+          for (const auto& n : report->notes)
+            if (n.rfind("skipped", 0) == 0) skipped += (skipped.empty() ? "" : "; ") + n;
+          throw InputError("--target " + s.label + ": the scene's runs give no such number" +
+                           (skipped.empty() ? std::string() : " (" + skipped + ")"));
+        }
     met = std::all_of(standing.begin(), standing.end(), [](const Standing& s) { return s.met; });
     if (!o.quiet) {
       std::ostringstream line;

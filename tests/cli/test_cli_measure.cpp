@@ -111,6 +111,17 @@ TEST(CliMeasure, TheTimeLimitStopsItAndSaysWhatWasReached) {
   EXPECT_NE(test::slurp(dir / "measure.json").find("\"met\": false"), std::string::npos);
 }
 
+TEST(CliMeasure, ATargetTheSceneCannotGiveStopsAfterTheFirstRound) {
+  // The scene has no kicks: no R-C temperature, however many realizations.
+  const auto s = scene_file("measure_norc.toml");
+  const auto dir = fresh_folder("measure_norc");
+  const auto r = test::granfd("measure " + s.string() + " --target rc_ratio=0.02 --max-time 100 -o " + dir.string());
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_NE(r.err.find("--target rc_ratio:A: the scene's runs give no such number (skipped response"),
+            std::string::npos)
+      << r.err;
+}
+
 TEST(CliMeasure, BadTargetsAreOneLine) {
   const auto s = scene_file("measure_bad.toml");
   const auto dir = fresh_folder("measure_bad");
