@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "granfd/formats/contact_value.hpp"
 #include "granfd/formats/peculiar_temperature.hpp"
 
 namespace granfd {
@@ -44,7 +45,7 @@ std::optional<std::vector<double>> gaussian_temperatures(const KineticTheoryInpu
   for (auto c : p.coupled) driven = driven || c != 0;
   if (!driven) return std::nullopt;
   const double phi = p.packing_fraction;
-  const double chi = p.method == "edmd" ? (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi)) : 1.0;
+  const double chi = p.method == "edmd" ? henderson_contact_value(phi) : 1.0;
   // Start from the driving's own scale and iterate Newton with a numerical Jacobian.
   std::vector<double> T(S, p.thermostat == "heat-bath" ? p.bath_temperature : 1.0);
   for (int iteration = 0; iteration < 200; ++iteration) {

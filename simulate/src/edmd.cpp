@@ -7,6 +7,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "granfd/formats/contact_value.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/collision.hpp"
 #include "cpu_features.hpp"
@@ -128,7 +129,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
     m_mean += m_state.mass[i], sigma_mean += diameter[static_cast<std::size_t>(m_state.species[i])];
   m_mean /= static_cast<double>(N), sigma_mean /= static_cast<double>(N);
   const double phi = scene.packing_fraction(), n = scene.number_density();
-  const double chi = (1.0 - 7.0 * phi / 16.0) / ((1.0 - phi) * (1.0 - phi));
+  const double chi = henderson_contact_value(phi);
   const double enskog = 2.0 * n * sigma_mean * chi * std::sqrt(std::numbers::pi * scene.initial_temperature / m_mean);
   m_max_rate = scene.edmd.max_collision_rate > 0 ? scene.edmd.max_collision_rate : 1e6 * enskog;
   // The drag acts through the kicks too: a scene with a drag kicks even without a thermostat.

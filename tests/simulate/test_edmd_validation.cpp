@@ -9,6 +9,7 @@
 #include "../../simulate/src/cpu_features.hpp"
 #include "../../simulate/src/edmd.hpp"
 #include "../formats/synthetic.hpp"
+#include "granfd/formats/contact_value.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/estimate.hpp"
 #include "granfd/formats/h5md_writer.hpp"
@@ -62,7 +63,7 @@ TEST(EdmdValidation, ElasticCollisionFrequencyIsEnskogWithHendersonContactValue)
   const Scene scene = parse_scene(text, "enskog");
   const auto s = run_realization(scene, 0, test::temp_path("enskog.h5"));
   const double n = scene.number_density();
-  const double chi = (1 - 7 * phi / 16) / ((1 - phi) * (1 - phi));
+  const double chi = henderson_contact_value(phi);
   const double exact = 2 * n * chi * std::sqrt(std::numbers::pi);
   const Estimate nu = test::collision_frequency(s.output, 2000);
   EXPECT_LE(std::abs(nu.value - exact), 4 * nu.error) << nu.value << " ± " << nu.error << " vs " << exact;
