@@ -13,6 +13,7 @@
 #include <numbers>
 
 #include "../formats/synthetic.hpp"
+#include "../sigma.hpp"
 #include "curve_checks.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/error.hpp"
@@ -54,11 +55,11 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckMsdAndTemperature) {
   AnalysisOptions o;
   Ensemble e({path}, o);
   const auto report = analyze(e, {true, true, false, false}, true);
-  EXPECT_LE(std::abs(report.temperature->species[0].value - T), 4 * report.temperature->species[0].error);
+  EXPECT_WITHIN_SIGMA(report.temperature->species[0], T, 4);
   expect_curve(report.msd->msd[0], exact_msd, "B(τ)");
   // D: B ≈ 2(T/m)/a (τ − 1/a) at long τ, so D = T/(m a) = T/γ.
   const Estimate D = report.msd->diffusion[0];
-  EXPECT_LE(std::abs(D.value - T / gamma_), 4 * D.error) << D.value << " ± " << D.error;
+  EXPECT_WITHIN_SIGMA(D, T / gamma_, 4);
 }
 
 TEST(AnalysisValidation, OrnsteinUhlenbeckMobilityAndEinsteinTemperature) {
@@ -75,8 +76,7 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckMobilityAndEinsteinTemperature) {
   EXPECT_EQ(r.segments, 100U);
   expect_curve(
       r.chi[0], [](double tau) { return (tau - (1.0 - std::exp(-a * tau)) / a) / gamma_; }, "χ(τ)");
-  EXPECT_LE(std::abs(r.mobility[0].value - 1.0 / gamma_), 4 * r.mobility[0].error)
-      << r.mobility[0].value << " ± " << r.mobility[0].error;
+  EXPECT_WITHIN_SIGMA(r.mobility[0], 1.0 / gamma_, 4);
 }
 
 TEST(AnalysisValidation, TemperatureRatioOfAnElasticMixtureUnderAHeatBathIsOne) {
@@ -94,7 +94,7 @@ TEST(AnalysisValidation, TemperatureRatioOfAnElasticMixtureUnderAHeatBathIsOne) 
   ASSERT_EQ(r.ratio.size(), 2U);
   EXPECT_EQ(r.ratio[0].value, 1.0);
   const Estimate& q = r.ratio[1];
-  EXPECT_LE(std::abs(q.value - 1.0), 4 * q.error) << q.value << " ± " << q.error;
+  EXPECT_WITHIN_SIGMA(q, 1.0, 4);
   EXPECT_NEAR(q.value, r.species[1].value / r.species[0].value, 1e-12);
   const double independent = q.value * std::hypot(r.species[0].error / r.species[0].value,
                                                   r.species[1].error / r.species[1].value);
@@ -160,8 +160,7 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckResponseAndCorrelation) {
     // R(0) = 1/(2m), C(0) = T/m
     EXPECT_LE(std::abs(r.response[0].value[0] - 1.0 / (2 * m)), 4 * r.response[0].error[0]);
     EXPECT_LE(std::abs(r.correlation[0].value[0] - T / m), 4 * r.correlation[0].error[0]);
-    EXPECT_LE(std::abs(r.rc_temperature[0].value - T), 4 * r.rc_temperature[0].error)
-        << r.rc_temperature[0].value << " ± " << r.rc_temperature[0].error;
+    EXPECT_WITHIN_SIGMA(r.rc_temperature[0], T, 4);
     results.push_back(r);
   }
   const auto &plain = results[0], &cv = results[1];

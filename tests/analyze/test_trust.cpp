@@ -8,6 +8,7 @@
 #include <random>
 
 #include "../formats/synthetic.hpp"
+#include "../sigma.hpp"
 #include "granfd/analyze/correlator.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/error.hpp"
@@ -204,7 +205,7 @@ TEST(Trust, DiffusiveCurveFromTheCrossoverOnIsNotFlagged) {
   EXPECT_GE(w.begin, 5 * 0.95 * tc);
   const Estimate fit = fitted_slope(samples, 0.1, w, 0.5);
   EXPECT_TRUE(fit.warning.empty()) << fit.warning;
-  EXPECT_LE(std::abs(fit.value - D), 4 * fit.error) << fit.value << " ± " << fit.error;
+  EXPECT_WITHIN_SIGMA(fit, D, 4);
   // A window that starts in the ballistic part is flagged.
   const auto early = linear_fit_window(samples, 0.1, 0.2, 40.0, INFINITY, "B(τ)");
   EXPECT_NE(early.warning.find("before 5 τ_c"), std::string::npos) << early.warning;

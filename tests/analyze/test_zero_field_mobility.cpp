@@ -11,6 +11,7 @@
 #include <cmath>
 
 #include "../formats/synthetic.hpp"
+#include "../sigma.hpp"
 #include "curve_checks.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/error.hpp"
@@ -56,8 +57,7 @@ void expect_exact_ou_mobility(const std::string& thermostat, const std::string& 
   // μ over the default lags (to 25, 12 τ_c), where the automatic window is linear and not flagged.
   Ensemble defaults({path}, AnalysisOptions{});
   const auto r = compute_zero_field_mobility(defaults);
-  EXPECT_LE(std::abs(r.mobility[0].value - 1.0 / gamma_), 4 * r.mobility[0].error)
-      << r.mobility[0].value << " ± " << r.mobility[0].error;
+  EXPECT_WITHIN_SIGMA(r.mobility[0], 1.0 / gamma_, 4);
   EXPECT_EQ(r.mobility[0].warning, "");
   EXPECT_NE(r.method.find("zero field"), std::string::npos) << r.method;
 }

@@ -11,6 +11,7 @@
 #include <numbers>
 
 #include "../formats/synthetic.hpp"
+#include "../sigma.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/estimate.hpp"
 #include "granfd/formats/trajectory.hpp"
@@ -23,10 +24,6 @@ namespace granfd {
 
 namespace {
 
-// |estimate − exact| ≤ k σ (STYLE: EXPECT_WITHIN_SIGMA).
-#define EXPECT_WITHIN_SIGMA(estimate, exact, k)                           \
-  EXPECT_LE(std::abs((estimate).value - (exact)), (k) * (estimate).error) \
-      << "estimate " << (estimate).value << " ± " << (estimate).error << ", exact " << (exact)
 
 std::string mixture(const std::string& method, double m2, const std::string& alpha, const std::string& thermostat,
                     double density, std::size_t n1, std::size_t n2, double diameter, const std::string& time,

@@ -9,6 +9,7 @@
 #include "../../simulate/src/cpu_features.hpp"
 #include "../../simulate/src/edmd.hpp"
 #include "../formats/synthetic.hpp"
+#include "../sigma.hpp"
 #include "granfd/formats/contact_value.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/estimate.hpp"
@@ -66,11 +67,11 @@ TEST(EdmdValidation, ElasticCollisionFrequencyIsEnskogWithHendersonContactValue)
   const double chi = henderson_contact_value(phi);
   const double exact = 2 * n * chi * std::sqrt(std::numbers::pi);
   const Estimate nu = test::collision_frequency(s.output, 2000);
-  EXPECT_LE(std::abs(nu.value - exact), 4 * nu.error) << nu.value << " ± " << nu.error << " vs " << exact;
+  EXPECT_WITHIN_SIGMA(nu, exact, 4);
   std::cout << "collision frequency " << nu.value << " ± " << nu.error << ", Enskog–Henderson " << exact << '\n';
   for (const auto& sp : s.species) {
     if (sp.count > 1) {
-      EXPECT_LE(std::abs(sp.temperature.value - 1.0), 4 * sp.temperature.error) << sp.name;
+      EXPECT_WITHIN_SIGMA(sp.temperature, 1.0, 4) << sp.name;
     }
   }
 }
@@ -82,8 +83,7 @@ TEST(EdmdValidation, ElasticMixtureUnderAHeatBathIsInEquipartition) {
                   "md_equipartition"),
       0, test::temp_path("md_equipartition.h5"));
   for (const auto& sp : s.species)
-    EXPECT_LE(std::abs(sp.temperature.value - 2.0), 4 * sp.temperature.error)
-        << sp.name << " " << sp.temperature.value << " ± " << sp.temperature.error;
+    EXPECT_WITHIN_SIGMA(sp.temperature, 2.0, 4) << sp.name;
 }
 
 TEST(EdmdValidation, DiluteMixtureTemperatureRatioEqualsHomogeneousDsmc) {
