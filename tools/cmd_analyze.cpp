@@ -223,7 +223,8 @@ void add_analyze_commands(CLI::App& app) {
           {true, true, true, true}, false);
   add_one(app, "temperature", "Partial temperatures T_s and the global T", {true, false, false, false}, true);
   add_one(app, "msd", "Mean-square displacement B_s(t) and D_s", {false, true, false, false}, true);
-  add_one(app, "mobility", "Mobility chi_s(t) and mu_s from the drag markers", {false, false, true, false}, true);
+  add_one(app, "mobility", "Mobility chi_s(t) and mu_s from the drag markers or the Malliavin weights (zero field)",
+          {false, false, true, false}, true);
   add_one(app, "response", "Staggered response R_s(t) and correlation C_s(t) from the kick markers",
           {false, false, false, true}, true);
   add_one(app, "fdr", "FD checks: Einstein (D/mu) and R-C temperatures against T_s, and the global Eq. (global)",

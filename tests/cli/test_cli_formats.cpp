@@ -1,7 +1,9 @@
 // granfd info / validate / import end to end, on the shared samples and on bad input.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 
 #include "../formats/synthetic.hpp"
 #include "run.hpp"
@@ -14,8 +16,28 @@ std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::c
 }  // namespace
 
 TEST(Cli, HelpOnEverySubcommand) {
-  for (const char* sub : {"", "info", "validate", "import"}) {
-    const auto r = test::granfd(std::string(sub) + " --help");
+  // Every subcommand the top-level help lists (and each alias), so that a new one is covered.
+  const auto top = test::granfd("--help");
+  ASSERT_EQ(top.exit_code, 0);
+  std::istringstream lines(top.out.substr(top.out.find("Subcommands:")));
+  std::string line;
+  std::vector<std::string> subcommands;
+  std::getline(lines, line);
+  while (std::getline(lines, line)) {
+    std::istringstream words(line);
+    std::string word;
+    while (words >> word) {
+      const bool more = word.back() == ',';
+      if (more) word.pop_back();
+      subcommands.push_back(word);
+      if (!more) break;
+    }
+  }
+  for (const char* expected : {"info", "validate", "import", "export", "simulate", "measure", "analyze", "analyse",
+                               "temperature", "msd", "mobility", "response", "fdr"})
+    EXPECT_NE(std::find(subcommands.begin(), subcommands.end(), expected), subcommands.end()) << expected;
+  for (const auto& sub : subcommands) {
+    const auto r = test::granfd(sub + " --help");
     EXPECT_EQ(r.exit_code, 0) << sub;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << sub;
   }
