@@ -8,7 +8,6 @@
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/collision.hpp"
 #include "granfd/simulate/driving.hpp"
-#include "granfd/simulate/run.hpp"
 
 namespace granfd {
 

@@ -9,7 +9,7 @@
 // (EngineCounters::majorant_exceeded) and reported.
 //   homogeneous: one cell, the whole box (any pair may collide); positions are streamed
 //                passively for MSD and staggered observables, and not at all when the
-//                scene's measurements need none (positions_needed, run.hpp).
+//                scene's measurements need none (positions_needed, scene.hpp).
 //   cells:       a periodic grid of cells no larger than the mean free path; collisions within
 //                each cell. Each particle's last collision partner is kept, and collisions of
 //                two particles that last collided with each other are counted

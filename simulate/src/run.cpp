@@ -14,20 +14,6 @@
 
 namespace granfd {
 
-FieldSet fields_needed(const Measurements& m) {
-  FieldSet f;
-  if (m.temperature) f |= Field::velocity;
-  if (m.msd || m.mobility) f |= Field::position | Field::image;
-  if (m.response) f |= Field::position | Field::velocity;
-  if (m.zero_field_mobility) f |= Field::position | Field::image | Field::malliavin_weight;
-  return f.empty() ? FieldSet(Field::velocity) : f;
-}
-
-bool positions_needed(const Scene& scene) {
-  return scene.method != Method::dsmc_homogeneous || fields_needed(scene.measurements).contains(Field::position) ||
-         scene.kick.enabled;
-}
-
 namespace {
 
 std::int64_t steps_of(double duration, double dt) { return static_cast<std::int64_t>(std::llround(duration / dt)); }

@@ -529,4 +529,18 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
   return s;
 }
 
+FieldSet fields_needed(const Measurements& m) {
+  FieldSet f;
+  if (m.temperature) f |= Field::velocity;
+  if (m.msd || m.mobility) f |= Field::position | Field::image;
+  if (m.response) f |= Field::position | Field::velocity;
+  if (m.zero_field_mobility) f |= Field::position | Field::image | Field::malliavin_weight;
+  return f.empty() ? FieldSet(Field::velocity) : f;
+}
+
+bool positions_needed(const Scene& scene) {
+  return scene.method != Method::dsmc_homogeneous || fields_needed(scene.measurements).contains(Field::position) ||
+         scene.kick.enabled;
+}
+
 }  // namespace granfd

@@ -41,7 +41,7 @@ class Driving {
   /// positions are not streamed).
   double free_flight(ParticleState& state, double h, RandomStream& velocity_noise, RandomStream& position_noise);
   /// Whether free_flight advances the positions (the default). Off only where nothing reads them
-  /// (homogeneous DSMC whose measurements need no positions, positions_needed in run.hpp): the
+  /// (homogeneous DSMC whose measurements need no positions, positions_needed in scene.hpp): the
   /// step then draws half the normals and touches neither positions nor images, which keep
   /// their initial values; the velocities are the same either way.
   void stream_positions(bool on) { m_stream_positions = on; }

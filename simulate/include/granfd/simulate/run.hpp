@@ -37,16 +37,6 @@ struct RunSummary {
   std::vector<SpeciesSummary> species;
 };
 
-/// The per-frame fields a scene's measurements need (temperature: velocity; msd, mobility:
-/// position + image; zero-field mobility: position + image + Malliavin weights; response:
-/// position + velocity).
-[[nodiscard]] FieldSet fields_needed(const Measurements& m);
-
-/// Whether anything in a run of `scene` reads the positions: every engine but homogeneous DSMC
-/// (its collisions ignore them), a measurement that writes them, or the staggered kick
-/// (cos k_x x). When not, homogeneous DSMC does not stream them (Driving::stream_positions).
-[[nodiscard]] bool positions_needed(const Scene& scene);
-
 /// Called now and then with the fraction done in [0, 1].
 using Progress = std::function<void(double)>;
 

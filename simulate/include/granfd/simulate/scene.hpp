@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "granfd/formats/fields.hpp"
+
 namespace granfd {
 
 enum class Method { dsmc_homogeneous, dsmc_cells, edmd };
@@ -102,6 +104,16 @@ struct Scene {
   [[nodiscard]] const char* method_name() const;
   [[nodiscard]] std::string thermostat_description() const;
 };
+
+/// The per-frame fields a scene's measurements need (temperature: velocity; msd, mobility:
+/// position + image; zero-field mobility: position + image + Malliavin weights; response:
+/// position + velocity).
+[[nodiscard]] FieldSet fields_needed(const Measurements& m);
+
+/// Whether anything in a run of `scene` reads the positions: every engine but homogeneous DSMC
+/// (its collisions ignore them), a measurement that writes them, or the staggered kick
+/// (cos k_x x). When not, homogeneous DSMC does not stream them (Driving::stream_positions).
+[[nodiscard]] bool positions_needed(const Scene& scene);
 
 /// Reads and validates a scene file. Throws InputError "file: [table] key = value …".
 /// Reads a scene file. `overrides` ("time.dt=0.1", "seed=7", "species.1.mass=5.0": a dotted key,
