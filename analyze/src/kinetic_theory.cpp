@@ -5,12 +5,14 @@
 
 #include "granfd/formats/contact_value.hpp"
 #include "granfd/formats/peculiar_temperature.hpp"
+#include "granfd/formats/vocabulary.hpp"
 
 namespace granfd {
 
 namespace {
 
-std::vector<double> balance(const std::vector<double>& T, const KineticTheoryInput& in, double chi) {
+std::vector<double> balance(const std::vector<double>& T, const KineticTheoryInput& in, ThermostatKind driving,
+                            double chi) {
   const auto& p = in.physics;
   const std::size_t S = T.size();
   const double d = 2.0;
@@ -18,9 +20,9 @@ std::vector<double> balance(const std::vector<double>& T, const KineticTheoryInp
   for (std::size_t s = 0; s < S; ++s) {
     const double m = in.mass[s];
     if (p.coupled[s]) {
-      if (p.thermostat == "white-noise")
+      if (driving == ThermostatKind::white_noise)
         f[s] += 0.5 * d * (m * p.xi0_squared - 2.0 * p.zeta * T[s] / m);
-      else if (p.thermostat == "heat-bath")
+      else if (driving == ThermostatKind::heat_bath)
         f[s] += d * p.bath_gamma * (p.bath_temperature - T[s]) / m;
     }
     for (std::size_t r = 0; r < S; ++r) {
@@ -39,23 +41,26 @@ std::vector<double> balance(const std::vector<double>& T, const KineticTheoryInp
 std::optional<std::vector<double>> gaussian_temperatures(const KineticTheoryInput& in) {
   const auto& p = in.physics;
   const std::size_t S = in.mass.size();
-  if (p.dimension != 2 || S == 0 || p.thermostat == "none" || p.diameter.size() != S || p.alpha.size() != S)
-    return std::nullopt;
+  // The names through the one table the simulator wrote them with: an unknown name gives no theory.
+  const auto driving = kind_named(p.thermostat, thermostat_names);
+  const auto method = kind_named(p.method, method_names);
+  if (!driving || !method || *driving == ThermostatKind::none) return std::nullopt;
+  if (p.dimension != 2 || S == 0 || p.diameter.size() != S || p.alpha.size() != S) return std::nullopt;
   bool driven = false;
   for (auto c : p.coupled) driven = driven || c != 0;
   if (!driven) return std::nullopt;
   const double phi = p.packing_fraction;
-  const double chi = p.method == "edmd" ? henderson_contact_value(phi) : 1.0;
+  const double chi = *method == Method::edmd ? henderson_contact_value(phi) : 1.0;
   // Start from the driving's own scale and iterate Newton with a numerical Jacobian.
-  std::vector<double> T(S, p.thermostat == "heat-bath" ? p.bath_temperature : 1.0);
+  std::vector<double> T(S, *driving == ThermostatKind::heat_bath ? p.bath_temperature : 1.0);
   for (int iteration = 0; iteration < 200; ++iteration) {
-    const auto f = balance(T, in, chi);
+    const auto f = balance(T, in, *driving, chi);
     std::vector<double> J(S * S);
     for (std::size_t c = 0; c < S; ++c) {
       auto up = T;
       const double h = 1e-7 * std::max(T[c], 1e-12);
       up[c] += h;
-      const auto g = balance(up, in, chi);
+      const auto g = balance(up, in, *driving, chi);
       for (std::size_t r = 0; r < S; ++r) J[r * S + c] = (g[r] - f[r]) / h;
     }
     const auto inverse = invert_small_matrix(std::move(J), S);

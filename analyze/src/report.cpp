@@ -5,6 +5,7 @@
 
 #include "granfd/analyze/kinetic_theory.hpp"
 #include "granfd/formats/error.hpp"
+#include "granfd/formats/vocabulary.hpp"
 
 namespace granfd {
 
@@ -170,7 +171,7 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
     if (const auto T = gaussian_temperatures(in)) {
       for (std::size_t s = 0; s < S; ++s) r.species[s].theory_temperature = (*T)[s];
       r.notes.push_back(std::string("theory: Gaussian Enskog–Boltzmann stationary T_s (Barrat & Trizac 2002), χ = ") +
-                        (physics->method == "edmd" ? "Henderson" : "1"));
+                        (kind_named(physics->method, method_names) == Method::edmd ? "Henderson" : "1"));
     }
   }
   auto ratio = [](const std::vector<double>& v) { return v[0] / v[1]; };

@@ -67,9 +67,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   for (const auto& sp : scene.species)
     physics.diameter.push_back(sp.diameter), physics.coupled.push_back(sp.coupled ? 1 : 0);
   physics.alpha = scene.alpha;
-  physics.thermostat = scene.thermostat.kind == ThermostatKind::white_noise ? "white-noise"
-                       : scene.thermostat.kind == ThermostatKind::heat_bath ? "heat-bath"
-                                                                            : "none";
+  physics.thermostat = std::string(name_of(scene.thermostat.kind));
   physics.xi0_squared = scene.thermostat.xi0_squared;
   physics.zeta = scene.thermostat.zeta;
   physics.bath_temperature = scene.thermostat.temperature;

@@ -131,17 +131,7 @@ double Scene::packing_fraction() const {
   for (const auto& s : species) v += static_cast<double>(s.count) * ball_volume(dimension, 0.5 * s.diameter);
   return v / volume();
 }
-const char* Scene::method_name() const {
-  switch (method) {
-    case Method::dsmc_homogeneous:
-      return "dsmc-homogeneous";
-    case Method::dsmc_cells:
-      return "dsmc-cells";
-    case Method::edmd:
-      return "edmd";
-  }
-  return "";
-}
+const char* Scene::method_name() const { return name_of(method).data(); }
 std::string Scene::thermostat_description() const {
   const auto& t = thermostat;
   std::string com = t.remove_com_velocity ? ", centre-of-mass velocity removed" : "";
@@ -205,10 +195,10 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   Scene s;
   s.text = text;
   Table top(root, name, "");
-  const auto method = top.string("method", std::nullopt, {"dsmc-homogeneous", "dsmc-cells", "edmd"});
-  s.method = method == "dsmc-homogeneous" ? Method::dsmc_homogeneous
-             : method == "dsmc-cells"     ? Method::dsmc_cells
-                                          : Method::edmd;
+  std::vector<std::string> method_choices, thermostat_choices;
+  for (const auto& [kind, label] : method_names) method_choices.emplace_back(label);
+  for (const auto& [kind, label] : thermostat_names) thermostat_choices.emplace_back(label);
+  s.method = *kind_named(top.string("method", std::nullopt, method_choices), method_names);
   s.dimension = static_cast<int>(top.integer("dimension", 2, 2, s.method == Method::edmd ? 2 : 3));
   s.seed = static_cast<std::uint64_t>(top.integer("seed", std::nullopt, 0, INT64_MAX));
   s.realizations = static_cast<std::size_t>(top.integer("realizations", 1, 1, 1000000));
@@ -318,10 +308,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   // Thermostat
   auto th = top.table("thermostat");
   if (!th) throw InputError(name + ": [thermostat] is missing");
-  const auto kind = th->string("kind", std::nullopt, {"white-noise", "heat-bath", "none"});
-  s.thermostat.kind = kind == "white-noise" ? ThermostatKind::white_noise
-                      : kind == "heat-bath" ? ThermostatKind::heat_bath
-                                            : ThermostatKind::none;
+  s.thermostat.kind = *kind_named(th->string("kind", std::nullopt, thermostat_choices), thermostat_names);
   if (s.thermostat.kind == ThermostatKind::white_noise) {
     s.thermostat.xi0_squared = th->number("xi0_squared", std::nullopt, 0.0, 1e12, true);
     s.thermostat.zeta = th->number("zeta", 0.0, 0.0, 1e12);

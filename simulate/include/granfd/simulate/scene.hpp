@@ -9,15 +9,11 @@
 #include <vector>
 
 #include "granfd/formats/fields.hpp"
+#include "granfd/formats/vocabulary.hpp"
 
 namespace granfd {
 
-enum class Method { dsmc_homogeneous, dsmc_cells, edmd };
-enum class ThermostatKind {
-  none,         ///< no driving (free cooling)
-  white_noise,  ///< the paper's m dv/dt = F + m R − ζ v, ⟨R_a(t) R_b(t')⟩ = ξ0² δ_ab δ(t − t')
-  heat_bath,    ///< m dv = −γ v dt + sqrt(2 γ T_b) dW: equilibrium at T_b without collisions
-};
+// Method and ThermostatKind, with their names: granfd/formats/vocabulary.hpp.
 
 struct SpeciesSpec {
   std::string name;
