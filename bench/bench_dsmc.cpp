@@ -7,7 +7,7 @@
 
 #include "dsmc.hpp"
 #include "granfd/simulate/driving.hpp"
-#include "granfd/simulate/integrator.hpp"
+#include "granfd/simulate/engines.hpp"
 #include "granfd/simulate/scene.hpp"
 #include "peak_memory.hpp"
 

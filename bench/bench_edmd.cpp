@@ -8,7 +8,7 @@
 #include <benchmark/benchmark.h>
 
 #include "edmd.hpp"
-#include "granfd/simulate/integrator.hpp"
+#include "granfd/simulate/engines.hpp"
 #include "granfd/simulate/scene.hpp"
 #include "peak_memory.hpp"
 

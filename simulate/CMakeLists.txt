@@ -8,6 +8,7 @@ add_library(granfd_simulate
   src/dsmc.cpp
   src/edmd.cpp
   src/integrator.cpp
+  src/engines.cpp
   src/run.cpp)
 add_library(granfd::simulate ALIAS granfd_simulate)
 target_include_directories(granfd_simulate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

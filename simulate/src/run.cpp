@@ -9,7 +9,7 @@
 #include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/peculiar_temperature.hpp"
 #include "granfd/simulate/driving.hpp"
-#include "granfd/simulate/integrator.hpp"
+#include "granfd/simulate/engines.hpp"
 #include "granfd/simulate/random.hpp"
 
 namespace granfd {

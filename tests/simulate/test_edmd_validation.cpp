@@ -15,6 +15,7 @@
 #include "granfd/formats/estimate.hpp"
 #include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/trajectory.hpp"
+#include "granfd/simulate/engines.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
 #include "observables.hpp"

@@ -53,12 +53,6 @@ class Integrator {
   EngineCounters m_counters;
 };
 
-/// The engine a scene asks for, on an initial state, with streams from (seed, realization).
-[[nodiscard]] std::unique_ptr<Integrator> make_integrator(const Scene& scene, ParticleState initial,
-                                                          std::uint64_t realization);
-
-/// Random non-overlapping-free initial state for DSMC (uniform positions), Maxwell velocities at
-/// the scene's initial temperature with zero total momentum; species in blocks.
-[[nodiscard]] ParticleState initial_state(const Scene& scene, std::uint64_t realization);
+// The engines themselves and the factory that picks one: granfd/simulate/engines.hpp.
 
 }  // namespace granfd
