@@ -103,6 +103,7 @@ struct Standing {
   bool met = false;
   double shortfall = 1;  // (reached error / goal)², the factor of realizations still needed (≥ 1 when unmet)
   std::string why;       // not met although the number is there: a warning, or missing
+  bool missing = false;  // the analysis gave no such number (or check) at all
 };
 
 std::string percent(double x) {
@@ -132,9 +133,10 @@ std::optional<Estimate> global_value(const GlobalReport& g, const std::string& n
 }
 
 Standing judge_relative(const std::string& label, const std::optional<Estimate>& e, double goal) {
-  Standing s{label, "-", false, 4.0, ""};
+  Standing s{label, "-", false, 4.0, "", false};
   if (!e || !std::isfinite(e->error)) {
     s.why = "no number (see the notes)";
+    s.missing = true;
     return s;
   }
   const double rel = e->error / std::abs(e->value);
@@ -146,9 +148,10 @@ Standing judge_relative(const std::string& label, const std::optional<Estimate>&
 }
 
 Standing judge_sigmas(const std::string& label, const std::optional<Check>& c, double goal) {
-  Standing s{label, "-", false, 4.0, ""};
+  Standing s{label, "-", false, 4.0, "", false};
   if (!c) {
     s.why = "no check (see the notes)";
+    s.missing = true;
     return s;
   }
   char b[64];
@@ -269,7 +272,7 @@ void run(const MeasureOptions& o) {
     // them: say so after the first round instead of running to the time limit.
     if (round == 1)
       for (const auto& s : standing)
-        if (s.reached == "-") {
+        if (s.missing) {
           std::string skipped;
           for (const auto& n : report->notes)
             if (n.rfind("skipped", 0) == 0) skipped += (skipped.empty() ? "" : "; ") + n;

@@ -88,6 +88,9 @@ ResponseResult compute_response(Ensemble& ens) {
                        ": the response needs kick markers (/observables/perturbation/kick), which the file lacks");
     const auto& kicks = info.markers.kick.kicks;
     const auto [a, b] = ens.frames(k);
+    // ẏ(t_k⁻) = ẏ(t_k⁺) − ξγ cos(kx)/m needs the masses, and a frame at a kick that shows the
+    // velocities just after it, which is how granfd writes them (run.hpp).
+    control_variate = control_variate && info.creator == "granfd" && info.has_mass();
     for (std::size_t j = 0; j < kicks.size(); ++j) {
       const Kick& kick = kicks[j];
       if (mode == 0) mode = kick.mode;
@@ -108,9 +111,7 @@ ResponseResult compute_response(Ensemble& ens) {
           2.0 * std::numbers::pi * kick.mode / info.box.edges[static_cast<std::size_t>(info.markers.kick.wave_axis)];
       const auto block = reader.read(origin, end - origin, Field::position | Field::velocity);
       std::vector<std::vector<double>> curve(S + 1, std::vector<double>(end - origin, 0.0));
-      // ẏ(t_k⁻) = ẏ(t_k⁺) − ξγ cos(kx)/m: the frame at a granfd kick shows the velocities just
-      // after it (run.hpp), so Y = R(0) − (1/N_s) Σ cos²(k x_i)/m_i.
-      control_variate = control_variate && info.creator == "granfd" && info.has_mass();
+      // Y = R(0) − (1/N_s) Σ cos²(k x_i)/m_i (the kick's own part of R(0), ξγ_i² cos²/m_i per ξ).
       std::vector<double> Y(S + 1, 0.0);
       if (control_variate) {
         const double* x = block.position.data();

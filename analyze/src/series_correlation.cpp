@@ -13,6 +13,12 @@ namespace granfd::detail {
 
 namespace {
 
+// The per-particle series of a kind: d displacements, re and im of v_y e^{ikx}, or d of u + Q and
+// d of u − Q.
+std::size_t components_of(SeriesKind kind, std::size_t d) {
+  return kind == SeriesKind::displacement ? d : kind == SeriesKind::transverse ? 2 : 2 * d;
+}
+
 struct Sample {
   std::size_t file, first, last;  // frames [first, last)
 };
@@ -35,7 +41,7 @@ void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind
   const auto d = static_cast<std::size_t>(reader.info().dimension);
   const std::size_t T = sample.last - sample.first;
   const bool displacement = kind != SeriesKind::transverse;
-  const std::size_t components = kind == SeriesKind::displacement ? d : kind == SeriesKind::transverse ? 2 : 2 * d;
+  const std::size_t components = components_of(kind, d);
   const FieldSet read_fields = kind == SeriesKind::displacement ? unwrapper.required_fields()
                                : kind == SeriesKind::transverse ? (Field::position | Field::velocity)
                                                                 : unwrapper.required_fields() | Field::malliavin_weight;
@@ -135,7 +141,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
   out.lag_step = bin;
   const bool one_file = ens.size() == 1;
   const bool displacement = kind != SeriesKind::transverse;  // the MSD engine (S1 − 2A)
-  const std::size_t components = kind == SeriesKind::displacement ? d : kind == SeriesKind::transverse ? 2 : 2 * d;
+  const std::size_t components = components_of(kind, d);
   // The sums per slot: one per species, or two (u + Q in slot s, u − Q in slot S + s).
   const std::size_t slots = kind == SeriesKind::displacement_weight ? 2 * S : S;
   const std::size_t threads = std::max<std::size_t>(1, options.threads);

@@ -42,7 +42,6 @@ MobilityResult compute_zero_field_mobility(Ensemble& ens) {
   } else {
     r.global_mobility = Estimate{std::nan(""), std::nan(""), 0, "not every species is driven"};
   }
-  r.segments = 0;
   r.method = "zero field: Malliavin weights of the thermostat's noise (no drag), " + corr.method;
   for (const auto& n : corr.notes) r.method += "; " + n;
   return r;

@@ -31,6 +31,14 @@ ExportSummary export_trajectory(const std::filesystem::path& input, const std::f
   if (!info.fields.contains(Field::position)) throw FormatError(where + ": has no positions to export");
   if (info.box_varies) throw FormatError(where + ": the box changes in time; export writes a fixed box");
   const auto d = static_cast<std::size_t>(info.dimension);
+  // Both formats need the box: without edges (an open box) the bounds would be made up.
+  if (info.box.edges.size() != d)
+    throw FormatError(where + ": has no box edges (" + std::to_string(info.box.edges.size()) + " for d = " +
+                      std::to_string(d) + "); export writes the box the viewers draw, and cannot invent one");
+  // Species names are one whitespace-separated field of both formats.
+  for (const auto& name : info.species_names)
+    if (name.empty() || name.find_first_of(" \t\r\n\"") != std::string::npos)
+      throw FormatError(where + ": species name '" + name + "' cannot be one field of a text line (spaces, quotes)");
   const bool velocities = info.fields.contains(Field::velocity);
   const bool stored_images = info.fields.contains(Field::image);
   // Wrapped positions with images as stored, or, without stored images, folded from the

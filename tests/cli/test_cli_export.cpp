@@ -110,6 +110,13 @@ TEST(CliExport, BadRequestsAreOneLine) {
   EXPECT_NE(r.err.find("--to 'pdb' is not one of lammps, extxyz"), std::string::npos) << r.err;
   const auto same = test::granfd("export " + run.string() + " --to lammps -o " + run.string());
   EXPECT_EQ(same.exit_code, 2) << same.err;
+  // An open box has no edges to write: refused, not made up (pyh5md's 1-D random walk).
+  const auto walk = test::temp_path("walk.dump");
+  const auto open =
+      test::granfd("export " + std::string(GRANFD_SAMPLES) + "/pyh5md/walk_1d.h5 --to lammps -o " + walk.string());
+  EXPECT_EQ(open.exit_code, 3) << open.err;
+  EXPECT_NE(open.err.find("walk_1d.h5: has no box edges"), std::string::npos) << open.err;
+  EXPECT_FALSE(std::filesystem::exists(walk));  // nothing half-written is left
 }
 
 }  // namespace granfd

@@ -125,10 +125,11 @@ TEST(CliHostile, LammpsDumpsAtTheEdgesOfTheirFormat) {
   // A mass that changes between frames, and a column named twice, are refused.
   const auto mass =
       file_with("mass.lammpstrj", dump("id type mass x y", "1 1 1.0 1 1\n2 1 1.0 2 2\n", "1 1 2.0 1 1\n2 1 1.0 2 2\n"));
-  const auto m2 = test::granfd("import " + mass.string() + " -o " + test::temp_path("mass.h5").string() + " --dt 1");
+  const auto mass_out = test::temp_path("mass.h5");  // once: temp_path removes what it names
+  const auto m2 = test::granfd("import " + mass.string() + " -o " + mass_out.string() + " --dt 1");
   EXPECT_EQ(m2.exit_code, 3) << m2.err;
   EXPECT_NE(m2.err.find("the mass of atom id 1 is 2 in frame 1"), std::string::npos) << m2.err;
-  EXPECT_FALSE(std::filesystem::exists(test::temp_path("mass.h5")));  // a failed import leaves nothing
+  EXPECT_FALSE(std::filesystem::exists(mass_out));  // a failed import leaves nothing
   const auto twice = file_with("twice.lammpstrj", dump("id type x x", "1 1 1 1\n2 1 2 2\n", "1 1 1 1\n2 1 2 2\n"));
   const auto t = test::granfd("info " + twice.string());
   EXPECT_EQ(t.exit_code, 3);

@@ -21,8 +21,8 @@ struct ExportSummary {
 };
 
 /// Reads `input` block by block and writes `output` in `format`. Throws FormatError when the
-/// input has no positions, InputError for an output that is the input, WriteError when the disk
-/// refuses a write.
+/// input has no positions, no box edges (an open box) or a species name with spaces, InputError
+/// for an output that is the input, WriteError when the disk refuses a write.
 ExportSummary export_trajectory(const std::filesystem::path& input, const std::filesystem::path& output,
                                 ExportFormat format, const ReaderOptions& options);
 
