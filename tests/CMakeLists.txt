@@ -50,6 +50,16 @@ add_test(NAME installed_package_builds_a_consumer
          COMMAND bash -c "set -e; prefix=$(mktemp -d); trap 'rm -rf $prefix' EXIT; ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix $prefix >/dev/null; ${CMAKE_COMMAND} -S ${CMAKE_CURRENT_SOURCE_DIR}/consumer -B $prefix/consumer-build -DCMAKE_PREFIX_PATH=$prefix -DCMAKE_BUILD_TYPE=Release ${GRANFD_CONSUMER_FLAGS} >/dev/null; ${CMAKE_COMMAND} --build $prefix/consumer-build >/dev/null; $prefix/consumer-build/consumer $prefix/consumer.h5")
 set_tests_properties(installed_package_builds_a_consumer PROPERTIES LABELS cli PASS_REGULAR_EXPRESSION "consumer ok: T_A = ")
 
+# The readers users already run: Debian's MDAnalysis and h5py open a granfd file (tests/python/).
+# Debian's python3 (its packages live there), whatever python3 comes first on PATH.
+find_program(GRANFD_SYSTEM_PYTHON python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(GRANFD_SYSTEM_PYTHON)
+  add_test(NAME mdanalysis_and_h5py_open_a_granfd_file
+           COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/open_with_mdanalysis.py
+                   $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-tests)
+  set_tests_properties(mdanalysis_and_h5py_open_a_granfd_file PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+endif()
+
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(dependency_rule PROPERTIES LABELS unit)
 

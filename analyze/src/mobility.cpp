@@ -23,7 +23,7 @@ MobilityResult compute_mobility(Ensemble& ens) {
     const auto& info = reader.info();
     if (!info.markers.has_drag || info.markers.drag.segments.empty())
       throw InputError(info.path.string() +
-                       ": the mobility needs drag markers (/observables/perturbation/drag), which the file lacks");
+                       ": the mobility needs drag markers (/parameters/granfd/perturbation/drag), which the file lacks");
     const auto& drag = info.markers.drag;
     double xi = 0;
     for (double f : drag.force) xi += f * f;

@@ -85,7 +85,7 @@ ResponseResult compute_response(Ensemble& ens) {
     const auto& info = reader.info();
     if (!info.markers.has_kicks || info.markers.kick.kicks.empty())
       throw InputError(info.path.string() +
-                       ": the response needs kick markers (/observables/perturbation/kick), which the file lacks");
+                       ": the response needs kick markers (/parameters/granfd/perturbation/kick), which the file lacks");
     const auto& kicks = info.markers.kick.kicks;
     const auto [a, b] = ens.frames(k);
     // ẏ(t_k⁻) = ẏ(t_k⁺) − ξγ cos(kx)/m needs the masses, and a frame at a kick that shows the

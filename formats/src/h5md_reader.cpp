@@ -380,6 +380,13 @@ void H5mdReader::read_box(hid_t file, const std::string& group) {
   if (D < static_cast<std::size_t>(d))
     throw FormatError(edges_where + " has " + std::to_string(D) + " edges for d = " + std::to_string(d));
   const std::size_t per_row = matrix ? D * D : D;
+  if (rows == 0 || raw.size() < rows * per_row) {
+    // A time-dependent box with no row: a run stopped before its first frame (there is nothing
+    // to measure, and the box is not known), or a damaged file.
+    if (m_info.n_frames > 0 || rows > 0) throw FormatError(edges_where + " holds fewer rows than the frames");
+    m_info.warnings.push_back(edges_where + " holds no row: the box is not known (the file holds no frame)");
+    return;
+  }
   std::vector<double> edges(rows * static_cast<std::size_t>(d));
   for (std::size_t r = 0; r < rows; ++r) {
     const double* row = raw.data() + r * per_row;
@@ -513,7 +520,11 @@ void H5mdReader::detect_unwrapped_positions() {
 }
 
 void H5mdReader::read_markers(hid_t file) {
-  const std::string drag = "/observables/perturbation/drag";
+  // Under /parameters/granfd since 2026-12-16; files written before keep them under /observables.
+  const std::string markers = hdf5::is_group(file, "/parameters/granfd/perturbation") ? "/parameters/granfd/perturbation"
+                                                                                       : "/observables/perturbation";
+  m_info.markers.location = markers;
+  const std::string drag = markers + "/drag";
   if (hdf5::is_group(file, drag)) {
     const std::string w = m_where + ": " + drag;
     auto& m = m_info.markers;
@@ -550,7 +561,7 @@ void H5mdReader::read_markers(hid_t file) {
       m.drag.segments.push_back(std::move(seg));
     }
   }
-  const std::string kick = "/observables/perturbation/kick";
+  const std::string kick = markers + "/kick";
   if (hdf5::is_group(file, kick)) {
     const std::string w = m_where + ": " + kick;
     auto& m = m_info.markers;

@@ -8,6 +8,7 @@
 
 #include "granfd/formats/digest.hpp"
 #include "granfd/formats/error.hpp"
+#include "granfd/formats/units.hpp"
 #include "granfd/version.hpp"
 #include "hdf5.hpp"
 
@@ -39,6 +40,7 @@ struct H5mdWriter::Impl {
   hdf5::Handle file;
   hdf5::Handle step_ds, time_ds;  // shared by every per-frame field (hard links)
   hdf5::Handle position_ds, image_ds, velocity_ds, weight_ds;
+  hdf5::Handle edges_ds;  // box edges as a time-dependent element, one row per frame
   std::vector<Series> observables;
   std::vector<std::vector<std::int64_t>> obs_step;
   std::vector<std::vector<double>> obs_time, obs_value;
@@ -48,7 +50,7 @@ struct H5mdWriter::Impl {
   bool failed = false;    // a write failed: the file is abandoned (guarded)
   void abandon() noexcept {
     failed = true;
-    for (auto* h : {&step_ds, &time_ds, &position_ds, &image_ds, &velocity_ds, &weight_ds, &drag_sign, &drag_step_on, &drag_time_on,
+    for (auto* h : {&step_ds, &time_ds, &position_ds, &image_ds, &velocity_ds, &weight_ds, &edges_ds, &drag_sign, &drag_step_on, &drag_time_on,
                     &drag_step_off, &drag_time_off, &kick_step, &kick_time, &kick_amplitude, &kick_mode, &kick_sign,
                     &complete, &file})
       h->release();
@@ -61,7 +63,7 @@ struct H5mdWriter::Impl {
   std::size_t buffered = 0;
   std::size_t written = 0;
   std::vector<std::int64_t> step_buf;
-  std::vector<double> time_buf, position_buf, velocity_buf, weight_buf;
+  std::vector<double> time_buf, position_buf, velocity_buf, weight_buf, edges_buf;
   std::vector<std::int32_t> image_buf;
   bool closed = false;
 
@@ -92,6 +94,8 @@ static void validate_config(const H5mdWriterConfig& c, const std::string& where)
   for (double m : c.mass)
     if (!(m > 0.0) || !std::isfinite(m)) throw InputError(where + ": mass " + number_text(m) + " is not positive");
   if (c.fields.empty()) throw InputError(where + ": no per-frame field to write");
+  if (c.deflate < 0 || c.deflate > 9)
+    throw InputError(where + ": deflate level " + std::to_string(c.deflate) + " is outside [0, 9]");
   if (c.fields.contains(Field::image) && !c.fields.contains(Field::position))
     throw InputError(where + ": image without position");
   if (c.drag && c.drag_force.size() != static_cast<std::size_t>(c.dimension))
@@ -139,13 +143,12 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   std::vector<std::string> boundary(d, "periodic");
   for (std::size_t a = 0; a < c.periodic.size(); ++a) boundary[a] = c.periodic[a] ? "periodic" : "none";
   hdf5::write_strings_attribute(box.id(), "boundary", boundary, w.where);
-  if (!c.box_edges.empty())
-    hdf5::write_fixed(box.id(), "edges", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {d}, c.box_edges.data(), w.where);
 
   auto all_group = hdf5::open_group(f, "/particles/all", w.where);
   const hid_t all = all_group.id();
   hdf5::write_fixed(all, "species", H5T_NATIVE_INT32, H5T_STD_I32LE, {N}, c.species.data(), w.where);
-  hdf5::write_fixed(all, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {N}, c.mass.data(), w.where);
+  auto mass = hdf5::write_fixed(all, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {N}, c.mass.data(), w.where);
+  hdf5::write_unit(mass.id(), units::mass, w.where);
   std::vector<std::int64_t> ids(c.n_particles);
   for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
   hdf5::write_fixed(all, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, {N}, ids.data(), w.where);
@@ -154,7 +157,7 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   std::string owner;
   auto make_field = [&](const char* name, hid_t type, hdf5::Handle& value) {
     const std::string base = std::string("/particles/all/") + name;
-    value = hdf5::create_extensible(f, base + "/value", type, {N, d}, w.block, w.where);
+    value = hdf5::create_extensible(f, base + "/value", type, {N, d}, w.block, w.where, c.deflate);
     if (owner.empty()) {
       owner = base;
       w.step_ds =
@@ -171,8 +174,23 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   if (c.fields.contains(Field::position)) make_field("position", H5T_IEEE_F64LE, w.position_ds);
   if (c.fields.contains(Field::image)) make_field("image", H5T_STD_I32LE, w.image_ds);
   if (c.fields.contains(Field::velocity)) make_field("velocity", H5T_IEEE_F64LE, w.velocity_ds);
-  if (c.fields.contains(Field::malliavin_weight))
+  if (c.fields.contains(Field::malliavin_weight)) {
     make_field("granfd_malliavin_weight", H5T_IEEE_F64LE, w.weight_ds);
+    hdf5::write_unit(w.weight_ds.id(), "m-1 sigma-1 tau+2", w.where);  // an inverse force
+  }
+  // The box edges as a time-dependent element sampled with the frames, although they never
+  // change, and as the d × d matrix of the box vectors (diagonal): MDAnalysis' H5MD reader (2.4)
+  // reads box/edges/value[frame] as box vectors and fails on the fixed [d] dataset that H5MD
+  // also allows. d² doubles a frame.
+  if (!c.box_edges.empty()) {
+    const std::string base = "/particles/all/box/edges";
+    w.edges_ds = hdf5::create_extensible(f, base + "/value", H5T_IEEE_F64LE, {d, d},
+                                         std::max<std::size_t>(w.block, 64), w.where);
+    for (const char* link : {"step", "time"})
+      hdf5::checked(H5Lcreate_hard(f, (owner + "/" + link).c_str(), f, (base + "/" + link).c_str(), H5P_DEFAULT,
+                                   H5P_DEFAULT),
+                    w.where, "cannot link " + base + "/" + link);
+  }
 
   for (const auto& spec : c.observables) {
     Series s;
@@ -182,48 +200,13 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
     s.step = hdf5::create_extensible(f, base + "/step", H5T_STD_I64LE, {}, 256, w.where);
     s.time = hdf5::create_extensible(f, base + "/time", H5T_IEEE_F64LE, {}, 256, w.where);
     s.value = hdf5::create_extensible(f, base + "/value", H5T_IEEE_F64LE, s.inner, 256, w.where);
+    hdf5::write_unit(s.time.id(), units::time, w.where);
+    if (!spec.unit.empty()) hdf5::write_unit(s.value.id(), spec.unit.c_str(), w.where);
     w.observables.push_back(std::move(s));
   }
   w.obs_step.resize(c.observables.size());
   w.obs_time.resize(c.observables.size());
   w.obs_value.resize(c.observables.size());
-
-  if (c.drag) {
-    const std::string base = "/observables/perturbation/drag";
-    const auto n_tag = static_cast<hsize_t>(c.drag_tagged.size());
-    auto tagged =
-        hdf5::write_fixed(f, base + "/tagged", H5T_NATIVE_INT64, H5T_STD_I64LE, {n_tag}, c.drag_tagged.data(), w.where);
-    hobj_ref_t ref;
-    hdf5::checked(H5Rcreate(&ref, f, "/particles/all", H5R_OBJECT, -1), w.where, "cannot reference /particles/all");
-    hdf5::Handle ref_space = hdf5::checked(H5Screate(H5S_SCALAR), w.where, "dataspace");
-    hdf5::Handle ref_attr = hdf5::checked(
-        H5Acreate2(tagged.id(), "particles_group", H5T_STD_REF_OBJ, ref_space.id(), H5P_DEFAULT, H5P_DEFAULT), w.where,
-        "cannot create particles_group");
-    hdf5::checked(H5Awrite(ref_attr.id(), H5T_STD_REF_OBJ, &ref), w.where, "cannot write particles_group");
-    hdf5::write_fixed(f, base + "/force", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {d}, c.drag_force.data(), w.where);
-    w.drag_sign = hdf5::create_extensible(f, base + "/sign", H5T_STD_I8LE, {std::max<hsize_t>(n_tag, 1)}, 16, w.where);
-    w.drag_step_on = hdf5::create_extensible(f, base + "/step_on", H5T_STD_I64LE, {}, 64, w.where);
-    w.drag_time_on = hdf5::create_extensible(f, base + "/time_on", H5T_IEEE_F64LE, {}, 64, w.where);
-    w.drag_step_off = hdf5::create_extensible(f, base + "/step_off", H5T_STD_I64LE, {}, 64, w.where);
-    w.drag_time_off = hdf5::create_extensible(f, base + "/time_off", H5T_IEEE_F64LE, {}, 64, w.where);
-  }
-  if (c.kicks) {
-    const std::string base = "/observables/perturbation/kick";
-    auto amp = hdf5::create_group(f, base + "/amplitude", w.where);
-    hdf5::write_int_attribute(amp.id(), "kick_axis", {1}, true, w.where);
-    hdf5::write_int_attribute(amp.id(), "wave_axis", {0}, true, w.where);
-    w.kick_step = hdf5::create_extensible(f, base + "/amplitude/step", H5T_STD_I64LE, {}, 64, w.where);
-    w.kick_time = hdf5::create_extensible(f, base + "/amplitude/time", H5T_IEEE_F64LE, {}, 64, w.where);
-    w.kick_amplitude = hdf5::create_extensible(f, base + "/amplitude/value", H5T_IEEE_F64LE, {}, 64, w.where);
-    w.kick_mode = hdf5::create_extensible(f, base + "/mode/value", H5T_STD_I32LE, {}, 64, w.where);
-    w.kick_sign = hdf5::create_extensible(f, "/particles/all/kick_sign/value", H5T_STD_I8LE, {N}, 1, w.where);
-    for (const char* link : {"step", "time"}) {
-      const std::string from = base + "/amplitude/" + link;
-      for (const std::string& to : {base + "/mode/" + link, std::string("/particles/all/kick_sign/") + link})
-        hdf5::checked(H5Lcreate_hard(f, from.c_str(), f, to.c_str(), H5P_DEFAULT, H5P_DEFAULT), w.where,
-                      "cannot link " + to);
-    }
-  }
 
   auto params = hdf5::create_group(f, "/parameters/granfd", w.where);
   hdf5::write_string_attribute(params.id(), "scene", c.scene_text, w.where);
@@ -248,6 +231,51 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   }
   // Extensible, so that the SWMR writer (which cannot create objects) can mark completion at close.
   w.complete = hdf5::create_extensible(f, "/parameters/granfd/complete", H5T_STD_I8LE, {}, 1, w.where);
+  // The perturbation markers under /parameters, not /observables: they are sampled at their own
+  // times, and MDAnalysis' H5MD reader reads every /observables/<name>/value[frame].
+  if (c.drag) {
+    const std::string base = "/parameters/granfd/perturbation/drag";
+    const auto n_tag = static_cast<hsize_t>(c.drag_tagged.size());
+    auto tagged =
+        hdf5::write_fixed(f, base + "/tagged", H5T_NATIVE_INT64, H5T_STD_I64LE, {n_tag}, c.drag_tagged.data(), w.where);
+    hobj_ref_t ref;
+    hdf5::checked(H5Rcreate(&ref, f, "/particles/all", H5R_OBJECT, -1), w.where, "cannot reference /particles/all");
+    hdf5::Handle ref_space = hdf5::checked(H5Screate(H5S_SCALAR), w.where, "dataspace");
+    hdf5::Handle ref_attr = hdf5::checked(
+        H5Acreate2(tagged.id(), "particles_group", H5T_STD_REF_OBJ, ref_space.id(), H5P_DEFAULT, H5P_DEFAULT), w.where,
+        "cannot create particles_group");
+    hdf5::checked(H5Awrite(ref_attr.id(), H5T_STD_REF_OBJ, &ref), w.where, "cannot write particles_group");
+    auto force =
+        hdf5::write_fixed(f, base + "/force", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {d}, c.drag_force.data(), w.where);
+    hdf5::write_unit(force.id(), units::force, w.where);
+    w.drag_sign = hdf5::create_extensible(f, base + "/sign", H5T_STD_I8LE, {std::max<hsize_t>(n_tag, 1)}, 16, w.where);
+    w.drag_step_on = hdf5::create_extensible(f, base + "/step_on", H5T_STD_I64LE, {}, 64, w.where);
+    w.drag_time_on = hdf5::create_extensible(f, base + "/time_on", H5T_IEEE_F64LE, {}, 64, w.where);
+    w.drag_step_off = hdf5::create_extensible(f, base + "/step_off", H5T_STD_I64LE, {}, 64, w.where);
+    w.drag_time_off = hdf5::create_extensible(f, base + "/time_off", H5T_IEEE_F64LE, {}, 64, w.where);
+    hdf5::write_unit(w.drag_time_on.id(), units::time, w.where);
+    hdf5::write_unit(w.drag_time_off.id(), units::time, w.where);
+  }
+  if (c.kicks) {
+    const std::string base = "/parameters/granfd/perturbation/kick";
+    auto amp = hdf5::create_group(f, base + "/amplitude", w.where);
+    hdf5::write_int_attribute(amp.id(), "kick_axis", {1}, true, w.where);
+    hdf5::write_int_attribute(amp.id(), "wave_axis", {0}, true, w.where);
+    w.kick_step = hdf5::create_extensible(f, base + "/amplitude/step", H5T_STD_I64LE, {}, 64, w.where);
+    w.kick_time = hdf5::create_extensible(f, base + "/amplitude/time", H5T_IEEE_F64LE, {}, 64, w.where);
+    w.kick_amplitude = hdf5::create_extensible(f, base + "/amplitude/value", H5T_IEEE_F64LE, {}, 64, w.where);
+    w.kick_mode = hdf5::create_extensible(f, base + "/mode/value", H5T_STD_I32LE, {}, 64, w.where);
+    hdf5::write_unit(w.kick_time.id(), units::time, w.where);
+    hdf5::write_unit(w.kick_amplitude.id(), units::velocity, w.where);
+    w.kick_sign = hdf5::create_extensible(f, "/particles/all/kick_sign/value", H5T_STD_I8LE, {N}, 1, w.where);
+    for (const char* link : {"step", "time"}) {
+      const std::string from = base + "/amplitude/" + link;
+      for (const std::string& to : {base + "/mode/" + link, std::string("/particles/all/kick_sign/") + link})
+        hdf5::checked(H5Lcreate_hard(f, from.c_str(), f, to.c_str(), H5P_DEFAULT, H5P_DEFAULT), w.where,
+                      "cannot link " + to);
+    }
+  }
+
   if (c.physics) {
     const auto& p = *c.physics;
     auto g = hdf5::create_group(f, "/parameters/granfd/physics", w.where);
@@ -265,7 +293,9 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
                                p.bath_temperature,
                                p.bath_gamma};
     hdf5::write_fixed(g.id(), "scalars", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {7}, scalars, w.where);
-    hdf5::write_fixed(g.id(), "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.diameter.data(), w.where);
+    auto diameter =
+        hdf5::write_fixed(g.id(), "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.diameter.data(), w.where);
+    hdf5::write_unit(diameter.id(), units::length, w.where);
     hdf5::write_fixed(g.id(), "coupled", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, coupled.data(), w.where);
     hdf5::write_fixed(g.id(), "restitution", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S, S}, alpha.data(), w.where);
   }
@@ -276,6 +306,12 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   if (c.fields.contains(Field::image)) w.image_buf.resize(w.block * w.stride);
   if (c.fields.contains(Field::velocity)) w.velocity_buf.resize(w.block * w.stride);
   if (c.fields.contains(Field::malliavin_weight)) w.weight_buf.resize(w.block * w.stride);
+  if (w.edges_ds.valid()) {  // the same diagonal matrix every frame
+    const auto D = static_cast<std::size_t>(c.dimension);
+    w.edges_buf.assign(w.block * D * D, 0.0);
+    for (std::size_t k = 0; k < w.block; ++k)
+      for (std::size_t a = 0; a < D; ++a) w.edges_buf[k * D * D + a * D + a] = c.box_edges[a];
+  }
 
   hdf5::checked(H5Fstart_swmr_write(f), w.where, "cannot start single-writer mode");
 }
@@ -382,6 +418,9 @@ void H5mdWriter::Impl::write_block() {
   if (velocity_ds.valid())
     hdf5::append_rows(velocity_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, velocity_buf.data(), where);
   if (weight_ds.valid()) hdf5::append_rows(weight_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, weight_buf.data(), where);
+  if (edges_ds.valid())
+    hdf5::append_rows(edges_ds.id(), rows, {static_cast<hsize_t>(config.dimension), static_cast<hsize_t>(config.dimension)},
+                      H5T_NATIVE_DOUBLE, edges_buf.data(), where);
   hdf5::append_rows(time_ds.id(), rows, {}, H5T_NATIVE_DOUBLE, time_buf.data(), where);
   hdf5::append_rows(step_ds.id(), rows, {}, H5T_NATIVE_INT64, step_buf.data(), where);
   written += buffered;

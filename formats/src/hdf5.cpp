@@ -363,18 +363,25 @@ void write_strings_attribute(hid_t loc, const std::string& name, const std::vect
   checked(H5Awrite(attr.id(), type.id(), raw.data()), where, "cannot write attribute " + name);
 }
 
-void write_string_attribute(hid_t loc, const std::string& name, const std::string& value, const std::string& where) {
-  // A scalar fixed-length UTF-8 string, NUL-terminated, sized to the value (the scene text too):
-  // fixed-length strings are read in place, without the guarded child a variable-length one
-  // needs (read_variable_strings), so reading granfd's own files forks nothing.
+namespace {
+// A scalar fixed-length string, NUL-terminated, sized to the value (the scene text too):
+// fixed-length strings are read in place, without the guarded child a variable-length one
+// needs (read_variable_strings), so reading granfd's own files forks nothing.
+void write_fixed_string_attribute(hid_t loc, const std::string& name, const std::string& value, H5T_cset_t cset,
+                                  const std::string& where) {
   Handle type = checked(H5Tcopy(H5T_C_S1), where, "string type");
   H5Tset_size(type.id(), value.size() + 1);
   H5Tset_strpad(type.id(), H5T_STR_NULLTERM);
-  H5Tset_cset(type.id(), H5T_CSET_UTF8);
+  H5Tset_cset(type.id(), cset);
   Handle space = checked(H5Screate(H5S_SCALAR), where, "dataspace");
   Handle attr = checked(H5Acreate2(loc, name.c_str(), type.id(), space.id(), H5P_DEFAULT, H5P_DEFAULT), where,
                         "cannot create attribute " + name);
   checked(H5Awrite(attr.id(), type.id(), value.c_str()), where, "cannot write attribute " + name);
+}
+}  // namespace
+
+void write_string_attribute(hid_t loc, const std::string& name, const std::string& value, const std::string& where) {
+  write_fixed_string_attribute(loc, name, value, H5T_CSET_UTF8, where);
 }
 
 void write_int_attribute(hid_t loc, const std::string& name, const std::vector<std::int32_t>& values, bool scalar,
@@ -496,7 +503,7 @@ template std::vector<std::int32_t> read_all<std::int32_t>(hid_t, const std::stri
 template std::vector<std::int8_t> read_all<std::int8_t>(hid_t, const std::string&);
 
 Handle create_extensible(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& inner,
-                         hsize_t chunk_rows, const std::string& where) {
+                         hsize_t chunk_rows, const std::string& where, int deflate) {
   std::vector<hsize_t> dims{0};
   std::vector<hsize_t> max_dims{H5S_UNLIMITED};
   std::vector<hsize_t> chunk{std::max<hsize_t>(chunk_rows, 1)};
@@ -509,9 +516,17 @@ Handle create_extensible(hid_t loc, const std::string& name, hid_t type, const s
       checked(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims.data()), where, "dataspace");
   Handle dcpl = untimed(H5P_DATASET_CREATE, where);
   checked(H5Pset_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data()), where, "cannot set chunking");
+  if (deflate > 0) {
+    checked(H5Pset_shuffle(dcpl.id()), where, "cannot set the shuffle filter");
+    checked(H5Pset_deflate(dcpl.id(), static_cast<unsigned>(deflate)), where, "cannot set deflate");
+  }
   create_parents(loc, name, where);
   return checked(H5Dcreate2(loc, name.c_str(), type, space.id(), H5P_DEFAULT, dcpl.id(), H5P_DEFAULT), where,
                  "cannot create dataset " + name);
+}
+
+void write_unit(hid_t dataset, const char* unit, const std::string& where) {
+  write_fixed_string_attribute(dataset, "unit", unit, H5T_CSET_ASCII, where);  // ASCII, as the units module asks
 }
 
 Handle write_fixed(hid_t loc, const std::string& name, hid_t mem_type, hid_t file_type,

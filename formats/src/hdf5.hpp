@@ -105,9 +105,12 @@ template <class T>
 template <class T>
 [[nodiscard]] hid_t native_type();
 
-/// Creates an extensible chunked dataset of `type` with shape [0][inner…], chunk [chunk_rows][inner…].
+/// Creates an extensible chunked dataset of `type` with shape [0][inner…], chunk [chunk_rows][inner…];
+/// `deflate` > 0: lossless compression, byte shuffle then deflate at that level (1–9).
 Handle create_extensible(hid_t loc, const std::string& name, hid_t type, const std::vector<hsize_t>& inner,
-                         hsize_t chunk_rows, const std::string& where);
+                         hsize_t chunk_rows, const std::string& where, int deflate = 0);
+/// Writes the H5MD `unit` attribute (a fixed-length ASCII string) of a dataset.
+void write_unit(hid_t dataset, const char* unit, const std::string& where);
 /// Creates a fixed dataset with the given shape and writes `data`.
 Handle write_fixed(hid_t loc, const std::string& name, hid_t mem_type, hid_t file_type,
                    const std::vector<hsize_t>& dims, const void* data, const std::string& where);

@@ -212,7 +212,7 @@ void check_content(const TrajectoryInfo& info, std::vector<std::string>* sink) {
     }
   const auto& m = info.markers;
   if (m.has_drag) {
-    const std::string w = where + ": /observables/perturbation/drag";
+    const std::string w = where + ": " + m.location + "/drag";
     std::vector<char> seen(info.n_particles, 0);
     for (auto t : m.drag.tagged) {
       if (t < 0 || static_cast<std::size_t>(t) >= info.n_particles) {
@@ -240,7 +240,7 @@ void check_content(const TrajectoryInfo& info, std::vector<std::string>* sink) {
     }
   }
   if (m.has_kicks) {
-    const std::string w = where + ": /observables/perturbation/kick";
+    const std::string w = where + ": " + m.location + "/kick";
     if (m.kick.kick_axis < 0 || m.kick.kick_axis >= info.dimension || m.kick.wave_axis < 0 ||
         m.kick.wave_axis >= info.dimension)
       problem(w + ": kick_axis " + std::to_string(m.kick.kick_axis) + " or wave_axis " +

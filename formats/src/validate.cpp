@@ -84,6 +84,12 @@ std::vector<std::string> validate_trajectory(const std::filesystem::path& path) 
   }
   if ((info.markers.has_drag || info.markers.has_kicks) && !hdf5::is_group(f, "/h5md/modules/granfd_perturbation"))
     problems.push_back(w + ": perturbation markers without /h5md/modules/granfd_perturbation");
+  if ((info.markers.has_drag || info.markers.has_kicks) && info.markers.location != "/parameters/granfd/perturbation")
+    problems.push_back(w + ": perturbation markers under " + info.markers.location +
+                       ", not /parameters/granfd/perturbation (an older layout; granfd import rewrites it)");
+  // Time-dependent box edges (a fixed edges dataset is H5MD too, but MDAnalysis cannot read it).
+  if (info.box.any_periodic() && !hdf5::is_dataset(f, g + "/box/edges/value"))
+    problems.push_back(w + ": " + g + "/box/edges is not a time-dependent element");
   // Every frame must read back with finite values.
   try {
     const std::size_t stride = std::max<std::size_t>(1, info.n_particles * static_cast<std::size_t>(info.dimension));

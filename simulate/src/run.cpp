@@ -7,6 +7,7 @@
 
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/h5md_writer.hpp"
+#include "granfd/formats/units.hpp"
 #include "granfd/formats/peculiar_temperature.hpp"
 #include "granfd/simulate/driving.hpp"
 #include "granfd/simulate/engines.hpp"
@@ -52,7 +53,10 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   for (const auto& sp : scene.species) config.species_names.push_back(sp.name);
   config.mass = state.mass;
   config.fields = fields_needed(scene.measurements);
-  config.observables = {{"kinetic_energy", S}, {"temperature", S}, {"collisions", P}, {"energy_balance", 2}};
+  config.observables = {{"kinetic_energy", S, units::energy},
+                        {"temperature", S, units::energy},
+                        {"collisions", P, ""},
+                        {"energy_balance", 2, units::energy}};
   config.scene_text = scene.text;
   config.seed = scene.seed;
   config.realization = realization;

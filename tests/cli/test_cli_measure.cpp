@@ -125,7 +125,7 @@ TEST(CliMeasure, ATargetTheSceneCannotGiveStopsAfterTheFirstRound) {
 TEST(CliMeasure, BadTargetsAreOneLine) {
   const auto s = scene_file("measure_bad.toml");
   const auto dir = fresh_folder("measure_bad");
-  for (const std::string& t : {"temperature", "temperature=abc", "frobnicate=0.1", "global_einstein=0.1",
+  for (const char* t : {"temperature", "temperature=abc", "frobnicate=0.1", "global_einstein=0.1",
                                "temperature=5sigma", "global.mobility:A=0.1", "temperature=-1", "temperature:C=0.1"}) {
     const auto r = test::granfd("measure " + s.string() + " --target " + t + " --max-time 30 -o " + dir.string());
     EXPECT_EQ(r.exit_code, 2) << t << ": " << r.err;

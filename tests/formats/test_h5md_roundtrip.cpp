@@ -7,6 +7,7 @@
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/trajectory.hpp"
+#include "granfd/formats/units.hpp"
 #include "granfd/formats/unwrap.hpp"
 #include "granfd/formats/validate.hpp"
 #include "synthetic.hpp"
@@ -100,7 +101,7 @@ TEST(H5md, PerturbationMarkersRoundTrip) {
   config.drag_tagged = {1, 2, 4, 5};
   config.drag_force = {0.01, 0.0};
   config.kicks = true;
-  config.observables = {{"kinetic_energy", 2}, {"collisions", 1}};
+  config.observables = {{"kinetic_energy", 2, units::energy}, {"collisions", 1, ""}};
   const auto path = test::temp_path("markers.h5");
   std::vector<Kick> kicks;
   {
@@ -155,6 +156,50 @@ TEST(H5md, PerturbationMarkersRoundTrip) {
   H5Dclose(ds);
   EXPECT_GT(H5Lexists(f, "/h5md/modules/granfd_perturbation", H5P_DEFAULT), 0);
   H5Fclose(f);
+
+  // Files written before 2026-12-16 hold the markers under /observables: still read, and named
+  // by validate as the older layout.
+  reader.reset();
+  f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+  ASSERT_GE(H5Lmove(f, "/parameters/granfd/perturbation", f, "/observables/perturbation", H5P_DEFAULT, H5P_DEFAULT),
+            0);
+  H5Fclose(f);
+  const auto old = open_trajectory(path)->info().markers;
+  EXPECT_EQ(old.location, "/observables/perturbation");
+  EXPECT_EQ(old.drag.segments.size(), 2U);
+  EXPECT_EQ(old.kick.kicks.size(), 2U);
+  const auto problems = validate_trajectory(path);
+  ASSERT_EQ(problems.size(), 1U);
+  EXPECT_NE(problems[0].find("an older layout"), std::string::npos) << problems[0];
+}
+
+TEST(H5md, TheBoxIsATimeDependentDiagonalMatrixAndUnitsAreReduced) {
+  // The layout MDAnalysis reads (tests/python/open_with_mdanalysis.py runs MDAnalysis itself).
+  test::Synthetic s;
+  const auto path = test::temp_path("box_units.h5");
+  s.write(path);
+  hid_t f = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  hid_t ds = H5Dopen2(f, "/particles/all/box/edges/value", H5P_DEFAULT);
+  ASSERT_GE(ds, 0);
+  hid_t space = H5Dget_space(ds);
+  hsize_t dims[3] = {};
+  ASSERT_EQ(H5Sget_simple_extent_ndims(space), 3);
+  H5Sget_simple_extent_dims(space, dims, nullptr);
+  EXPECT_EQ(dims[0], s.n_frames);
+  EXPECT_EQ(dims[1], 2U);
+  EXPECT_EQ(dims[2], 2U);
+  std::vector<double> edges(dims[0] * 4);
+  ASSERT_GE(H5Dread(ds, H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, edges.data()), 0);
+  EXPECT_DOUBLE_EQ(edges.back(), s.box);
+  EXPECT_DOUBLE_EQ(edges[edges.size() - 2], 0.0);
+  H5Sclose(space);
+  H5Dclose(ds);
+  EXPECT_GT(H5Aexists_by_name(f, "/particles/all/mass", "unit", H5P_DEFAULT), 0);
+  // No unit where MDAnalysis looks: it refuses a unit it does not know.
+  EXPECT_EQ(H5Aexists_by_name(f, "/particles/all/position/value", "unit", H5P_DEFAULT), 0);
+  EXPECT_EQ(H5Aexists_by_name(f, "/particles/all/position/time", "unit", H5P_DEFAULT), 0);
+  H5Fclose(f);
+  EXPECT_EQ(open_trajectory(path)->info().box.edges, std::vector<double>(2, s.box));
 }
 
 TEST(H5md, WriterRefusesPositionsOutsideTheBox) {

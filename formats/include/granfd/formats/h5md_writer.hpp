@@ -18,10 +18,12 @@
 
 namespace granfd {
 
-/// One time series under /observables/<name>: `width` values per sample (1 = scalar series).
+/// One time series under /observables/<name>: `width` values per sample (1 = scalar series),
+/// with its H5MD `unit` string in reduced units (units.hpp; empty for a count).
 struct ObservableSpec {
   std::string name;
   std::size_t width = 1;
+  std::string unit;
 };
 
 struct H5mdWriterConfig {
@@ -34,7 +36,8 @@ struct H5mdWriterConfig {
   std::vector<std::string> species_names;                              ///< name of each species
   std::vector<double> mass;                                            ///< m_i, [N]
   FieldSet fields = Field::position | Field::image | Field::velocity;  ///< per-frame fields
-  std::size_t block_frames = 0;  ///< frames per write block and chunk; 0 = about 1 MiB
+  std::size_t block_frames = 0;  ///< frames per write block and chunk; 0 = about 4 MiB
+  int deflate = 0;               ///< per-frame fields: 0 = stored as is, 1–9 = shuffle + deflate at that level
   std::vector<ObservableSpec> observables;
   bool drag = false;  ///< declare the drag markers (tagged set below)
   std::vector<std::int64_t> drag_tagged;

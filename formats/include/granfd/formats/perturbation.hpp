@@ -3,6 +3,7 @@
 // that an analysis needs nothing but the file. Symbols as in Barrat, Loreto & Puglisi.
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <vector>
 
 namespace granfd {
@@ -48,6 +49,9 @@ struct KickMarkers {
 };
 
 struct PerturbationMarkers {
+  /// The group that holds them in the file read: /parameters/granfd/perturbation (older granfd
+  /// files: /observables/perturbation), for messages.
+  std::string location = "/parameters/granfd/perturbation";
   bool has_drag = false;
   DragMarkers drag;
   bool has_kicks = false;
