@@ -53,6 +53,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   for (const auto& sp : scene.species) config.species_names.push_back(sp.name);
   config.mass = state.mass;
   config.fields = fields_needed(scene.measurements);
+  config.deflate = scene.deflate;
   config.observables = {{"kinetic_energy", S, units::energy},
                         {"temperature", S, units::energy},
                         {"collisions", P, ""},

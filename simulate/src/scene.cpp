@@ -340,6 +340,12 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     s.observables_interval = out->number("observables_interval", s.output_interval, s.dt, s.production);
     require_multiple_of_dt(*out, "interval", s.output_interval, s.dt);
     require_multiple_of_dt(*out, "observables_interval", s.observables_interval, s.dt);
+    const std::string compression = out->string("compression", "none", {"none", "deflate"});
+    const double level = out->number("compression_level", 1.0, 1.0, 9.0);
+    if (level != std::round(level)) throw out->error("compression_level", "= " + number_text(level) + " is not an integer");
+    if (compression == "none" && out->has("compression_level"))
+      throw out->error("compression_level", "is set but compression is \"none\"");
+    s.deflate = compression == "deflate" ? static_cast<int>(level) : 0;
     out->refuse_unknown();
   } else {
     s.output_interval = s.observables_interval = std::max(s.dt, s.production / 1000.0);

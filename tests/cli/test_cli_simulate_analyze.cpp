@@ -47,6 +47,43 @@ interval = 5.0
 )";
 }  // namespace
 
+TEST(Cli, CompressedRunHoldsTheSameTrajectory) {
+  // [output] compression = "deflate": lossless, so the export of the same scene and seed is the
+  // same text, and every per-frame field carries the shuffle and deflate filters.
+  const auto scene_path = test::temp_path("compress.toml");
+  std::ofstream(scene_path) << scene;
+  const auto plain = test::temp_path("plain.h5"), packed = test::temp_path("packed.h5");
+  const auto plain_xyz = test::temp_path("plain.extxyz"), packed_xyz = test::temp_path("packed.extxyz");
+  const std::string common = "simulate " + scene_path.string() + " -q --set time.production=20 -o ";
+  ASSERT_EQ(test::granfd(common + plain.string()).exit_code, 0);
+  const auto sim = test::granfd(common + packed.string() + " --set 'output.compression=\"deflate\"'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_EQ(test::granfd("validate " + packed.string()).exit_code, 0);
+  ASSERT_EQ(test::granfd("export " + plain.string() + " -o " + plain_xyz.string() + " --to extxyz").exit_code, 0);
+  ASSERT_EQ(test::granfd("export " + packed.string() + " -o " + packed_xyz.string() + " --to extxyz").exit_code, 0);
+  const std::string a = test::slurp(plain_xyz), b = test::slurp(packed_xyz);
+  EXPECT_GT(a.size(), 100000U);
+  EXPECT_TRUE(a == b) << "the compressed run exports differently";
+  const hid_t f = H5Fopen(packed.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  ASSERT_GE(f, 0);
+  for (const char* field : {"position", "image", "velocity"}) {
+    const hid_t ds = H5Dopen2(f, (std::string("/particles/all/") + field + "/value").c_str(), H5P_DEFAULT);
+    const hid_t dcpl = H5Dget_create_plist(ds);
+    unsigned flags = 0, level = 0;
+    std::size_t n = 1;
+    EXPECT_GE(H5Pget_filter_by_id2(dcpl, H5Z_FILTER_SHUFFLE, &flags, &n, &level, 0, nullptr, nullptr), 0) << field;
+    n = 1;
+    EXPECT_GE(H5Pget_filter_by_id2(dcpl, H5Z_FILTER_DEFLATE, &flags, &n, &level, 0, nullptr, nullptr), 0) << field;
+    EXPECT_EQ(level, 1U) << field;
+    H5Pclose(dcpl);
+    H5Dclose(ds);
+  }
+  H5Fclose(f);
+  const auto bad = test::granfd(common + packed.string() + " --overwrite --set 'output.compression=\"lzf\"'");
+  EXPECT_EQ(bad.exit_code, 2);
+  EXPECT_NE(bad.err.find("compression"), std::string::npos) << bad.err;
+}
+
 TEST(Cli, SimulateThenAnalyze) {
   const auto scene_path = test::temp_path("scene.toml");
   std::ofstream(scene_path) << scene;

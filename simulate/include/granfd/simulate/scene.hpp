@@ -78,6 +78,7 @@ struct Scene {
   double production = 1.0;            ///< time written
   double output_interval = 0.1;       ///< time between frames
   double observables_interval = 0.1;  ///< time between /observables samples
+  int deflate = 0;                    ///< [output] compression: 0 none, 1–9 shuffle + deflate level
   double initial_temperature = 1.0;
   std::filesystem::path initial_state;  ///< a trajectory whose last frame starts the run ("" = random)
   double cell_size = 0.0;               ///< dsmc-cells: cell side (0 = automatic, the mean free path)
