@@ -12,7 +12,8 @@ add_executable(granfd
   cmd_analyze.cpp
   report_output.cpp
   plots.cpp)
-target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd::analyze granfd_version CLI11::CLI11 granfd_warnings)
+target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd::analyze granfd_version CLI11::CLI11
+                                     nlohmann_json::nlohmann_json granfd_warnings)
 
 # `cmake --install build --prefix ~/.local` puts granfd on ~/.local/bin (the libraries are
 # static), with the README, the docs and the examples under share/doc/granfd.

@@ -14,7 +14,6 @@
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/results_writer.hpp"
 #include "granfd/version.hpp"
-#include "json.hpp"
 #include "output_files.hpp"
 #include "plots.hpp"
 #include "report_output.hpp"
@@ -139,7 +138,7 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   const AnalysisReport report = analyze(ensemble, wanted, strict);
   const auto curves = curves_of(report, ensemble);
   print_table(report, o.json == "-" ? std::cerr : std::cout);
-  const std::string text = report_json(report, curves, files);
+  const std::string text = json_text(report_json(report, curves, files));
   if (!o.json.empty()) {
     if (o.json == "-") {
       std::cout << text << std::flush;

@@ -5,7 +5,7 @@
 #include <sstream>
 
 #include "commands.hpp"
-#include "json.hpp"
+#include "report_output.hpp"
 #include "reader_options.hpp"
 
 namespace granfd::cli {
@@ -118,55 +118,48 @@ void print_text(const TrajectoryInfo& info) {
 }
 
 void print_json(const TrajectoryInfo& info) {
-  std::ostringstream o;
-  o << "{\n  \"file\": " << json_string(info.path.string()) << ",\n  \"format\": " << json_string(info.format)
-    << ",\n  \"format_version\": " << json_string(info.format_version)
-    << ",\n  \"creator\": " << json_string(info.creator)
-    << ",\n  \"creator_version\": " << json_string(info.creator_version)
-    << ",\n  \"particle_group\": " << json_string(info.particle_group) << ",\n  \"n_particles\": " << info.n_particles
-    << ",\n  \"dimension\": " << info.dimension << ",\n  \"n_frames\": " << info.n_frames
-    << ",\n  \"box\": {\"edges\": [";
-  for (std::size_t a = 0; a < info.box.edges.size(); ++a) o << (a ? ", " : "") << json_number(info.box.edges[a]);
-  o << "], \"periodic\": [";
-  for (std::size_t a = 0; a < info.box.periodic.size(); ++a)
-    o << (a ? ", " : "") << (info.box.periodic[a] ? "true" : "false");
-  o << "], \"varies\": " << (info.box_varies ? "true" : "false") << "},\n";
-  o << "  \"complete\": " << (info.complete ? (*info.complete ? "true" : "false") : "null")
-    << ", \"planned_frames\": " << (info.planned_frames ? std::to_string(*info.planned_frames) : "null") << ",\n";
-  if (info.n_frames > 0)
-    o << "  \"step\": {\"first\": " << info.step.front() << ", \"last\": " << info.step.back() << "},\n";
-  else
-    o << "  \"step\": null,\n";
+  Json o = {{"file", info.path.string()},
+            {"format", info.format},
+            {"format_version", info.format_version},
+            {"creator", info.creator},
+            {"creator_version", info.creator_version},
+            {"particle_group", info.particle_group},
+            {"n_particles", info.n_particles},
+            {"dimension", info.dimension},
+            {"n_frames", info.n_frames}};
+  Json edges = Json::array(), periodic = Json::array();
+  for (double e : info.box.edges) edges.push_back(json_number(e));
+  for (bool p : info.box.periodic) periodic.push_back(p);
+  o["box"] = {{"edges", edges}, {"periodic", periodic}, {"varies", info.box_varies}};
+  o["complete"] = info.complete ? Json(*info.complete) : Json(nullptr);
+  o["planned_frames"] = info.planned_frames ? Json(*info.planned_frames) : Json(nullptr);
+  o["step"] = info.n_frames > 0 ? Json{{"first", info.step.front()}, {"last", info.step.back()}} : Json(nullptr);
   if (info.has_time()) {
     const auto [lo, hi] = spacing(info);
-    o << "  \"time\": {\"first\": " << json_number(info.time.front()) << ", \"last\": " << json_number(info.time.back())
-      << ", \"spacing_min\": " << json_number(info.n_frames > 1 ? lo : 0.0)
-      << ", \"spacing_max\": " << json_number(info.n_frames > 1 ? hi : 0.0)
-      << ", \"from_dt\": " << (info.time_from_dt ? "true" : "false") << "},\n";
+    o["time"] = {{"first", json_number(info.time.front())},
+                 {"last", json_number(info.time.back())},
+                 {"spacing_min", json_number(info.n_frames > 1 ? lo : 0.0)},
+                 {"spacing_max", json_number(info.n_frames > 1 ? hi : 0.0)},
+                 {"from_dt", info.time_from_dt}};
   } else {
-    o << "  \"time\": null,\n";
+    o["time"] = nullptr;
   }
-  o << "  \"fields\": [";
-  bool first = true;
+  o["fields"] = Json::array();
   for (auto [f, name] : {std::pair{Field::position, "position"}, std::pair{Field::image, "image"},
-                         std::pair{Field::velocity, "velocity"}}) {
-    if (!info.fields.contains(f)) continue;
-    o << (first ? "" : ", ") << json_string(name);
-    first = false;
-  }
-  o << "],\n  \"positions\": " << json_string(convention_name(info.positions)) << ",\n  \"species\": [";
+                         std::pair{Field::velocity, "velocity"}})
+    if (info.fields.contains(f)) o["fields"].push_back(name);
+  o["positions"] = convention_name(info.positions);
+  o["species"] = Json::array();
   for (std::size_t s = 0; s < info.n_species(); ++s) {
     const auto si = static_cast<std::int32_t>(s);
-    o << (s ? ", " : "") << "{\"name\": " << json_string(info.species_names[s]) << ", \"count\": " << info.count(si)
-      << ", \"mass\": " << json_number(info.species_mass(si)) << "}";
+    o["species"].push_back(
+        {{"name", info.species_names[s]}, {"count", info.count(si)}, {"mass", json_number(info.species_mass(si))}});
   }
-  o << "],\n  \"markers\": {\"drag_segments\": "
-    << (info.markers.has_drag ? std::to_string(info.markers.drag.segments.size()) : "null")
-    << ", \"kicks\": " << (info.markers.has_kicks ? std::to_string(info.markers.kick.kicks.size()) : "null") << "},\n";
-  o << "  \"warnings\": [";
-  for (std::size_t k = 0; k < info.warnings.size(); ++k) o << (k ? ", " : "") << json_string(info.warnings[k]);
-  o << "]\n}\n";
-  std::cout << o.str();
+  o["markers"] = {
+      {"drag_segments", info.markers.has_drag ? Json(info.markers.drag.segments.size()) : Json(nullptr)},
+      {"kicks", info.markers.has_kicks ? Json(info.markers.kick.kicks.size()) : Json(nullptr)}};
+  o["warnings"] = info.warnings;
+  std::cout << json_text(o);
 }
 
 }  // namespace

@@ -14,7 +14,6 @@
 #include "commands.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/error.hpp"
-#include "json.hpp"
 #include "output_files.hpp"
 #include "parallel_runs.hpp"
 #include "report_output.hpp"
@@ -322,19 +321,19 @@ void run(const MeasureOptions& o) {
     o_text << "  " << s.label << ": " << s.reached << (s.met ? ", met" : ", NOT met") << (s.why.empty() ? "" : "; " + s.why)
            << '\n';
   std::cout << o_text.str() << std::flush;
-  std::ostringstream j;
-  j << "{\"met\": " << (met ? "true" : "false") << ", \"stopped\": " << json_string(met ? "targets met" : stop_reason)
-    << ", \"realizations\": " << files.size() << ", \"wall_seconds\": " << json_number(wall)
-    << ", \"cpu_seconds\": " << json_number(cpu) << ", \"jobs\": " << jobs << ", \"targets\": [";
-  for (std::size_t k = 0; k < standing.size(); ++k) {
-    const auto& s = standing[k];
-    j << (k ? ", " : "") << "{\"name\": " << json_string(s.label) << ", \"reached\": " << json_string(s.reached)
-      << ", \"met\": " << (s.met ? "true" : "false");
-    if (!s.why.empty()) j << ", \"why\": " << json_string(s.why);
-    j << "}";
+  Json record = {{"met", met},
+                 {"stopped", met ? "targets met" : stop_reason},
+                 {"realizations", files.size()},
+                 {"wall_seconds", json_number(wall)},
+                 {"cpu_seconds", json_number(cpu)},
+                 {"jobs", jobs},
+                 {"targets", Json::array()}};
+  for (const auto& s : standing) {
+    Json target = {{"name", s.label}, {"reached", s.reached}, {"met", s.met}};
+    if (!s.why.empty()) target["why"] = s.why;
+    record["targets"].push_back(std::move(target));
   }
-  j << "]}";
-  write_text("-o", json_path, report_json(*report, curves, files, j.str()));
+  write_text("-o", json_path, json_text(report_json(*report, curves, files, record)));
   std::cout << "files: " << dir.string() << "/" << stem << ".r*.h5, results: " << json_path.string() << '\n';
 }
 

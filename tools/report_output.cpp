@@ -8,7 +8,6 @@
 
 #include "granfd/formats/error.hpp"
 #include "granfd/version.hpp"
-#include "json.hpp"
 
 namespace granfd::cli {
 
@@ -21,12 +20,11 @@ std::string cell(const std::optional<Estimate>& e) {
   return format_estimate(*e) + (e->warning.empty() ? "" : "*");
 }
 
-std::string json_estimate(const std::optional<Estimate>& e) {
-  if (!e) return "null";
-  std::string out = "{\"value\": " + json_number(e->value) + ", \"error\": " + json_number(e->error) +
-                    ", \"samples\": " + std::to_string(e->samples);
-  if (!e->warning.empty()) out += ", \"warning\": " + json_string(e->warning);
-  return out + "}";
+Json json_estimate(const std::optional<Estimate>& e) {
+  if (!e) return nullptr;
+  Json out = {{"value", json_number(e->value)}, {"error", json_number(e->error)}, {"samples", e->samples}};
+  if (!e->warning.empty()) out["warning"] = e->warning;
+  return out;
 }
 
 }  // namespace
@@ -89,83 +87,84 @@ void print_table(const AnalysisReport& r, std::ostream& out) {
   for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
 }
 
-std::string report_json(const AnalysisReport& r, const std::vector<ResultCurve>& curves,
-                        const std::vector<std::filesystem::path>& files, const std::string& measure) {
-  std::ostringstream o;
-  o << "{\n  \"files\": [";
-  for (std::size_t k = 0; k < files.size(); ++k) o << (k ? ", " : "") << json_string(files[k].string());
-  o << "],\n  \"granfd_version\": " << json_string(code_version)
-    << ", \"schema_version\": 2,\n  \"conventions\": {\"diffusion\": \"<|dr|^2> = 2 d D t\", \"einstein_temperature\": "
-       "\"D / mobility\"},\n  "
-       "\"species\": [\n";
-  for (std::size_t s = 0; s < r.species.size(); ++s) {
-    const auto& sp = r.species[s];
-    o << "    {\"name\": " << json_string(sp.name) << ", \"count\": " << sp.count
-      << ", \"mass\": " << json_number(sp.mass) << ", \"fraction\": " << json_number(sp.fraction)
-      << ", \"temperature\": " << json_estimate(sp.temperature)
-      << ", \"temperature_ratio\": " << json_estimate(sp.temperature_ratio)
-      << ", \"diffusion\": " << json_estimate(sp.diffusion)
-      << ", \"mobility\": " << json_estimate(sp.mobility)
-      << ", \"einstein_temperature\": " << json_estimate(sp.einstein_temperature)
-      << ", \"einstein_ratio\": " << json_estimate(sp.einstein_ratio)
-      << ", \"rc_temperature\": " << json_estimate(sp.rc_temperature)
-      << ", \"rc_ratio\": " << json_estimate(sp.rc_ratio) << ", \"theory_temperature\": "
-      << (sp.theory_temperature ? json_number(*sp.theory_temperature) : std::string("null")) << "}"
-      << (s + 1 < r.species.size() ? "," : "") << '\n';
-  }
+Json json_number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
+
+std::string json_text(const Json& document) {
+  return document.dump(2, ' ', false, Json::error_handler_t::replace) + "\n";
+}
+
+Json report_json(const AnalysisReport& r, const std::vector<ResultCurve>& curves,
+                 const std::vector<std::filesystem::path>& files, const Json& measure) {
+  Json o;
+  o["files"] = Json::array();
+  for (const auto& f : files) o["files"].push_back(f.string());
+  o["granfd_version"] = code_version;
+  o["schema_version"] = 2;
+  o["conventions"] = {{"diffusion", "<|dr|^2> = 2 d D t"}, {"einstein_temperature", "D / mobility"}};
+  o["species"] = Json::array();
+  for (const auto& sp : r.species)
+    o["species"].push_back({{"name", sp.name},
+                            {"count", sp.count},
+                            {"mass", json_number(sp.mass)},
+                            {"fraction", json_number(sp.fraction)},
+                            {"temperature", json_estimate(sp.temperature)},
+                            {"temperature_ratio", json_estimate(sp.temperature_ratio)},
+                            {"diffusion", json_estimate(sp.diffusion)},
+                            {"mobility", json_estimate(sp.mobility)},
+                            {"einstein_temperature", json_estimate(sp.einstein_temperature)},
+                            {"einstein_ratio", json_estimate(sp.einstein_ratio)},
+                            {"rc_temperature", json_estimate(sp.rc_temperature)},
+                            {"rc_ratio", json_estimate(sp.rc_ratio)},
+                            {"theory_temperature", sp.theory_temperature ? json_number(*sp.theory_temperature)
+                                                                         : Json(nullptr)}});
   const auto& g = r.global;
-  o << "  ],\n  \"global\": {\"temperature\": " << json_estimate(g.temperature)
-    << ", \"diffusion\": " << json_estimate(g.diffusion) << ", \"mobility\": " << json_estimate(g.mobility)
-    << ", \"einstein_temperature\": " << json_estimate(g.einstein_temperature)
-    << ", \"einstein_prediction\": " << json_estimate(g.einstein_prediction)
-    << ", \"rc_temperature\": " << json_estimate(g.rc_temperature)
-    << ", \"rc_curvature\": " << json_estimate(g.rc_curvature) << "},\n  \"series\": {\n";
-  for (std::size_t k = 0; k < curves.size(); ++k) {
-    const auto& c = curves[k];
-    auto list = [&](const auto& v) {
-      std::string s = "[";
-      for (std::size_t i = 0; i < v.size(); ++i) s += (i ? ", " : "") + json_number(static_cast<double>(v[i]));
-      return s + "]";
-    };
-    o << "    " << json_string(c.name) << ": {\"lag_time\": " << list(c.lag_time) << ", \"value\": " << list(c.value)
-      << ", \"error\": " << list(c.error) << ", \"count\": " << list(c.count) << "}"
-      << (k + 1 < curves.size() ? "," : "") << '\n';
-  }
+  o["global"] = {{"temperature", json_estimate(g.temperature)},
+                 {"diffusion", json_estimate(g.diffusion)},
+                 {"mobility", json_estimate(g.mobility)},
+                 {"einstein_temperature", json_estimate(g.einstein_temperature)},
+                 {"einstein_prediction", json_estimate(g.einstein_prediction)},
+                 {"rc_temperature", json_estimate(g.rc_temperature)},
+                 {"rc_curvature", json_estimate(g.rc_curvature)}};
+  auto list = [](const auto& v) {
+    Json out = Json::array();
+    for (const auto& x : v) out.push_back(json_number(static_cast<double>(x)));
+    return out;
+  };
+  o["series"] = Json::object();
+  for (const auto& c : curves)
+    o["series"][c.name] = {
+        {"lag_time", list(c.lag_time)}, {"value", list(c.value)}, {"error", list(c.error)}, {"count", list(c.count)}};
   // The fit windows as data: lags [begin, end], the crossover τ_c, and the window's own flag.
   auto window = [](const LinearFitWindow& w) {
-    std::string out = "{\"begin\": " + json_number(w.begin) + ", \"end\": " + json_number(w.end) +
-                      ", \"crossover\": " + json_number(w.crossover);
-    if (!w.warning.empty()) out += ", \"warning\": " + json_string(w.warning);
-    return out + "}";
+    Json out = {{"begin", json_number(w.begin)}, {"end", json_number(w.end)}, {"crossover", json_number(w.crossover)}};
+    if (!w.warning.empty()) out["warning"] = w.warning;
+    return out;
   };
-  auto fits = [&](const char* name, const std::vector<LinearFitWindow>& per_species, const LinearFitWindow& global,
-                  bool with_global) {
-    std::string out = std::string("\"") + name + "\": {";
+  auto fits = [&](const std::vector<LinearFitWindow>& per_species, const LinearFitWindow& global, bool with_global) {
+    Json out = Json::object();
     for (std::size_t s = 0; s < per_species.size() && s < r.species.size(); ++s)
-      out += (s ? ", " : "") + json_string(r.species[s].name) + ": " + window(per_species[s]);
-    if (with_global) out += std::string(per_species.empty() ? "" : ", ") + "\"global\": " + window(global);
-    return out + "}";
+      out[r.species[s].name] = window(per_species[s]);
+    if (with_global) out["global"] = window(global);
+    return out;
   };
-  o << "  },\n  \"fits\": {";
-  if (r.msd) o << fits("diffusion", r.msd->fits, r.msd->global_fit, true);
+  o["fits"] = Json::object();
+  if (r.msd) o["fits"]["diffusion"] = fits(r.msd->fits, r.msd->global_fit, true);
   if (r.mobility)
-    o << (r.msd ? ", " : "")
-      << fits("mobility", r.mobility->fits, r.mobility->global_fit, std::isfinite(r.mobility->global_mobility.value));
-  o << "},\n  \"checks\": [";
-  for (std::size_t k = 0; k < r.checks.size(); ++k) {
-    const auto& c = r.checks[k];
-    o << (k ? "," : "") << "\n    {\"subject\": " << json_string(c.subject)
-      << ", \"relation\": " << json_string(c.relation) << ", \"sigmas\": " << json_number(c.sigmas)
-      << ", \"verdict\": " << json_string(c.verdict) << ", \"text\": " << json_string(c.text);
-    if (!c.warning.empty()) o << ", \"warning\": " << json_string(c.warning);
-    o << "}";
+    o["fits"]["mobility"] =
+        fits(r.mobility->fits, r.mobility->global_fit, std::isfinite(r.mobility->global_mobility.value));
+  o["checks"] = Json::array();
+  for (const auto& c : r.checks) {
+    Json check = {{"subject", c.subject},
+                  {"relation", c.relation},
+                  {"sigmas", json_number(c.sigmas)},
+                  {"verdict", c.verdict},
+                  {"text", c.text}};
+    if (!c.warning.empty()) check["warning"] = c.warning;
+    o["checks"].push_back(std::move(check));
   }
-  o << (r.checks.empty() ? "" : "\n  ") << "],\n  \"notes\": [";
-  for (std::size_t k = 0; k < r.notes.size(); ++k) o << (k ? ", " : "") << json_string(r.notes[k]);
-  o << "]";
-  if (!measure.empty()) o << ",\n  \"measure\": " << measure;
-  o << "\n}\n";
-  return o.str();
+  o["notes"] = r.notes;
+  if (!measure.is_null()) o["measure"] = measure;
+  return o;
 }
 
 }  // namespace granfd::cli

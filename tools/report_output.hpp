@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/results_writer.hpp"
 
@@ -15,9 +17,16 @@ namespace granfd::cli {
 /// The table, the ratio lines, the footnotes of flagged numbers, the checks and the notes, to
 /// `out`; each flagged number also as "warning: …" on stderr.
 void print_table(const AnalysisReport& report, std::ostream& out);
-/// The JSON document (README: JSON schema); `measure`, when given, is a JSON object added as the
+/// JSON documents keep their members in the order written (README: JSON schema).
+using Json = nlohmann::ordered_json;
+/// The JSON document of a report (README: JSON schema); `measure`, when not null, is added as the
 /// member "measure" (granfd measure's stopping record).
-[[nodiscard]] std::string report_json(const AnalysisReport& report, const std::vector<ResultCurve>& curves,
-                                      const std::vector<std::filesystem::path>& files, const std::string& measure = "");
+[[nodiscard]] Json report_json(const AnalysisReport& report, const std::vector<ResultCurve>& curves,
+                               const std::vector<std::filesystem::path>& files, const Json& measure = nullptr);
+/// A finite number, or null (JSON has no NaN or infinity).
+[[nodiscard]] Json json_number(double x);
+/// The text of a document: indented by 2, a newline at the end; bytes that are not UTF-8 (a file
+/// name, say) replaced rather than refused.
+[[nodiscard]] std::string json_text(const Json& document);
 
 }  // namespace granfd::cli

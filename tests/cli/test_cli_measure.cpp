@@ -1,6 +1,8 @@
 // simulate --jobs and granfd measure end to end from the command line.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <filesystem>
 #include <fstream>
 
@@ -90,9 +92,12 @@ TEST(CliMeasure, StopsWhenTheTargetsAreMetAndSaysSo) {
   EXPECT_NE(r.out.find("temperature_ratio:B"), std::string::npos) << r.out;
   EXPECT_TRUE(std::filesystem::exists(dir / (s.stem().string() + ".r0007.h5")));
   EXPECT_FALSE(std::filesystem::exists(dir / (s.stem().string() + ".r0008.h5")));
-  const std::string json = test::slurp(dir / "measure.json");
-  EXPECT_NE(json.find("\"measure\": {\"met\": true"), std::string::npos) << json.substr(0, 400);
-  EXPECT_NE(json.find("\"realizations\": 8"), std::string::npos);
+  const auto record = nlohmann::json::parse(test::slurp(dir / "measure.json")).at("measure");
+  EXPECT_EQ(record.at("met"), true) << record;
+  EXPECT_EQ(record.at("realizations"), 8);
+  ASSERT_EQ(record.at("targets").size(), 2U) << record;  // T_B/T_A (the ratio of B to A) and the global check
+  EXPECT_EQ(record.at("targets").at(0).at("name"), "temperature_ratio:B");
+  EXPECT_EQ(record.at("targets").at(1).at("met"), true);
   // The folder is not overwritten by accident.
   const auto again = test::granfd("measure " + s.string() + " --target temperature_ratio=0.01 -o " + dir.string());
   EXPECT_EQ(again.exit_code, 2) << again.err;
@@ -108,7 +113,7 @@ TEST(CliMeasure, TheTimeLimitStopsItAndSaysWhatWasReached) {
   EXPECT_NE(r.out.find("measure: targets NOT met (--max-time 3 s"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("einstein_ratio:A: "), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("NOT met"), std::string::npos) << r.out;
-  EXPECT_NE(test::slurp(dir / "measure.json").find("\"met\": false"), std::string::npos);
+  EXPECT_EQ(nlohmann::json::parse(test::slurp(dir / "measure.json")).at("measure").at("met"), false);
 }
 
 TEST(CliMeasure, ATargetTheSceneCannotGiveStopsAfterTheFirstRound) {

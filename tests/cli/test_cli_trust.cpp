@@ -3,6 +3,8 @@
 // the same run twice refused; a fit window outside the curve refused.
 #include <gtest/gtest.h>
 
+#include <nlohmann/json.hpp>
+
 #include <fstream>
 #include <sstream>
 
@@ -33,20 +35,17 @@ std::filesystem::path simulate(const std::string& name, const std::string& text)
   return out;
 }
 
-// Simulates, analyses with --json, and returns the run's outcome and the species' D object.
+// Simulates, analyses with --json, and returns the run's outcome and its JSON document.
 struct Analysed {
   test::Run run;
-  std::string diffusion;  // {"value": …, "error": …, "samples": …[, "warning": …]}
+  nlohmann::json document;
   std::filesystem::path trajectory;
 };
 Analysed analyse(const std::string& name, const std::string& scene) {
   const auto trajectory = simulate(name, scene);
   const auto json = test::temp_path(name + ".json");
   Analysed a{test::granfd("analyze " + trajectory.string() + " --json " + json.string()), {}, trajectory};
-  const std::string j = test::slurp(json);
-  const auto at = j.find("\"diffusion\": {");
-  if (at != std::string::npos) a.diffusion = j.substr(at, j.find('}', at) - at + 1);
-  a.run.out += j;  // the checks are looked for in the JSON too
+  a.document = nlohmann::json::parse(test::slurp(json));  // throws, failing the test, on bad JSON
   return a;
 }
 
@@ -54,31 +53,36 @@ Analysed analyse(const std::string& name, const std::string& scene) {
 
 TEST(CliTrust, BallisticRunFlagsItsDiffusionEverywhere) {
   // γ = 0.01: the velocity relaxes over 100 time units, the run lasts 40: B(τ) ∝ τ² throughout.
-  const auto [r, diffusion, trajectory] = analyse("ballistic", ou_scene(0.01, 40, 0.1));
+  const auto [r, doc, trajectory] = analyse("ballistic", ou_scene(0.01, 40, 0.1));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.err.find("warning: D_P: no linear regime"), std::string::npos) << r.err;
   EXPECT_NE(r.out.find("* "), std::string::npos) << r.out;  // a flagged cell
   EXPECT_NE(r.out.find("* D_P: no linear regime"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("NOT TRUSTED"), std::string::npos) << r.out;
-  EXPECT_NE(diffusion.find("\"warning\": \"no linear regime"), std::string::npos) << diffusion;
-  EXPECT_NE(r.out.find("\"schema_version\": 2"), std::string::npos);
-  EXPECT_NE(r.out.find("\"fits\": {\"diffusion\": {\"P\": {\"begin\": "), std::string::npos);
-  EXPECT_NE(r.out.find("\"checks\": [\n    {\"subject\": \"P\", \"relation\": \"D/mu = T\""), std::string::npos);
+  const auto& diffusion = doc.at("species").at(0).at("diffusion");
+  EXPECT_EQ(diffusion.at("warning").get<std::string>().rfind("no linear regime", 0), 0U) << diffusion;
+  EXPECT_EQ(doc.at("schema_version"), 2);
+  EXPECT_FALSE(doc.at("granfd_version").get<std::string>().empty());
+  const auto& window = doc.at("fits").at("diffusion").at("P");
+  EXPECT_LT(window.at("begin").get<double>(), window.at("end").get<double>()) << window;
+  EXPECT_EQ(doc.at("checks").at(0).at("subject"), "P");
+  EXPECT_EQ(doc.at("checks").at(0).at("relation"), "D/mu = T");
 }
 
 TEST(CliTrust, LongRunNeedsNoFlagOnItsDiffusion) {
   // γ = 2: τ_c = 0.5, lags to 1/16 of 400 = 25 ≫ 5 τ_c.
-  const auto [r, diffusion, run] = analyse("diffusive", ou_scene(2.0, 400, 0.25));
+  const auto [r, doc, run] = analyse("diffusive", ou_scene(2.0, 400, 0.25));
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.err.find("warning: D_P"), std::string::npos) << r.err;
   EXPECT_EQ(r.err.find("warning: mu_P"), std::string::npos) << r.err;
-  ASSERT_FALSE(diffusion.empty());
-  EXPECT_EQ(diffusion.find("warning"), std::string::npos) << diffusion;
+  const auto& diffusion = doc.at("species").at(0).at("diffusion");
+  ASSERT_TRUE(diffusion.is_object()) << doc.at("species");
+  EXPECT_FALSE(diffusion.contains("warning")) << diffusion;
   EXPECT_NE(r.out.find("P: D/mu = T within"), std::string::npos) << r.out;  // exactly true in equilibrium
   // The JSON on stdout with --json - (the table then goes to stderr), under either spelling.
   const auto piped = test::granfd("analyse " + run.string() + " --json -");
   EXPECT_EQ(piped.exit_code, 0) << piped.err;
-  EXPECT_EQ(piped.out.rfind("{\n  \"files\"", 0), 0U) << piped.out.substr(0, 200);
+  EXPECT_EQ(nlohmann::json::parse(piped.out).at("species").at(0).at("diffusion"), diffusion);  // stdout is JSON alone
   EXPECT_NE(piped.err.find("P: D/mu = T within"), std::string::npos) << piped.err;
   // The same file twice, and a fit window beyond the curve.
   const auto twice = test::granfd("analyze " + run.string() + " " + run.string());
