@@ -64,7 +64,11 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
   m_names = first.species_names;
   for (std::size_t s = 0; s < m_names.size(); ++s) {
     m_counts.push_back(first.count(static_cast<std::int32_t>(s)));
+    m_system_counts.push_back(first.system_count(static_cast<std::int32_t>(s)));
     m_masses.push_back(first.species_mass(static_cast<std::int32_t>(s)));
+    // A species none of whose particles the file holds: its mass from the run's parameters.
+    if (first.count(static_cast<std::int32_t>(s)) == 0 && first.physics && s < first.physics->mass.size())
+      m_masses.back() = first.physics->mass[s];
   }
   for (const auto& r : m_readers) {
     const auto& info = r->info();
@@ -76,10 +80,11 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
                         "'s; not one ensemble");
     for (std::size_t s = 0; s < m_names.size(); ++s) {
       const auto si = static_cast<std::int32_t>(s);
-      if (info.count(si) != m_counts[s])
-        throw FormatError(where + ": species " + m_names[s] + " has " + std::to_string(info.count(si)) +
-                          " particles, " + first.path.string() + " " + std::to_string(m_counts[s]));
-      const double m = info.species_mass(si);
+      if (info.count(si) != m_counts[s] || info.system_count(si) != m_system_counts[s])
+        throw FormatError(where + ": species " + m_names[s] + " has " + std::to_string(info.count(si)) + " of " +
+                          std::to_string(info.system_count(si)) + " particles, " + first.path.string() + " " +
+                          std::to_string(m_counts[s]) + " of " + std::to_string(m_system_counts[s]));
+      const double m = info.count(si) == 0 ? m_masses[s] : info.species_mass(si);
       if (!(std::isnan(m) && std::isnan(m_masses[s])) && m != m_masses[s])
         throw FormatError(where + ": species " + m_names[s] + " has mass " + number_text(m) + ", " +
                           first.path.string() + " " + number_text(m_masses[s]));
@@ -116,8 +121,8 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
 
 double Ensemble::fraction(std::size_t s) const {
   std::size_t n = 0;
-  for (auto c : m_counts) n += c;
-  return static_cast<double>(m_counts[s]) / static_cast<double>(n);
+  for (auto c : m_system_counts) n += c;
+  return static_cast<double>(m_system_counts[s]) / static_cast<double>(n);
 }
 
 void Ensemble::require(FieldSet fields, const std::string& what) const {

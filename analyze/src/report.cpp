@@ -98,8 +98,22 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   const std::size_t S = ens.n_species();
   for (std::size_t s = 0; s < S; ++s) {
     SpeciesReport sp;
-    sp.name = ens.species_name(s), sp.count = ens.count(s), sp.mass = ens.mass(s), sp.fraction = ens.fraction(s);
+    sp.name = ens.species_name(s), sp.count = ens.system_count(s), sp.mass = ens.mass(s),
+    sp.fraction = ens.fraction(s);
     r.species.push_back(sp);
+  }
+  std::string absent;  // species of which the files hold no particle ([output] particles)
+  for (std::size_t s = 0; s < S; ++s)
+    if (ens.count(s) == 0) absent += (absent.empty() ? "" : ", ") + ens.species_name(s);
+  if (ens.holds_part_of_the_system()) {
+    std::string held;
+    for (std::size_t s = 0; s < S; ++s)
+      if (ens.count(s) > 0)
+        held += (held.empty() ? "" : ", ") + std::to_string(ens.count(s)) + " of " +
+                std::to_string(ens.system_count(s)) + " " + ens.species_name(s);
+    r.notes.push_back("the files hold the particles of part of the system (" + held +
+                      "; [output] particles): temperatures from /observables" +
+                      (absent.empty() ? std::string() : ", no D, mu or global D/mu for " + absent + " or the whole"));
   }
   auto attempt = [&](bool want, const char* name, auto compute, auto& into) {
     if (!want) return;
@@ -133,9 +147,11 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   auto windows = [&](const std::vector<LinearFitWindow>& fits, const LinearFitWindow& global, bool with_global) {
     std::string text;
     for (std::size_t s = 0; s < S && s < fits.size(); ++s)
-      text += (s ? ", " : "") + ens.species_name(s) + " [" + short_number(fits[s].begin) + ", " +
-              short_number(fits[s].end) + "] (τ_c " + short_number(fits[s].crossover) + ")";
-    if (with_global) text += ", global [" + short_number(global.begin) + ", " + short_number(global.end) + "]";
+      if (ens.count(s) > 0)
+        text += (text.empty() ? "" : ", ") + ens.species_name(s) + " [" + short_number(fits[s].begin) + ", " +
+                short_number(fits[s].end) + "] (τ_c " + short_number(fits[s].crossover) + ")";
+    if (with_global && !ens.holds_part_of_the_system())
+      text += ", global [" + short_number(global.begin) + ", " + short_number(global.end) + "]";
     return text;
   };
   if (r.msd) {
@@ -144,16 +160,19 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
                       "fitted over τ in " +
                       windows(r.msd->fits, r.msd->global_fit, true));
     for (const auto& n : r.msd->notes) r.notes.push_back("msd: " + n);
-    for (std::size_t s = 0; s < S; ++s) r.species[s].diffusion = r.msd->diffusion[s];
-    r.global.diffusion = r.msd->global_diffusion;
+    for (std::size_t s = 0; s < S; ++s)
+      if (ens.count(s) > 0) r.species[s].diffusion = r.msd->diffusion[s];
+    if (!ens.holds_part_of_the_system()) r.global.diffusion = r.msd->global_diffusion;
   }
   if (r.mobility) {
     r.notes.push_back(
         "mobility: " + r.mobility->method + ", μ from χ(τ) ≈ μ(τ − τ_c) over τ in " +
         windows(r.mobility->fits, r.mobility->global_fit, std::isfinite(r.mobility->global_mobility.value)));
     for (std::size_t s = 0; s < S; ++s)
-      if (std::isfinite(r.mobility->mobility[s].value)) r.species[s].mobility = r.mobility->mobility[s];
-    if (std::isfinite(r.mobility->global_mobility.value)) r.global.mobility = r.mobility->global_mobility;
+      if (ens.count(s) > 0 && std::isfinite(r.mobility->mobility[s].value))
+        r.species[s].mobility = r.mobility->mobility[s];
+    if (!ens.holds_part_of_the_system() && std::isfinite(r.mobility->global_mobility.value))
+      r.global.mobility = r.mobility->global_mobility;
   }
   if (r.response) {
     r.notes.push_back("response: " + r.response->method);
@@ -166,7 +185,7 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
     in.physics = *physics;
     for (std::size_t s = 0; s < S; ++s) {
       in.mass.push_back(ens.mass(s));
-      in.number_density.push_back(static_cast<double>(ens.count(s)) / ens.info(0).box.volume());
+      in.number_density.push_back(static_cast<double>(ens.system_count(s)) / ens.info(0).box.volume());
     }
     if (const auto T = gaussian_temperatures(in)) {
       for (std::size_t s = 0; s < S; ++s) r.species[s].theory_temperature = (*T)[s];

@@ -6,14 +6,45 @@
 
 namespace granfd {
 
+namespace {
+
+// T_s(t) of the whole system as the simulator recorded it (/observables/temperature), over the
+// time window of the frames: for files that hold part of the system, whose centre of mass and
+// missing species their velocities cannot give.
+void system_temperature_series(const Ensemble& ens, std::size_t k, std::vector<std::vector<double>>& series) {
+  const auto& info = ens.info(k);
+  const std::size_t S = ens.n_species();
+  const auto [a, b] = ens.frames(k);
+  const double from = info.time[a], to = info.time[b - 1];
+  for (std::size_t r = 0; r < info.system_temperature_time.size(); ++r) {
+    const double t = info.system_temperature_time[r];
+    if (t < from || t > to) continue;
+    double global = 0;
+    for (std::size_t s = 0; s < S; ++s) {
+      const double T = info.system_temperature[r * S + s];
+      series[s].push_back(T);
+      global += ens.fraction(s) * T;
+    }
+    series[S].push_back(global);
+  }
+  if (series[0].size() < 2)
+    throw InputError(info.path.string() + ": /observables/temperature has fewer than 2 samples in the window");
+}
+
+}  // namespace
+
 TemperatureResult compute_temperature(Ensemble& ens) {
-  ens.require(Field::velocity, "the temperature");
-  ens.require_masses("the temperature");
-  std::size_t total = 0;
-  for (std::size_t s = 0; s < ens.n_species(); ++s) total += ens.count(s);
-  if (total < 2)
-    throw InputError(ens.info(0).path.string() +
-                     ": one particle: it is its own centre of mass, so it has no peculiar velocity and no temperature");
+  const bool from_observables = ens.holds_part_of_the_system();
+  if (!from_observables) {
+    ens.require(Field::velocity, "the temperature");
+    ens.require_masses("the temperature");
+    std::size_t total = 0;
+    for (std::size_t s = 0; s < ens.n_species(); ++s) total += ens.count(s);
+    if (total < 2)
+      throw InputError(
+          ens.info(0).path.string() +
+          ": one particle: it is its own centre of mass, so it has no peculiar velocity and no temperature");
+  }
   const std::size_t S = ens.n_species();
   const auto d = static_cast<std::size_t>(ens.dimension());
   std::vector<std::vector<double>> file_means(S + 1);
@@ -22,7 +53,8 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   std::vector<std::size_t> counts;
   std::vector<double> masses;
   for (std::size_t s = 0; s < S; ++s) counts.push_back(ens.count(s)), masses.push_back(ens.mass(s));
-  const std::vector<double> unbias = peculiar_temperature_correction(counts, masses);
+  const std::vector<double> unbias =
+      from_observables ? std::vector<double>{} : peculiar_temperature_correction(counts, masses);
   std::vector<double> raw(S);
   std::vector<std::vector<double>> all_series(S);  // one file: the frames' T_s, for the ratios
   for (std::size_t k = 0; k < ens.size(); ++k) {
@@ -30,9 +62,10 @@ TemperatureResult compute_temperature(Ensemble& ens) {
     const auto& info = reader.info();
     const auto [a, b] = ens.frames(k);
     std::vector<std::vector<double>> series(S + 1);
+    if (from_observables) system_temperature_series(ens, k, series);
     FrameBlock block;
     const std::size_t chunk = reader.preferred_block_frames();
-    for (std::size_t first = a; first < b; first += chunk) {
+    for (std::size_t first = from_observables ? b : a; first < b; first += chunk) {
       block = reader.read(first, std::min(chunk, b - first), Field::velocity, std::move(block));
       for (std::size_t t = 0; t < block.n_frames; ++t) {
         const double* v = block.velocity.data() + t * block.frame_stride();
@@ -93,8 +126,11 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   }
   result.method = ens.size() > 1
                       ? "mean over " + std::to_string(ens.size()) + " realizations (files)"
-                      : "time average, blocking error (block of " + std::to_string(last[0].block_size) + " frames" +
+                      : "time average, blocking error (block of " + std::to_string(last[0].block_size) + " samples" +
                             (last[0].plateau ? ")" : "; no plateau reached, the error is a lower bound)");
+  if (from_observables)
+    result.method += "; from /observables/temperature, the simulator's T_s of the whole system (the files hold "
+                     "the particles of some species only)";
   return result;
 }
 

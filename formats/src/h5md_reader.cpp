@@ -68,6 +68,7 @@ class H5mdReader final : public TrajectoryReader {
   void read_fixed_particle_data(hid_t file, const std::string& group);
   void detect_unwrapped_positions();
   void read_markers(hid_t file);
+  void read_system_temperature(hid_t file);
 
   std::string m_where;
   hdf5::Handle m_file;
@@ -312,8 +313,28 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     for (std::size_t r = 0; r < S; ++r)
       p.alpha.emplace_back(alpha.begin() + static_cast<std::ptrdiff_t>(r * S),
                            alpha.begin() + static_cast<std::ptrdiff_t>((r + 1) * S));
+    if (hdf5::is_dataset(g.id(), "count")) {
+      const auto count = hdf5::read_all<std::int64_t>(hdf5::open_dataset(g.id(), "count", w).id(), w + "/count");
+      if (count.size() != S) throw FormatError(w + "/count has " + std::to_string(count.size()) + " values for " +
+                                               std::to_string(S) + " species");
+      for (std::size_t s = 0; s < S; ++s) {
+        const auto in_file = m_info.count(static_cast<std::int32_t>(s));
+        if (count[s] < 0 || static_cast<std::size_t>(count[s]) < in_file)
+          throw FormatError(w + "/count says " + std::to_string(count[s]) + " particles of species " +
+                            std::to_string(s) + ", the particle group holds " + std::to_string(in_file));
+        p.count.push_back(static_cast<std::size_t>(count[s]));
+      }
+    }
+    if (hdf5::is_dataset(g.id(), "mass")) {
+      p.mass = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "mass", w).id(), w + "/mass");
+      if (p.mass.size() != S) throw FormatError(w + "/mass has " + std::to_string(p.mass.size()) + " values for " +
+                                                std::to_string(S) + " species");
+      for (double m : p.mass)
+        if (!(m > 0) || !std::isfinite(m)) throw FormatError(w + "/mass holds " + number_text(m) + ", not a mass");
+    }
     m_info.physics = std::move(p);
   }
+  if (m_info.holds_part_of_the_system()) read_system_temperature(f);
   apply_options(m_info, options);
 }
 
@@ -517,6 +538,31 @@ void H5mdReader::detect_unwrapped_positions() {
     }
     return;
   }
+}
+
+void H5mdReader::read_system_temperature(hid_t file) {
+  const std::string base = "/observables/temperature";
+  const std::string w = m_where + ": " + base;
+  if (!hdf5::is_group(file, base))
+    throw FormatError(w + " is missing: the particle group holds part of the system, whose temperatures it needs");
+  auto value_ds = hdf5::open_dataset(file, base + "/value", m_where);
+  const auto shape = hdf5::shape(value_ds.id());
+  const std::size_t S = m_info.n_species();
+  if (shape.size() != 2 || shape[1] != S)
+    throw FormatError(w + "/value is not [K][" + std::to_string(S) + "] (one temperature per species)");
+  auto time = hdf5::read_all<double>(hdf5::open_dataset(file, base + "/time", m_where).id(), w + "/time");
+  auto value = hdf5::read_all<double>(value_ds.id(), w + "/value");
+  const std::size_t K = std::min(time.size(), value.size() / S);  // a killed run: the common prefix
+  time.resize(K), value.resize(K * S);
+  for (std::size_t k = 0; k < K; ++k) {
+    if (!std::isfinite(time[k]) || (k > 0 && !(time[k] > time[k - 1])))
+      throw FormatError(w + "/time does not increase at sample " + std::to_string(k));
+    for (std::size_t s = 0; s < S; ++s)
+      if (!std::isfinite(value[k * S + s]) || value[k * S + s] < 0)
+        throw FormatError(w + "/value holds " + number_text(value[k * S + s]) + " at sample " + std::to_string(k));
+  }
+  m_info.system_temperature_time = std::move(time);
+  m_info.system_temperature = std::move(value);
 }
 
 void H5mdReader::read_markers(hid_t file) {

@@ -93,6 +93,15 @@ static void validate_config(const H5mdWriterConfig& c, const std::string& where)
       throw InputError(where + ": species index " + std::to_string(s) + " has no name");
   for (double m : c.mass)
     if (!(m > 0.0) || !std::isfinite(m)) throw InputError(where + ": mass " + number_text(m) + " is not positive");
+  if (!c.selection.empty()) {
+    if (c.selection.size() != c.n_particles)
+      throw InputError(where + ": the selection has " + std::to_string(c.selection.size()) + " particles for N = " +
+                       std::to_string(c.n_particles));
+    for (std::size_t k = 0; k < c.selection.size(); ++k)
+      if (c.selection[k] >= c.system_particles || (k > 0 && c.selection[k] <= c.selection[k - 1]))
+        throw InputError(where + ": the selection is not increasing within the " +
+                         std::to_string(c.system_particles) + " particles of the system");
+  }
   if (c.fields.empty()) throw InputError(where + ": no per-frame field to write");
   if (c.deflate < 0 || c.deflate > 9)
     throw InputError(where + ": deflate level " + std::to_string(c.deflate) + " is outside [0, 9]");
@@ -150,7 +159,8 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   auto mass = hdf5::write_fixed(all, "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {N}, c.mass.data(), w.where);
   hdf5::write_unit(mass.id(), units::mass, w.where);
   std::vector<std::int64_t> ids(c.n_particles);
-  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = static_cast<std::int64_t>(i);
+  for (std::size_t i = 0; i < ids.size(); ++i)
+    ids[i] = static_cast<std::int64_t>(c.selection.empty() ? i : c.selection[i]);
   hdf5::write_fixed(all, "id", H5T_NATIVE_INT64, H5T_STD_I64LE, {N}, ids.data(), w.where);
 
   // The first field owns step/time; the others hard-link them (they are sampled together).
@@ -296,6 +306,14 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
     auto diameter =
         hdf5::write_fixed(g.id(), "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.diameter.data(), w.where);
     hdf5::write_unit(diameter.id(), units::length, w.where);
+    if (!p.count.empty()) {
+      const std::vector<std::int64_t> count(p.count.begin(), p.count.end());
+      hdf5::write_fixed(g.id(), "count", H5T_NATIVE_INT64, H5T_STD_I64LE, {S}, count.data(), w.where);
+    }
+    if (!p.mass.empty()) {
+      auto mass = hdf5::write_fixed(g.id(), "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.mass.data(), w.where);
+      hdf5::write_unit(mass.id(), units::mass, w.where);
+    }
     hdf5::write_fixed(g.id(), "coupled", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, coupled.data(), w.where);
     hdf5::write_fixed(g.id(), "restitution", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S, S}, alpha.data(), w.where);
   }
@@ -377,31 +395,35 @@ void H5mdWriter::append_frame(std::int64_t step, double time, std::span<const do
     const std::size_t row = w.buffered;
     w.step_buf[row] = step;
     w.time_buf[row] = time;
+    const auto d = static_cast<std::size_t>(w.config.dimension);
+    const auto& selection = w.config.selection;
+    const std::size_t rows_given = selection.empty() ? w.stride : w.config.system_particles * d;
+    // The frame's selected rows into row `row` of a block buffer.
+    auto take = [&](auto source, auto& buffer, const char* name) {
+      require_span(source.size(), rows_given, name, w.where);
+      auto* out = buffer.data() + static_cast<std::ptrdiff_t>(row * w.stride);
+      if (selection.empty()) {
+        std::copy(source.begin(), source.end(), out);
+        return;
+      }
+      for (std::size_t k = 0; k < selection.size(); ++k)
+        std::copy_n(source.begin() + static_cast<std::ptrdiff_t>(selection[k] * d), d, out + k * d);
+    };
     if (f.contains(Field::position)) {
-      require_span(position.size(), w.stride, "position", w.where);
+      take(position, w.position_buf, "position");
       // The contract stores wrapped positions, so a reader never has to guess (the LAMMPS
       // `unwrap yes` trap); a position outside [0, L) is a bug in the caller.
-      if (const std::size_t k = first_outside_box(position, w.config); k != position.size()) {
-        const auto d = static_cast<std::size_t>(w.config.dimension);
-        throw StateError(w.where + ": position " + number_text(position[k]) + " of particle " + std::to_string(k / d) +
+      const std::span<const double> stored(w.position_buf.data() + row * w.stride, w.stride);
+      if (const std::size_t k = first_outside_box(stored, w.config); k != stored.size()) {
+        const std::size_t i = selection.empty() ? k / d : selection[k / d];
+        throw StateError(w.where + ": position " + number_text(stored[k]) + " of particle " + std::to_string(i) +
                          " at step " + std::to_string(step) + " is outside the box [0, " +
                          number_text(w.config.box_edges[k % d]) + ")");
       }
-      std::copy(position.begin(), position.end(), w.position_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
     }
-    if (f.contains(Field::image)) {
-      require_span(image.size(), w.stride, "image", w.where);
-      std::copy(image.begin(), image.end(), w.image_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
-    }
-    if (f.contains(Field::velocity)) {
-      require_span(velocity.size(), w.stride, "velocity", w.where);
-      std::copy(velocity.begin(), velocity.end(), w.velocity_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
-    }
-    if (f.contains(Field::malliavin_weight)) {
-      require_span(malliavin_weight.size(), w.stride, "granfd_malliavin_weight", w.where);
-      std::copy(malliavin_weight.begin(), malliavin_weight.end(),
-                w.weight_buf.begin() + static_cast<std::ptrdiff_t>(row * w.stride));
-    }
+    if (f.contains(Field::image)) take(image, w.image_buf, "image");
+    if (f.contains(Field::velocity)) take(velocity, w.velocity_buf, "velocity");
+    if (f.contains(Field::malliavin_weight)) take(malliavin_weight, w.weight_buf, "granfd_malliavin_weight");
     if (++w.buffered == w.block) flush();
   });
 }

@@ -34,6 +34,18 @@ std::size_t TrajectoryInfo::count(std::int32_t s) const {
   return static_cast<std::size_t>(std::count(species.begin(), species.end(), s));
 }
 
+std::size_t TrajectoryInfo::system_count(std::int32_t s) const {
+  if (physics && s >= 0 && static_cast<std::size_t>(s) < physics->count.size())
+    return physics->count[static_cast<std::size_t>(s)];
+  return count(s);
+}
+
+bool TrajectoryInfo::holds_part_of_the_system() const {
+  for (std::size_t s = 0; s < n_species(); ++s)
+    if (system_count(static_cast<std::int32_t>(s)) != count(static_cast<std::int32_t>(s))) return true;
+  return false;
+}
+
 double TrajectoryInfo::species_mass(std::int32_t s) const {
   double m = std::nan("");
   for (std::size_t i = 0; i < species.size() && !mass.empty(); ++i) {

@@ -46,12 +46,23 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
     if (progress) progress(total > 0 ? static_cast<double>(done) / total : 1.0);
   };
   H5mdWriterConfig config;
-  config.n_particles = state.n;
   config.dimension = scene.dimension;
   config.box_edges.assign(d, scene.box);
-  config.species = state.species;
   for (const auto& sp : scene.species) config.species_names.push_back(sp.name);
-  config.mass = state.mass;
+  if (scene.written_species.empty()) {
+    config.n_particles = state.n;
+    config.species = state.species;
+    config.mass = state.mass;
+  } else {  // [output] particles: the written species' particles, which are contiguous
+    config.system_particles = state.n;
+    for (auto s : scene.written_species)
+      for (std::size_t i = state.species_begin[s]; i < state.species_begin[s + 1]; ++i) {
+        config.selection.push_back(i);
+        config.species.push_back(state.species[i]);
+        config.mass.push_back(state.mass[i]);
+      }
+    config.n_particles = config.selection.size();
+  }
   config.fields = fields_needed(scene.measurements);
   config.deflate = scene.deflate;
   config.observables = {{"kinetic_energy", S, units::energy},
@@ -70,7 +81,8 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   physics.number_density = scene.number_density();
   physics.packing_fraction = scene.packing_fraction();
   for (const auto& sp : scene.species)
-    physics.diameter.push_back(sp.diameter), physics.coupled.push_back(sp.coupled ? 1 : 0);
+    physics.diameter.push_back(sp.diameter), physics.coupled.push_back(sp.coupled ? 1 : 0),
+        physics.count.push_back(sp.count), physics.mass.push_back(sp.mass);
   physics.alpha = scene.alpha;
   physics.thermostat = std::string(name_of(scene.thermostat.kind));
   physics.xi0_squared = scene.thermostat.xi0_squared;
@@ -95,7 +107,14 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
     config.drag = true;
     config.drag_force.assign(d, 0.0);
     config.drag_force[0] = scene.drag.amplitude;
-    for (auto i : tagged) config.drag_tagged.push_back(static_cast<std::int64_t>(i));
+    // Indices into the particle group: with a selection, the tagged particle's place in it (the
+    // scene refuses tags outside the written species).
+    for (auto i : tagged)
+      config.drag_tagged.push_back(static_cast<std::int64_t>(
+          config.selection.empty() ? i
+                                   : static_cast<std::size_t>(
+                                         std::lower_bound(config.selection.begin(), config.selection.end(), i) -
+                                         config.selection.begin())));
   }
   config.kicks = scene.kick.enabled;
   config.planned_frames = static_cast<std::size_t>(production / steps_of(scene.output_interval, scene.dt)) + 1;

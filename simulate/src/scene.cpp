@@ -346,6 +346,23 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     if (compression == "none" && out->has("compression_level"))
       throw out->error("compression_level", "is set but compression is \"none\"");
     s.deflate = compression == "deflate" ? static_cast<int>(level) : 0;
+    if (out->has("particles")) {
+      const auto& list = out->get("particles");
+      if (!list.is_array() || list.as_array().empty())
+        throw out->error("particles", "must be a non-empty array of species names");
+      std::vector<bool> chosen(s.species.size(), false);
+      for (const auto& item : list.as_array()) {
+        const std::string label = item.is_string() ? std::string(item.as_string()) : toml::format(item);
+        std::size_t k = 0;
+        while (k < s.species.size() && s.species[k].name != label) ++k;
+        if (k == s.species.size()) throw out->error("particles", "names \"" + label + "\", which is not a species");
+        if (chosen[k]) throw out->error("particles", "names \"" + label + "\" twice");
+        chosen[k] = true;
+      }
+      for (std::size_t k = 0; k < chosen.size(); ++k)
+        if (chosen[k]) s.written_species.push_back(k);
+      if (s.written_species.size() == s.species.size()) s.written_species.clear();  // all of them
+    }
     out->refuse_unknown();
   } else {
     s.output_interval = s.observables_interval = std::max(s.dt, s.production / 1000.0);
@@ -440,6 +457,18 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   }
   if (s.measurements.response && !s.kick.enabled)
     throw InputError(name + ": measurements has \"response\" but [perturbation.kick] is missing");
+  if (!s.written_species.empty()) {
+    std::vector<bool> written(s.species.size(), false);
+    for (auto k : s.written_species) written[k] = true;
+    if (s.kick.enabled)
+      throw InputError(name + ": [output] particles writes part of the system, and the kicks' response needs every "
+                              "particle (write them all, or drop [perturbation.kick])");
+    for (std::size_t k = 0; s.drag.enabled && k < s.species.size(); ++k)
+      if (!written[k] && s.drag.tagged[k] > 0)
+        throw InputError(name + ": [perturbation.drag] tags " + std::to_string(s.drag.tagged[k]) +
+                         " particles of species " + s.species[k].name +
+                         ", which [output] particles does not write (tag 0 of it, or write it)");
+  }
   top.refuse_unknown();
   return s;
 }

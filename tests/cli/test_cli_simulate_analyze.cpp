@@ -5,6 +5,8 @@
 #include <fstream>
 #include <sstream>
 
+#include <nlohmann/json.hpp>
+
 #include "../formats/synthetic.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "run.hpp"
@@ -213,6 +215,43 @@ segment = 20.0
   const std::string gp = test::slurp(plots / "einstein.gp");
   EXPECT_NE(gp.find("index 0 using 1:2:3:4 with xyerrorbars title 'tracer'"), std::string::npos) << gp;
   EXPECT_EQ(gp.find("title 'gas'"), std::string::npos) << gp;
+
+  // [output] particles = ["tracer"]: the same run (scene and seed) with only the tracer written
+  // frame by frame. The tracer's D and μ are the same numbers; the gas's temperature comes from
+  // the simulator's /observables; the file is a small fraction of the full one.
+  const auto part = test::temp_path("tracer_only.h5");
+  const auto sim = test::granfd("simulate -q " + scene_path.string() + " -o " + part.string() +
+                                " --set 'output.particles=[\"tracer\"]'");
+  ASSERT_EQ(sim.exit_code, 0) << sim.err;
+  EXPECT_LT(std::filesystem::file_size(part), std::filesystem::file_size(out) / 20);
+  EXPECT_EQ(test::granfd("validate " + part.string()).exit_code, 0);
+  EXPECT_NE(test::granfd("info " + part.string()).out.find("gas: count 0 of 300 (not written per particle), mass 1"),
+            std::string::npos);
+  const auto part_json = test::temp_path("tracer_only.json");
+  const auto rp = test::granfd("analyze " + part.string() + " --json " + part_json.string());
+  ASSERT_EQ(rp.exit_code, 0) << rp.err;
+  EXPECT_NE(rp.out.find("gas         300"), std::string::npos) << rp.out;  // the system's N_s
+  const auto full = nlohmann::json::parse(j), only = nlohmann::json::parse(test::slurp(part_json));
+  for (const char* key : {"diffusion", "mobility"}) {
+    EXPECT_EQ(only["species"][1][key]["value"], full["species"][1][key]["value"]) << key;
+    EXPECT_TRUE(only["species"][0][key].is_null()) << key;  // no gas particle in the file
+    EXPECT_TRUE(only["global"][key].is_null()) << key;
+  }
+  for (std::size_t s : {0U, 1U}) {  // two estimators of T_s from one run: far closer than the error
+    const double a = only["species"][s]["temperature"]["value"], b = full["species"][s]["temperature"]["value"];
+    EXPECT_LT(std::abs(a - b), only["species"][s]["temperature"]["error"].get<double>()) << s;
+  }
+  EXPECT_EQ(only["species"][0]["theory_temperature"], full["species"][0]["theory_temperature"]);
+  // What [output] particles cannot do is refused, naming the key.
+  for (const auto& [set, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"'output.particles=[\"dust\"]'", "names \"dust\", which is not a species"},
+           {"'output.particles=[\"gas\"]'", "tags 1 particles of species tracer"},
+           {"'output.particles=[]'", "must be a non-empty array"}}) {
+    const auto bad = test::granfd("simulate -q " + scene_path.string() + " -o " + part.string() +
+                                  " --overwrite --set " + set);
+    EXPECT_EQ(bad.exit_code, 2) << set;
+    EXPECT_NE(bad.err.find(expect), std::string::npos) << bad.err;
+  }
 }
 
 TEST(Cli, EnsembleOfRealizations) {

@@ -56,8 +56,12 @@ class Ensemble {
   [[nodiscard]] int dimension() const { return m_dimension; }
   [[nodiscard]] std::size_t n_species() const { return m_names.size(); }
   [[nodiscard]] const std::string& species_name(std::size_t s) const { return m_names[s]; }
-  [[nodiscard]] std::size_t count(std::size_t s) const { return m_counts[s]; }  ///< N_s (per file)
-  [[nodiscard]] double fraction(std::size_t s) const;                           ///< x_s = N_s/N
+  [[nodiscard]] std::size_t count(std::size_t s) const { return m_counts[s]; }  ///< N_s in the files
+  /// N_s of the simulated system: more than count(s) when the files hold part of it
+  /// ([output] particles), else count(s).
+  [[nodiscard]] std::size_t system_count(std::size_t s) const { return m_system_counts[s]; }
+  [[nodiscard]] bool holds_part_of_the_system() const { return m_system_counts != m_counts; }
+  [[nodiscard]] double fraction(std::size_t s) const;  ///< x_s = N_s/N of the system
   [[nodiscard]] double mass(std::size_t s) const { return m_masses[s]; }        ///< m_s, NaN when unknown
   /// Frames [first, last) of file k inside the time window.
   [[nodiscard]] std::pair<std::size_t, std::size_t> frames(std::size_t k) const { return m_frames[k]; }
@@ -72,7 +76,7 @@ class Ensemble {
   AnalysisOptions m_options;
   std::vector<std::unique_ptr<TrajectoryReader>> m_readers;
   std::vector<std::string> m_names;
-  std::vector<std::size_t> m_counts;
+  std::vector<std::size_t> m_counts, m_system_counts;
   std::vector<double> m_masses;
   std::vector<std::pair<std::size_t, std::size_t>> m_frames;
   std::optional<double> m_spacing;

@@ -28,7 +28,12 @@ struct ObservableSpec {
 
 struct H5mdWriterConfig {
   std::string author = "granfd";
-  std::size_t n_particles = 0;                                         ///< N
+  std::size_t n_particles = 0;  ///< N written (the particle group's size)
+  /// The particles written, as indices into the frames passed to append_frame (which then hold
+  /// `system_particles` rows), increasing; empty: all, the frames hold N rows. The group's `id`
+  /// holds these indices.
+  std::vector<std::size_t> selection;
+  std::size_t system_particles = 0;
   int dimension = 2;                                                   ///< d
   std::vector<double> box_edges;                                       ///< L_a; empty when no axis is periodic
   std::vector<bool> periodic;                                          ///< per axis; empty = all periodic
@@ -63,7 +68,8 @@ class H5mdWriter {
   H5mdWriter(H5mdWriter&&) noexcept;
   H5mdWriter& operator=(H5mdWriter&&) noexcept;
 
-  /// Appends one frame. Spans hold [N][d] values of the fields in config.fields (others empty).
+  /// Appends one frame. Spans hold [N][d] values of the fields in config.fields (others empty),
+  /// or [system_particles][d] with a selection, of which the selected rows are written.
   void append_frame(std::int64_t step, double time, std::span<const double> position,
                     std::span<const std::int32_t> image, std::span<const double> velocity,
                     std::span<const double> malliavin_weight = {});

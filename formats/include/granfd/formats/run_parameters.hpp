@@ -2,6 +2,7 @@
 // The physical parameters of a granfd run, stored in /parameters/granfd/physics so that an
 // analysis can put kinetic theory beside its measurements without parsing the scene (the
 // simulator and the analysis share only the file). Symbols as in the paper; reduced units.
+#include <cstddef>
 #include <string>
 #include <vector>
 
@@ -13,6 +14,10 @@ struct RunParameters {
   double number_density = 0;                    ///< n = N / L^d
   double packing_fraction = 0;                  ///< φ
   std::vector<double> diameter;                 ///< σ_s
+  /// N_s of the simulated system; the file's particle group may hold fewer ([output] particles).
+  /// Empty in files written before 2026-12-16.
+  std::vector<std::size_t> count;
+  std::vector<double> mass;  ///< m_s (the same empty case)
   std::vector<int> coupled;                     ///< 1 when species s is driven
   std::vector<std::vector<double>> alpha;       ///< α_rs
   std::string thermostat;                       ///< white-noise, heat-bath, none

@@ -65,14 +65,22 @@ struct TrajectoryInfo {
   std::optional<bool> complete;
   std::optional<std::size_t> planned_frames;  ///< the frames the run meant to write
   std::optional<RunParameters> physics;  ///< /parameters/granfd/physics (simulated runs)
+  /// T_s(t) of the whole simulated system, time [K] and value [K][S] (/observables/temperature):
+  /// read only when the particle group holds part of the system ([output] particles), whose
+  /// temperatures then come from it.
+  std::vector<double> system_temperature_time, system_temperature;
 
   std::vector<std::string> warnings;  ///< things the reader guessed or fixed, one line each
 
   [[nodiscard]] std::size_t n_species() const { return species_names.size(); }
   [[nodiscard]] bool has_time() const { return !time.empty(); }
   [[nodiscard]] bool has_mass() const { return !mass.empty(); }
-  /// N_s, the number of particles of species s.
+  /// N_s, the number of particles of species s in the particle group.
   [[nodiscard]] std::size_t count(std::int32_t s) const;
+  /// N_s of the simulated system: physics count when the file has it, else count(s).
+  [[nodiscard]] std::size_t system_count(std::int32_t s) const;
+  /// The particle group holds fewer particles than the simulated system ([output] particles).
+  [[nodiscard]] bool holds_part_of_the_system() const;
   /// m_s when all particles of species s have one mass; NaN when masses are unknown or differ.
   [[nodiscard]] double species_mass(std::int32_t s) const;
 };

@@ -79,6 +79,9 @@ struct Scene {
   double output_interval = 0.1;       ///< time between frames
   double observables_interval = 0.1;  ///< time between /observables samples
   int deflate = 0;                    ///< [output] compression: 0 none, 1–9 shuffle + deflate level
+  /// [output] particles: the species whose particles are written frame by frame, in species
+  /// order; empty = all. The others appear in the file only through /observables.
+  std::vector<std::size_t> written_species;
   double initial_temperature = 1.0;
   std::filesystem::path initial_state;  ///< a trajectory whose last frame starts the run ("" = random)
   double cell_size = 0.0;               ///< dsmc-cells: cell side (0 = automatic, the mean free path)
