@@ -59,6 +59,10 @@ if(GRANFD_SYSTEM_PYTHON)
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/open_with_mdanalysis.py
                    $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-tests)
   set_tests_properties(mdanalysis_and_h5py_open_a_granfd_file PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  # The README's quickstart blocks are what the code prints (scripts/regenerate-docs rewrites them).
+  add_test(NAME docs_quickstart_block_matches
+           COMMAND ${GRANFD_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/regenerate-docs --check --granfd $<TARGET_FILE:granfd>)
+  set_tests_properties(docs_quickstart_block_matches PROPERTIES LABELS cli)
 endif()
 
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})

@@ -31,4 +31,4 @@ while read -r name mass alpha alpha_t coupled paper_g paper_t; do
         te " ± " ete, ratio_e " ± " eratio_e
     }' "$out/case_$name.txt"
 done <<< "$cases"
-echo "files (about 13 GB: 32 runs of 501 particles): $out" >&2
+echo "files ($(du -sh "$out" | cut -f1), 32 runs): $out" >&2

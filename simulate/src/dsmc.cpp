@@ -17,7 +17,7 @@ constexpr double majorant_margin = 1.2;         // g_max = margin · largest g s
 // A pair's majorant is adapted only from the largest g of at least this many candidates: from a
 // handful (a single tracer has a few per adaptation period) it fell below typical relative
 // speeds, the faster pairs were accepted with probability 1 instead of g/g_max, and the tracer's
-// collision rate and temperature came out wrong (T_tracer 10 % low in examples/tracer-thermometer).
+// collision rate and temperature came out wrong (examples/tracer-thermometer; docs/performance.md).
 // The largest of 1000 relative speeds is about 3.7 of their spread, so margin · that is exceeded
 // by about one candidate in 10⁵.
 constexpr std::uint64_t majorant_sample = 1000;

@@ -179,7 +179,7 @@ void Edmd::build_cells() {
   double smallest = INFINITY;
   for (const double r : m_radius) smallest = std::min(smallest, 2.0 * r);
   // At most 3 smallest diameters, so that a cell's member list fits one cache line (below);
-  // measured at φ = 0.1 against caps of 2 and 2.4 diameters and against 1.3 disks per cell.
+  // the cap and the occupancy were chosen by bench_edmd (docs/performance.md, "EDMD choices").
   const double side = std::max({largest, std::min(1.0 / std::sqrt(n), 3.0 * smallest),
                                 m_state.box / static_cast<double>(UINT16_MAX)});
   m_cells_per_axis = static_cast<std::size_t>(m_state.box / side);
@@ -192,8 +192,7 @@ void Edmd::build_cells() {
   // start at half a cache line (7 members, far above the mean occupancy of about one) and
   // double when a cell fills (grow_cells), up to that bound, which dense clusters alone
   // approach. Half lines rather than whole ones: the cells are about as many as the disks, and
-  // whole lines were 64 of the engine's 225 bytes per disk (bench_edmd: ×1.15 at N = 10⁵,
-  // ×1.02 at 5000).
+  // whole lines were 64 of the engine's 225 bytes per disk (docs/performance.md, "EDMD choices").
   const double bound = (m_cell_side + smallest) * (m_cell_side + smallest) / (std::numbers::pi * smallest * smallest / 4);
   m_cell_capacity_bound = static_cast<std::size_t>(bound);
   m_cell_stride = std::min<std::size_t>(8, (m_cell_capacity_bound + 1 + 7) / 8 * 8);
@@ -343,7 +342,7 @@ void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, co
     }
   }
   // Padded with p (which never meets itself) to a multiple of four. (Padding full scans to 12
-  // so that the loops run a predictable number of times was 4 % slower: bench_edmd.)
+  // so that the loops run a predictable number of times was slower: docs/performance.md.)
   const std::size_t slots = (n + 3) / 4 * 4;
   const auto self = static_cast<std::uint32_t>(p);
   for (std::size_t k = 0; k < 4; ++k) candidate[n + k] = self;  // four, not up to `slots`: a fixed count is no branch
@@ -702,7 +701,7 @@ void Edmd::advance(std::int64_t steps) {
     const std::size_t p = top.slot;
     // The record, the bookkeeping and the tree's path are needed whichever the event, but
     // only after the branch on its kind, a coin toss that waits on the prediction: asked for
-    // now, their cache misses overlap that one (bench_edmd at N = 10⁵: ×1.14 with those below).
+    // now, their cache misses overlap that one (docs/performance.md, "EDMD choices").
     __builtin_prefetch(&m_disk[p]);
     __builtin_prefetch(&m_book[p]);
     m_tree.prefetch(p);
