@@ -311,8 +311,9 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
       hdf5::write_fixed(g.id(), "count", H5T_NATIVE_INT64, H5T_STD_I64LE, {S}, count.data(), w.where);
     }
     if (!p.mass.empty()) {
-      auto mass = hdf5::write_fixed(g.id(), "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.mass.data(), w.where);
-      hdf5::write_unit(mass.id(), units::mass, w.where);
+      auto species_mass =
+          hdf5::write_fixed(g.id(), "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.mass.data(), w.where);
+      hdf5::write_unit(species_mass.id(), units::mass, w.where);
     }
     hdf5::write_fixed(g.id(), "coupled", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, coupled.data(), w.where);
     hdf5::write_fixed(g.id(), "restitution", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S, S}, alpha.data(), w.where);
