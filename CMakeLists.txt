@@ -20,6 +20,7 @@ include(cmake/version.cmake)
 find_package(HDF5 REQUIRED COMPONENTS C)
 find_package(CLI11 CONFIG REQUIRED)
 find_package(nlohmann_json 3 CONFIG REQUIRED)  # the JSON documents of the command line
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # header-only: the small linear algebra (ARCHITECTURE.md)
 find_package(Boost REQUIRED)  # header-only: Boost.Math (Student-t quantiles)
 find_package(GTest REQUIRED)
 

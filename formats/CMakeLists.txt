@@ -18,5 +18,6 @@ target_include_directories(granfd_formats PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRE
 target_include_directories(granfd_formats SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(granfd_formats PRIVATE ${HDF5_DEFINITIONS})
 target_link_libraries(granfd_formats PRIVATE ${HDF5_C_LIBRARIES} $<BUILD_INTERFACE:granfd_version> Boost::headers
+                      Eigen3::Eigen
                       PUBLIC $<BUILD_INTERFACE:granfd_warnings>)
 set_target_properties(granfd_formats PROPERTIES EXPORT_NAME formats)

@@ -1,10 +1,10 @@
 #include "granfd/analyze/kinetic_theory.hpp"
 
+#include <Eigen/LU>
 #include <cmath>
 #include <numbers>
 
 #include "granfd/formats/contact_value.hpp"
-#include "granfd/formats/peculiar_temperature.hpp"
 #include "granfd/formats/vocabulary.hpp"
 
 namespace granfd {
@@ -55,19 +55,21 @@ std::optional<std::vector<double>> gaussian_temperatures(const KineticTheoryInpu
   std::vector<double> T(S, *driving == ThermostatKind::heat_bath ? p.bath_temperature : 1.0);
   for (int iteration = 0; iteration < 200; ++iteration) {
     const auto f = balance(T, in, *driving, chi);
-    std::vector<double> J(S * S);
-    for (std::size_t c = 0; c < S; ++c) {
+    const auto n = static_cast<Eigen::Index>(S);
+    Eigen::MatrixXd J(n, n);
+    for (Eigen::Index c = 0; c < n; ++c) {
       auto up = T;
-      const double h = 1e-7 * std::max(T[c], 1e-12);
-      up[c] += h;
+      const auto uc = static_cast<std::size_t>(c);
+      const double h = 1e-7 * std::max(T[uc], 1e-12);
+      up[uc] += h;
       const auto g = balance(up, in, *driving, chi);
-      for (std::size_t r = 0; r < S; ++r) J[r * S + c] = (g[r] - f[r]) / h;
+      for (Eigen::Index r = 0; r < n; ++r)
+        J(r, c) = (g[static_cast<std::size_t>(r)] - f[static_cast<std::size_t>(r)]) / h;
     }
-    const auto inverse = invert_small_matrix(std::move(J), S);
-    if (!inverse) return std::nullopt;
-    std::vector<double> delta(S, 0.0);
-    for (std::size_t r = 0; r < S; ++r)
-      for (std::size_t c = 0; c < S; ++c) delta[r] += (*inverse)[r * S + c] * f[c];
+    const Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
+    if (!lu.isInvertible()) return std::nullopt;
+    const Eigen::VectorXd step = lu.solve(Eigen::Map<const Eigen::VectorXd>(f.data(), n));
+    const std::vector<double> delta(step.data(), step.data() + n);
     double change = 0;
     for (std::size_t s = 0; s < S; ++s) {
       // Damped: temperatures stay positive.

@@ -1,11 +1,36 @@
 #include "granfd/formats/estimate.hpp"
 
+#include <boost/accumulators/accumulators.hpp>
+#include <boost/accumulators/statistics/count.hpp>
+#include <boost/accumulators/statistics/mean.hpp>
+#include <boost/accumulators/statistics/stats.hpp>
+#include <boost/accumulators/statistics/variance.hpp>
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <cstdio>
 #include <vector>
 
 namespace granfd {
+
+namespace {
+
+namespace acc = boost::accumulators;
+
+// Streaming mean and variance (Boost.Accumulators; Welford's update, one pass, stable where the
+// samples differ little against their mean, as leave-one-out estimates do).
+struct MeanVariance {
+  acc::accumulator_set<double, acc::stats<acc::tag::count, acc::tag::mean, acc::tag::variance>> set;
+  void add(double x) { set(x); }
+  [[nodiscard]] std::size_t n() const { return acc::count(set); }
+  [[nodiscard]] double mean() const { return acc::mean(set); }
+  /// The unbiased sample variance, Σ(x − x̄)²/(n − 1).
+  [[nodiscard]] double sample_variance() const {
+    const auto k = static_cast<double>(n());
+    return acc::variance(set) * k / (k - 1);
+  }
+};
+
+}  // namespace
 
 double student_t_quantile(std::size_t samples, double p) {
   if (samples < 2) return std::nan("");
@@ -23,30 +48,25 @@ Estimate sample_mean(std::span<const double> samples) {
     e.warning = "no sample";
     return e;
   }
-  double m = 0;
-  for (double x : samples) m += x;
-  m /= static_cast<double>(samples.size());
-  e.value = m;
+  MeanVariance stats;
+  for (double x : samples) stats.add(x);
+  e.value = stats.mean();
   if (samples.size() < 2) {
     e.warning = "one sample: no error bar";
     return e;
   }
-  double v = 0;
-  for (double x : samples) v += (x - m) * (x - m);
-  e.error = student_t_factor(samples.size()) *
-            std::sqrt(v / static_cast<double>(samples.size() - 1) / static_cast<double>(samples.size()));
+  e.error = student_t_factor(samples.size()) * std::sqrt(stats.sample_variance() / static_cast<double>(samples.size()));
   return e;
 }
 
 double jackknife_error(std::span<const double> leave_one_out) {
   const std::size_t n = leave_one_out.size();
   if (n < 2) return std::nan("");
-  double mean = 0;
-  for (double x : leave_one_out) mean += x;
-  mean /= static_cast<double>(n);
-  double var = 0;
-  for (double x : leave_one_out) var += (x - mean) * (x - mean);
-  return std::sqrt(var * static_cast<double>(n - 1) / static_cast<double>(n));
+  MeanVariance stats;
+  for (double x : leave_one_out) stats.add(x);
+  // Σ(x − x̄)² (n − 1)/n = sample variance · (n − 1)²/n.
+  const auto k = static_cast<double>(n);
+  return std::sqrt(stats.sample_variance() * (k - 1) * (k - 1) / k);
 }
 
 void add_warning(Estimate& e, const std::string& why) {
@@ -73,13 +93,14 @@ BlockingResult blocking_mean(std::span<const double> samples) {
   std::vector<double> level(samples.begin(), samples.end());
   std::vector<double> se;  // standard error of the mean at each blocking level
   std::vector<std::size_t> counts;
+  // Two passes over each level, not MeanVariance: the sums vectorise, Welford's update (a
+  // division per sample) does not, and these series are long (measured: docs/performance.md).
   while (level.size() >= 2) {
     double m = 0.0, m2 = 0.0;
     for (double x : level) m += x;
     m /= static_cast<double>(level.size());
     for (double x : level) m2 += (x - m) * (x - m);
-    const double var = m2 / static_cast<double>(level.size() - 1);
-    se.push_back(std::sqrt(var / static_cast<double>(level.size())));
+    se.push_back(std::sqrt(m2 / static_cast<double>(level.size() - 1) / static_cast<double>(level.size())));
     counts.push_back(level.size());
     std::vector<double> next(level.size() / 2);
     for (std::size_t k = 0; k < next.size(); ++k) next[k] = 0.5 * (level[2 * k] + level[2 * k + 1]);

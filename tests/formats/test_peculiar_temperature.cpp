@@ -1,6 +1,7 @@
 // The correction of temperatures measured relative to the centre of mass.
 #include <gtest/gtest.h>
 
+#include "granfd/formats/error.hpp"
 #include "granfd/formats/peculiar_temperature.hpp"
 
 namespace granfd {
@@ -26,7 +27,8 @@ TEST(PeculiarTemperature, InverseOfTheBiasMatrix) {
       for (int k = 0; k < 2; ++k) product += c[2 * s + k] * A[2 * k + r];
       EXPECT_NEAR(product, s == r ? 1.0 : 0.0, 1e-14);
     }
-  EXPECT_FALSE(invert_small_matrix({0.0, 0.0, 0.0, 0.0}, 2).has_value());
+  // One particle: A = 0, no temperature relative to the centre of mass.
+  EXPECT_THROW((void)peculiar_temperature_correction({1}, {2.0}), StateError);
 }
 
 }  // namespace granfd

@@ -7,16 +7,12 @@
 // so T = A⁻¹ · (the raw estimates), unbiased for any N (the raw ones are low by about 1/N). Used by
 // the analysis (peculiar velocities) and by the simulator's run summary (runs that remove V).
 #include <cstddef>
-#include <optional>
 #include <vector>
 
 namespace granfd {
 
-/// The inverse of an n × n matrix (row-major) by Gauss–Jordan with partial pivoting; nullopt
-/// when singular. For the small systems of granfd (species, not particles).
-[[nodiscard]] std::optional<std::vector<double>> invert_small_matrix(std::vector<double> a, std::size_t n);
-
-/// A⁻¹ above, row-major S × S, from N_s and m_s.
+/// A⁻¹ above, row-major S × S, from N_s and m_s (Eigen's full-pivot LU); StateError when A is
+/// singular (a single particle).
 [[nodiscard]] std::vector<double> peculiar_temperature_correction(const std::vector<std::size_t>& counts,
                                                                   const std::vector<double>& masses);
 
