@@ -11,7 +11,8 @@ add_executable(granfd
   parallel_runs.cpp
   cmd_analyze.cpp
   report_output.cpp
-  plots.cpp)
+  plots.cpp
+  suggestions.cpp)
 target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd::analyze granfd_version CLI11::CLI11
                                      nlohmann_json::nlohmann_json granfd_warnings)
 

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "commands.hpp"
+#include "suggestions.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/version.hpp"
 
@@ -22,7 +23,7 @@ int main(int argc, char** argv) {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     if (e.get_exit_code() == 0) return app.exit(e);  // --help, --version
-    std::cerr << "granfd: " << e.what() << '\n';     // one line, naming the option
+    std::cerr << "granfd: " << e.what() << granfd::cli::suggestion(app, argc, argv) << '\n';  // one line
     return static_cast<int>(granfd::ExitCode::bad_usage);
   } catch (const granfd::Error& e) {
     std::cerr << "granfd: " << e.what() << '\n';

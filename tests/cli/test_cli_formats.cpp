@@ -15,6 +15,23 @@ const std::string samples = GRANFD_SAMPLES;
 std::size_t lines(const std::string& s) { return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n')); }
 }  // namespace
 
+TEST(Cli, MistypedNamesGetASuggestion) {
+  for (const auto& [args, expect] : std::vector<std::pair<std::string, std::string>>{
+           {"anlyze run.h5", "'anlyze' is not a subcommand: did you mean 'analyze'?"},
+           {"simualte s.toml", "did you mean 'simulate'?"},
+           {"frobnicate", "'frobnicate' is not a subcommand (granfd --help lists them)"},
+           {"analyse run.h5 --blcks 3", "did you mean --blocks (not --blcks)?"},
+           {"msd run.h5 --maxlag=3", "did you mean --max-lag (not --maxlag)?"},
+           {"info --jsn run.h5", "did you mean --json (not --jsn)?"}}) {
+    const auto r = test::granfd(args);
+    EXPECT_EQ(r.exit_code, 2) << args;
+    EXPECT_NE(r.err.find(expect), std::string::npos) << args << ": " << r.err;
+    EXPECT_EQ(lines(r.err), 1U) << r.err;
+  }
+  // A word far from every name gets no guess.
+  EXPECT_EQ(test::granfd("analyze run.h5 --zzzzzzzz").err.find("did you mean"), std::string::npos);
+}
+
 TEST(Cli, HelpOnEverySubcommand) {
   // Every subcommand the top-level help lists (and each alias), so that a new one is covered.
   const auto top = test::granfd("--help");
