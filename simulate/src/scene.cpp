@@ -347,11 +347,11 @@ Scene parse_scene(const std::string& text, const std::string& name) {
       throw out->error("compression_level", "is set but compression is \"none\"");
     s.deflate = compression == "deflate" ? static_cast<int>(level) : 0;
     if (out->has("particles")) {
-      const auto& list = out->get("particles");
-      if (!list.is_array() || list.as_array().empty())
+      const auto& written = out->get("particles");
+      if (!written.is_array() || written.as_array().empty())
         throw out->error("particles", "must be a non-empty array of species names");
       std::vector<bool> chosen(s.species.size(), false);
-      for (const auto& item : list.as_array()) {
+      for (const auto& item : written.as_array()) {
         const std::string label = item.is_string() ? std::string(item.as_string()) : toml::format(item);
         std::size_t k = 0;
         while (k < s.species.size() && s.species[k].name != label) ++k;
