@@ -12,6 +12,7 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(GRANFD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANFD_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(GRANFD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
+option(GRANFD_REPRODUCE_TEST "Register the optional test reproduce_quick (scripts/reproduce --quick, minutes)" OFF)
 
 include(GNUInstallDirs)
 include(cmake/warnings.cmake)

@@ -63,6 +63,14 @@ if(GRANFD_SYSTEM_PYTHON)
   add_test(NAME docs_quickstart_block_matches
            COMMAND ${GRANFD_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/regenerate-docs --check --granfd $<TARGET_FILE:granfd>)
   set_tests_properties(docs_quickstart_block_matches PROPERTIES LABELS cli)
+  # Every panel of the paper at low precision (a few minutes): only with -DGRANFD_REPRODUCE_TEST=ON,
+  # then `ctest -L optional`; never in the default run.
+  if(GRANFD_REPRODUCE_TEST)
+    add_test(NAME reproduce_quick
+             COMMAND ${GRANFD_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/reproduce --quick --no-docs
+                     --out ${CMAKE_BINARY_DIR}/reproduce-quick --granfd $<TARGET_FILE:granfd>)
+    set_tests_properties(reproduce_quick PROPERTIES LABELS optional TIMEOUT 900)
+  endif()
 endif()
 
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
