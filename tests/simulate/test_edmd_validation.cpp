@@ -157,19 +157,24 @@ TEST(EdmdValidation, VectorAndPortablePairTimingGiveTheSameTrajectory) {
   EXPECT_EQ(vector.state().velocity, portable.state().velocity);
 }
 
-TEST(EdmdValidation, StronglyInelasticDenseRunEnds) {
-  // α = 0.3, φ = 0.3: must end, either normally or with a one-line collapse message.
+TEST(EdmdValidation, CollapseGuardStopsTooFrequentCollisionsAndTheTcModelRunsThrough) {
+  // α = 0.3, φ = 0.3, whose Enskog collision rate is about 1.4 per disk and time unit. With the
+  // default guard (10⁶ × that rate) the seeded run ends normally; with the guard set below the
+  // rate it must stop with the one-line collapse message; the TC model lifts the guard.
   const std::string text = md_scene(0.3, 250, 250, 1.0, "all = 0.3", "kind = \"white-noise\"\nxi0_squared = 0.1",
                                     "dt = 0.05\nequilibration = 0\nproduction = 20");
+  const auto normal = run_realization(parse_scene(text, "dense"), 0, test::temp_path("dense.h5"));
+  EXPECT_GT(normal.collisions, 5000U);
   try {
-    const auto s = run_realization(parse_scene(text, "collapse"), 0, test::temp_path("collapse.h5"));
-    EXPECT_GT(s.collisions, 0U);
+    (void)run_realization(parse_scene(text + "[edmd]\nmax_collision_rate = 0.5\n", "guarded"), 0,
+                          test::temp_path("guarded.h5"));
+    FAIL() << "collisions more frequent than max_collision_rate did not stop the run";
   } catch (const StateError& e) {
-    EXPECT_NE(std::string(e.what()).find("inelastic collapse"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("inelastic collapse: particle "), std::string::npos) << e.what();
   }
-  // The TC model always runs through.
-  const auto s = run_realization(parse_scene(text + "[edmd]\ntc = 1e-4\n", "tc"), 0, test::temp_path("tc.h5"));
-  EXPECT_GT(s.collisions, 0U);
+  const auto tc = run_realization(parse_scene(text + "[edmd]\nmax_collision_rate = 0.5\ntc = 1e-4\n", "tc"), 0,
+                                  test::temp_path("tc.h5"));
+  EXPECT_GT(tc.collisions, 5000U);
 }
 
 TEST(EdmdValidation, OverlappingPlacementIsRefused) {
@@ -270,8 +275,16 @@ TEST(EdmdValidation, CrowdedCellGrowsItsMemberList) {
       "\"\n[box]\nside = 60.0\n[[species]]\nname = \"A\"\ncount = 25\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = "
       "1\nmass = 1.0\ndiameter = 6.0\n[restitution]\nall = 1.0\n[thermostat]\nkind = \"none\"\n[time]\ndt = 0.5\n"
       "production = 20.0\n";
-  const auto s = run_realization(parse_scene(text, "crowded"), 0, test::temp_path("crowded_run.h5"));
-  EXPECT_GT(s.collisions, 0U);
+  // A member the full list dropped would miss its collisions: disks would pass through each
+  // other (an overlap at the end) and the elastic energy would not be conserved.
+  const Scene scene = parse_scene(text, "crowded");
+  Edmd engine(scene, initial_state(scene, 0), 0);
+  const double e0 = engine.state().kinetic_energy(0) + engine.state().kinetic_energy(1);
+  engine.advance(40);  // 20 time units
+  const double e1 = engine.state().kinetic_energy(0) + engine.state().kinetic_energy(1);
+  EXPECT_GT(engine.counters().collisions[0], 0U);  // the packed small disks met: the case was exercised
+  EXPECT_NEAR(e1, e0, 1e-9 * e0);
+  EXPECT_EQ(engine.find_overlap(1e-9).first, engine.state().n);
 }
 
 TEST(EdmdValidation, NoMissedCollisionAcrossTimeOriginRebases) {
@@ -312,14 +325,36 @@ TEST(EdmdValidation, InitialStateWithDisksPiledInOneCellIsRefused) {
 }
 
 TEST(EdmdValidation, DragActsWithoutAThermostat) {
-  // Elastic disks, no thermostat, a strong drag on 50 tagged disks of A: the drag's impulses
-  // come with the kicks, so the kicks must run although nothing else drives the gas. Energy
-  // then rises (it is conserved without the drag).
-  const std::string text = md_scene(0.05, 100, 100, 1.0, "all = 1.0", "kind = \"none\"",
-                                    "dt = 0.1\nequilibration = 0\nproduction = 20",
-                                    "[perturbation.drag]\namplitude = 2.0\ntagged = [50, 0]\n");
-  const auto s = run_realization(parse_scene(text, "drag_no_bath"), 0, test::temp_path("drag_no_bath.h5"));
-  EXPECT_GT(s.energy_injected, 1.0) << "the drag did not act";
+  // Two disks that never meet (moving along x on rows 10 apart), both tagged, no thermostat: the
+  // drag's impulses come with the staggered kicks, which must run although nothing else drives
+  // the gas. Each disk's v_x then grows as γ_i F t/m exactly, up to the impulse of the kick
+  // interval not yet given (F dt/m), and the energy injected is its kinetic energy gained.
+  const auto file = initial_state_file("drag_pair.h5", 40.0, {"A"}, {0, 0}, {1.0, 1.0}, {5.0, 5.0, 20.0, 15.0},
+                                       {0.3, 0.0, -0.2, 0.0});
+  const std::string text = "method = \"edmd\"\nseed = 3\nmeasurements = [\"temperature\", \"mobility\"]\n"
+                           "initial_state = \"" + file.string() +
+                           "\"\n[box]\nside = 40.0\n[[species]]\nname = \"A\"\ncount = 2\nmass = 1.0\n"
+                           "[restitution]\nall = 1.0\n[thermostat]\nkind = \"none\"\n[time]\ndt = 0.1\n"
+                           "production = 5.0\n[output]\ninterval = 5.0\n[perturbation.drag]\namplitude = 0.2\n"
+                           "tagged = 2\nsegment = 0.0\n";
+  const auto out = test::temp_path("drag_pair_run.h5");
+  const auto s = run_realization(parse_scene(text, "drag_no_bath"), 0, out);
+  EXPECT_EQ(s.collisions, 0U);
+  auto reader = open_trajectory(out);
+  const auto& drag = reader->info().markers.drag;
+  ASSERT_EQ(drag.segments.size(), 1U);
+  const auto last = reader->read(reader->info().n_frames - 1, 1, Field::velocity);
+  const double F = 0.2, t = 5.0, dt = 0.1, v0[2] = {0.3, -0.2};
+  double gained = 0;
+  for (std::size_t k = 0; k < 2; ++k) {
+    const auto i = static_cast<std::size_t>(drag.tagged[k]);
+    const double expected = v0[i] + drag.segments[0].sign[k] * F * t;
+    EXPECT_NEAR(last.velocity[2 * i], expected, F * dt * (1 + 1e-9)) << "disk " << i;
+    EXPECT_DOUBLE_EQ(last.velocity[2 * i + 1], 0.0);
+    gained += 0.5 * (last.velocity[2 * i] * last.velocity[2 * i] - v0[i] * v0[i]);
+  }
+  EXPECT_NEAR(s.energy_injected, gained, 1e-9 * std::abs(gained) + 1e-12);
+  EXPECT_DOUBLE_EQ(s.energy_dissipated, 0.0);
 }
 
 }  // namespace granfd
