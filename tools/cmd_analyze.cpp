@@ -38,6 +38,7 @@ struct AnalyzeOptions {
   bool plain_response = false;
   std::size_t threads = 1;
   std::size_t blocks = 8;
+  bool fd_only = false;  // `fdr`: the FD checks alone
   ReaderFlags reader;
 };
 
@@ -137,7 +138,10 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   Ensemble ensemble(files, a);
   const AnalysisReport report = analyze(ensemble, wanted, strict);
   const auto curves = curves_of(report, ensemble);
-  print_table(report, o.json == "-" ? std::cerr : std::cout);
+  if (o.fd_only)
+    print_fd_checks(report, o.json == "-" ? std::cerr : std::cout);
+  else
+    print_table(report, o.json == "-" ? std::cerr : std::cout);
   const std::string text = json_text(report_json(report, curves, files));
   if (!o.json.empty()) {
     if (o.json == "-") {
@@ -211,6 +215,7 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
                   "origin blocks for the error bars of B and C from a single file (the values use every origin)")
       ->check(CLI::Range(1, 1000000));
   add_reader_flags(*cmd, options->reader);
+  options->fd_only = name == "fdr";
   cmd->callback([options, wanted, strict] { run(*options, wanted, strict); });
 }
 
@@ -226,7 +231,9 @@ void add_analyze_commands(CLI::App& app) {
           {false, false, true, false}, true);
   add_one(app, "response", "Staggered response R_s(t) and correlation C_s(t) from the kick markers",
           {false, false, false, true}, true);
-  add_one(app, "fdr", "FD checks: Einstein (D/mu) and R-C temperatures against T_s, and the global Eq. (global)",
+  add_one(app, "fdr",
+          "The FD checks alone: T_Einstein = D/mu and T_RC against T_s per species, the global D/mu against T and "
+          "Eq. (global), in a short table and in words (the JSON as analyze's)",
           {true, true, true, true}, false);
 }
 

@@ -87,6 +87,31 @@ void print_table(const AnalysisReport& r, std::ostream& out) {
   for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
 }
 
+void print_fd_checks(const AnalysisReport& r, std::ostream& out) {
+  std::ostringstream o;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-8s %-21s %-21s %-19s %-21s %-19s\n", "species", "T", "T_Einstein=D/mu",
+                "T_Einstein/T", "T_RC", "T_RC/T");
+  o << line;
+  for (const auto& sp : r.species) {
+    std::snprintf(line, sizeof line, "%-8s %-21s %-21s %-19s %-21s %-19s\n", sp.name.c_str(), cell(sp.temperature).c_str(),
+                  cell(sp.einstein_temperature).c_str(), cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(),
+                  cell(sp.rc_ratio).c_str());
+    o << line;
+  }
+  std::snprintf(line, sizeof line, "%-8s %-21s %-21s %-19s %-21s\n", "global", cell(r.global.temperature).c_str(),
+                cell(r.global.einstein_temperature).c_str(), "", cell(r.global.rc_temperature).c_str());
+  o << line;
+  if (r.global.einstein_prediction) o << "Eq. (global): " << format_estimate(*r.global.einstein_prediction) << '\n';
+  if (r.checks.empty()) o << "no FD check: the files give neither D and mu nor R and C (see granfd analyze)\n";
+  for (const auto& c : r.checks) o << c.text << '\n';
+  const auto flagged = r.warnings();
+  for (const auto& w : flagged) o << "* " << w << '\n';
+  out << o.str();
+  out.flush();
+  for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
+}
+
 Json json_number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }
 
 std::string json_text(const Json& document) {

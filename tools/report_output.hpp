@@ -17,6 +17,9 @@ namespace granfd::cli {
 /// The table, the ratio lines, the footnotes of flagged numbers, the checks and the notes, to
 /// `out`; each flagged number also as "warning: …" on stderr.
 void print_table(const AnalysisReport& report, std::ostream& out);
+/// `granfd fdr`: per species T_s, T_Einstein, T_Einstein/T_s, T_RC, T_RC/T_s; the global T, D/μ and
+/// Eq. (global); then the checks in words and the footnotes of flagged numbers.
+void print_fd_checks(const AnalysisReport& report, std::ostream& out);
 /// JSON documents keep their members in the order written (README: JSON schema).
 using Json = nlohmann::ordered_json;
 /// The JSON document of a report (README: JSON schema); `measure`, when not null, is added as the

@@ -130,6 +130,20 @@ TEST(Cli, SimulateThenAnalyze) {
   EXPECT_TRUE(bytes == j) << bytes.size() << " bytes against " << j.size();
   EXPECT_GT(H5Aexists_by_name(f, "/observables/analysis/scalars/temperature_A", "samples", H5P_DEFAULT), 0);
   H5Fclose(f);
+  // `fdr`: the FD checks alone, the same numbers and words as analyze's, without D, mu or notes.
+  const auto fdr = test::granfd("fdr " + out.string());
+  ASSERT_EQ(fdr.exit_code, 0) << fdr.err;
+  EXPECT_EQ(fdr.out.rfind("species  T ", 0), 0U) << fdr.out;
+  EXPECT_EQ(fdr.out.find("N mass"), std::string::npos) << fdr.out;  // no D, mu columns
+  EXPECT_EQ(fdr.out.find("msd: "), std::string::npos) << fdr.out;
+  std::istringstream lines(an.out);
+  std::size_t checks = 0;
+  for (std::string line; std::getline(lines, line);)
+    if (line.rfind("A: ", 0) == 0 || line.rfind("B: ", 0) == 0 || line.rfind("global: ", 0) == 0) {
+      ++checks;
+      EXPECT_NE(fdr.out.find(line), std::string::npos) << line << " in\n" << fdr.out;
+    }
+  EXPECT_GE(checks, 5U) << an.out;  // D/mu and T_RC per species, and the global ones
 }
 
 TEST(Cli, SingleAnalyzersAndTheirErrors) {
