@@ -117,7 +117,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   m_alpha.resize(S * S);
   for (std::size_t r = 0; r < S; ++r)
     for (std::size_t s = 0; s < S; ++s) m_alpha[r * S + s] = scene.alpha[r][s];
-  RandomStream placement(scene.seed, StreamPurpose::initial_state, realization + 0x5eed);
+  RandomStream placement(scene.seed, StreamPurpose::placement, realization);
   m_initial_file = scene.initial_state.string();
   if (scene.initial_state.empty()) place_without_overlap(m_state, diameter, placement);
   std::fill(m_state.image.begin(), m_state.image.end(), 0);

@@ -44,6 +44,7 @@ enum class StreamPurpose : std::uint64_t {
   drag_signs = 4,
   kick_signs = 5,
   position_noise = 6,  ///< the free flight's N2 (thermostat: its N1 and the EDMD kicks)
+  placement = 7,       ///< EDMD's non-overlapping initial positions
 };
 
 class RandomStream {
