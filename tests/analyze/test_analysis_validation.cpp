@@ -12,6 +12,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "../ornstein_uhlenbeck.hpp"
 #include "../formats/synthetic.hpp"
 #include "../sigma.hpp"
 #include "curve_checks.hpp"
@@ -42,7 +43,7 @@ std::filesystem::path run(const std::string& text, const std::string& name) {
   return path;
 }
 
-double exact_msd(double tau) { return 2.0 * (T / m) / (a * a) * (a * tau - 1.0 + std::exp(-a * tau)); }
+double exact_msd(double tau) { return test::ou::msd(tau, T, m, a); }
 
 using test::expect_curve;
 
@@ -75,7 +76,7 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckMobilityAndEinsteinTemperature) {
   const auto r = compute_mobility(e);
   EXPECT_EQ(r.segments, 100U);
   expect_curve(
-      r.chi[0], [](double tau) { return (tau - (1.0 - std::exp(-a * tau)) / a) / gamma_; }, "χ(τ)");
+      r.chi[0], [](double tau) { return test::ou::chi(tau, a, gamma_); }, "χ(τ)");
   EXPECT_WITHIN_SIGMA(r.mobility[0], 1.0 / gamma_, 4);
 }
 

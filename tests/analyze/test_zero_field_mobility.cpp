@@ -10,6 +10,7 @@
 
 #include <cmath>
 
+#include "../ornstein_uhlenbeck.hpp"
 #include "../formats/synthetic.hpp"
 #include "../sigma.hpp"
 #include "curve_checks.hpp"
@@ -41,7 +42,7 @@ std::string free_particles(std::uint64_t seed, const std::string& thermostat, co
 
 using test::expect_curve;
 
-double exact_chi(double tau) { return (tau - (1.0 - std::exp(-a * tau)) / a) / gamma_; }
+double exact_chi(double tau) { return test::ou::chi(tau, a, gamma_); }
 
 // dt = 0.5 (aΔt = 1/4): the integrator is exact at any step, and the weight's position part
 // (u2 N2, of order aΔt) matters.

@@ -10,6 +10,7 @@
 #include <iostream>
 #include <numbers>
 
+#include "../ornstein_uhlenbeck.hpp"
 #include "../formats/synthetic.hpp"
 #include "../sigma.hpp"
 #include "granfd/formats/error.hpp"
@@ -80,7 +81,7 @@ TEST(DsmcValidation, FreeParticleUnderTheBathIsAnExactOrnsteinUhlenbeckProcess) 
   const std::size_t N = info.n_particles, stride = 2 * N, T_frames = info.n_frames;
   for (std::size_t lag : {1U, 4U, 16U, 40U}) {
     const double tau = static_cast<double>(lag) * 0.5;
-    const double exact = 2.0 * (T / m) / (a * a) * (a * tau - 1.0 + std::exp(-a * tau));
+    const double exact = test::ou::msd(tau, T, m, a);
     // Particles are independent: the error is the spread of their time-averaged MSDs.
     std::vector<double> per_particle;
     for (std::size_t i = 1; i < N; ++i) {  // particle 0 is the species-A point particle
