@@ -9,6 +9,7 @@ add_library(granfd_simulate
   src/edmd.cpp
   src/integrator.cpp
   src/engines.cpp
+  src/protocol.cpp
   src/run.cpp)
 add_library(granfd::simulate ALIAS granfd_simulate)
 target_include_directories(granfd_simulate PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <numbers>
 
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/h5md_writer.hpp"
@@ -11,24 +10,11 @@
 #include "granfd/formats/peculiar_temperature.hpp"
 #include "granfd/simulate/driving.hpp"
 #include "granfd/simulate/engines.hpp"
+#include "granfd/simulate/protocol.hpp"
 #include "granfd/simulate/random.hpp"
 
 namespace granfd {
 
-namespace {
-
-std::int64_t steps_of(double duration, double dt) { return static_cast<std::int64_t>(std::llround(duration / dt)); }
-
-// ±1 signs with Σγ = 0 (one extra +1 or −1, at random, for an odd count), in random order.
-std::vector<std::int8_t> balanced_signs(std::size_t n, RandomStream& rng) {
-  std::vector<std::int8_t> sign(n);
-  for (std::size_t k = 0; k < n; ++k) sign[k] = k < n / 2 ? std::int8_t{1} : std::int8_t{-1};
-  if (n % 2 == 1) sign[n - 1] = static_cast<std::int8_t>(rng.sign());
-  for (std::size_t k = n; k > 1; --k) std::swap(sign[k - 1], sign[rng.below(k)]);
-  return sign;
-}
-
-}  // namespace
 
 RunSummary run_realization(const Scene& scene, std::size_t realization, const std::filesystem::path& output,
                            const Progress& progress) {
@@ -92,31 +78,22 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   config.physics = physics;
 
   // Drag: the tagged particles are fixed for the run, chosen at random in each species.
-  RandomStream drag_rng(scene.seed, StreamPurpose::drag_signs, realization);
-  std::vector<std::size_t> tagged;
-  if (scene.drag.enabled) {
-    for (std::size_t s = 0; s < S; ++s) {
-      std::vector<std::size_t> members;
-      for (std::size_t i = state.species_begin[s]; i < state.species_begin[s + 1]; ++i) members.push_back(i);
-      for (std::size_t k = 0; k < scene.drag.tagged[s]; ++k) {
-        std::swap(members[k], members[k + drag_rng.below(members.size() - k)]);
-        tagged.push_back(members[k]);
-      }
-    }
-    std::sort(tagged.begin(), tagged.end());
+  DragProtocol drag(scene, state, realization, production);
+  KickProtocol kicks(scene, realization, production);
+  if (drag.enabled()) {
     config.drag = true;
     config.drag_force.assign(d, 0.0);
-    config.drag_force[0] = scene.drag.amplitude;
+    config.drag_force[0] = drag.amplitude();
     // Indices into the particle group: with a selection, the tagged particle's place in it (the
     // scene refuses tags outside the written species).
-    for (auto i : tagged)
+    for (auto i : drag.tagged())
       config.drag_tagged.push_back(static_cast<std::int64_t>(
           config.selection.empty() ? i
                                    : static_cast<std::size_t>(
                                          std::lower_bound(config.selection.begin(), config.selection.end(), i) -
                                          config.selection.begin())));
   }
-  config.kicks = scene.kick.enabled;
+  config.kicks = kicks.enabled();
   config.planned_frames = static_cast<std::size_t>(production / steps_of(scene.output_interval, scene.dt)) + 1;
   H5mdWriter writer(output, config);  // before equilibrating: a bad output path fails at once
 
@@ -130,10 +107,6 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
 
   const std::int64_t output_every = steps_of(scene.output_interval, scene.dt);
   const std::int64_t observables_every = steps_of(scene.observables_interval, scene.dt);
-  const std::int64_t segment =
-      scene.drag.enabled && scene.drag.segment > 0.0 ? steps_of(scene.drag.segment, scene.dt) : production + 1;
-  const std::int64_t kick_every = scene.kick.enabled ? steps_of(scene.kick.interval, scene.dt) : 0;
-  RandomStream kick_rng(scene.seed, StreamPurpose::kick_signs, realization);
 
   if (config.fields.contains(Field::malliavin_weight)) engine->driving().accumulate_malliavin_weights();
   const std::int64_t origin = state.step;  // production steps and times are counted from here
@@ -154,28 +127,13 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   summary.fields = config.fields;
   for (std::int64_t c = 0;;) {
     const double t = static_cast<double>(c) * scene.dt;
-    if (scene.drag.enabled && c % segment == 0 && c < production) {
-      std::vector<std::int8_t> signs;
-      for (std::size_t s = 0, k = 0; s < S; ++s) {
-        auto part = balanced_signs(scene.drag.tagged[s], drag_rng);
-        signs.insert(signs.end(), part.begin(), part.end());
-        k += part.size();
-      }
-      // balanced_signs works per species, in the species order of `tagged` (sorted by row, and
-      // rows are grouped by species), so signs line up with tagged.
-      engine->driving().drag_on(tagged, signs, scene.drag.amplitude);
-      writer.drag_on(c, t, signs);
+    if (auto signs = drag.signs_at(c)) {
+      engine->driving().drag_on(drag.tagged(), *signs, drag.amplitude());
+      writer.drag_on(c, t, *signs);
     }
-    if (kick_every > 0 && c >= kick_every / 2 && (c - kick_every / 2) % kick_every == 0 && c < production) {
-      Kick kick{c, t, scene.kick.amplitude, scene.kick.mode, std::vector<std::int8_t>(state.n)};
-      const double k_x = 2.0 * std::numbers::pi * scene.kick.mode / scene.box;
-      for (std::size_t i = 0; i < state.n; ++i) {
-        kick.sign[i] = static_cast<std::int8_t>(kick_rng.sign());
-        state.velocity[i * d + 1] +=
-            kick.sign[i] * scene.kick.amplitude * std::cos(k_x * state.position[i * d]) / state.mass[i];
-      }
+    if (auto kick = kicks.apply_at(c, t, state)) {
       engine->velocities_changed();
-      writer.append_kick(kick);
+      writer.append_kick(*kick);
     }
     if (c % output_every == 0) {
       writer.append_frame(c, t, state.position, state.image, state.velocity, engine->driving().malliavin_weights());
@@ -212,8 +170,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
     std::int64_t next = production;
     next = std::min(next, next_multiple(output_every, 0));
     next = std::min(next, next_multiple(observables_every, 0));
-    if (scene.drag.enabled) next = std::min(next, next_multiple(segment, 0));
-    if (kick_every > 0) next = std::min(next, next_multiple(kick_every, kick_every / 2));
+    next = std::min({next, drag.next_after(c), kicks.next_after(c)});
     engine->advance(next - c);
     c = next;
     report(equilibration + c);
@@ -221,7 +178,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
       throw StateError("engine advanced to step " + std::to_string(state.step) + ", expected " +
                        std::to_string(origin + c));
   }
-  if (scene.drag.enabled) writer.drag_off(production, static_cast<double>(production) * scene.dt);
+  if (drag.enabled()) writer.drag_off(production, static_cast<double>(production) * scene.dt);
   writer.close();
 
   const auto& end = engine->counters();
