@@ -101,3 +101,8 @@ target_link_libraries(test_analyze_validation PRIVATE granfd::analyze granfd::si
 granfd_test(test_edmd_validation validation
   simulate/test_edmd_validation.cpp)
 target_link_libraries(test_edmd_validation PRIVATE granfd::simulate)
+
+# One suite every engine passes (tests/simulate/test_conformance.cpp).
+granfd_test(test_conformance validation
+  simulate/test_conformance.cpp)
+target_link_libraries(test_conformance PRIVATE granfd::simulate)

@@ -14,8 +14,11 @@ std::filesystem::path temp_path(const std::string& name) {
   std::filesystem::create_directories(dir);
   // A stale file from an earlier run of the suite is removed: outputs are never overwritten
   // silently, so every test starts from a clean slate.
-  auto path =
-      dir / (std::string(info ? info->test_suite_name() : "x") + "." + (info ? info->name() : "y") + "." + name);
+  // Parameterised tests are named "Suite/Test/param": no folders in the file name.
+  std::string stem = std::string(info ? info->test_suite_name() : "x") + "." + (info ? info->name() : "y") + ".";
+  for (char& c : stem)
+    if (c == '/') c = '_';
+  auto path = dir / (stem + name);
   std::error_code ec;
   std::filesystem::remove_all(path, ec);
   return path;
