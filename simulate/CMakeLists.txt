@@ -7,6 +7,7 @@ add_library(granfd_simulate
   src/driving.cpp
   src/dsmc.cpp
   src/edmd.cpp
+  src/pair_timing.cpp
   src/integrator.cpp
   src/engines.cpp
   src/protocol.cpp

@@ -79,6 +79,7 @@ set_tests_properties(dependency_rule PROPERTIES LABELS unit)
 granfd_test(test_simulate unit
   simulate/test_collision.cpp
   simulate/test_event_tree.cpp
+  simulate/test_pair_timing.cpp
   simulate/test_random.cpp
   simulate/test_scene.cpp)
 target_link_libraries(test_simulate PRIVATE granfd::simulate)

@@ -34,6 +34,7 @@
 #include <span>
 #include <vector>
 
+#include "disk.hpp"
 #include "event_tree.hpp"
 #include "granfd/simulate/integrator.hpp"
 #include "granfd/simulate/random.hpp"
@@ -61,16 +62,6 @@ class Edmd final : public Integrator {
   void use_portable_path_only() { m_portable_only = true; }
 
  private:
-  struct alignas(64) Disk {
-    double x, y;              // position at the local time t (may be off the box by round-off)
-    double vx, vy;            // velocity
-    double t;                 // local time
-    double kick_time;         // time of the next thermostat kick (∞: not driven)
-    double radius;            // σ_s / 2 of its species
-    std::uint32_t count;      // velocity changes so far: a partner's stored count tells a stale event
-    std::uint16_t cx, cy;     // cell
-  };
-  static_assert(sizeof(Disk) == 64);
   struct Bookkeeping {  // per disk, in the disks' order too: what collisions, kicks and crossings
                         // touch besides the record (in identity order each was a cache miss at N = 10⁵)
     double mass;
@@ -104,17 +95,6 @@ class Edmd final : public Integrator {
   /// into m_predicted[p].
   void scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, const std::uint32_t* columns,
             std::size_t n_columns);
-  struct Earliest {
-    double time = INFINITY;
-    std::size_t k = 0;  // position in the candidate list
-  };
-  /// The earliest collision of p with candidates [0, n) of m_candidates (n a multiple of four,
-  /// padded with p), the first of equal times; ∞ when none comes before the first of the two
-  /// disks' next kicks. Two
-  /// implementations of the same arithmetic in the same order, so with the same result: four
-  /// candidates per AVX2 instruction, and the portable one.
-  [[nodiscard]] Earliest earliest_portable(std::size_t p, std::size_t n) const;
-  [[nodiscard]] Earliest earliest_avx2(std::size_t p, std::size_t n) const;
   void next_crossing(std::size_t p);
   [[nodiscard]] double event_time(std::size_t p) const;  // the earlier of the two, ∞ past the kick
   void schedule(std::size_t p) { m_tree.set(p, event_time(p)); }
