@@ -181,36 +181,10 @@ void require_utf8_text(const std::string& text, const std::string& name) {
 
 }  // namespace
 
-Scene parse_scene(const std::string& text, const std::string& name) {
-  require_utf8_text(text, name);
-  toml::value root;
-  try {
-    std::istringstream in(text);
-    root = toml::parse(in, name);
-  } catch (const toml::syntax_error& e) {
-    std::string what = e.what();
-    std::replace(what.begin(), what.end(), '\n', ' ');
-    throw InputError(name + ": TOML syntax error: " + what.substr(0, 300));
-  }
-  Scene s;
-  s.text = text;
-  Table top(root, name, "");
-  std::vector<std::string> method_choices, thermostat_choices;
-  for (const auto& [kind, label] : method_names) method_choices.emplace_back(label);
-  for (const auto& [kind, label] : thermostat_names) thermostat_choices.emplace_back(label);
-  s.method = *kind_named(top.string("method", std::nullopt, method_choices), method_names);
-  s.dimension = static_cast<int>(top.integer("dimension", 2, 2, s.method == Method::edmd ? 2 : 3));
-  s.seed = static_cast<std::uint64_t>(top.integer("seed", std::nullopt, 0, INT64_MAX));
-  s.realizations = static_cast<std::size_t>(top.integer("realizations", 1, 1, 1000000));
-  s.initial_temperature = top.number("initial_temperature", 1.0, 0.0, 1e12, true);
-  if (top.has("initial_state")) {
-    s.initial_state = top.string("initial_state", std::nullopt);
-    // Relative to the scene file's folder.
-    if (s.initial_state.is_relative() && name.find('/') != std::string::npos)
-      s.initial_state = std::filesystem::path(name).parent_path() / s.initial_state;
-  }
+namespace {
 
-  // Species
+// [[species]]: name, count, mass, diameter, coupled.
+void parse_species(Table& top, Scene& s, const std::string& name) {
   if (!top.has("species")) throw InputError(name + ": [[species]] is missing");
   const auto& list = top.get("species");
   if (!list.is_array() || list.as_array().empty())
@@ -230,9 +204,11 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     t.refuse_unknown();
     s.species.push_back(sp);
   }
-  const std::size_t S = s.species.size();
+}
 
-  // Restitution: "A-B" keys, or "AB" when that concatenation is unambiguous; `all` fills the rest.
+// [restitution]: "A-B" keys, or "AB" when that concatenation is unambiguous; `all` fills the rest.
+void parse_restitution(Table& top, Scene& s, const std::string& name) {
+  const std::size_t S = s.species.size();
   s.alpha.assign(S, std::vector<double>(S, -1.0));
   if (auto r = top.table("restitution")) {
     std::optional<double> all;
@@ -261,8 +237,10 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   } else {
     throw InputError(name + ": [restitution] is missing");
   }
+}
 
-  // Box
+// [box]: exactly one of side, packing_fraction, number_density; the cells of dsmc-cells.
+void parse_box(Table& top, Scene& s, const std::string& name) {
   auto box = top.table("box");
   if (!box) throw InputError(name + ": [box] is missing");
   const int given = static_cast<int>(box->has("side")) + static_cast<int>(box->has("packing_fraction")) +
@@ -304,8 +282,12 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     throw InputError(name + ": [box] packing fraction " + number_text(s.packing_fraction()) + " is above " +
                      number_text(phi_limit) + " for " + std::string(s.method_name()) +
                      (s.method == Method::edmd ? "" : " (a dilute-gas method; hard disks jam near 0.9)"));
+}
 
-  // Thermostat
+// [thermostat]: white noise, heat bath or none.
+void parse_thermostat(Table& top, Scene& s, const std::string& name) {
+  std::vector<std::string> thermostat_choices;
+  for (const auto& [kind, label] : thermostat_names) thermostat_choices.emplace_back(label);
   auto th = top.table("thermostat");
   if (!th) throw InputError(name + ": [thermostat] is missing");
   s.thermostat.kind = *kind_named(th->string("kind", std::nullopt, thermostat_choices), thermostat_names);
@@ -320,8 +302,10 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   const bool pure_noise = s.thermostat.kind == ThermostatKind::white_noise && s.thermostat.zeta == 0.0;
   s.thermostat.remove_com_velocity = th->boolean("remove_com_velocity", pure_noise);
   th->refuse_unknown();
+}
 
-  // Time
+// [time]: dt, equilibration, production.
+void parse_time(Table& top, Scene& s, const std::string& name) {
   auto time = top.table("time");
   if (!time) throw InputError(name + ": [time] is missing");
   s.dt = time->number("dt", std::nullopt, 0.0, 1e6, true);
@@ -333,8 +317,10 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     throw time->error("dt", "= " + number_text(s.dt) + " makes " +
                                 short_number((s.equilibration + s.production) / s.dt) + " steps (at most 10^15)");
   time->refuse_unknown();
+}
 
-  // Output
+// [output]: frame and observables intervals, compression, the species written.
+void parse_output(Table& top, Scene& s) {
   if (auto out = top.table("output")) {
     s.output_interval = out->number("interval", s.dt, s.dt, s.production);
     s.observables_interval = out->number("observables_interval", s.output_interval, s.dt, s.production);
@@ -368,8 +354,10 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     s.output_interval = s.observables_interval = std::max(s.dt, s.production / 1000.0);
     s.output_interval = s.observables_interval = s.dt * std::round(s.output_interval / s.dt);
   }
+}
 
-  // Measurements
+// measurements = [...]: what the run writes fields for.
+void parse_measurements(Table& top, Scene& s, const std::string& name) {
   if (top.has("measurements")) {
     const auto& m = top.get("measurements");
     if (!m.is_array()) throw InputError(name + ": measurements must be an array of strings");
@@ -392,8 +380,11 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   } else {
     s.measurements.temperature = true;
   }
+}
 
-  // Perturbations
+// [perturbation.drag] and [perturbation.kick].
+void parse_perturbations(Table& top, Scene& s) {
+  const std::size_t S = s.species.size();
   if (auto p = top.table("perturbation")) {
     if (auto d = p->table("drag")) {
       s.drag.enabled = true;
@@ -433,6 +424,10 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     }
     p->refuse_unknown();
   }
+}
+
+// [edmd]: the TC model, the collapse guard, the overlap checks.
+void parse_edmd(Table& top, Scene& s, const std::string& name) {
   if (auto md = top.table("edmd")) {
     if (s.method != Method::edmd)
       throw InputError(name + ": [edmd] is given but method is \"" + s.method_name() + "\"");
@@ -441,6 +436,10 @@ Scene parse_scene(const std::string& text, const std::string& name) {
     s.edmd.check_interval = md->number("check_interval", 0.0, 0.0, 1e12);
     md->refuse_unknown();
   }
+}
+
+// What the sections imply together: a measurement needs its perturbation, and so on.
+void check_consistency(const Scene& s, const std::string& name) {
   if (s.method == Method::edmd)
     for (const auto& sp : s.species)
       if (!(sp.diameter > 0.0))
@@ -469,6 +468,48 @@ Scene parse_scene(const std::string& text, const std::string& name) {
                          " particles of species " + s.species[k].name +
                          ", which [output] particles does not write (tag 0 of it, or write it)");
   }
+}
+
+}  // namespace
+
+Scene parse_scene(const std::string& text, const std::string& name) {
+  require_utf8_text(text, name);
+  toml::value root;
+  try {
+    std::istringstream in(text);
+    root = toml::parse(in, name);
+  } catch (const toml::syntax_error& e) {
+    std::string what = e.what();
+    std::replace(what.begin(), what.end(), '\n', ' ');
+    throw InputError(name + ": TOML syntax error: " + what.substr(0, 300));
+  }
+  Scene s;
+  s.text = text;
+  Table top(root, name, "");
+  std::vector<std::string> method_choices;
+  for (const auto& [kind, label] : method_names) method_choices.emplace_back(label);
+  s.method = *kind_named(top.string("method", std::nullopt, method_choices), method_names);
+  s.dimension = static_cast<int>(top.integer("dimension", 2, 2, s.method == Method::edmd ? 2 : 3));
+  s.seed = static_cast<std::uint64_t>(top.integer("seed", std::nullopt, 0, INT64_MAX));
+  s.realizations = static_cast<std::size_t>(top.integer("realizations", 1, 1, 1000000));
+  s.initial_temperature = top.number("initial_temperature", 1.0, 0.0, 1e12, true);
+  if (top.has("initial_state")) {
+    s.initial_state = top.string("initial_state", std::nullopt);
+    // Relative to the scene file's folder.
+    if (s.initial_state.is_relative() && name.find('/') != std::string::npos)
+      s.initial_state = std::filesystem::path(name).parent_path() / s.initial_state;
+  }
+
+  parse_species(top, s, name);
+  parse_restitution(top, s, name);
+  parse_box(top, s, name);
+  parse_thermostat(top, s, name);
+  parse_time(top, s, name);
+  parse_output(top, s);
+  parse_measurements(top, s, name);
+  parse_perturbations(top, s);
+  parse_edmd(top, s, name);
+  check_consistency(s, name);
   top.refuse_unknown();
   return s;
 }
