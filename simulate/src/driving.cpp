@@ -179,7 +179,6 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& veloci
         }
       }
     }
-    const double* normals = m_normals.data() - begin;  // normals[k], normals[count + k] for component k
     if (c.coupled && !m_drag) {
       // The common case: the vectorised step.
       const double de = positions ? ornstein_uhlenbeck_step(x + begin, v + begin, image + begin, m_normals.data(),
@@ -190,7 +189,7 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& veloci
     } else if (c.coupled) {
       for (std::size_t k = begin; k < end; ++k) {
         const double f = force(k);
-        const double n1 = normals[k];
+        const double n1 = m_normals[k - begin];  // then m_normals[count + k - begin]: component k's N2
         const double v0 = v[k];
         double mean_v, dx;
         if (c.a == 0.0) {
@@ -205,7 +204,7 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& veloci
         v[k] = v1;
         e_before += v0 * v0, e_after += v1 * v1;
         if (positions) {
-          x[k] += dx + c.cx * n1 + c.sx * normals[count + k];
+          x[k] += dx + c.cx * n1 + c.sx * m_normals[count + k - begin];
           wrap(x[k], image[k], L);
         }
       }
