@@ -281,6 +281,18 @@ def without_drag(scene):
     return scene[:i] + (scene[j + 1:] if j >= 0 else "")
 
 
+def rc_scene():
+    """md-mixture measuring only T_s and the response (no drag, no MSD or mobility)."""
+    return without_drag(scene_text("edmd").replace(
+        'measurements = ["temperature", "msd", "mobility", "zero-field-mobility", "response"]',
+        'measurements = ["temperature", "response"]'))
+
+
+def rc_ratios(js):
+    return {"T_RC,A/T_A": value(species(js[0], "A")["rc_ratio"]),
+            "T_RC,B/T_B": value(species(js[0], "B")["rc_ratio"])}
+
+
 def bias(runner, replicas, quick):
     studies = []
     temp_only = lambda js: {"T_A": value(species(js[0], "A")["temperature"]),
@@ -332,15 +344,9 @@ def bias(runner, replicas, quick):
                                   lambda v: ["time.dt=%g" % v, "output.interval=0.5"], temp_only,
                                   analyses=([],))))
         # Kick amplitude for R and C (md-mixture).
-        rc = scene_text("edmd").replace(
-            'measurements = ["temperature", "msd", "mobility", "zero-field-mobility", "response"]',
-            'measurements = ["temperature", "response"]')
-        rc = without_drag(rc)
-        ratio = lambda js: {"T_RC,A/T_A": value(species(js[0], "A")["rc_ratio"]),
-                            "T_RC,B/T_B": value(species(js[0], "B")["rc_ratio"])}
         studies.append(("kick amplitude xi of R and C (md-mixture, n_k = 4)", "xi",
-                        bias_runs(runner, replicas, rc, "xi", [0.05, 0.1, 0.2, 0.4],
-                                  lambda v: ["perturbation.kick.amplitude=%g" % v], ratio)))
+                        bias_runs(runner, replicas, rc_scene(), "xi", [0.05, 0.1, 0.2, 0.4],
+                                  lambda v: ["perturbation.kick.amplitude=%g" % v], rc_ratios)))
     return studies
 
 
@@ -359,14 +365,9 @@ def bias_perturbations(runner, replicas):
                     bias_runs(runner, replicas, drag_scene, "segment", [50.0, 200.0, 1000.0],
                               lambda v: ["perturbation.drag.segment=%g" % v], mob,
                               analyses=(["--mobility", "drag"],))))
-    rc = without_drag(scene_text("edmd").replace(
-        'measurements = ["temperature", "msd", "mobility", "zero-field-mobility", "response"]',
-        'measurements = ["temperature", "response"]'))
-    ratio = lambda js: {"T_RC,A/T_A": value(species(js[0], "A")["rc_ratio"]),
-                        "T_RC,B/T_B": value(species(js[0], "B")["rc_ratio"])}
     studies.append(("staggered kick mode n_k (md-mixture, xi = 0.1; k = 2 pi n_k / L, L = 125)", "n_k",
-                    bias_runs(runner, replicas, rc, "n_k", [1, 2, 4, 8],
-                              lambda v: ["perturbation.kick.mode=%d" % v], ratio)))
+                    bias_runs(runner, replicas, rc_scene(), "n_k", [1, 2, 4, 8],
+                              lambda v: ["perturbation.kick.mode=%d" % v], rc_ratios)))
     return studies
 
 

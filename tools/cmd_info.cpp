@@ -94,8 +94,7 @@ void print_text(const TrajectoryInfo& info) {
   o << "species:     " << info.n_species() << '\n';
   for (std::size_t s = 0; s < info.n_species(); ++s) {
     const auto si = static_cast<std::int32_t>(s);
-    double m = info.species_mass(si);
-    if (info.count(si) == 0 && info.physics && s < info.physics->mass.size()) m = info.physics->mass[s];
+    const double m = info.species_mass(si);
     o << "  " << info.species_names[s] << ": count " << info.count(si);
     if (info.system_count(si) != info.count(si))
       o << " of " << info.system_count(si) << (info.count(si) == 0 ? " (not written per particle)" : " (written)");
@@ -156,12 +155,10 @@ void print_json(const TrajectoryInfo& info) {
   o["species"] = Json::array();
   for (std::size_t s = 0; s < info.n_species(); ++s) {
     const auto si = static_cast<std::int32_t>(s);
-    double m = info.species_mass(si);
-    if (info.count(si) == 0 && info.physics && s < info.physics->mass.size()) m = info.physics->mass[s];
     o["species"].push_back({{"name", info.species_names[s]},
                             {"count", info.count(si)},
                             {"system_count", info.system_count(si)},
-                            {"mass", json_number(m)}});
+                            {"mass", json_number(info.species_mass(si))}});
   }
   o["markers"] = {
       {"drag_segments", info.markers.has_drag ? Json(info.markers.drag.segments.size()) : Json(nullptr)},

@@ -66,9 +66,6 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
     m_counts.push_back(first.count(static_cast<std::int32_t>(s)));
     m_system_counts.push_back(first.system_count(static_cast<std::int32_t>(s)));
     m_masses.push_back(first.species_mass(static_cast<std::int32_t>(s)));
-    // A species none of whose particles the file holds: its mass from the run's parameters.
-    if (first.count(static_cast<std::int32_t>(s)) == 0 && first.physics && s < first.physics->mass.size())
-      m_masses.back() = first.physics->mass[s];
   }
   for (const auto& r : m_readers) {
     const auto& info = r->info();
@@ -84,7 +81,7 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
         throw FormatError(where + ": species " + m_names[s] + " has " + std::to_string(info.count(si)) + " of " +
                           std::to_string(info.system_count(si)) + " particles, " + first.path.string() + " " +
                           std::to_string(m_counts[s]) + " of " + std::to_string(m_system_counts[s]));
-      const double m = info.count(si) == 0 ? m_masses[s] : info.species_mass(si);
+      const double m = info.species_mass(si);
       if (!(std::isnan(m) && std::isnan(m_masses[s])) && m != m_masses[s])
         throw FormatError(where + ": species " + m_names[s] + " has mass " + number_text(m) + ", " +
                           first.path.string() + " " + number_text(m_masses[s]));

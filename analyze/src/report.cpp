@@ -102,17 +102,16 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
     sp.fraction = ens.fraction(s);
     r.species.push_back(sp);
   }
-  std::string absent;  // species of which the files hold no particle ([output] particles)
-  for (std::size_t s = 0; s < S; ++s)
-    if (ens.count(s) == 0) absent += (absent.empty() ? "" : ", ") + ens.species_name(s);
   if (ens.holds_part_of_the_system()) {
-    std::string held;
-    for (std::size_t s = 0; s < S; ++s)
-      if (ens.count(s) > 0)
-        held += (held.empty() ? "" : ", ") + std::to_string(ens.count(s)) + " of " +
-                std::to_string(ens.system_count(s)) + " " + ens.species_name(s);
-    r.notes.push_back("the files hold the particles of part of the system (" + held +
-                      "; [output] particles): temperatures from /observables" +
+    std::string held, absent;  // [output] particles: species written frame by frame, and not
+    for (std::size_t s = 0; s < S; ++s) {
+      std::string& list = ens.count(s) > 0 ? held : absent;
+      list += (list.empty() ? "" : ", ") + ens.species_name(s);
+      if (ens.count(s) > 0 && ens.count(s) != ens.system_count(s))
+        held += " (" + std::to_string(ens.count(s)) + " of " + std::to_string(ens.system_count(s)) + ")";
+    }
+    r.notes.push_back("the files hold the particles of " + held +
+                      " only ([output] particles): temperatures from /observables" +
                       (absent.empty() ? std::string() : ", no D, mu or global D/mu for " + absent + " or the whole"));
   }
   auto attempt = [&](bool want, const char* name, auto compute, auto& into) {

@@ -62,10 +62,10 @@ TemperatureResult compute_temperature(Ensemble& ens) {
     const auto& info = reader.info();
     const auto [a, b] = ens.frames(k);
     std::vector<std::vector<double>> series(S + 1);
-    if (from_observables) system_temperature_series(ens, k, series);
     FrameBlock block;
     const std::size_t chunk = reader.preferred_block_frames();
-    for (std::size_t first = from_observables ? b : a; first < b; first += chunk) {
+    if (from_observables) system_temperature_series(ens, k, series);
+    for (std::size_t first = a; !from_observables && first < b; first += chunk) {
       block = reader.read(first, std::min(chunk, b - first), Field::velocity, std::move(block));
       for (std::size_t t = 0; t < block.n_frames; ++t) {
         const double* v = block.velocity.data() + t * block.frame_stride();
@@ -129,8 +129,7 @@ TemperatureResult compute_temperature(Ensemble& ens) {
                       : "time average, blocking error (block of " + std::to_string(last[0].block_size) + " samples" +
                             (last[0].plateau ? ")" : "; no plateau reached, the error is a lower bound)");
   if (from_observables)
-    result.method += "; from /observables/temperature, the simulator's T_s of the whole system (the files hold "
-                     "the particles of some species only)";
+    result.method += "; from /observables/temperature, the simulator's T_s of the whole system";
   return result;
 }
 

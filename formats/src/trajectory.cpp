@@ -48,13 +48,18 @@ bool TrajectoryInfo::holds_part_of_the_system() const {
 
 double TrajectoryInfo::species_mass(std::int32_t s) const {
   double m = std::nan("");
+  bool held = false;
   for (std::size_t i = 0; i < species.size() && !mass.empty(); ++i) {
     if (species[i] != s) continue;
+    held = true;
     if (std::isnan(m))
       m = mass[i];
     else if (mass[i] != m)
       return std::nan("");
   }
+  // A species the particle group does not hold ([output] particles): the run's own m_s.
+  if (!held && physics && s >= 0 && static_cast<std::size_t>(s) < physics->mass.size())
+    return physics->mass[static_cast<std::size_t>(s)];
   return m;
 }
 

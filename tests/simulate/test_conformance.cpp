@@ -179,8 +179,8 @@ TEST_P(Conformance, TheMarkersAreWrittenAsScheduled) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Engines, Conformance, ::testing::Values("dsmc-homogeneous", "dsmc-cells", "edmd"),
-                         [](const ::testing::TestParamInfo<const char*>& info) {
-                           std::string n = info.param;
+                         [](const ::testing::TestParamInfo<const char*>& test_info) {
+                           std::string n = test_info.param;
                            for (char& c : n)
                              if (c == '-') c = '_';
                            return n;

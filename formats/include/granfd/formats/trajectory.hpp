@@ -81,7 +81,8 @@ struct TrajectoryInfo {
   [[nodiscard]] std::size_t system_count(std::int32_t s) const;
   /// The particle group holds fewer particles than the simulated system ([output] particles).
   [[nodiscard]] bool holds_part_of_the_system() const;
-  /// m_s when all particles of species s have one mass; NaN when masses are unknown or differ.
+  /// m_s when all particles of species s have one mass (for a species the group does not hold,
+  /// the run's physics mass); NaN when masses are unknown or differ.
   [[nodiscard]] double species_mass(std::int32_t s) const;
 };
 
