@@ -60,31 +60,45 @@ void collision_phase(benchmark::State& state, const std::string& method) {
 void BM_CollisionPhaseHomogeneous(benchmark::State& state) { collision_phase(state, "dsmc-homogeneous"); }
 void BM_CollisionPhaseCells(benchmark::State& state) { collision_phase(state, "dsmc-cells"); }
 
-// positions: streamed (the target's case, and every scene that measures MSD, mobility or
-// response) or not (homogeneous DSMC measuring temperatures only: half the normals).
-void free_flight(benchmark::State& state, const std::string& thermostat, bool positions) {
+// The free flight by how it streams the positions: exactly every step (DSMC cells), bridged
+// (homogeneous DSMC measuring MSD, mobility or response: the noise added at each read of the
+// positions, here every range(0) steps, the settle's cost included; the quickstart reads them
+// every 20), or not at all (temperatures only).
+void free_flight(benchmark::State& state, const std::string& thermostat, granfd::Driving::PositionStreaming mode) {
   const auto s = scene("dsmc-homogeneous", thermostat);
   auto st = granfd::initial_state(s, 0);
   granfd::Driving driving(s, st);
-  driving.stream_positions(positions);
+  driving.stream_positions(mode);
   granfd::RandomStream noise(1, granfd::StreamPurpose::thermostat, 0);
   granfd::RandomStream position_noise(1, granfd::StreamPurpose::position_noise, 0);
-  for (auto _ : state) benchmark::DoNotOptimize(driving.free_flight(st, s.dt, noise, position_noise));
+  const std::int64_t steps_between_reads = state.range(0);
+  std::int64_t step = 0;
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(driving.free_flight(st, s.dt, noise, position_noise));
+    if (++step % steps_between_reads == 0) driving.settle_positions(st, position_noise);
+  }
   state.counters["ns/particle-step"] =
       benchmark::Counter(static_cast<double>(st.n) * static_cast<double>(state.iterations()),
                          benchmark::Counter::kIsRate | benchmark::Counter::kInvert);
 }
 
-void BM_FreeFlightWhiteNoise(benchmark::State& state) { free_flight(state, white_noise, true); }
-void BM_FreeFlightHeatBath(benchmark::State& state) { free_flight(state, heat_bath, true); }
-void BM_FreeFlightWhiteNoiseVelocitiesOnly(benchmark::State& state) { free_flight(state, white_noise, false); }
+using Streaming = granfd::Driving::PositionStreaming;
+void BM_FreeFlightWhiteNoiseExact(benchmark::State& state) { free_flight(state, white_noise, Streaming::exact); }
+void BM_FreeFlightWhiteNoiseBridged(benchmark::State& state) { free_flight(state, white_noise, Streaming::bridged); }
+void BM_FreeFlightWhiteNoiseVelocitiesOnly(benchmark::State& state) { free_flight(state, white_noise, Streaming::off); }
+void BM_FreeFlightHeatBathExact(benchmark::State& state) { free_flight(state, heat_bath, Streaming::exact); }
+void BM_FreeFlightHeatBathBridged(benchmark::State& state) { free_flight(state, heat_bath, Streaming::bridged); }
+void BM_FreeFlightHeatBathVelocitiesOnly(benchmark::State& state) { free_flight(state, heat_bath, Streaming::off); }
 
 }  // namespace
 
 BENCHMARK(BM_CollisionPhaseHomogeneous)->UseManualTime();
 BENCHMARK(BM_CollisionPhaseCells)->UseManualTime();
-BENCHMARK(BM_FreeFlightWhiteNoise);
-BENCHMARK(BM_FreeFlightHeatBath);
-BENCHMARK(BM_FreeFlightWhiteNoiseVelocitiesOnly);
+BENCHMARK(BM_FreeFlightWhiteNoiseExact)->Arg(1);
+BENCHMARK(BM_FreeFlightWhiteNoiseBridged)->Arg(1)->Arg(10)->Arg(20);
+BENCHMARK(BM_FreeFlightWhiteNoiseVelocitiesOnly)->Arg(1);
+BENCHMARK(BM_FreeFlightHeatBathExact)->Arg(1);
+BENCHMARK(BM_FreeFlightHeatBathBridged)->Arg(1)->Arg(10)->Arg(20);
+BENCHMARK(BM_FreeFlightHeatBathVelocitiesOnly)->Arg(1);
 
 BENCHMARK_MAIN();

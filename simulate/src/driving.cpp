@@ -131,28 +131,60 @@ __attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_step
   return sum_in_four(normals, n);
 }
 
-// The step of the velocities alone (positions not streamed): v ← e^{−ah} v + sv N1, with
-// normals[k] the N1 of component k. Returns Σ (v'² − v²), summed as above.
-__attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_velocity_step(
-    double* __restrict v, double* __restrict normals, std::size_t n, double decay, double sv) {
+// The step without position noise, normals[k] the N1 of component k: v ← e^{−ah} v + sv N1 and,
+// with mean_path (the bridge), x ← x + v (1 − e^{−ah})/a + cx N1, not wrapped (settle_positions()
+// wraps, once a frame); without, the positions are not touched (not streamed). Returns
+// Σ (v'² − v²), summed as above.
+template <bool mean_path>
+__attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_step_without_position_noise(
+    double* __restrict x, double* __restrict v, double* __restrict normals, std::size_t n, double decay, double drift,
+    double sv, double cx) {
 #pragma omp simd
   for (std::size_t k = 0; k < n; ++k) {
+    const double n1 = normals[k];
     const double v0 = v[k];
-    const double v1 = v0 * decay + sv * normals[k];
+    const double v1 = v0 * decay + sv * n1;
+    if constexpr (mean_path) x[k] += v0 * drift + cx * n1;
     v[k] = v1;
     normals[k] = v1 * v1 - v0 * v0;
   }
   return sum_in_four(normals, n);
 }
 
+// x ← x + scale · normals[k] for components [0, n), then each back into [0, L) (the bridge's
+// settle: the mean path went unwrapped), in blocks of 64 told by their least and greatest
+// position as in ornstein_uhlenbeck_step.
+__attribute__((target_clones("avx2", "default"))) void shift_and_wrap(double* __restrict x,
+                                                                      std::int32_t* __restrict image,
+                                                                      const double* __restrict normals, std::size_t n,
+                                                                      double scale, double L) {
+  constexpr std::size_t block = 64;
+  for (std::size_t first = 0; first < n; first += block) {
+    const std::size_t last = std::min(n, first + block);
+    double lowest = 0.0, highest = 0.0;
+#pragma omp simd reduction(min : lowest) reduction(max : highest)
+    for (std::size_t k = first; k < last; ++k) {
+      const double r = x[k] + scale * normals[k];
+      lowest = std::min(lowest, r);
+      highest = std::max(highest, r);
+      x[k] = r;
+    }
+    if (lowest < 0.0 || highest >= L) [[unlikely]]
+      for (std::size_t k = first; k < last; ++k)
+        if (x[k] >= L || x[k] < 0.0) wrap(x[k], image[k], L);
+  }
+}
+
 }  // namespace
 
 double Driving::free_flight(ParticleState& state, double h, RandomStream& velocity_noise,
                             RandomStream& position_noise) {
+  if (h != m_prepared_h) settle_positions(state, position_noise);  // the pending noise is that of the old h
   prepare(h);
   const auto d = static_cast<std::size_t>(m_dimension);
   const double L = state.box;
-  const bool positions = m_stream_positions;
+  const bool positions = m_positions != PositionStreaming::off;
+  const bool exact = m_positions == PositionStreaming::exact;  // N2 drawn each step
   double injected = 0.0;
   for (std::size_t s = 0; s < m_coefficients.size(); ++s) {
     const Coefficients& c = m_coefficients[s];
@@ -165,13 +197,13 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& veloci
     // The drag acts along x (axis 0) only: f = F_x,i / m_i for component k = i·d.
     auto force = [&](std::size_t k) { return m_drag && k % d == 0 ? m_force_x[k / d] : 0.0; };
     if (c.coupled) {
-      m_normals.resize(positions ? 2 * count : count);
+      m_normals.resize(exact ? 2 * count : count);
       velocity_noise.fill_normals({m_normals.data(), count});
-      if (positions) position_noise.fill_normals({m_normals.data() + count, count});
+      if (exact) position_noise.fill_normals({m_normals.data() + count, count});
       if (!m_weight.empty()) {  // before the step, which overwrites the normals
         double* q = m_weight.data() + begin;
         const double* n1 = m_normals.data();
-        if (positions && c.u2 != 0.0) {
+        if (exact && c.u2 != 0.0) {
           const double* n2 = m_normals.data() + count;
           for (std::size_t k = 0; k < count; ++k) q[k] += c.u1 * n1[k] + c.u2 * n2[k];
         } else {
@@ -181,9 +213,13 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& veloci
     }
     if (c.coupled && !m_drag) {
       // The common case: the vectorised step.
-      const double de = positions ? ornstein_uhlenbeck_step(x + begin, v + begin, image + begin, m_normals.data(),
-                                                            count, c.decay, c.drift, c.sv, c.cx, c.sx, L)
-                                  : ornstein_uhlenbeck_velocity_step(v + begin, m_normals.data(), count, c.decay, c.sv);
+      double* n1 = m_normals.data();
+      const double de = exact       ? ornstein_uhlenbeck_step(x + begin, v + begin, image + begin, n1, count, c.decay,
+                                                              c.drift, c.sv, c.cx, c.sx, L)
+                        : positions ? ornstein_uhlenbeck_step_without_position_noise<true>(
+                                          x + begin, v + begin, n1, count, c.decay, c.drift, c.sv, c.cx)
+                                    : ornstein_uhlenbeck_step_without_position_noise<false>(
+                                          nullptr, v + begin, n1, count, c.decay, c.drift, c.sv, c.cx);
       injected += 0.5 * m_species[s].mass * de;
       continue;
     } else if (c.coupled) {
@@ -204,7 +240,7 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& veloci
         v[k] = v1;
         e_before += v0 * v0, e_after += v1 * v1;
         if (positions) {
-          x[k] += dx + c.cx * n1 + c.sx * m_normals[count + k - begin];
+          x[k] += dx + c.cx * n1 + (exact ? c.sx * m_normals[count + k - begin] : 0.0);
           wrap(x[k], image[k], L);
         }
       }
@@ -222,7 +258,33 @@ double Driving::free_flight(ParticleState& state, double h, RandomStream& veloci
     }
     injected += 0.5 * m_species[s].mass * (e_after - e_before);
   }
+  if (m_positions == PositionStreaming::bridged) ++m_pending_steps;
   return injected;
+}
+
+void Driving::settle_positions(ParticleState& state, RandomStream& position_noise) {
+  if (m_positions != PositionStreaming::bridged || m_pending_steps == 0) return;
+  const double root_n = std::sqrt(static_cast<double>(m_pending_steps));
+  m_pending_steps = 0;
+  const auto d = static_cast<std::size_t>(m_dimension);
+  const double L = state.box;
+  for (std::size_t s = 0; s < m_coefficients.size(); ++s) {
+    const Coefficients& c = m_coefficients[s];
+    if (!c.coupled) continue;  // uncoupled particles fly exactly, wrapped every step
+    const std::size_t begin = state.species_begin[s] * d, count = state.species_begin[s + 1] * d - begin;
+    double* x = state.position.data() + begin;
+    std::int32_t* image = state.image.data() + begin;
+    if (c.sx == 0.0) {  // no noise to add (ξ0 = 0): the mean path, wrapped
+      for (std::size_t k = 0; k < count; ++k)
+        if (x[k] >= L || x[k] < 0.0) wrap(x[k], image[k], L);
+      continue;
+    }
+    m_normals.resize(count);
+    position_noise.fill_normals({m_normals.data(), count});
+    shift_and_wrap(x, image, m_normals.data(), count, root_n * c.sx, L);
+    if (const double u2 = root_n * c.u2; !m_weight.empty() && u2 != 0.0)
+      for (std::size_t k = 0; k < count; ++k) m_weight[begin + k] += u2 * m_normals[k];
+  }
 }
 
 double Driving::kick(std::span<double> v, std::size_t i, std::size_t species, double mass, double h,

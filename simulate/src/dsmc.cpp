@@ -33,7 +33,11 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
       m_position_noise(scene.seed, StreamPurpose::position_noise, realization),
       m_random(scene.seed, StreamPurpose::collisions, realization) {
   m_driving = std::make_unique<Driving>(scene, m_state);
-  m_driving->stream_positions(positions_needed(scene));
+  // Collisions in cells read the positions every step; otherwise only the run driver does,
+  // after settle_positions().
+  m_driving->stream_positions(!positions_needed(scene) ? Driving::PositionStreaming::off
+                              : cells                  ? Driving::PositionStreaming::exact
+                                                       : Driving::PositionStreaming::bridged);
   const int d = scene.dimension;
   const double beta = d == 2 ? 2.0 : std::numbers::pi;
   for (const auto& species : scene.species) m_species_mass.push_back(species.mass);
@@ -99,7 +103,8 @@ std::string Dsmc::describe() const {
       << (m_cell_side > m_mean_free_path ? "; larger than the mean free path: refine [box] cell_size" : "") << "), "
       << number_text(static_cast<double>(m_state.n) / static_cast<double>(m_n_cells)) << " particles per cell";
   }
-  if (!m_driving->streams_positions()) o << ", positions not streamed (no measurement reads them)";
+  if (m_driving->position_streaming() == Driving::PositionStreaming::off)
+    o << ", positions not streamed (no measurement reads them)";
   o << ", majorant exceeded by " << m_counters.majorant_exceeded << " of " << m_counters.candidates << " candidates";
   if (m_cells) {
     std::uint64_t all = 0;
@@ -312,5 +317,7 @@ void Dsmc::advance(std::int64_t steps) {
     }
   }
 }
+
+void Dsmc::settle_positions() { m_driving->settle_positions(m_state, m_position_noise); }
 
 }  // namespace granfd

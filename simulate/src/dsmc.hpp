@@ -8,8 +8,9 @@
 // pair; candidates above it are counted
 // (EngineCounters::majorant_exceeded) and reported.
 //   homogeneous: one cell, the whole box (any pair may collide); positions are streamed
-//                passively for MSD and staggered observables, and not at all when the
-//                scene's measurements need none (positions_needed, scene.hpp).
+//                passively for MSD and staggered observables, by the bridge (driving.hpp:
+//                exact at each settle_positions()), and not at all when the scene's
+//                measurements need none (positions_needed, scene.hpp).
 //   cells:       a periodic grid of cells no larger than the mean free path; collisions within
 //                each cell. Each particle's last collision partner is kept, and collisions of
 //                two particles that last collided with each other are counted
@@ -31,6 +32,7 @@ class Dsmc final : public Integrator {
  public:
   Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, bool cells);
   void advance(std::int64_t steps) override;
+  void settle_positions() override;
   [[nodiscard]] std::string describe() const override;
   /// The collision phase of one step alone (benchmarks).
   void collision_phase();

@@ -76,8 +76,12 @@ std::int64_t KickProtocol::next_after(std::int64_t c) const {
   return next_of_schedule(c, m_every, m_every / 2, m_production);
 }
 
+bool KickProtocol::due_at(std::int64_t c) const {
+  return m_every > 0 && c >= m_every / 2 && (c - m_every / 2) % m_every == 0 && c < m_production;
+}
+
 std::optional<Kick> KickProtocol::apply_at(std::int64_t c, double t, ParticleState& state) {
-  if (m_every <= 0 || c < m_every / 2 || (c - m_every / 2) % m_every != 0 || c >= m_production) return std::nullopt;
+  if (!due_at(c)) return std::nullopt;
   const auto d = static_cast<std::size_t>(state.dimension);
   Kick kick{c, t, m_amplitude, m_mode, std::vector<std::int8_t>(state.n)};
   for (std::size_t i = 0; i < state.n; ++i) {

@@ -131,6 +131,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
       engine->driving().drag_on(drag.tagged(), *signs, drag.amplitude());
       writer.drag_on(c, t, *signs);
     }
+    if (c % output_every == 0 || kicks.due_at(c)) engine->settle_positions();
     if (auto kick = kicks.apply_at(c, t, state)) {
       engine->velocities_changed();
       writer.append_kick(*kick);

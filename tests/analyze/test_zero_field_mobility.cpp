@@ -47,9 +47,10 @@ double exact_chi(double tau) { return test::ou::chi(tau, a, gamma_); }
 // dt = 0.5 (aΔt = 1/4): the integrator is exact at any step, and the weight's position part
 // (u2 N2, of order aΔt) matters.
 void expect_exact_ou_mobility(const std::string& thermostat, const std::string& name) {
-  const auto path = run(free_particles(11, thermostat, "measurements = [\"zero-field-mobility\"]\n[output]\ninterval = 0.5",
-                                       "dt = 0.5\nequilibration = 20\nproduction = 400"),
-                        name);
+  const auto path =
+      run(free_particles(11, thermostat, "measurements = [\"zero-field-mobility\"]\n[output]\ninterval = 1.5",
+                         "dt = 0.5\nequilibration = 20\nproduction = 400"),
+          name);
   AnalysisOptions o;
   o.max_lag = 10.0;
   o.blocks = 16;
@@ -98,7 +99,7 @@ TEST(ZeroFieldMobility, OrnsteinUhlenbeckUnderWhiteNoiseWithFrictionIsExact) {
 TEST(ZeroFieldMobility, RandomKicksWithoutFrictionGiveTheFreeParticleResponse) {
   // ζ = 0 and no collisions: a force F moves a particle by F τ²/(2m) whatever its state.
   const auto path = run(free_particles(12, "kind = \"white-noise\"\nxi0_squared = 0.01\nzeta = 0.0",
-                                       "measurements = [\"zero-field-mobility\"]\n[output]\ninterval = 0.5",
+                                       "measurements = [\"zero-field-mobility\"]\n[output]\ninterval = 1.5",
                                        "dt = 0.1\nequilibration = 0\nproduction = 200"),
                         "zf_random_kicks");
   AnalysisOptions o;

@@ -7,11 +7,12 @@
 #include <hdf5.h>
 
 #include <cmath>
+#include <functional>
 #include <iostream>
 #include <numbers>
 
-#include "../ornstein_uhlenbeck.hpp"
 #include "../formats/synthetic.hpp"
+#include "../ornstein_uhlenbeck.hpp"
 #include "../sigma.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/estimate.hpp"
@@ -103,6 +104,71 @@ TEST(DsmcValidation, FreeParticleUnderTheBathIsAnExactOrnsteinUhlenbeckProcess) 
     EXPECT_WITHIN_SIGMA(msd, exact, 4) << "lag " << tau;
     std::cout << "MSD(" << tau << ") = " << msd.value << " ± " << msd.error << ", exact " << exact << '\n';
   }
+}
+
+// The written positions and velocities of free point particles (σ = 0: no collisions) have the
+// exact joint law of the driven particle at every frame: over the particles, at each frame t,
+// ⟨Δx²⟩, ⟨Δx v(t)⟩, ⟨Δx v(0)⟩ and ⟨Δx Q(t)⟩ = χ(t), the response to a force from 0 by the Malliavin
+// weight (Δx = x(t) − x(0), per axis), against their exact values, within 4 of their standard
+// errors. Homogeneous DSMC streams the positions by the bridge (driving.hpp):
+// the mean path each step and the rest of the noise once a frame; its steps here are long (aΔt = 1)
+// so that the rest matters: without its √n (5 steps a frame) ⟨Δx²⟩ would be 7 % low.
+struct FreeParticleLaw {
+  double msd, with_final_velocity, with_initial_velocity, response;  // per axis
+};
+
+void expect_the_joint_law_of_free_particles(const std::string& thermostat, const std::string& name,
+                                            const std::function<FreeParticleLaw(double)>& exact) {
+  const std::string text =
+      mixture("dsmc-homogeneous", 1.0, "all = 0.5", thermostat, 0.01, 1, 20000, 0.0,
+              "dt = 1.0\nequilibration = 0\nproduction = 30",
+              "measurements = [\"temperature\", \"msd\", \"zero-field-mobility\"]\n[output]\ninterval = 5.0");
+  const auto summary = run(text, name);
+  ASSERT_EQ(summary.collisions, 0U);
+  auto reader = open_trajectory(summary.output);
+  const auto& info = reader->info();
+  Unwrapper unwrapper(info, UnwrapMode::automatic);
+  const auto block =
+      reader->read(0, info.n_frames, unwrapper.required_fields() | Field::velocity | Field::malliavin_weight);
+  const auto x = unwrapper.unwrap(block);
+  const std::size_t stride = 2 * info.n_particles;
+  ASSERT_EQ(info.n_frames, 7U);
+  for (std::size_t t = 1; t < info.n_frames; ++t) {
+    const FreeParticleLaw law = exact(block.time[t]);
+    std::vector<double> msd, final_v, initial_v, response;  // one sample per particle and axis
+    for (std::size_t k = 2; k < stride; ++k) {              // components 0, 1: the species-A particle
+      const double dx = x[t * stride + k] - x[k];
+      msd.push_back(dx * dx);
+      final_v.push_back(dx * block.velocity[t * stride + k]);
+      initial_v.push_back(dx * block.velocity[k]);
+      response.push_back(dx * (block.malliavin_weight[t * stride + k] - block.malliavin_weight[k]));
+    }
+    EXPECT_WITHIN_SIGMA(sample_mean(msd), law.msd, 4) << name << " ⟨Δx²⟩ at t = " << block.time[t];
+    EXPECT_WITHIN_SIGMA(sample_mean(final_v), law.with_final_velocity, 4)
+        << name << " ⟨Δx v(t)⟩ at t = " << block.time[t];
+    EXPECT_WITHIN_SIGMA(sample_mean(initial_v), law.with_initial_velocity, 4)
+        << name << " ⟨Δx v(0)⟩ at t = " << block.time[t];
+    EXPECT_WITHIN_SIGMA(sample_mean(response), law.response, 4) << name << " ⟨Δx Q(t)⟩ at t = " << block.time[t];
+  }
+}
+
+TEST(DsmcValidation, StreamedPositionsHaveTheExactJointLawUnderAHeatBath) {
+  // Stationary OU at T_b = 1 (the initial temperature), m = γ = 1, a = 1: ⟨Δx²⟩ = 2(at − 1 + e^{−at}),
+  // ⟨Δx v(t)⟩ = ⟨Δx v(0)⟩ = 1 − e^{−at}, χ(t) = t − (1 − e^{−at}).
+  expect_the_joint_law_of_free_particles("kind = \"heat-bath\"\ntemperature = 1.0\ngamma = 1.0", "bridge_ou",
+                                         [](double t) {
+                                           const double e = std::exp(-t);
+                                           return FreeParticleLaw{2.0 * (t - 1.0 + e), 1.0 - e, 1.0 - e, t - 1.0 + e};
+                                         });
+}
+
+TEST(DsmcValidation, StreamedPositionsHaveTheExactJointLawUnderRandomKicks) {
+  // ζ = 0, ξ0² = 1, v(0) Maxwellian at T0 = 1, m = 1: ⟨Δx²⟩ = t² + t³/3, ⟨Δx v(t)⟩ = t + t²/2,
+  // ⟨Δx v(0)⟩ = t, χ(t) = t²/2.
+  expect_the_joint_law_of_free_particles(
+      "kind = \"white-noise\"\nxi0_squared = 1.0\nremove_com_velocity = false", "bridge_kicks", [](double t) {
+        return FreeParticleLaw{t * t + t * t * t / 3.0, t + 0.5 * t * t, t, 0.5 * t * t};
+      });
 }
 
 TEST(DsmcValidation, ElasticCollisionFrequencyIsTheBoltzmannValue) {

@@ -11,7 +11,17 @@
 // Uncoupled particles (the thermometer) fly ballistically, with the drag if they are tagged.
 // ξ_v = sv N1 and ξ_x = cx N1 + sx N2: N1 comes from the velocity-noise stream and N2 from the
 // position-noise stream, so that the velocities a run produces do not depend on whether its
-// positions are streamed (stream_positions).
+// positions are streamed (PositionStreaming).
+//
+// The bridge (PositionStreaming::bridged): given the velocities at both ends of a step, the
+// position increment is Gaussian, its mean v·drift + cx N1 (N1 fixed by the end velocity) and
+// sx N2 its independent rest. The rests of the steps between two reads of the positions add up
+// to one Gaussian of variance n sx² (n steps of one h), so each step moves x by the mean alone
+// and settle_positions() adds √n sx Z, Z one normal per component: the positions and velocities
+// at every settle have exactly the joint law of the step-by-step process, for one normal per
+// component and step instead of two (positions between settles are the mean path: nothing may
+// read them there). The Malliavin weight's share u2 N2 of each step is the same N2 scaled, so it
+// gets √n u2 Z at the settle.
 //
 // Malliavin weights (accumulate_malliavin_weights): a constant force F_i,a on particle i along axis
 // a would shift the step's Gaussian mean by b = ∂(v', x')/∂F = (drift/m, (h − drift)/(m a))
@@ -40,12 +50,18 @@ class Driving {
   /// N1 (the velocity's noise) from velocity_noise, N2 from position_noise (not drawn from when
   /// positions are not streamed).
   double free_flight(ParticleState& state, double h, RandomStream& velocity_noise, RandomStream& position_noise);
-  /// Whether free_flight advances the positions (the default). Off only where nothing reads them
-  /// (homogeneous DSMC whose measurements need no positions, positions_needed in scene.hpp): the
-  /// step then draws half the normals and touches neither positions nor images, which keep
-  /// their initial values; the velocities are the same either way.
-  void stream_positions(bool on) { m_stream_positions = on; }
-  [[nodiscard]] bool streams_positions() const { return m_stream_positions; }
+  /// How free_flight advances the positions; the velocities are the same in every mode.
+  enum class PositionStreaming {
+    exact,    ///< the exact joint step every step (the default): positions right at every step (DSMC cells)
+    bridged,  ///< the mean path each step, the noise at settle_positions() (homogeneous DSMC)
+    off,      ///< not at all: positions and images keep their initial values (nothing reads them)
+  };
+  void stream_positions(PositionStreaming mode) { m_positions = mode; }
+  [[nodiscard]] PositionStreaming position_streaming() const { return m_positions; }
+  /// Bridged streaming: adds the position noise of the steps since the last settle (one normal
+  /// per coupled component, from position_noise), so that the positions are exact again. A no-op
+  /// when nothing is pending; free_flight settles itself before a step of another h.
+  void settle_positions(ParticleState& state, RandomStream& position_noise);
   /// Event-driven MD: the driving of particle i (of the given species and mass, velocity v) over
   /// the interval h as one impulsive kick at its end, v' = v∞ + (v − v∞) e^{−ah} + ξ_v (the exact
   /// velocity marginal of the process above; positions fly ballistically between kicks). The
@@ -83,7 +99,8 @@ class Driving {
   std::vector<double> m_mass;     ///< m_i
   std::vector<double> m_force_x;  ///< f_i = F_x,i / m_i, per particle (0 when not dragged)
   bool m_drag = false;
-  bool m_stream_positions = true;
+  PositionStreaming m_positions = PositionStreaming::exact;
+  std::int64_t m_pending_steps = 0;  ///< bridged: steps of m_prepared_h since the last settle
   std::vector<double> m_normals;  ///< scratch: the normals of one species block, drawn in a batch
   std::vector<double> m_weight;   ///< Q_i,a, [N][d]; empty when not accumulated
 };

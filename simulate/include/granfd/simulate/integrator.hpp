@@ -38,6 +38,10 @@ class Integrator {
   virtual void advance(std::int64_t steps) = 0;
   /// Tells the engine that velocities were changed from outside (a kick).
   virtual void velocities_changed() {}
+  /// Makes the positions (and Malliavin weights) of state() exact. An engine may stream them
+  /// lazily between reads (homogeneous DSMC's bridge, driving.hpp): whoever reads them after
+  /// advance() calls this first; the run driver does before a frame and a kick.
+  virtual void settle_positions() {}
   /// One line describing the engine's set-up (cells, majorants, …) for the run summary.
   [[nodiscard]] virtual std::string describe() const = 0;
 

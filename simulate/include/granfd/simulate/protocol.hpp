@@ -49,6 +49,8 @@ class KickProtocol {
   [[nodiscard]] bool enabled() const { return m_every > 0; }
   /// The first step after c at which a kick is due (or `production`).
   [[nodiscard]] std::int64_t next_after(std::int64_t c) const;
+  /// Whether a kick is due at production step c (it reads the positions: cos k_x x).
+  [[nodiscard]] bool due_at(std::int64_t c) const;
   /// At production step c (time t): when a kick is due, applies it to the velocities of `state`
   /// and returns its record (signs for every particle).
   [[nodiscard]] std::optional<Kick> apply_at(std::int64_t c, double t, ParticleState& state);
