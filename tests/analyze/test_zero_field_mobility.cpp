@@ -45,7 +45,8 @@ using test::expect_curve;
 double exact_chi(double tau) { return test::ou::chi(tau, a, gamma_); }
 
 // dt = 0.5 (aΔt = 1/4): the integrator is exact at any step, and the weight's position part
-// (u2 N2, of order aΔt) matters.
+// (u2 N2, of order aΔt) matters; frames every 3 steps, so that the bridge's settle (driving.hpp)
+// adds three steps' position noise at once.
 void expect_exact_ou_mobility(const std::string& thermostat, const std::string& name) {
   const auto path =
       run(free_particles(11, thermostat, "measurements = [\"zero-field-mobility\"]\n[output]\ninterval = 1.5",
