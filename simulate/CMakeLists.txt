@@ -6,10 +6,12 @@ add_library(granfd_simulate
   src/particle_state.cpp
   src/driving.cpp
   src/dsmc.cpp
+  src/cell_grid.cpp
   src/edmd.cpp
   src/pair_timing.cpp
   src/integrator.cpp
   src/engines.cpp
+  src/initial_state.cpp
   src/protocol.cpp
   src/run.cpp)
 add_library(granfd::simulate ALIAS granfd_simulate)

@@ -77,6 +77,7 @@ add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependenc
 set_tests_properties(dependency_rule PROPERTIES LABELS unit)
 
 granfd_test(test_simulate unit
+  simulate/test_cell_grid.cpp
   simulate/test_collision.cpp
   simulate/test_event_tree.cpp
   simulate/test_pair_timing.cpp

@@ -21,75 +21,7 @@ namespace {
 constexpr std::uint32_t collapse_window = 64;  // collisions per particle between rate checks
 constexpr double rebase_after = 1e3;           // rebase the time origin after this many dt
 constexpr double sort_interval = 10.0;         // re-sort the disks by cell after this many dt
-
-// Interleaves the bits of (x, y): the cell's key along the Z-order (Morton) curve.
-std::uint64_t morton(std::uint32_t x, std::uint32_t y) {
-  std::uint64_t key = 0;
-  for (unsigned b = 0; b < 32; ++b)
-    key |= ((static_cast<std::uint64_t>(x) >> b & 1U) << (2 * b)) | ((static_cast<std::uint64_t>(y) >> b & 1U) << (2 * b + 1));
-  return key;
-}
 }  // namespace
-
-void place_without_overlap(ParticleState& st, const std::vector<double>& diameter, RandomStream& rng) {
-  const double L = st.box;
-  double largest = 0;
-  for (double s : diameter) largest = std::max(largest, s);
-  const auto n_c = std::max<std::size_t>(1, static_cast<std::size_t>(L / largest));
-  const double side = L / static_cast<double>(n_c);
-  std::vector<std::vector<std::size_t>> cells(n_c * n_c);
-  auto cell_of = [&](double x, double y) {
-    return std::min(n_c - 1, static_cast<std::size_t>(y / side)) * n_c +
-           std::min(n_c - 1, static_cast<std::size_t>(x / side));
-  };
-  auto fits = [&](std::size_t i, double x, double y) {
-    const auto cx = static_cast<std::int64_t>(std::min(n_c - 1, static_cast<std::size_t>(x / side)));
-    const auto cy = static_cast<std::int64_t>(std::min(n_c - 1, static_cast<std::size_t>(y / side)));
-    for (std::int64_t dy = -1; dy <= 1; ++dy)
-      for (std::int64_t dx = -1; dx <= 1; ++dx) {
-        const auto n = static_cast<std::int64_t>(n_c);
-        const std::size_t c =
-            static_cast<std::size_t>(((cy + dy) % n + n) % n) * n_c + static_cast<std::size_t>(((cx + dx) % n + n) % n);
-        for (std::size_t j : cells[c]) {
-          double rx = st.position[2 * j] - x, ry = st.position[2 * j + 1] - y;
-          rx -= L * std::nearbyint(rx / L), ry -= L * std::nearbyint(ry / L);
-          const double s = 0.5 * (diameter[static_cast<std::size_t>(st.species[i])] +
-                                  diameter[static_cast<std::size_t>(st.species[j])]);
-          if (rx * rx + ry * ry < s * s) return false;
-        }
-      }
-    return true;
-  };
-  bool jammed = false;
-  for (std::size_t i = 0; i < st.n && !jammed; ++i) {
-    bool placed = false;
-    for (int attempt = 0; attempt < 10000 && !placed; ++attempt) {
-      const double x = rng.uniform() * L, y = rng.uniform() * L;
-      if (fits(i, x, y)) {
-        st.position[2 * i] = x, st.position[2 * i + 1] = y;
-        cells[cell_of(x, y)].push_back(i);
-        placed = true;
-      }
-    }
-    jammed = !placed;
-  }
-  if (!jammed) return;
-  // Random sequential addition jammed: a hexagonal lattice, sites in random order.
-  const auto rows = static_cast<std::size_t>(std::ceil(std::sqrt(static_cast<double>(st.n) * 2.0 / std::sqrt(3.0))));
-  const auto cols = (st.n + rows - 1) / rows;
-  const double ax = L / static_cast<double>(cols), ay = L / static_cast<double>(rows);
-  if (std::min(ax, ay) < largest)
-    throw InputError("edmd: cannot place " + std::to_string(st.n) + " disks without overlap in a box of side " +
-                     number_text(L));
-  std::vector<std::size_t> site(rows * cols);
-  for (std::size_t k = 0; k < site.size(); ++k) site[k] = k;
-  for (std::size_t k = site.size(); k > 1; --k) std::swap(site[k - 1], site[rng.below(k)]);
-  for (std::size_t i = 0; i < st.n; ++i) {
-    const std::size_t r = site[i] / cols, c = site[i] % cols;
-    st.position[2 * i] = std::fmod((static_cast<double>(c) + 0.5 * static_cast<double>(r % 2) + 0.25) * ax, L);
-    st.position[2 * i + 1] = (static_cast<double>(r) + 0.5) * ay;
-  }
-}
 
 Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
     : Integrator(std::move(state), nullptr),
@@ -108,9 +40,7 @@ Edmd::Edmd(const Scene& scene, ParticleState state, std::uint64_t realization)
   m_alpha.resize(S * S);
   for (std::size_t r = 0; r < S; ++r)
     for (std::size_t s = 0; s < S; ++s) m_alpha[r * S + s] = scene.alpha[r][s];
-  RandomStream placement(scene.seed, StreamPurpose::placement, realization);
   m_initial_file = scene.initial_state.string();
-  if (scene.initial_state.empty()) place_without_overlap(m_state, diameter, placement);
   std::fill(m_state.image.begin(), m_state.image.end(), 0);
   m_counters.collisions.assign(S * (S + 1) / 2, 0);
   // The automatic collapse bound: 10⁶ times the Enskog collision frequency at the initial
@@ -169,85 +99,46 @@ void Edmd::build_cells() {
   const double n = static_cast<double>(m_state.n) / (m_state.box * m_state.box);
   double smallest = INFINITY;
   for (const double r : m_radius) smallest = std::min(smallest, 2.0 * r);
-  // At most 3 smallest diameters, so that a cell's member list fits one cache line (below);
+  // At most 3 smallest diameters, so that a cell's member list fits one cache line (cell_grid.hpp);
   // the cap and the occupancy were chosen by bench_edmd (docs/performance.md, "EDMD choices").
   const double side = std::max({largest, std::min(1.0 / std::sqrt(n), 3.0 * smallest),
                                 m_state.box / static_cast<double>(UINT16_MAX)});
-  m_cells_per_axis = static_cast<std::size_t>(m_state.box / side);
-  if (m_cells_per_axis < 3)
-    throw InputError("edmd: the box side " + number_text(m_state.box) + " is below three diameters");
-  m_cell_side = m_state.box / static_cast<double>(m_cells_per_axis);
-  const std::size_t n_c = m_cells_per_axis;
-  // Non-overlapping disks of diameter ≥ σ_min centred in a cell of side a lie inside a square of
-  // side a + σ_min, so a cell holds at most (a + σ_min)² / (π σ_min² / 4) of them. Member lists
-  // start at half a cache line (7 members, far above the mean occupancy of about one) and
-  // double when a cell fills (grow_cells), up to that bound, which dense clusters alone
-  // approach. Half lines rather than whole ones: the cells are about as many as the disks, and
-  // whole lines were 64 of the engine's 225 bytes per disk (docs/performance.md, "EDMD choices").
-  const double bound = (m_cell_side + smallest) * (m_cell_side + smallest) / (std::numbers::pi * smallest * smallest / 4);
-  m_cell_capacity_bound = static_cast<std::size_t>(bound);
-  m_cell_stride = std::min<std::size_t>(8, (m_cell_capacity_bound + 1 + 7) / 8 * 8);
-  m_cell_members.assign(n_c * n_c * m_cell_stride + line_words, 0);
-  m_candidates.resize(9 * (m_cell_capacity_bound + 1) + 4);  // + the padding of four (scan)
-  // Ranks of the cells along the Z-order curve (dense, as n_c need not be a power of two).
-  std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n_c * n_c);
-  for (std::size_t cy = 0; cy < n_c; ++cy)
-    for (std::size_t cx = 0; cx < n_c; ++cx)
-      keys[cy * n_c + cx] = {morton(static_cast<std::uint32_t>(cx), static_cast<std::uint32_t>(cy)),
-                             static_cast<std::uint32_t>(cy * n_c + cx)};
-  std::sort(keys.begin(), keys.end());
-  m_z_order.resize(n_c * n_c);
-  for (std::size_t r = 0; r < keys.size(); ++r) m_z_order[keys[r].second] = static_cast<std::uint32_t>(r);
+  const auto per_axis = static_cast<std::size_t>(m_state.box / side);
+  if (per_axis < 3) throw InputError("edmd: the box side " + number_text(m_state.box) + " is below three diameters");
+  m_cells = CellGrid(m_state.box, per_axis, smallest);
+  m_candidates.resize(9 * (m_cells.capacity_bound() + 1) + 4);  // + the padding of four (scan)
   for (std::size_t p = 0; p < m_disk.size(); ++p) {
     Disk& d = m_disk[p];
-    d.cx = static_cast<std::uint16_t>(std::min(n_c - 1, static_cast<std::size_t>(d.x / m_cell_side)));
-    d.cy = static_cast<std::uint16_t>(std::min(n_c - 1, static_cast<std::size_t>(d.y / m_cell_side)));
+    d.cx = m_cells.cell_of(d.x);
+    d.cy = m_cells.cell_of(d.y);
     insert(p);
   }
 }
 
 void Edmd::insert(std::size_t p) {
   const Disk& d = m_disk[p];
-  const std::size_t cell_index = std::size_t{d.cy} * m_cells_per_axis + d.cx;
-  const std::uint32_t count = cell_words()[cell_index * m_cell_stride];
-  if (count >= m_cell_capacity_bound && m_events == 0)
+  if (m_cells.insert(m_cells.index(d.cx, d.cy), static_cast<std::uint32_t>(p))) return;
+  if (m_events == 0)
     throw InputError((m_initial_file.empty() ? std::string("edmd") : m_initial_file) + ": more disks in cell (" +
                      std::to_string(d.cx) + ", " + std::to_string(d.cy) +
                      ") than fit without overlaps: the initial state overlaps (particle " + std::to_string(m_id[p]) + ")");
-  if (count >= m_cell_capacity_bound)
-    throw StateError("edmd: cell (" + std::to_string(d.cx) + ", " + std::to_string(d.cy) + ") already holds " +
-                     std::to_string(count) + " disks, the most it can without overlaps, at t = " +
-                     number_text(m_origin + m_now) + " entering particle " + std::to_string(m_id[p]) +
-                     " (a missed collision: please report)");
-  if (count + 1 == m_cell_stride) grow_cells();
-  std::uint32_t* cell = cell_words() + cell_index * m_cell_stride;
-  cell[1 + cell[0]++] = static_cast<std::uint32_t>(p);
-}
-
-void Edmd::grow_cells() {
-  const std::size_t stride = 2 * m_cell_stride, cells = m_cells_per_axis * m_cells_per_axis;
-  std::vector<std::uint32_t> old = std::move(m_cell_members);
-  const std::uint32_t* from = old.data() + line_offset(old.data());
-  m_cell_members.assign(cells * stride + line_words, 0);
-  std::uint32_t* to = cell_words();
-  for (std::size_t c = 0; c < cells; ++c) std::copy_n(from + c * m_cell_stride, m_cell_stride, to + c * stride);
-  m_cell_stride = stride;
+  throw StateError("edmd: cell (" + std::to_string(d.cx) + ", " + std::to_string(d.cy) + ") already holds " +
+                   std::to_string(m_cells.capacity_bound()) + " disks, the most it can without overlaps, at t = " +
+                   number_text(m_origin + m_now) + " entering particle " + std::to_string(m_id[p]) +
+                   " (a missed collision: please report)");
 }
 
 void Edmd::remove(std::size_t p) {
   const Disk& d = m_disk[p];
-  std::uint32_t* cell = cell_words() + (std::size_t{d.cy} * m_cells_per_axis + d.cx) * m_cell_stride;
-  std::uint32_t k = 1;
-  while (cell[k] != p) ++k;
-  cell[k] = cell[cell[0]--];  // the last member takes the place
+  m_cells.remove(m_cells.index(d.cx, d.cy), static_cast<std::uint32_t>(p));
 }
 
 void Edmd::sort_by_cell() {
   // Counting sort of the disks by the Z-order rank of their cell. Stored events name disks, so
   // the caller predicts everything afresh (rebuild).
-  const std::size_t N = m_disk.size(), cells = m_cells_per_axis * m_cells_per_axis;
+  const std::size_t N = m_disk.size(), cells = m_cells.size();
   std::vector<std::uint32_t> start(cells + 1, 0);
-  auto rank = [&](const Disk& d) { return m_z_order[std::size_t{d.cy} * m_cells_per_axis + d.cx]; };
+  auto rank = [&](const Disk& d) { return m_cells.z_rank(m_cells.index(d.cx, d.cy)); };
   for (const Disk& d : m_disk) ++start[rank(d) + 1];
   for (std::size_t c = 0; c < cells; ++c) start[c + 1] += start[c];
   std::vector<std::uint32_t> to(N);  // new place of disk p
@@ -263,7 +154,7 @@ void Edmd::sort_by_cell() {
   m_book = std::move(book);
   for (std::size_t id = 0; id < N; ++id) m_id[m_slot[id]] = static_cast<std::uint32_t>(id);
   // Cell lists in increasing disk order.
-  std::fill(m_cell_members.begin(), m_cell_members.end(), 0);
+  m_cells.clear();
   for (std::size_t p = 0; p < N; ++p) insert(p);
 }
 
@@ -291,21 +182,15 @@ void Edmd::move_to(Disk& d, double t) {
   d.t = t;
 }
 
-void Edmd::neighbourhood(const Disk& d, std::uint32_t rows[3], std::uint32_t columns[3]) const {
-  const auto n_c = static_cast<std::uint32_t>(m_cells_per_axis);
-  columns[0] = d.cx == 0 ? n_c - 1 : d.cx - 1U, columns[1] = d.cx, columns[2] = d.cx + 1U == n_c ? 0 : d.cx + 1U;
-  rows[0] = d.cy == 0 ? n_c - 1 : d.cy - 1U, rows[1] = d.cy, rows[2] = d.cy + 1U == n_c ? 0 : d.cy + 1U;
-}
-
 template <class F>
 void Edmd::for_each_neighbour(std::size_t p, double x, double y, F&& visit) const {
   const double L = m_state.box;
-  const std::size_t n_c = m_cells_per_axis;
+  const std::size_t n_c = m_cells.per_axis();
   std::uint32_t rows[3], columns[3];
-  neighbourhood(m_disk[p], rows, columns);
+  m_cells.neighbourhood(m_disk[p].cx, m_disk[p].cy, rows, columns);
   for (std::size_t row : rows)
     for (std::size_t column : columns)
-      for (const std::uint32_t q : members(row * n_c + column)) {
+      for (const std::uint32_t q : m_cells.members(row * n_c + column)) {
         if (q == p) continue;
         const Disk& e = m_disk[q];
         const double h = m_now - e.t;
@@ -320,11 +205,11 @@ void Edmd::scan(std::size_t p, const std::uint32_t* rows, std::size_t n_rows, co
   // (valgrind --branch-sim: 18 mispredictions per scan before).
   std::uint32_t* candidate = m_candidates.data();
   std::size_t n = 0;
-  const std::size_t n_c = m_cells_per_axis;
+  const std::size_t n_c = m_cells.per_axis(), stride = m_cells.stride();
   for (std::size_t r = 0; r < n_rows; ++r) {
-    const std::uint32_t* row = cell_words() + rows[r] * n_c * m_cell_stride;
+    const std::uint32_t* row = m_cells.list(rows[r] * n_c);
     for (std::size_t c = 0; c < n_columns; ++c) {
-      const std::uint32_t* cell = row + columns[c] * m_cell_stride;
+      const std::uint32_t* cell = row + columns[c] * stride;
       const std::uint32_t count = cell[0];
       std::memcpy(candidate + n, cell + 1, 4 * sizeof(std::uint32_t));  // most cells hold ≤ 4
       if (count > 4) [[unlikely]]
@@ -356,8 +241,8 @@ void Edmd::next_crossing(std::size_t p) {
   // The wall ahead on each axis, and the first one reached; without branches, as the signs of
   // the velocity are coin tosses.
   const unsigned right = a.vx > 0, up = a.vy > 0;
-  const double wall_x = m_cell_side * static_cast<double>(a.cx + right);
-  const double wall_y = m_cell_side * static_cast<double>(a.cy + up);
+  const double wall_x = m_cells.side() * static_cast<double>(a.cx + right);
+  const double wall_y = m_cells.side() * static_cast<double>(a.cy + up);
   const double to_wall_x = (wall_x - x) / a.vx, to_wall_y = (wall_y - y) / a.vy;
   const double tx = std::abs(a.vx) > 0 ? to_wall_x : INFINITY;  // not "!= 0": that compiles to a branch
   const double ty = std::abs(a.vy) > 0 ? to_wall_y : INFINITY;
@@ -372,7 +257,7 @@ void Edmd::next_crossing(std::size_t p) {
 
 void Edmd::predict(std::size_t p) {
   std::uint32_t rows[3], columns[3];
-  neighbourhood(m_disk[p], rows, columns);
+  m_cells.neighbourhood(m_disk[p].cx, m_disk[p].cy, rows, columns);
   m_predicted[p] = Predicted{};
   scan(p, rows, 3, columns, 3);
   next_crossing(p);
@@ -380,17 +265,13 @@ void Edmd::predict(std::size_t p) {
 
 void Edmd::predict_after_crossing(std::size_t p, int axis, int step) {
   const Disk& a = m_disk[p];
-  const auto n_c = static_cast<std::uint32_t>(m_cells_per_axis);
-  auto shifted = [n_c](std::uint32_t c, int by) {
-    return by > 0 ? (c + 1U == n_c ? 0 : c + 1U) : by < 0 ? (c == 0 ? n_c - 1 : c - 1U) : c;
-  };
-  const std::uint32_t around_x[3] = {shifted(a.cx, -1), a.cx, shifted(a.cx, 1)};
-  const std::uint32_t around_y[3] = {shifted(a.cy, -1), a.cy, shifted(a.cy, 1)};
+  std::uint32_t around_y[3], around_x[3];
+  m_cells.neighbourhood(a.cx, a.cy, around_y, around_x);
   if (axis == 0) {
-    const std::uint32_t column = shifted(a.cx, step);
+    const std::uint32_t column = m_cells.shifted(a.cx, step);
     scan(p, around_y, 3, &column, 1);
   } else {
-    const std::uint32_t row = shifted(a.cy, step);
+    const std::uint32_t row = m_cells.shifted(a.cy, step);
     scan(p, &row, 1, around_x, 3);
   }
   next_crossing(p);
@@ -478,7 +359,7 @@ void Edmd::execute_crossing(std::size_t p) {
   // Without branches (axis and direction are coin tosses): the new cell along the axis, and
   // wrap = ±1 when it passes a periodic wall, which moves the position by ∓L (exactly as
   // x ∓ L; a zero shift leaves the other coordinate as it is).
-  const auto n_c = static_cast<int>(m_cells_per_axis);
+  const auto n_c = static_cast<int>(m_cells.per_axis());
   const bool along_y = axis != 0;
   const int cell = (along_y ? d.cy : d.cx) + step;
   const int wrap = static_cast<int>(cell >= n_c) - static_cast<int>(cell < 0);
@@ -628,7 +509,7 @@ void Edmd::velocities_changed() {
 }
 
 std::pair<std::size_t, std::size_t> Edmd::find_overlap(double tolerance) const {
-  const std::size_t N = m_disk.size(), n_c = m_cells_per_axis;
+  const std::size_t N = m_disk.size(), n_c = m_cells.per_axis();
   const double L = m_state.box;
   auto overlapping = [&](std::size_t p, double x, double y, std::size_t q) {
     const Disk& b = m_disk[q];
@@ -645,7 +526,7 @@ std::pair<std::size_t, std::size_t> Edmd::find_overlap(double tolerance) const {
   for (std::size_t cy = 0; cy < n_c; ++cy) {
     const std::size_t north = cy + 1 == n_c ? 0 : cy + 1;
     for (std::size_t cx = 0; cx < n_c; ++cx) {
-      const auto here = members(cy * n_c + cx);
+      const auto here = m_cells.members(cy * n_c + cx);
       if (here.empty()) continue;
       const std::size_t east = cx + 1 == n_c ? 0 : cx + 1, west = cx == 0 ? n_c - 1 : cx - 1;
       const std::size_t around[4] = {cy * n_c + east, north * n_c + west, north * n_c + cx, north * n_c + east};
@@ -656,7 +537,7 @@ std::pair<std::size_t, std::size_t> Edmd::find_overlap(double tolerance) const {
         for (std::size_t j = k + 1; j < here.size(); ++j)
           if (overlapping(p, x, y, here[j])) return std::minmax<std::size_t>(m_id[p], m_id[here[j]]);
         for (const std::size_t cell : around)
-          for (const std::uint32_t q : members(cell))
+          for (const std::uint32_t q : m_cells.members(cell))
             if (overlapping(p, x, y, q)) return std::minmax<std::size_t>(m_id[p], m_id[q]);
       }
     }
@@ -668,8 +549,8 @@ std::string Edmd::describe() const {
   std::uint64_t collisions = 0;
   for (auto c : m_counters.collisions) collisions += c;
   std::ostringstream o;
-  o << "event-driven MD, " << m_cells_per_axis << "x" << m_cells_per_axis << " cells of side "
-    << number_text(m_cell_side) << " (room for " << cell_room() << " disks each), " << m_events << " events ("
+  o << "event-driven MD, " << m_cells.per_axis() << "x" << m_cells.per_axis() << " cells of side "
+    << number_text(m_cells.side()) << " (room for " << cell_room() << " disks each), " << m_events << " events ("
     << m_kicks << " thermostat kicks, " << m_stale << " stale predictions renewed), "
     << (collisions ? number_text(static_cast<double>(m_events) / static_cast<double>(collisions)) : std::string("-"))
     << " events per collision" << (m_tc > 0 ? ", TC model t_c = " + number_text(m_tc) : std::string());

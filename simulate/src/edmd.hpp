@@ -20,8 +20,8 @@
 // Z-order curve every `sort_interval` dt so that a particle's neighbours are near it in memory
 // (the N = 10⁵, 10⁶ cases); particle identities (the output order) are kept in a separate map.
 // Cells are about one particle wide (at most three smallest diameters), each a member list of
-// half a cache line, doubled when a cell fills, up to the most disks it can hold without overlaps.
-// After a crossing only the three cells that entered the neighbourhood are scanned.
+// half a cache line (CellGrid, cell_grid.hpp). After a crossing only the three cells that entered
+// the neighbourhood are scanned.
 //
 // Numerical guards: a pair found overlapping and approaching collides at once (never a negative
 // time, never a missed collision); an overlap check of all pairs every `check_interval`, and of the
@@ -34,6 +34,7 @@
 #include <span>
 #include <vector>
 
+#include "cell_grid.hpp"
 #include "disk.hpp"
 #include "event_tree.hpp"
 #include "granfd/simulate/integrator.hpp"
@@ -56,7 +57,7 @@ class Edmd final : public Integrator {
   [[nodiscard]] std::uint64_t kicks() const { return m_kicks; }
   [[nodiscard]] std::uint64_t stale_events() const { return m_stale; }
   /// How many disks a cell's member list has room for now (it doubles when a cell fills).
-  [[nodiscard]] std::size_t cell_room() const { return m_cell_stride - 1; }
+  [[nodiscard]] std::size_t cell_room() const { return m_cells.room(); }
   /// Times the pairs without AVX2 even where the processor has it (for the test that the two
   /// paths give the same trajectory).
   void use_portable_path_only() { m_portable_only = true; }
@@ -82,8 +83,7 @@ class Edmd final : public Integrator {
     std::int8_t cross_step = 1;
   };
   void build_cells();
-  void insert(std::size_t p);
-  void grow_cells();  // member lists twice as long
+  void insert(std::size_t p);  // into its cell (d.cx, d.cy)
   void remove(std::size_t p);
   static void move_to(Disk& d, double t);  // advance a disk's position to time t
   /// Predicts disk p's events afresh from now, over the 3 × 3 cells around it.
@@ -109,12 +109,6 @@ class Edmd final : public Integrator {
   void check_overlaps_near(std::size_t p) const;
   void synchronise(double t);
   void rebase();
-  [[nodiscard]] std::span<const std::uint32_t> members(std::size_t cell) const {
-    const std::uint32_t* c = cell_words() + cell * m_cell_stride;
-    return {c + 1, c[0]};
-  }
-  /// The rows and columns of the 3 × 3 cells around a disk's cell, periodic.
-  void neighbourhood(const Disk& d, std::uint32_t rows[3], std::uint32_t columns[3]) const;
   /// visit(q, r_x, r_y) for every disk q ≠ p in the 3 × 3 cells around p, with r = r_q(now) − (x, y)
   /// by the nearest image.
   template <class F>
@@ -129,22 +123,8 @@ class Edmd final : public Integrator {
   std::vector<Bookkeeping> m_book;       // per disk
   std::vector<Predicted> m_predicted;    // per disk
   EventTree m_tree;                      // per disk
-  // Cells
-  std::size_t m_cells_per_axis = 1;
-  double m_cell_side = 0.0;
-  std::size_t m_cell_stride = 8;              // per cell: member count, then the members (build_cells)
-  std::size_t m_cell_capacity_bound = 15;     // the most disks a cell can hold without overlaps
-  std::vector<std::uint32_t> m_cell_members;  // [cell][m_cell_stride] from cell_words(), + line_words
-  // The member lists start at the first 64-byte boundary in m_cell_members, so that a list of
-  // half a line is in one line, never across two (a vector's storage is aligned to 16 bytes).
-  static constexpr std::size_t line_words = 64 / sizeof(std::uint32_t);
-  static std::size_t line_offset(const std::uint32_t* data) {
-    return (line_words - reinterpret_cast<std::uintptr_t>(data) / sizeof(std::uint32_t) % line_words) % line_words;
-  }
-  std::uint32_t* cell_words() { return m_cell_members.data() + line_offset(m_cell_members.data()); }
-  const std::uint32_t* cell_words() const { return m_cell_members.data() + line_offset(m_cell_members.data()); }
-  std::vector<std::uint32_t> m_candidates;    // scratch of scan(): the members of 3 × 3 cells
-  std::vector<std::uint32_t> m_z_order;  // rank of each cell along the Z-order curve
+  CellGrid m_cells;
+  std::vector<std::uint32_t> m_candidates;  // scratch of scan(): the members of 3 × 3 cells
   // Species
   std::size_t m_n_species = 1;
   std::vector<double> m_radius;  // σ_s / 2
@@ -165,9 +145,5 @@ class Edmd final : public Integrator {
   bool m_portable_only = false;
   bool m_has_avx2 = false;
 };
-
-/// Random non-overlapping positions (random sequential addition; a hexagonal lattice with random
-/// order when that jams), for φ ≤ 0.5.
-void place_without_overlap(ParticleState& state, const std::vector<double>& diameter_of_species, RandomStream& rng);
 
 }  // namespace granfd

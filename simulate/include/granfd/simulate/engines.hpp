@@ -14,9 +14,11 @@ namespace granfd {
 [[nodiscard]] std::unique_ptr<Integrator> make_integrator(const Scene& scene, ParticleState initial,
                                                           std::uint64_t realization);
 
-/// Random non-overlapping-free initial state for DSMC (uniform positions), Maxwell velocities at
-/// the scene's initial temperature with zero total momentum; species in blocks; or the last frame
-/// of the scene's initial_state file.
+/// The state a run starts from (initial_state.cpp): species in blocks; positions uniform in the
+/// box (DSMC) or placed without overlaps (EDMD: random sequential addition, a shuffled hexagonal
+/// lattice when that jams, from its own stream, StreamPurpose::placement); Maxwell velocities at
+/// the scene's initial temperature with zero total momentum. Or the last frame of the scene's
+/// initial_state file.
 [[nodiscard]] ParticleState initial_state(const Scene& scene, std::uint64_t realization);
 
 }  // namespace granfd
