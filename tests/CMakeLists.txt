@@ -75,6 +75,9 @@ endif()
 
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(dependency_rule PROPERTIES LABELS unit)
+add_test(NAME include_graph COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_graph.sh ${CMAKE_SOURCE_DIR}
+                                    ${CMAKE_CXX_COMPILER})
+set_tests_properties(include_graph PROPERTIES LABELS unit)
 
 granfd_test(test_simulate unit
   simulate/test_cell_grid.cpp
