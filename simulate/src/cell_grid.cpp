@@ -23,6 +23,7 @@ CellGrid::CellGrid(double box, std::size_t cells_per_axis, double smallest_diame
   m_capacity_bound = static_cast<std::size_t>((m_side + s) * (m_side + s) / (std::numbers::pi * s * s / 4));
   m_stride = std::min<std::size_t>(8, (m_capacity_bound + 1 + 7) / 8 * 8);
   m_words.assign(size() * m_stride + line_words, 0);
+  m_offset = line_offset(m_words.data());
   // Ranks along the Z-order curve (dense, as n_c need not be a power of two).
   const std::size_t n = m_per_axis;
   std::vector<std::pair<std::uint64_t, std::uint32_t>> keys(n * n);
@@ -39,14 +40,6 @@ std::uint16_t CellGrid::cell_of(double x) const {
   return static_cast<std::uint16_t>(std::min(m_per_axis - 1, static_cast<std::size_t>(x / m_side)));
 }
 
-bool CellGrid::insert(std::size_t cell, std::uint32_t member) {
-  if (words(cell)[0] >= m_capacity_bound) return false;
-  if (words(cell)[0] + 1 == m_stride) grow();
-  std::uint32_t* list = words(cell);
-  list[1 + list[0]++] = member;
-  return true;
-}
-
 void CellGrid::clear() { std::fill(m_words.begin(), m_words.end(), 0); }
 
 void CellGrid::grow() {
@@ -54,7 +47,8 @@ void CellGrid::grow() {
   const std::vector<std::uint32_t> old = std::move(m_words);
   const std::uint32_t* from = old.data() + line_offset(old.data());
   m_words.assign(size() * stride + line_words, 0);
-  std::uint32_t* to = m_words.data() + line_offset(m_words.data());
+  m_offset = line_offset(m_words.data());
+  std::uint32_t* to = m_words.data() + m_offset;
   for (std::size_t c = 0; c < size(); ++c) std::copy_n(from + c * m_stride, m_stride, to + c * stride);
   m_stride = stride;
 }

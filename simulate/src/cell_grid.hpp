@@ -23,6 +23,11 @@ class CellGrid {
   CellGrid() = default;
   /// cells_per_axis ≥ 3 cells per axis over a box of side `box`, for disks of diameter ≥ smallest_diameter.
   CellGrid(double box, std::size_t cells_per_axis, double smallest_diameter);
+  // Moves keep the storage, and with it the lists' alignment; a copy would not.
+  CellGrid(CellGrid&&) = default;
+  CellGrid& operator=(CellGrid&&) = default;
+  CellGrid(const CellGrid&) = delete;
+  CellGrid& operator=(const CellGrid&) = delete;
 
   [[nodiscard]] std::size_t per_axis() const { return m_per_axis; }
   [[nodiscard]] std::size_t size() const { return m_per_axis * m_per_axis; }
@@ -37,7 +42,13 @@ class CellGrid {
 
   /// Appends `member` to `cell` (doubling every list when it is full); false, and nothing done,
   /// when the cell holds capacity_bound() members already.
-  bool insert(std::size_t cell, std::uint32_t member);
+  bool insert(std::size_t cell, std::uint32_t member) {  // in the header: every crossing calls it
+    if (words(cell)[0] >= m_capacity_bound) return false;
+    if (words(cell)[0] + 1 == m_stride) grow();
+    std::uint32_t* list = words(cell);
+    list[1 + list[0]++] = member;
+    return true;
+  }
   /// Removes `member` (which must be there) from `cell`; the last member takes its place.
   void remove(std::size_t cell, std::uint32_t member) {
     std::uint32_t* list = words(cell);
@@ -76,17 +87,16 @@ class CellGrid {
   static std::size_t line_offset(const std::uint32_t* data) {
     return (line_words - reinterpret_cast<std::uintptr_t>(data) / sizeof(std::uint32_t) % line_words) % line_words;
   }
-  std::uint32_t* words(std::size_t cell) { return m_words.data() + line_offset(m_words.data()) + cell * m_stride; }
-  [[nodiscard]] const std::uint32_t* words(std::size_t cell) const {
-    return m_words.data() + line_offset(m_words.data()) + cell * m_stride;
-  }
+  std::uint32_t* words(std::size_t cell) { return m_words.data() + m_offset + cell * m_stride; }
+  [[nodiscard]] const std::uint32_t* words(std::size_t cell) const { return m_words.data() + m_offset + cell * m_stride; }
   void grow();
 
   std::size_t m_per_axis = 0;
   double m_side = 0.0;
   std::size_t m_capacity_bound = 0;
   std::size_t m_stride = 8;
-  std::vector<std::uint32_t> m_words;   // [cell][m_stride] from line_offset(), + line_words of slack
+  std::vector<std::uint32_t> m_words;   // [cell][m_stride] from m_offset, + line_words of slack
+  std::size_t m_offset = 0;             // line_offset(m_words.data())
   std::vector<std::uint32_t> m_z_rank;  // per cell
 };
 

@@ -16,21 +16,34 @@
 namespace granfd {
 
 
-RunSummary run_realization(const Scene& scene, std::size_t realization, const std::filesystem::path& output,
-                           const Progress& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  auto engine = make_integrator(scene, initial_state(scene, realization), realization);
-  ParticleState& state = engine->state();
-  const std::size_t S = scene.species.size();
-  const std::size_t P = S * (S + 1) / 2;
-  const auto d = static_cast<std::size_t>(scene.dimension);
+namespace {
 
-  const std::int64_t equilibration = steps_of(scene.equilibration, scene.dt);
-  const std::int64_t production = steps_of(scene.production, scene.dt);
-  const double total = static_cast<double>(equilibration + production);
-  auto report = [&](std::int64_t done) {
-    if (progress) progress(total > 0 ? static_cast<double>(done) / total : 1.0);
-  };
+// The run's parameters as the file stores them (/parameters/granfd/physics).
+RunParameters run_parameters(const Scene& scene) {
+  RunParameters physics;
+  physics.method = scene.method_name();
+  physics.dimension = scene.dimension;
+  physics.number_density = scene.number_density();
+  physics.packing_fraction = scene.packing_fraction();
+  for (const auto& sp : scene.species)
+    physics.diameter.push_back(sp.diameter), physics.coupled.push_back(sp.coupled ? 1 : 0),
+        physics.count.push_back(sp.count), physics.mass.push_back(sp.mass);
+  physics.alpha = scene.alpha;
+  physics.thermostat = std::string(name_of(scene.thermostat.kind));
+  physics.xi0_squared = scene.thermostat.xi0_squared;
+  physics.zeta = scene.thermostat.zeta;
+  physics.bath_temperature = scene.thermostat.temperature;
+  physics.bath_gamma = scene.thermostat.gamma;
+  return physics;
+}
+
+// What the writer writes: the particles (all, or the [output] particles' species, which are
+// contiguous), the fields the measurements need, the observables, the provenance, the drag's
+// tagged particles and whether kicks come.
+H5mdWriterConfig writer_config(const Scene& scene, const ParticleState& state, std::size_t realization,
+                               const DragProtocol& drag, const KickProtocol& kicks, std::int64_t production) {
+  const std::size_t S = scene.species.size(), P = S * (S + 1) / 2;
+  const auto d = static_cast<std::size_t>(scene.dimension);
   H5mdWriterConfig config;
   config.dimension = scene.dimension;
   config.box_edges.assign(d, scene.box);
@@ -39,7 +52,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
     config.n_particles = state.n;
     config.species = state.species;
     config.mass = state.mass;
-  } else {  // [output] particles: the written species' particles, which are contiguous
+  } else {
     config.system_particles = state.n;
     for (auto s : scene.written_species)
       for (std::size_t i = state.species_begin[s]; i < state.species_begin[s + 1]; ++i) {
@@ -61,25 +74,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   config.method = scene.method_name();
   config.thermostat = scene.thermostat_description();
   config.author = "granfd simulate";
-  RunParameters physics;
-  physics.method = scene.method_name();
-  physics.dimension = scene.dimension;
-  physics.number_density = scene.number_density();
-  physics.packing_fraction = scene.packing_fraction();
-  for (const auto& sp : scene.species)
-    physics.diameter.push_back(sp.diameter), physics.coupled.push_back(sp.coupled ? 1 : 0),
-        physics.count.push_back(sp.count), physics.mass.push_back(sp.mass);
-  physics.alpha = scene.alpha;
-  physics.thermostat = std::string(name_of(scene.thermostat.kind));
-  physics.xi0_squared = scene.thermostat.xi0_squared;
-  physics.zeta = scene.thermostat.zeta;
-  physics.bath_temperature = scene.thermostat.temperature;
-  physics.bath_gamma = scene.thermostat.gamma;
-  config.physics = physics;
-
-  // Drag: the tagged particles are fixed for the run, chosen at random in each species.
-  DragProtocol drag(scene, state, realization, production);
-  KickProtocol kicks(scene, realization, production);
+  config.physics = run_parameters(scene);
   if (drag.enabled()) {
     config.drag = true;
     config.drag_force.assign(d, 0.0);
@@ -95,6 +90,107 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   }
   config.kicks = kicks.enabled();
   config.planned_frames = static_cast<std::size_t>(production / steps_of(scene.output_interval, scene.dt)) + 1;
+  return config;
+}
+
+// The observables written every observables_interval: per species kinetic energy and temperature
+// (with the centre-of-mass velocity removed, unbiased: raw kinetic temperatures are low by about
+// 1/N), collisions per pair and the energy balance since production began; the temperatures
+// are kept for the run summary's time averages.
+class ObservableRecorder {
+ public:
+  ObservableRecorder(const Scene& scene, const ParticleState& state, const EngineCounters& at_start)
+      : m_species(scene.species.size()), m_at_start(at_start), m_temperatures(m_species),
+        m_kinetic(m_species), m_temperature(m_species), m_raw(m_species),
+        m_counts(m_species * (m_species + 1) / 2), m_balance(2) {
+    if (scene.thermostat.remove_com_velocity && state.n > 1) {
+      std::vector<std::size_t> counts;
+      std::vector<double> masses;
+      for (const auto& sp : scene.species) counts.push_back(sp.count), masses.push_back(sp.mass);
+      m_unbias = peculiar_temperature_correction(counts, masses);
+    }
+  }
+
+  void record(H5mdWriter& writer, std::int64_t c, double t, const ParticleState& state, const EngineCounters& now) {
+    const std::size_t S = m_species;
+    for (std::size_t s = 0; s < S; ++s) {
+      m_kinetic[s] = state.kinetic_energy(s);
+      m_raw[s] = state.temperature(s);
+    }
+    for (std::size_t s = 0; s < S; ++s) {
+      m_temperature[s] = m_raw[s];
+      if (!m_unbias.empty()) {
+        m_temperature[s] = 0;
+        for (std::size_t r = 0; r < S; ++r) m_temperature[s] += m_unbias[s * S + r] * m_raw[r];
+      }
+      m_temperatures[s].push_back(m_temperature[s]);
+    }
+    for (std::size_t p = 0; p < m_counts.size(); ++p)
+      m_counts[p] = static_cast<double>(now.collisions[p] - m_at_start.collisions[p]);
+    m_balance[0] = now.energy_injected - m_at_start.energy_injected;
+    m_balance[1] = now.energy_dissipated - m_at_start.energy_dissipated;
+    writer.append_observable(0, c, t, m_kinetic);
+    writer.append_observable(1, c, t, m_temperature);
+    writer.append_observable(2, c, t, m_counts);
+    writer.append_observable(3, c, t, m_balance);
+  }
+
+  /// Species s's temperatures, one per record.
+  [[nodiscard]] const std::vector<double>& temperatures(std::size_t s) const { return m_temperatures[s]; }
+
+ private:
+  std::size_t m_species;
+  EngineCounters m_at_start;
+  std::vector<double> m_unbias;
+  std::vector<std::vector<double>> m_temperatures;
+  std::vector<double> m_kinetic, m_temperature, m_raw, m_counts, m_balance;  // scratch of one record
+};
+
+// The summary of a run from its counters at the start and end of production.
+RunSummary summarize(const Scene& scene, const Integrator& engine, const EngineCounters& at_start,
+                     const ObservableRecorder& recorder, RunSummary summary, double wall_seconds) {
+  const std::size_t S = scene.species.size(), P = S * (S + 1) / 2;
+  const auto& end = engine.counters();
+  summary.engine = engine.describe();
+  summary.pair_collisions.resize(P);
+  for (std::size_t p = 0; p < P; ++p) {
+    summary.pair_collisions[p] = end.collisions[p] - at_start.collisions[p];
+    summary.collisions += summary.pair_collisions[p];
+  }
+  std::uint64_t all_collisions = 0;
+  for (auto n : end.collisions) all_collisions += n;
+  summary.energy_injected = end.energy_injected - at_start.energy_injected;
+  summary.energy_dissipated = end.energy_dissipated - at_start.energy_dissipated;
+  summary.wall_seconds = wall_seconds;
+  summary.collisions_per_second = wall_seconds > 0 ? static_cast<double>(all_collisions) / wall_seconds : 0.0;
+  for (std::size_t s = 0; s < S; ++s) {
+    SpeciesSummary sp;
+    sp.name = scene.species[s].name;
+    sp.count = scene.species[s].count;
+    sp.mass = scene.species[s].mass;
+    sp.temperature = blocking_mean(recorder.temperatures(s)).mean;
+    summary.species.push_back(sp);
+  }
+  return summary;
+}
+
+}  // namespace
+
+RunSummary run_realization(const Scene& scene, std::size_t realization, const std::filesystem::path& output,
+                           const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  auto engine = make_integrator(scene, initial_state(scene, realization), realization);
+  ParticleState& state = engine->state();
+  const std::int64_t equilibration = steps_of(scene.equilibration, scene.dt);
+  const std::int64_t production = steps_of(scene.production, scene.dt);
+  const double total = static_cast<double>(equilibration + production);
+  auto report = [&](std::int64_t done) {
+    if (progress) progress(total > 0 ? static_cast<double>(done) / total : 1.0);
+  };
+  // Drag: the tagged particles are fixed for the run, chosen at random in each species.
+  DragProtocol drag(scene, state, realization, production);
+  KickProtocol kicks(scene, realization, production);
+  const H5mdWriterConfig config = writer_config(scene, state, realization, drag, kicks, production);
   H5mdWriter writer(output, config);  // before equilibrating: a bad output path fails at once
 
   const std::int64_t chunk = std::max<std::int64_t>(1, (equilibration + production) / 200);
@@ -107,20 +203,10 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
 
   const std::int64_t output_every = steps_of(scene.output_interval, scene.dt);
   const std::int64_t observables_every = steps_of(scene.observables_interval, scene.dt);
-
   if (config.fields.contains(Field::malliavin_weight)) engine->driving().accumulate_malliavin_weights();
   const std::int64_t origin = state.step;  // production steps and times are counted from here
   const EngineCounters at_start = engine->counters();
-  std::vector<std::vector<double>> temperatures(S);
-  // With the centre-of-mass velocity removed, raw kinetic temperatures are low by about 1/N.
-  std::vector<double> unbias;
-  if (scene.thermostat.remove_com_velocity && state.n > 1) {
-    std::vector<std::size_t> counts;
-    std::vector<double> masses;
-    for (const auto& sp : scene.species) counts.push_back(sp.count), masses.push_back(sp.mass);
-    unbias = peculiar_temperature_correction(counts, masses);
-  }
-  std::vector<double> kinetic(S), temperature(S), raw(S), counts(P), balance(2);
+  ObservableRecorder recorder(scene, state, at_start);
   RunSummary summary;
   summary.output = output;
   summary.realization = realization;
@@ -140,38 +226,11 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
       writer.append_frame(c, t, state.position, state.image, state.velocity, engine->driving().malliavin_weights());
       ++summary.frames;
     }
-    if (c % observables_every == 0) {
-      const EngineCounters& now = engine->counters();
-      for (std::size_t s = 0; s < S; ++s) {
-        kinetic[s] = state.kinetic_energy(s);
-        raw[s] = state.temperature(s);
-      }
-      for (std::size_t s = 0; s < S; ++s) {
-        temperature[s] = raw[s];
-        if (!unbias.empty()) {
-          temperature[s] = 0;
-          for (std::size_t r = 0; r < S; ++r) temperature[s] += unbias[s * S + r] * raw[r];
-        }
-        temperatures[s].push_back(temperature[s]);
-      }
-      for (std::size_t p = 0; p < P; ++p) counts[p] = static_cast<double>(now.collisions[p] - at_start.collisions[p]);
-      balance[0] = now.energy_injected - at_start.energy_injected;
-      balance[1] = now.energy_dissipated - at_start.energy_dissipated;
-      writer.append_observable(0, c, t, kinetic);
-      writer.append_observable(1, c, t, temperature);
-      writer.append_observable(2, c, t, counts);
-      writer.append_observable(3, c, t, balance);
-    }
+    if (c % observables_every == 0) recorder.record(writer, c, t, state, engine->counters());
     if (c == production) break;
-    auto next_multiple = [&](std::int64_t every, std::int64_t offset) {
-      if (every <= 0) return production;
-      if (c < offset) return offset;
-      return offset + ((c - offset) / every + 1) * every;
-    };
-    std::int64_t next = production;
-    next = std::min(next, next_multiple(output_every, 0));
-    next = std::min(next, next_multiple(observables_every, 0));
-    next = std::min({next, drag.next_after(c), kicks.next_after(c)});
+    auto next_multiple = [&](std::int64_t every) { return (c / every + 1) * every; };
+    const std::int64_t next = std::min({production, next_multiple(output_every), next_multiple(observables_every),
+                                        drag.next_after(c), kicks.next_after(c)});
     engine->advance(next - c);
     c = next;
     report(equilibration + c);
@@ -181,30 +240,8 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   }
   if (drag.enabled()) writer.drag_off(production, static_cast<double>(production) * scene.dt);
   writer.close();
-
-  const auto& end = engine->counters();
-  summary.engine = engine->describe();
-  summary.pair_collisions.resize(P);
-  for (std::size_t p = 0; p < P; ++p) {
-    summary.pair_collisions[p] = end.collisions[p] - at_start.collisions[p];
-    summary.collisions += summary.pair_collisions[p];
-  }
-  std::uint64_t all_collisions = 0;
-  for (auto n : end.collisions) all_collisions += n;
-  summary.energy_injected = end.energy_injected - at_start.energy_injected;
-  summary.energy_dissipated = end.energy_dissipated - at_start.energy_dissipated;
-  summary.wall_seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  summary.collisions_per_second =
-      summary.wall_seconds > 0 ? static_cast<double>(all_collisions) / summary.wall_seconds : 0.0;
-  for (std::size_t s = 0; s < S; ++s) {
-    SpeciesSummary sp;
-    sp.name = scene.species[s].name;
-    sp.count = scene.species[s].count;
-    sp.mass = scene.species[s].mass;
-    sp.temperature = blocking_mean(temperatures[s]).mean;
-    summary.species.push_back(sp);
-  }
-  return summary;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summarize(scene, *engine, at_start, recorder, std::move(summary), wall);
 }
 
 }  // namespace granfd
