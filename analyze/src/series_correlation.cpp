@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 #include <thread>
 
 #include "granfd/analyze/correlator.hpp"
@@ -124,39 +125,51 @@ Estimate long_time_slope(const CorrelationSamples& corr, const CurveSamples& sam
   return slope;
 }
 
-CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_number) {
+namespace {
+
+// What every file of one correlation shares: the series' kind and shape, the lags and the origin
+// blocks.
+struct Plan {
+  SeriesKind kind;
+  double wave_number;
+  std::size_t S, d;
+  std::size_t components;  // per particle (components_of)
+  std::size_t slots;       // sums per species: one, or two (u + Q in slot s, u − Q in slot S + s)
+  bool displacement;       // the MSD engine (S1 − 2A), else the transverse current's product
+  std::optional<double> spacing;  // uniform frame spacing, if any
+  bool fft;
+  std::size_t threads;
+  double bin = INFINITY;  // the lag step
+  std::size_t K = 1;      // origin blocks (one file), else 1
+  std::size_t L = 1;      // the longest lag, in bins
+  bool one_file;
+};
+
+// The lag step (the smallest frame spacing for non-uniform times), the origin blocks and the
+// longest lag: asked for, else half an origin block of a single file (the longest lag whose
+// blocks' error bars stay nearly independent) or a quarter of the shortest file of an ensemble;
+// never beyond the window, and never silently cut (the choice and caps go to out.notes).
+void plan_lags(Ensemble& ens, Plan& plan, CorrelationSamples& out) {
   const auto& options = ens.options();
-  const std::size_t S = ens.n_species();
-  const auto d = static_cast<std::size_t>(ens.dimension());
-  const auto spacing = ens.frame_spacing();
-  CorrelationSamples out;
-  const bool fft = !options.direct && spacing.has_value();
-  // Non-uniform frame times: a direct pair loop, lags binned by the smallest frame spacing.
-  double bin = spacing.value_or(INFINITY);
-  if (!spacing)
+  plan.bin = plan.spacing.value_or(INFINITY);
+  if (!plan.spacing)
     for (std::size_t k = 0; k < ens.size(); ++k) {
       const auto& t = ens.info(k).time;
-      for (std::size_t f = ens.frames(k).first + 1; f < ens.frames(k).second; ++f) bin = std::min(bin, t[f] - t[f - 1]);
+      for (std::size_t f = ens.frames(k).first + 1; f < ens.frames(k).second; ++f)
+        plan.bin = std::min(plan.bin, t[f] - t[f - 1]);
     }
+  const double bin = plan.bin;
   out.lag_step = bin;
-  const bool one_file = ens.size() == 1;
-  const bool displacement = kind != SeriesKind::transverse;  // the MSD engine (S1 − 2A)
-  const std::size_t components = components_of(kind, d);
-  // The sums per slot: one per species, or two (u + Q in slot s, u − Q in slot S + s).
-  const std::size_t slots = kind == SeriesKind::displacement_weight ? 2 * S : S;
-  const std::size_t threads = std::max<std::size_t>(1, options.threads);
-
-  // The longest lag: asked for, else half an origin block of a single file (the longest lag whose
-  // blocks' error bars stay nearly independent) or a quarter of the shortest file of an ensemble;
-  // never beyond the window, and never silently cut.
   double shortest_span = INFINITY;
   for (std::size_t k = 0; k < ens.size(); ++k) {
     const auto [a, b] = ens.frames(k);
     shortest_span = std::min(shortest_span, ens.info(k).time[b - 1] - ens.info(k).time[a]);
   }
   const std::size_t T0 = ens.frames(0).second - ens.frames(0).first;
+  const bool one_file = plan.one_file;
   // Origin blocks of at least 8 frames: a shorter block gives no error bar at any useful lag.
   const std::size_t K = one_file ? std::clamp<std::size_t>(options.blocks, 1, std::max<std::size_t>(1, T0 / 8)) : 1;
+  plan.K = K;
   if (one_file && K < options.blocks)
     out.notes.push_back("--blocks " + std::to_string(options.blocks) + ": " + std::to_string(K) +
                         " origin blocks used (at least 8 frames each)");
@@ -183,203 +196,269 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
                            : " (half the window)")
                   : " (a quarter of the shortest window; --max-lag for more)"));
   }
-  L = std::max<std::size_t>(L, 1);
+  plan.L = std::max<std::size_t>(L, 1);
+}
 
-  // For the method's note: the most dragged particles left out of a species in any file, and the
-  // species kept although dragged (all of its particles are).
-  std::vector<std::size_t> dragged_left_out(S, 0);
-  std::vector<bool> dragged_kept(S, false);
-  bool minimum_image = false;
+// For the method's note: the most dragged particles left out of a species in any file, and the
+// species kept although dragged (all of its particles are).
+struct DragNote {
+  std::vector<std::size_t> left_out;
+  std::vector<bool> kept;
+};
 
-  for (std::size_t file = 0; file < ens.size(); ++file) {
-    auto& reader = ens.reader(file);
-    const auto& info = reader.info();
-    const Sample sample{file, ens.frames(file).first, ens.frames(file).second};
-    const std::size_t T = sample.last - sample.first;
-    const std::size_t Lf = std::min(L, T - 1);
-    std::vector<std::size_t> origin(K + 1);
-    for (std::size_t j = 0; j <= K; ++j) origin[j] = j * T / K;
-    const auto block_of = [&](std::size_t t) {  // the origin block of frame t (of the sample)
-      return static_cast<std::size_t>(std::upper_bound(origin.begin(), origin.end(), t) - origin.begin()) - 1;
-    };
-    const auto& times = info.time;
-    std::vector<std::vector<double>> pairs(K, std::vector<double>(Lf + 1, 0.0));  // per block (non-uniform times)
-    if (!spacing)
-      for (std::size_t f1 = 0; f1 < T; ++f1)
-        for (std::size_t f2 = f1; f2 < T; ++f2) {
-          const auto m =
-              static_cast<std::size_t>(std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
-          if (m <= Lf) pairs[block_of(f1)][m] += 1;
-        }
-    Unwrapper unwrapper(info, options.unwrap);
-    const bool from_start = displacement && unwrapper.mode() == UnwrapMode::minimum_image;
-    minimum_image = minimum_image || from_start;
-    const std::size_t budget_particles =
-        std::max<std::size_t>(1, options.memory_budget / (sizeof(double) * T * components));
-    const std::size_t N = info.n_particles;
-
-    // The MSD leaves out the particles a drag pulls, in every species that has others: their
-    // drift adds (μξτ)² to their squared displacement, second order in ξ but growing as τ².
-    std::vector<char> left_out(N, 0);
-    std::vector<std::size_t> included(S);
-    for (std::size_t s = 0; s < S; ++s) included[s] = ens.count(s);
-    if (displacement && info.markers.has_drag) {
-      const auto tagged = info.markers.drag.tagged_per_species(info.species, S);
-      for (const auto i : info.markers.drag.tagged) {
-        const auto s = static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)]);
-        if (tagged[s] < ens.count(s)) left_out[static_cast<std::size_t>(i)] = 1, --included[s];
-      }
-      for (std::size_t s = 0; s < S; ++s) {
-        dragged_left_out[s] = std::max(dragged_left_out[s], ens.count(s) - included[s]);
-        dragged_kept[s] = dragged_kept[s] || (tagged[s] > 0 && included[s] == ens.count(s));
-      }
-    }
-    std::vector<Partial> partials(threads);
-    for (auto& p : partials) {
-      if (fft) {
-        for (std::size_t s = 0; s < slots; ++s)
-          p.correlators.emplace_back(T, displacement ? FftCorrelator::Kind::real : FftCorrelator::Kind::complex, K, Lf);
-        if (displacement) p.squares.assign(slots, std::vector<double>(T, 0.0));
-      } else {
-        p.direct.assign(K * slots, std::vector<double>(Lf + 1, 0.0));  // [j·slots + slot][m]
-      }
-    }
-    SeriesBuffer series;
-    for (std::size_t p0 = 0; p0 < N; p0 += budget_particles) {
-      const std::size_t np = std::min(budget_particles, N - p0);
-      if (from_start && p0 > 0) unwrapper = Unwrapper(info, options.unwrap);
-      fill_series(reader, sample, kind, wave_number, unwrapper, from_start, p0, np, series);
-      for (const auto& w : unwrapper.warnings())
-        if (std::find(out.warnings.begin(), out.warnings.end(), w) == out.warnings.end()) out.warnings.push_back(w);
-      auto work = [&](std::size_t thread) {
-        Partial& p = partials[thread];
-        for (std::size_t i = thread; i < np; i += threads) {
-          if (left_out[p0 + i] != 0) continue;
-          const auto s = static_cast<std::size_t>(info.species[p0 + i]);
-          const double* base = series.data() + i * components * T;
-          // The direct sums, pair (t, t+m) to the origin block of t.
-          auto direct = [&](std::size_t slot, auto product) {
-            if (spacing) {
-              for (std::size_t j = 0; j < K; ++j) {
-                auto& acc = p.direct[j * slots + slot];
-                for (std::size_t m = 0; m <= Lf; ++m) {
-                  double sum = 0;
-                  const std::size_t end = std::min(origin[j + 1], T - m);
-                  for (std::size_t t = origin[j]; t < end; ++t) sum += product(t, t + m);
-                  acc[m] += sum;
-                }
-              }
-            } else {
-              for (std::size_t f1 = 0; f1 < T; ++f1) {
-                auto& acc = p.direct[block_of(f1) * slots + slot];
-                for (std::size_t f2 = f1; f2 < T; ++f2) {
-                  const auto m = static_cast<std::size_t>(
-                      std::llround((times[sample.first + f2] - times[sample.first + f1]) / bin));
-                  if (m <= Lf) acc[m] += product(f1, f2);
-                }
-              }
-            }
-          };
-          if (displacement) {
-            for (std::size_t c = 0; c < components; ++c) {
-              const double* u = base + c * T;
-              const std::size_t slot = c < d ? s : S + s;
-              if (fft) {
-                p.correlators[slot].add({u, T});
-                for (std::size_t t = 0; t < T; ++t) p.squares[slot][t] += u[t] * u[t];
-              } else {
-                direct(slot, [u](std::size_t t1, std::size_t t2) { return (u[t2] - u[t1]) * (u[t2] - u[t1]); });
-              }
-            }
-          } else {
-            const double* re = base;
-            const double* im = base + T;
-            if (fft)
-              p.correlators[s].add({re, T}, {im, T});
-            else
-              direct(s, [re, im](std::size_t t1, std::size_t t2) { return re[t1] * re[t2] + im[t1] * im[t2]; });
-          }
-        }
-      };
-      if (threads == 1) {
-        work(0);
-      } else {
-        std::vector<std::thread> pool;
-        for (std::size_t th = 0; th < threads; ++th) pool.emplace_back(work, th);
-        for (auto& th : pool) th.join();
-      }
-    }
-    // Reduce the threads and normalise: per particle (and axis), per origin, per block.
-    std::vector<SampleCorrelation> blocks(K);
-    for (std::size_t j = 0; j < K; ++j) {
-      blocks[j].per_species.assign(S, std::vector<double>(Lf + 1, 0.0));
-      for (std::size_t m = 0; m <= Lf; ++m) {
-        const std::size_t end = std::min(origin[j + 1], T - m);
-        blocks[j].weight.push_back(spacing ? static_cast<double>(end > origin[j] ? end - origin[j] : 0) : pairs[j][m]);
-      }
-    }
-    for (std::size_t slot = 0; slot < slots; ++slot) {
-      const std::size_t s = slot % S;
-      const double norm = static_cast<double>(included[s]) * (displacement ? static_cast<double>(d) : 1.0);
-      std::vector<std::vector<double>> total(K, std::vector<double>(Lf + 1, 0.0));
-      if (fft) {
-        for (std::size_t th = 1; th < threads; ++th)
-          partials[0].correlators[slot].merge(partials[th].correlators[slot]);
-        const auto A = partials[0].correlators[slot].block_sums();
-        if (displacement) {
-          // S1_j(m) = Σ_{t ∈ block j, t+m < T} [D(t) + D(t+m)] from the running sums of D.
-          std::vector<double> prefix(T + 1, 0.0);
-          for (std::size_t t = 0; t < T; ++t) {
-            double D = 0;
-            for (const auto& p : partials) D += p.squares[slot][t];
-            prefix[t + 1] = prefix[t] + D;
-          }
-          for (std::size_t j = 0; j < K; ++j)
-            for (std::size_t m = 1; m <= Lf; ++m) {
-              const std::size_t end = std::min(origin[j + 1], T - m);
-              if (end <= origin[j]) continue;
-              const double S1 = (prefix[end] - prefix[origin[j]]) + (prefix[end + m] - prefix[origin[j] + m]);
-              total[j][m] = S1 - 2.0 * A[j][m];
-            }  // total[j][0] = 0 exactly, rather than a rounding residue of S1 − 2A(0)
-        } else {
-          total = A;
-        }
-      } else {
-        for (const auto& p : partials)
-          for (std::size_t j = 0; j < K; ++j)
-            for (std::size_t m = 0; m <= Lf; ++m) total[j][m] += p.direct[j * slots + slot][m];
-      }
-      // The weight kind: slot s adds MSD(u + Q)/4, slot S + s subtracts MSD(u − Q)/4.
-      const double sign = kind != SeriesKind::displacement_weight ? 1.0 : slot < S ? 0.25 : -0.25;
-      for (std::size_t j = 0; j < K; ++j)
-        for (std::size_t m = 0; m <= Lf; ++m)
-          blocks[j].per_species[s][m] +=
-              blocks[j].weight[m] > 0 ? sign * total[j][m] / (blocks[j].weight[m] * norm) : std::nan("");
-    }
-    for (auto& b : blocks) out.samples.push_back(std::move(b));
+// The MSD leaves out the particles a drag pulls, in every species that has others: their drift
+// adds (μξτ)² to their squared displacement, second order in ξ but growing as τ². Marks them in
+// left_out and returns the particles kept per species.
+std::vector<std::size_t> leave_out_dragged(const Ensemble& ens, const TrajectoryInfo& info, const Plan& plan,
+                                           std::vector<char>& left_out, DragNote& note) {
+  const std::size_t S = plan.S;
+  left_out.assign(info.n_particles, 0);
+  std::vector<std::size_t> included(S);
+  for (std::size_t s = 0; s < S; ++s) included[s] = ens.count(s);
+  if (!plan.displacement || !info.markers.has_drag) return included;
+  const auto tagged = info.markers.drag.tagged_per_species(info.species, S);
+  for (const auto i : info.markers.drag.tagged) {
+    const auto s = static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)]);
+    if (tagged[s] < ens.count(s)) left_out[static_cast<std::size_t>(i)] = 1, --included[s];
   }
-  out.method = std::string(fft       ? "FFT"
-                           : spacing ? "direct"
-                                     : "direct pair loop over non-uniform times, lags binned by " + number_text(bin)) +
-               " over all origins, " +
-               (one_file ? (K > 1 ? "error bars over " + std::to_string(K) + " blocks of origins of one file"
-                                  : "one file without blocks: no error bars")
-                         : "error bars over " + std::to_string(ens.size()) + " realizations (files)");
+  for (std::size_t s = 0; s < S; ++s) {
+    note.left_out[s] = std::max(note.left_out[s], ens.count(s) - included[s]);
+    note.kept[s] = note.kept[s] || (tagged[s] > 0 && included[s] == ens.count(s));
+  }
+  return included;
+}
+
+// One file's frames, its origin blocks, and (non-uniform times) the pairs of frames behind each
+// binned lag.
+struct FileWindow {
+  Sample sample;
+  std::size_t T, Lf;
+  std::vector<std::size_t> origin;  // block j is frames [origin[j], origin[j + 1])
+  const std::vector<double>* times;
+  std::vector<std::vector<double>> pairs;  // [j][m]: frame pairs (t, t') with t in block j at lag bin m
+
+  [[nodiscard]] std::size_t block_of(std::size_t t) const {
+    return static_cast<std::size_t>(std::upper_bound(origin.begin(), origin.end(), t) - origin.begin()) - 1;
+  }
+  [[nodiscard]] std::size_t bin_of(std::size_t f1, std::size_t f2, double bin) const {
+    return static_cast<std::size_t>(std::llround(((*times)[sample.first + f2] - (*times)[sample.first + f1]) / bin));
+  }
+};
+
+FileWindow file_window(const Ensemble& ens, std::size_t file, const Plan& plan) {
+  FileWindow w{Sample{file, ens.frames(file).first, ens.frames(file).second}, 0, 0, {}, &ens.info(file).time, {}};
+  w.T = w.sample.last - w.sample.first;
+  w.Lf = std::min(plan.L, w.T - 1);
+  w.origin.resize(plan.K + 1);
+  for (std::size_t j = 0; j <= plan.K; ++j) w.origin[j] = j * w.T / plan.K;
+  w.pairs.assign(plan.K, std::vector<double>(w.Lf + 1, 0.0));
+  if (!plan.spacing)
+    for (std::size_t f1 = 0; f1 < w.T; ++f1)
+      for (std::size_t f2 = f1; f2 < w.T; ++f2)
+        if (const auto m = w.bin_of(f1, f2, plan.bin); m <= w.Lf) w.pairs[w.block_of(f1)][m] += 1;
+  return w;
+}
+
+// Adds particle i's series (`base`, of species s) to the thread's sums: into the FFT correlators
+// (and the running squares of the MSD), or the direct sums, pair (t, t+m) to the origin block of t.
+void accumulate_particle(const Plan& plan, const FileWindow& w, const double* base, std::size_t s, Partial& p) {
+  const std::size_t T = w.T, K = plan.K, slots = plan.slots, Lf = w.Lf;
+  auto direct = [&](std::size_t slot, auto product) {
+    if (plan.spacing) {
+      for (std::size_t j = 0; j < K; ++j) {
+        auto& acc = p.direct[j * slots + slot];
+        for (std::size_t m = 0; m <= Lf; ++m) {
+          double sum = 0;
+          const std::size_t end = std::min(w.origin[j + 1], T - m);
+          for (std::size_t t = w.origin[j]; t < end; ++t) sum += product(t, t + m);
+          acc[m] += sum;
+        }
+      }
+    } else {
+      for (std::size_t f1 = 0; f1 < T; ++f1) {
+        auto& acc = p.direct[w.block_of(f1) * slots + slot];
+        for (std::size_t f2 = f1; f2 < T; ++f2)
+          if (const auto m = w.bin_of(f1, f2, plan.bin); m <= Lf) acc[m] += product(f1, f2);
+      }
+    }
+  };
+  if (plan.displacement) {
+    for (std::size_t c = 0; c < plan.components; ++c) {
+      const double* u = base + c * T;
+      const std::size_t slot = c < plan.d ? s : plan.S + s;
+      if (plan.fft) {
+        p.correlators[slot].add({u, T});
+        for (std::size_t t = 0; t < T; ++t) p.squares[slot][t] += u[t] * u[t];
+      } else {
+        direct(slot, [u](std::size_t t1, std::size_t t2) { return (u[t2] - u[t1]) * (u[t2] - u[t1]); });
+      }
+    }
+  } else {
+    const double* re = base;
+    const double* im = base + T;
+    if (plan.fft)
+      p.correlators[s].add({re, T}, {im, T});
+    else
+      direct(s, [re, im](std::size_t t1, std::size_t t2) { return re[t1] * re[t2] + im[t1] * im[t2]; });
+  }
+}
+
+// One slot's sums over every thread, per origin block and lag: for the MSD by FFT,
+// S1_j(m) − 2A_j(m) with S1_j(m) = Σ_{t ∈ block j, t+m < T} [D(t) + D(t+m)] from the running sums of D.
+std::vector<std::vector<double>> reduce_slot(const Plan& plan, const FileWindow& w, std::vector<Partial>& partials,
+                                             std::size_t slot) {
+  const std::size_t T = w.T, K = plan.K, Lf = w.Lf;
+  std::vector<std::vector<double>> total(K, std::vector<double>(Lf + 1, 0.0));
+  if (!plan.fft) {
+    for (const auto& p : partials)
+      for (std::size_t j = 0; j < K; ++j)
+        for (std::size_t m = 0; m <= Lf; ++m) total[j][m] += p.direct[j * plan.slots + slot][m];
+    return total;
+  }
+  for (std::size_t th = 1; th < partials.size(); ++th) partials[0].correlators[slot].merge(partials[th].correlators[slot]);
+  const auto A = partials[0].correlators[slot].block_sums();
+  if (!plan.displacement) return A;
+  std::vector<double> prefix(T + 1, 0.0);
+  for (std::size_t t = 0; t < T; ++t) {
+    double D = 0;
+    for (const auto& p : partials) D += p.squares[slot][t];
+    prefix[t + 1] = prefix[t] + D;
+  }
+  for (std::size_t j = 0; j < K; ++j)
+    for (std::size_t m = 1; m <= Lf; ++m) {
+      const std::size_t end = std::min(w.origin[j + 1], T - m);
+      if (end <= w.origin[j]) continue;
+      const double S1 = (prefix[end] - prefix[w.origin[j]]) + (prefix[end + m] - prefix[w.origin[j] + m]);
+      total[j][m] = S1 - 2.0 * A[j][m];
+    }  // total[j][0] = 0 exactly, rather than a rounding residue of S1 − 2A(0)
+  return total;
+}
+
+// One file's correlation, per origin block, normalised per particle (and axis) and per origin;
+// the unwrapping's warnings into out.warnings.
+std::vector<SampleCorrelation> correlate_file(Ensemble& ens, std::size_t file, const Plan& plan,
+                                              CorrelationSamples& out, bool& minimum_image, DragNote& note) {
+  const auto& options = ens.options();
+  auto& reader = ens.reader(file);
+  const auto& info = reader.info();
+  const FileWindow w = file_window(ens, file, plan);
+  const std::size_t T = w.T, K = plan.K, S = plan.S, Lf = w.Lf, threads = plan.threads;
+  Unwrapper unwrapper(info, options.unwrap);
+  const bool from_start = plan.displacement && unwrapper.mode() == UnwrapMode::minimum_image;
+  minimum_image = minimum_image || from_start;
+  const std::size_t budget_particles =
+      std::max<std::size_t>(1, options.memory_budget / (sizeof(double) * T * plan.components));
+  const std::size_t N = info.n_particles;
+  std::vector<char> left_out;
+  const std::vector<std::size_t> included = leave_out_dragged(ens, info, plan, left_out, note);
+
+  std::vector<Partial> partials(threads);
+  for (auto& p : partials) {
+    if (plan.fft) {
+      for (std::size_t s = 0; s < plan.slots; ++s)
+        p.correlators.emplace_back(T, plan.displacement ? FftCorrelator::Kind::real : FftCorrelator::Kind::complex, K,
+                                   Lf);
+      if (plan.displacement) p.squares.assign(plan.slots, std::vector<double>(T, 0.0));
+    } else {
+      p.direct.assign(K * plan.slots, std::vector<double>(Lf + 1, 0.0));  // [j·slots + slot][m]
+    }
+  }
+  SeriesBuffer series;
+  for (std::size_t p0 = 0; p0 < N; p0 += budget_particles) {
+    const std::size_t np = std::min(budget_particles, N - p0);
+    if (from_start && p0 > 0) unwrapper = Unwrapper(info, options.unwrap);
+    fill_series(reader, w.sample, plan.kind, plan.wave_number, unwrapper, from_start, p0, np, series);
+    for (const auto& warning : unwrapper.warnings())
+      if (std::find(out.warnings.begin(), out.warnings.end(), warning) == out.warnings.end())
+        out.warnings.push_back(warning);
+    auto work = [&](std::size_t thread) {
+      for (std::size_t i = thread; i < np; i += threads)
+        if (left_out[p0 + i] == 0)
+          accumulate_particle(plan, w, series.data() + i * plan.components * T,
+                              static_cast<std::size_t>(info.species[p0 + i]), partials[thread]);
+    };
+    if (threads == 1) {
+      work(0);
+    } else {
+      std::vector<std::thread> pool;
+      for (std::size_t th = 0; th < threads; ++th) pool.emplace_back(work, th);
+      for (auto& th : pool) th.join();
+    }
+  }
+  std::vector<SampleCorrelation> blocks(K);
+  for (std::size_t j = 0; j < K; ++j) {
+    blocks[j].per_species.assign(S, std::vector<double>(Lf + 1, 0.0));
+    for (std::size_t m = 0; m <= Lf; ++m) {
+      const std::size_t end = std::min(w.origin[j + 1], T - m);
+      blocks[j].weight.push_back(plan.spacing ? static_cast<double>(end > w.origin[j] ? end - w.origin[j] : 0)
+                                              : w.pairs[j][m]);
+    }
+  }
+  for (std::size_t slot = 0; slot < plan.slots; ++slot) {
+    const std::size_t s = slot % S;
+    const double norm = static_cast<double>(included[s]) * (plan.displacement ? static_cast<double>(plan.d) : 1.0);
+    const auto total = reduce_slot(plan, w, partials, slot);
+    // The weight kind: slot s adds MSD(u + Q)/4, slot S + s subtracts MSD(u − Q)/4.
+    const double sign = plan.kind != SeriesKind::displacement_weight ? 1.0 : slot < S ? 0.25 : -0.25;
+    for (std::size_t j = 0; j < K; ++j)
+      for (std::size_t m = 0; m <= Lf; ++m)
+        blocks[j].per_species[s][m] +=
+            blocks[j].weight[m] > 0 ? sign * total[j][m] / (blocks[j].weight[m] * norm) : std::nan("");
+  }
+  return blocks;
+}
+
+// How the curves were computed, for the report: the method, the error bars' samples, the
+// unwrapping and the dragged particles left out or kept.
+std::string describe_method(const Ensemble& ens, const Plan& plan, bool minimum_image, const DragNote& note) {
+  std::string method =
+      std::string(plan.fft       ? "FFT"
+                  : plan.spacing ? "direct"
+                                 : "direct pair loop over non-uniform times, lags binned by " + number_text(plan.bin)) +
+      " over all origins, " +
+      (plan.one_file ? (plan.K > 1 ? "error bars over " + std::to_string(plan.K) + " blocks of origins of one file"
+                                   : "one file without blocks: no error bars")
+                     : "error bars over " + std::to_string(ens.size()) + " realizations (files)");
   if (minimum_image)
-    out.method +=
+    method +=
         "; positions unwrapped by minimum image between frames (the file has no images): a displacement "
         "over L/2 between two frames is taken for a shorter one the other way";
   const auto& names = ens.info(0).species_names;
   std::string left, kept;
-  for (std::size_t s = 0; s < S; ++s) {
-    if (dragged_left_out[s] > 0)
-      left += (left.empty() ? "" : ", ") + std::to_string(dragged_left_out[s]) + " of " + names[s];
-    if (dragged_kept[s]) kept += (kept.empty() ? "" : ", ") + names[s];
+  for (std::size_t s = 0; s < plan.S; ++s) {
+    if (note.left_out[s] > 0) left += (left.empty() ? "" : ", ") + std::to_string(note.left_out[s]) + " of " + names[s];
+    if (note.kept[s]) kept += (kept.empty() ? "" : ", ") + names[s];
   }
-  if (!left.empty()) out.method += "; the dragged particles left out (" + left + ")";
+  if (!left.empty()) method += "; the dragged particles left out (" + left + ")";
   if (!kept.empty())
-    out.method += "; every particle of " + kept +
-                  " is dragged, so its MSD includes the drift (second order in the drag; measure D without one)";
+    method += "; every particle of " + kept +
+              " is dragged, so its MSD includes the drift (second order in the drag; measure D without one)";
+  return method;
+}
+
+}  // namespace
+
+CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_number) {
+  const auto& options = ens.options();
+  Plan plan{};
+  plan.kind = kind;
+  plan.wave_number = wave_number;
+  plan.S = ens.n_species();
+  plan.d = static_cast<std::size_t>(ens.dimension());
+  plan.components = components_of(kind, plan.d);
+  plan.slots = kind == SeriesKind::displacement_weight ? 2 * plan.S : plan.S;
+  plan.displacement = kind != SeriesKind::transverse;
+  plan.spacing = ens.frame_spacing();
+  plan.fft = !options.direct && plan.spacing.has_value();
+  plan.threads = std::max<std::size_t>(1, options.threads);
+  plan.one_file = ens.size() == 1;
+  CorrelationSamples out;
+  plan_lags(ens, plan, out);
+  DragNote note{std::vector<std::size_t>(plan.S, 0), std::vector<bool>(plan.S, false)};
+  bool minimum_image = false;
+  for (std::size_t file = 0; file < ens.size(); ++file)
+    for (auto& block : correlate_file(ens, file, plan, out, minimum_image, note)) out.samples.push_back(std::move(block));
+  out.method = describe_method(ens, plan, minimum_image, note);
   return out;
 }
 
