@@ -63,6 +63,15 @@ class H5mdReader final : public TrajectoryReader {
   void read_frames(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
                    std::size_t n_particles, FrameBlock& out) override;
   [[nodiscard]] std::size_t preferred_block_frames() const override;
+  void read_h5md_header(hid_t file);  // /h5md: that it is H5MD, its version, creator and author
+  /// The particle group to read (the options', the only one, or "all"); its path.
+  std::string choose_particle_group(hid_t file, const ReaderOptions& options);
+  /// The per-frame fields of the group: frames are those of position (else velocity); a field
+  /// sampled at other steps is left out with a warning; a granfd run's interrupted write is cut
+  /// to the frames complete in every dataset.
+  void open_frame_fields(hid_t file, const std::string& base);
+  void read_granfd_parameters(hid_t file);  // /parameters/granfd: scene, method, provenance
+  void read_run_parameters(hid_t file);     // /parameters/granfd/physics (RunParameters)
   Element open_element(hid_t file, const std::string& path, bool required_value);
   void read_box(hid_t file, const std::string& group);
   void read_fixed_particle_data(hid_t file, const std::string& group);
@@ -108,6 +117,25 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   m_info.format = "H5MD";
   m_file = hdf5::open_file(path);
   const hid_t f = m_file.id();
+  read_h5md_header(f);
+  const std::string base = choose_particle_group(f, options);
+  open_frame_fields(f, base);
+  read_box(f, base);
+  read_fixed_particle_data(f, base);
+  if (m_info.fields.contains(Field::image) && !m_info.fields.contains(Field::position))
+    m_info.fields = m_info.fields & (Field::velocity | Field::malliavin_weight);
+  if (!m_info.box.any_periodic())
+    m_info.positions = PositionConvention::open;
+  else if (m_info.creator != "granfd")
+    detect_unwrapped_positions();  // our writer refuses unwrapped positions
+  read_markers(f);
+  if (hdf5::is_group(f, "/parameters/granfd")) read_granfd_parameters(f);
+  if (hdf5::is_group(f, "/parameters/granfd/physics")) read_run_parameters(f);
+  if (m_info.holds_part_of_the_system()) read_system_temperature(f);
+  apply_options(m_info, options);
+}
+
+void H5mdReader::read_h5md_header(hid_t f) {
   if (!hdf5::is_group(f, "/h5md")) {
     auto root = hdf5::open_group(f, "/", m_where);
     auto names = hdf5::members(root.id());
@@ -137,7 +165,9 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   read_name("/h5md/creator", "name", m_info.creator);
   read_name("/h5md/creator", "version", m_info.creator_version);
   read_name("/h5md/author", "name", m_info.author);
+}
 
+std::string H5mdReader::choose_particle_group(hid_t f, const ReaderOptions& options) {
   // Particle groups: the members of /particles that hold a box or a time-dependent element.
   if (!hdf5::is_group(f, "/particles")) throw FormatError(m_where + ": /particles is missing (no particle group)");
   auto particles = hdf5::open_group(f, "/particles", m_where);
@@ -162,9 +192,11 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   } else {
     throw InputError(m_where + ": several particle groups and none named 'all'; choose one with --group");
   }
-  const std::string base = "/particles/" + group;
-  m_info.particle_group = base;
+  m_info.particle_group = "/particles/" + group;
+  return m_info.particle_group;
+}
 
+void H5mdReader::open_frame_fields(hid_t f, const std::string& base) {
   // Per-frame fields. Frames are those of position (else velocity); a field sampled at other
   // steps is left out with a warning.
   const bool has_position_group = hdf5::is_group(f, base + "/position");
@@ -243,99 +275,88 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
   }
 
   adopt(weight, Field::malliavin_weight, m_weight);
+}
 
-  read_box(f, base);
-  read_fixed_particle_data(f, base);
-  if (m_info.fields.contains(Field::image) && !m_info.fields.contains(Field::position))
-    m_info.fields = m_info.fields & (Field::velocity | Field::malliavin_weight);
-  if (!m_info.box.any_periodic())
-    m_info.positions = PositionConvention::open;
-  else if (m_info.creator != "granfd")
-    detect_unwrapped_positions();  // our writer refuses unwrapped positions
-  read_markers(f);
-
-  if (hdf5::is_group(f, "/parameters/granfd")) {
-    auto params = hdf5::open_group(f, "/parameters/granfd", m_where);
-    const std::string w = m_where + ": /parameters/granfd";
-    if (hdf5::has_attribute(params.id(), "scene"))
-      m_info.scene_text = hdf5::read_string_attribute(params.id(), "scene", w);
-    if (hdf5::has_attribute(params.id(), "method"))
-      m_info.method = hdf5::read_string_attribute(params.id(), "method", w);
-    if (hdf5::is_dataset(params.id(), "complete"))
-      m_info.complete = hdf5::shape(hdf5::open_dataset(params.id(), "complete", w).id()).at(0) > 0;
-    if (hdf5::is_dataset(params.id(), "planned_frames")) {
-      const auto planned = hdf5::read_all<std::int64_t>(hdf5::open_dataset(params.id(), "planned_frames", w).id(),
-                                                        w + "/planned_frames");
-      if (planned.size() != 1 || planned[0] < 0) throw FormatError(w + "/planned_frames is not one non-negative count");
-      m_info.planned_frames = static_cast<std::size_t>(planned[0]);
-    }
-    if (hdf5::has_attribute(params.id(), "run_id"))
-      m_info.run_id = hdf5::read_string_attribute(params.id(), "run_id", w);
-    if (hdf5::has_attribute(params.id(), "realization")) {
-      const auto text = hdf5::read_string_attribute(params.id(), "realization", w);
-      try {
-        std::size_t used = 0;
-        m_info.realization = std::stoull(text, &used);
-        if (used != text.size()) throw std::invalid_argument(text);
-      } catch (const std::exception&) {
-        throw FormatError(w + ": realization '" + text + "' is not an unsigned integer");
-      }
-    }
-    if (hdf5::has_attribute(params.id(), "seed")) {
-      const auto text = hdf5::read_string_attribute(params.id(), "seed", w);
-      try {
-        m_info.seed = std::stoull(text);
-      } catch (const std::exception&) {
-        throw FormatError(w + ": seed '" + text + "' is not an unsigned integer");
-      }
+void H5mdReader::read_granfd_parameters(hid_t f) {
+  auto params = hdf5::open_group(f, "/parameters/granfd", m_where);
+  const std::string w = m_where + ": /parameters/granfd";
+  if (hdf5::has_attribute(params.id(), "scene"))
+    m_info.scene_text = hdf5::read_string_attribute(params.id(), "scene", w);
+  if (hdf5::has_attribute(params.id(), "method"))
+    m_info.method = hdf5::read_string_attribute(params.id(), "method", w);
+  if (hdf5::is_dataset(params.id(), "complete"))
+    m_info.complete = hdf5::shape(hdf5::open_dataset(params.id(), "complete", w).id()).at(0) > 0;
+  if (hdf5::is_dataset(params.id(), "planned_frames")) {
+    const auto planned = hdf5::read_all<std::int64_t>(hdf5::open_dataset(params.id(), "planned_frames", w).id(),
+                                                      w + "/planned_frames");
+    if (planned.size() != 1 || planned[0] < 0) throw FormatError(w + "/planned_frames is not one non-negative count");
+    m_info.planned_frames = static_cast<std::size_t>(planned[0]);
+  }
+  if (hdf5::has_attribute(params.id(), "run_id"))
+    m_info.run_id = hdf5::read_string_attribute(params.id(), "run_id", w);
+  if (hdf5::has_attribute(params.id(), "realization")) {
+    const auto text = hdf5::read_string_attribute(params.id(), "realization", w);
+    try {
+      std::size_t used = 0;
+      m_info.realization = std::stoull(text, &used);
+      if (used != text.size()) throw std::invalid_argument(text);
+    } catch (const std::exception&) {
+      throw FormatError(w + ": realization '" + text + "' is not an unsigned integer");
     }
   }
-  if (hdf5::is_group(f, "/parameters/granfd/physics")) {
-    const std::string physics_group = "/parameters/granfd/physics";
-    const std::string w = m_where + ": " + physics_group;
-    auto g = hdf5::open_group(f, physics_group, m_where);
-    RunParameters p;
-    p.method = hdf5::read_string_attribute(g.id(), "method", w);
-    p.thermostat = hdf5::read_string_attribute(g.id(), "thermostat", w);
-    const auto scalars = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "scalars", w).id(), w + "/scalars");
-    if (scalars.size() != 7)
-      throw FormatError(w + "/scalars has " + std::to_string(scalars.size()) + " values, expected 7");
-    p.dimension = static_cast<int>(scalars[0]);
-    p.number_density = scalars[1], p.packing_fraction = scalars[2], p.xi0_squared = scalars[3], p.zeta = scalars[4];
-    p.bath_temperature = scalars[5], p.bath_gamma = scalars[6];
-    p.diameter = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "diameter", w).id(), w + "/diameter");
-    const auto coupled = hdf5::read_all<std::int32_t>(hdf5::open_dataset(g.id(), "coupled", w).id(), w + "/coupled");
-    p.coupled.assign(coupled.begin(), coupled.end());
-    const auto alpha = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "restitution", w).id(), w + "/restitution");
-    const std::size_t S = p.diameter.size();
-    if (alpha.size() != S * S || p.coupled.size() != S)
-      throw FormatError(w + ": restitution, coupled and diameter do not describe the same species");
-    for (std::size_t r = 0; r < S; ++r)
-      p.alpha.emplace_back(alpha.begin() + static_cast<std::ptrdiff_t>(r * S),
-                           alpha.begin() + static_cast<std::ptrdiff_t>((r + 1) * S));
-    if (hdf5::is_dataset(g.id(), "count")) {
-      const auto count = hdf5::read_all<std::int64_t>(hdf5::open_dataset(g.id(), "count", w).id(), w + "/count");
-      if (count.size() != S) throw FormatError(w + "/count has " + std::to_string(count.size()) + " values for " +
-                                               std::to_string(S) + " species");
-      for (std::size_t s = 0; s < S; ++s) {
-        const auto in_file = m_info.count(static_cast<std::int32_t>(s));
-        if (count[s] < 0 || static_cast<std::size_t>(count[s]) < in_file)
-          throw FormatError(w + "/count says " + std::to_string(count[s]) + " particles of species " +
-                            std::to_string(s) + ", the particle group holds " + std::to_string(in_file));
-        p.count.push_back(static_cast<std::size_t>(count[s]));
-      }
+  if (hdf5::has_attribute(params.id(), "seed")) {
+    const auto text = hdf5::read_string_attribute(params.id(), "seed", w);
+    try {
+      m_info.seed = std::stoull(text);
+    } catch (const std::exception&) {
+      throw FormatError(w + ": seed '" + text + "' is not an unsigned integer");
     }
-    if (hdf5::is_dataset(g.id(), "mass")) {
-      p.mass = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "mass", w).id(), w + "/mass");
-      if (p.mass.size() != S) throw FormatError(w + "/mass has " + std::to_string(p.mass.size()) + " values for " +
-                                                std::to_string(S) + " species");
-      for (double m : p.mass)
-        if (!(m > 0) || !std::isfinite(m)) throw FormatError(w + "/mass holds " + number_text(m) + ", not a mass");
-    }
-    m_info.physics = std::move(p);
   }
-  if (m_info.holds_part_of_the_system()) read_system_temperature(f);
-  apply_options(m_info, options);
+}
+
+void H5mdReader::read_run_parameters(hid_t f) {
+  const std::string physics_group = "/parameters/granfd/physics";
+  const std::string w = m_where + ": " + physics_group;
+  auto g = hdf5::open_group(f, physics_group, m_where);
+  RunParameters p;
+  p.method = hdf5::read_string_attribute(g.id(), "method", w);
+  p.thermostat = hdf5::read_string_attribute(g.id(), "thermostat", w);
+  const auto scalars = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "scalars", w).id(), w + "/scalars");
+  if (scalars.size() != 7)
+    throw FormatError(w + "/scalars has " + std::to_string(scalars.size()) + " values, expected 7");
+  p.dimension = static_cast<int>(scalars[0]);
+  p.number_density = scalars[1], p.packing_fraction = scalars[2], p.xi0_squared = scalars[3], p.zeta = scalars[4];
+  p.bath_temperature = scalars[5], p.bath_gamma = scalars[6];
+  p.diameter = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "diameter", w).id(), w + "/diameter");
+  const auto coupled = hdf5::read_all<std::int32_t>(hdf5::open_dataset(g.id(), "coupled", w).id(), w + "/coupled");
+  p.coupled.assign(coupled.begin(), coupled.end());
+  const auto alpha = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "restitution", w).id(), w + "/restitution");
+  const std::size_t S = p.diameter.size();
+  if (alpha.size() != S * S || p.coupled.size() != S)
+    throw FormatError(w + ": restitution, coupled and diameter do not describe the same species");
+  for (std::size_t r = 0; r < S; ++r)
+    p.alpha.emplace_back(alpha.begin() + static_cast<std::ptrdiff_t>(r * S),
+                         alpha.begin() + static_cast<std::ptrdiff_t>((r + 1) * S));
+  if (hdf5::is_dataset(g.id(), "count")) {
+    const auto count = hdf5::read_all<std::int64_t>(hdf5::open_dataset(g.id(), "count", w).id(), w + "/count");
+    if (count.size() != S) throw FormatError(w + "/count has " + std::to_string(count.size()) + " values for " +
+                                             std::to_string(S) + " species");
+    for (std::size_t s = 0; s < S; ++s) {
+      const auto in_file = m_info.count(static_cast<std::int32_t>(s));
+      if (count[s] < 0 || static_cast<std::size_t>(count[s]) < in_file)
+        throw FormatError(w + "/count says " + std::to_string(count[s]) + " particles of species " +
+                          std::to_string(s) + ", the particle group holds " + std::to_string(in_file));
+      p.count.push_back(static_cast<std::size_t>(count[s]));
+    }
+  }
+  if (hdf5::is_dataset(g.id(), "mass")) {
+    p.mass = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "mass", w).id(), w + "/mass");
+    if (p.mass.size() != S) throw FormatError(w + "/mass has " + std::to_string(p.mass.size()) + " values for " +
+                                              std::to_string(S) + " species");
+    for (double m : p.mass)
+      if (!(m > 0) || !std::isfinite(m)) throw FormatError(w + "/mass holds " + number_text(m) + ", not a mass");
+  }
+  m_info.physics = std::move(p);
 }
 
 void H5mdReader::read_box(hid_t file, const std::string& group) {
