@@ -111,27 +111,11 @@ static void validate_config(const H5mdWriterConfig& c, const std::string& where)
     throw InputError(where + ": drag force needs d components");
 }
 
-H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig config) : m_impl(std::make_unique<Impl>()) {
-  Impl& w = *m_impl;
-  w.where = path.string();
-  validate_config(config, w.where);
-  w.config = std::move(config);
+namespace {
+
+// /h5md: the version, author, creator (granfd and its version), the units module and the perturbation module when there are markers.
+void write_h5md_header(H5mdWriter::Impl& w, hid_t f) {
   const auto& c = w.config;
-  const auto N = static_cast<hsize_t>(c.n_particles);
-  const auto d = static_cast<hsize_t>(c.dimension);
-  w.stride = c.n_particles * static_cast<std::size_t>(c.dimension);
-  w.block = c.block_frames > 0 ? c.block_frames
-                               : std::clamp<std::size_t>(target_chunk_bytes / (w.stride * sizeof(double)), 1, 1024);
-  // A short run's chunks no longer than the run: HDF5 allocates whole chunks.
-  if (c.block_frames == 0 && c.planned_frames && *c.planned_frames > 0) w.block = std::min(w.block, *c.planned_frames);
-
-  hdf5::silence_library_errors();
-  // The 1.10 file format, for single-writer/multiple-reader mode: HDF5 then orders its metadata
-  // writes so that the file on disk is readable at any instant, which is what keeps a killed
-  // run's flushed frames.
-  w.file = hdf5::create_file(path, H5F_LIBVER_V110);
-  const hid_t f = w.file.id();
-
   auto h5md = hdf5::create_group(f, "/h5md", w.where);
   hdf5::write_int_attribute(h5md.id(), "version", {1, 1}, false, w.where);
   auto author = hdf5::create_group(f, "/h5md/author", w.where);
@@ -146,7 +130,13 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
     auto pert = hdf5::create_group(f, "/h5md/modules/granfd_perturbation", w.where);
     hdf5::write_int_attribute(pert.id(), "version", {1, 0}, false, w.where);
   }
+}
 
+// /particles/all: the box, species, masses and ids, and the per-frame fields (the first owns step/time, the others hard-link them), the box edges sampled with the frames.
+void create_particle_group(H5mdWriter::Impl& w, hid_t f) {
+  const auto& c = w.config;
+  const auto N = static_cast<hsize_t>(c.n_particles);
+  const auto d = static_cast<hsize_t>(c.dimension);
   auto box = hdf5::create_group(f, "/particles/all/box", w.where);
   hdf5::write_int_attribute(box.id(), "dimension", {c.dimension}, true, w.where);
   std::vector<std::string> boundary(d, "periodic");
@@ -201,7 +191,11 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
                                    H5P_DEFAULT),
                     w.where, "cannot link " + base + "/" + link);
   }
+}
 
+// /observables/<name>: step, time and value, extensible.
+void create_observables(H5mdWriter::Impl& w, hid_t f) {
+  const auto& c = w.config;
   for (const auto& spec : c.observables) {
     Series s;
     const std::string base = "/observables/" + spec.name;
@@ -217,7 +211,11 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   w.obs_step.resize(c.observables.size());
   w.obs_time.resize(c.observables.size());
   w.obs_value.resize(c.observables.size());
+}
 
+// /parameters/granfd: the scene, seed, realization and run id, method, versions, host; the planned frames and the completion mark.
+void write_provenance(H5mdWriter::Impl& w, hid_t f) {
+  const auto& c = w.config;
   auto params = hdf5::create_group(f, "/parameters/granfd", w.where);
   hdf5::write_string_attribute(params.id(), "scene", c.scene_text, w.where);
   hdf5::write_string_attribute(params.id(), "seed", std::to_string(c.seed), w.where);
@@ -241,6 +239,13 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   }
   // Extensible, so that the SWMR writer (which cannot create objects) can mark completion at close.
   w.complete = hdf5::create_extensible(f, "/parameters/granfd/complete", H5T_STD_I8LE, {}, 1, w.where);
+}
+
+// /parameters/granfd/perturbation: the drag's tagged particles, force and segments; the kicks' amplitude, mode and signs.
+void create_perturbation_markers(H5mdWriter::Impl& w, hid_t f) {
+  const auto& c = w.config;
+  const auto N = static_cast<hsize_t>(c.n_particles);
+  const auto d = static_cast<hsize_t>(c.dimension);
   // The perturbation markers under /parameters, not /observables: they are sampled at their own
   // times, and MDAnalysis' H5MD reader reads every /observables/<name>/value[frame].
   if (c.drag) {
@@ -285,7 +290,11 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
                       "cannot link " + to);
     }
   }
+}
 
+// /parameters/granfd/physics (RunParameters), when given.
+void write_run_parameters(H5mdWriter::Impl& w, hid_t f) {
+  const auto& c = w.config;
   if (c.physics) {
     const auto& p = *c.physics;
     auto g = hdf5::create_group(f, "/parameters/granfd/physics", w.where);
@@ -318,7 +327,11 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
     hdf5::write_fixed(g.id(), "coupled", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, coupled.data(), w.where);
     hdf5::write_fixed(g.id(), "restitution", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S, S}, alpha.data(), w.where);
   }
+}
 
+// The block buffers of the per-frame fields (the edges: the same diagonal matrix every frame).
+void allocate_buffers(H5mdWriter::Impl& w) {
+  const auto& c = w.config;
   w.step_buf.resize(w.block);
   w.time_buf.resize(w.block);
   if (c.fields.contains(Field::position)) w.position_buf.resize(w.block * w.stride);
@@ -331,6 +344,36 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
     for (std::size_t k = 0; k < w.block; ++k)
       for (std::size_t a = 0; a < D; ++a) w.edges_buf[k * D * D + a * D + a] = c.box_edges[a];
   }
+}
+
+}  // namespace
+
+H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig config) : m_impl(std::make_unique<Impl>()) {
+  Impl& w = *m_impl;
+  w.where = path.string();
+  validate_config(config, w.where);
+  w.config = std::move(config);
+  const auto& c = w.config;
+  w.stride = c.n_particles * static_cast<std::size_t>(c.dimension);
+  w.block = c.block_frames > 0 ? c.block_frames
+                               : std::clamp<std::size_t>(target_chunk_bytes / (w.stride * sizeof(double)), 1, 1024);
+  // A short run's chunks no longer than the run: HDF5 allocates whole chunks.
+  if (c.block_frames == 0 && c.planned_frames && *c.planned_frames > 0) w.block = std::min(w.block, *c.planned_frames);
+
+  hdf5::silence_library_errors();
+  // The 1.10 file format, for single-writer/multiple-reader mode: HDF5 then orders its metadata
+  // writes so that the file on disk is readable at any instant, which is what keeps a killed
+  // run's flushed frames.
+  w.file = hdf5::create_file(path, H5F_LIBVER_V110);
+  const hid_t f = w.file.id();
+
+  write_h5md_header(w, f);
+  create_particle_group(w, f);
+  create_observables(w, f);
+  write_provenance(w, f);
+  create_perturbation_markers(w, f);
+  write_run_parameters(w, f);
+  allocate_buffers(w);
 
   hdf5::checked(H5Fstart_swmr_write(f), w.where, "cannot start single-writer mode");
 }
