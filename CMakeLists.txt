@@ -24,6 +24,14 @@ find_package(nlohmann_json 3 CONFIG REQUIRED)  # the JSON documents of the comma
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)  # header-only: the small linear algebra (ARCHITECTURE.md)
 find_package(Boost REQUIRED)  # header-only: Boost.Math (Student-t quantiles)
 find_package(GTest REQUIRED)
+# MPI (Open MPI from Debian): realizations over the ranks of `mpirun -n K granfd simulate`.
+# Optional: without it the serial build is the whole program.
+find_package(MPI COMPONENTS CXX QUIET)
+option(GRANFD_MPI "Build granfd with MPI (on when an MPI is found)" ${MPI_CXX_FOUND})
+if(GRANFD_MPI AND NOT MPI_CXX_FOUND)
+  message(FATAL_ERROR "GRANFD_MPI=ON but no MPI was found (Debian: libopenmpi-dev)")
+endif()
+message(STATUS "granfd: MPI ${GRANFD_MPI}")
 
 add_subdirectory(formats)
 add_subdirectory(simulate)

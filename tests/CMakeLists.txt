@@ -73,6 +73,13 @@ if(GRANFD_SYSTEM_PYTHON)
   endif()
 endif()
 
+if(GRANFD_MPI)
+  add_test(NAME mpi_simulate_over_two_ranks
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/simulate_over_ranks.sh $<TARGET_FILE:granfd>
+                   ${MPIEXEC_EXECUTABLE} ${CMAKE_BINARY_DIR}/mpi-simulate)
+  set_tests_properties(mpi_simulate_over_two_ranks PROPERTIES LABELS cli TIMEOUT 300)
+endif()
+
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(dependency_rule PROPERTIES LABELS unit)
 add_test(NAME include_graph COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_graph.sh ${CMAKE_SOURCE_DIR}

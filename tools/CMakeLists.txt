@@ -12,9 +12,14 @@ add_executable(granfd
   cmd_analyze.cpp
   report_output.cpp
   plots.cpp
-  suggestions.cpp)
+  suggestions.cpp
+  cluster.cpp)
 target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd::analyze granfd_version CLI11::CLI11
                                      nlohmann_json::nlohmann_json granfd_warnings)
+if(GRANFD_MPI)
+  target_link_libraries(granfd PRIVATE MPI::MPI_CXX)
+  target_compile_definitions(granfd PRIVATE GRANFD_HAVE_MPI)
+endif()
 
 # `cmake --install build --prefix ~/.local` puts granfd on ~/.local/bin (the libraries are
 # static), with the README, the docs and the examples under share/doc/granfd.

@@ -6,8 +6,10 @@
 #include <chrono>
 #include <cstdio>
 #include <iostream>
+#include <map>
 #include <sstream>
 
+#include "cluster.hpp"
 #include "commands.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/simulate/integrator.hpp"
@@ -87,6 +89,28 @@ std::string describe_run(const Scene& scene, const RunSummary& s) {
   return o.str();
 }
 
+// Rank 0 prints every rank's summaries in realization order, then what each rank did.
+void print_rank_summaries(const Cluster& world, const std::string& mine, std::size_t runs, double seconds) {
+  const auto all = world.gather(mine);
+  const auto loads = world.gather(std::to_string(runs) + ' ' + number_text(seconds));
+  if (world.rank() != 0) return;
+  std::map<std::size_t, std::string> by_realization;
+  for (const auto& text : all)
+    for (std::size_t at = 0; at < text.size();) {
+      const std::size_t unit = text.find('\x1f', at), end = text.find('\x1e', unit);
+      by_realization[std::stoull(text.substr(at, unit - at))] = text.substr(unit + 1, end - unit - 1);
+      at = end + 1;
+    }
+  for (const auto& [r, summary] : by_realization) std::cout << summary;
+  std::cout << world.size() << " MPI ranks:";
+  for (std::size_t k = 0; k < loads.size(); ++k) {
+    const auto space = loads[k].find(' ');
+    std::cout << (k ? ";" : "") << " rank " << k << " ran " << loads[k].substr(0, space) << " realizations in "
+              << loads[k].substr(space + 1) << " s";
+  }
+  std::cout << '\n' << std::flush;
+}
+
 }  // namespace
 
 void add_simulate_command(CLI::App& app) {
@@ -105,10 +129,12 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("--set", options->overrides,
                   "KEY=VALUE: override a scene value (time.dt=0.1, seed=7, species.1.mass=5.0); repeatable");
   cmd->callback([options] {
+    const Cluster& world = Cluster::world();
     const Scene scene = load_scene(options->scene, options->overrides);
     const auto [first, last] = parse_range(options->realizations, scene.realizations);
     const bool several = last - first > 1 || (!options->realizations.empty() && scene.realizations > 1);
-    std::cout << options->scene << ": " << scene.method_name() << ", d = " << scene.dimension
+    if (world.rank() == 0)
+      std::cout << options->scene << ": " << scene.method_name() << ", d = " << scene.dimension
               << ", N = " << scene.n_particles() << ", L = " << number_text(scene.box) << ", packing fraction "
               << number_text(scene.packing_fraction()) << ", thermostat: " << scene.thermostat_description() << '\n';
     if (options->check) return;
@@ -120,10 +146,13 @@ void add_simulate_command(CLI::App& app) {
       refuse_input_as_output("-o", out, inputs);
       refuse_existing("-o", out, options->overwrite);
     }
-    const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0;
-    const std::size_t jobs = std::min(options->jobs > 0 ? options->jobs : available_cores(), last - first);
+    const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0 && !world.distributed();
+    // Under MPI, realization first + k runs on rank k mod K, one at a time unless --jobs says more.
     std::vector<RealizationRun> runs;
-    for (std::size_t r = first; r < last; ++r) runs.push_back({r, output_for(options->output, r, several)});
+    for (std::size_t r = first; r < last; ++r)
+      if ((r - first) % world.size() == world.rank()) runs.push_back({r, output_for(options->output, r, several)});
+    const std::size_t default_jobs = world.distributed() ? 1 : available_cores();
+    const std::size_t jobs = std::max<std::size_t>(1, std::min(options->jobs > 0 ? options->jobs : default_jobs, runs.size()));
     auto progress_of = [bar](std::size_t r) {
       Progress progress;
       if (bar) {
@@ -148,12 +177,17 @@ void add_simulate_command(CLI::App& app) {
     };
     std::size_t done = 0;
     const auto started = std::chrono::steady_clock::now();
+    std::string summaries;  // under MPI: "realization \x1f summary \x1e" for rank 0
     if (jobs > 1 && bar)
       std::fprintf(stderr, "  %zu realizations, %zu at a time\r", runs.size(), jobs), std::fflush(stderr);
     run_realizations(
         scene, runs, jobs, [&scene](const RunSummary& s) { return describe_run(scene, s); },
         [&](const FinishedRun& f) {
           ++done;
+          if (world.distributed()) {
+            summaries += std::to_string(f.realization) + '\x1f' + f.summary + '\x1e';
+            return;
+          }
           if (bar) std::fprintf(stderr, "\r%*s\r", 76, "");
           std::cout << f.summary << std::flush;
           if (jobs > 1 && bar) {
@@ -165,6 +199,9 @@ void add_simulate_command(CLI::App& app) {
         },
         progress_of);
     if (jobs > 1 && bar) std::fprintf(stderr, "\r%*s\r", 76, "");
+    if (world.distributed())
+      print_rank_summaries(world, summaries, runs.size(),
+                           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   });
 }
 

@@ -1,0 +1,62 @@
+#!/usr/bin/env bash
+# `mpirun -n 2 granfd simulate` writes the files a serial run writes (particles, observables, run
+# parameters: h5diff finds no difference), and rank 0 prints every realization's summary, in
+# realization order, with what each rank ran.
+# usage: simulate_over_ranks.sh GRANFD MPIEXEC WORKDIR
+set -eu
+granfd="${1:?granfd}"; mpiexec="${2:?mpiexec}"; work="${3:?work dir}"
+rm -rf "$work" && mkdir -p "$work/serial" "$work/mpi"
+cat > "$work/scene.toml" <<'SCENE'
+method = "dsmc-cells"
+seed = 3
+realizations = 5
+measurements = ["temperature", "msd", "mobility"]
+[box]
+number_density = 0.1
+[[species]]
+name = "A"
+count = 100
+mass = 1.0
+[[species]]
+name = "B"
+count = 100
+mass = 3.0
+[restitution]
+all = 0.8
+[thermostat]
+kind = "white-noise"
+xi0_squared = 0.01
+[perturbation.drag]
+amplitude = 0.02
+tagged = 20
+segment = 10.0
+[time]
+dt = 0.05
+equilibration = 5
+production = 30
+SCENE
+root=(); [ "$(id -u)" = 0 ] && root=(--allow-run-as-root)
+"$granfd" simulate "$work/scene.toml" -o "$work/serial/run.h5" --quiet > "$work/serial.txt"
+"$mpiexec" -n 2 --oversubscribe "${root[@]}" "$granfd" simulate "$work/scene.toml" -o "$work/mpi/run.h5" --quiet \
+  > "$work/mpi.txt"
+status=0
+for r in 0 1 2 3 4; do
+  for group in /particles /observables /parameters/granfd/physics /parameters/granfd/perturbation; do
+    if ! h5diff -q "$work/serial/run.r000$r.h5" "$work/mpi/run.r000$r.h5" "$group"; then
+      echo "realization $r: $group differs between the serial and the MPI run" >&2
+      status=1
+    fi
+  done
+done
+order=$(grep -o '^realization [0-9]*' "$work/mpi.txt" | awk '{print $2}' | tr '\n' ' ')
+if [ "$order" != "0 1 2 3 4 " ]; then
+  echo "rank 0 printed the realizations as '$order', not 0 1 2 3 4 in order" >&2
+  status=1
+fi
+if ! grep -q '^2 MPI ranks: rank 0 ran 3 realizations in .*; rank 1 ran 2 realizations in' "$work/mpi.txt"; then
+  echo "no per-rank line in the MPI run's output:" >&2
+  tail -2 "$work/mpi.txt" >&2
+  status=1
+fi
+[ $status -eq 0 ] && echo "5 realizations over 2 ranks: the serial run's files, summaries in order"
+exit $status

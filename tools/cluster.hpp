@@ -1,0 +1,42 @@
+#pragma once
+// The ranks of an MPI job (`mpirun -n K granfd …`), or a world of one when granfd is not built
+// with MPI (GRANFD_MPI) or not started by an MPI launcher: MPI is initialised only when the
+// launcher's environment says so (Open MPI's OMPI_COMM_WORLD_SIZE, PMIx's PMIX_RANK, PMI's
+// PMI_SIZE), so that the serial command line never pays for it or depends on it.
+//
+// What granfd distributes: `simulate`'s realizations, round robin (realization first + k runs on
+// rank k mod K), each rank writing the files a serial run writes; rank 0 prints every summary, in
+// realization order. A failure on one rank ends the job (MPI_Abort) with that rank's message.
+#include <cstddef>
+#include <string>
+#include <vector>
+
+namespace granfd::cli {
+
+class Cluster {
+ public:
+  /// Joins the MPI job if there is one (MPI_Init), else a world of one rank.
+  Cluster(int& argc, char**& argv);
+  ~Cluster();
+  Cluster(const Cluster&) = delete;
+  Cluster& operator=(const Cluster&) = delete;
+
+  /// The cluster of this process (set up in main).
+  static const Cluster& world();
+
+  [[nodiscard]] std::size_t rank() const { return m_rank; }
+  [[nodiscard]] std::size_t size() const { return m_size; }
+  [[nodiscard]] bool distributed() const { return m_size > 1; }
+  /// Every rank's `text`, in rank order, on rank 0 (the others get an empty list). Collective.
+  [[nodiscard]] std::vector<std::string> gather(const std::string& text) const;
+  /// Ends every rank of the job with `code` (MPI_Abort); returns only without MPI.
+  void abort(int code) const;
+  /// Whether this build can run under MPI at all.
+  [[nodiscard]] static bool built_with_mpi();
+
+ private:
+  std::size_t m_rank = 0, m_size = 1;
+  bool m_initialised = false;
+};
+
+}  // namespace granfd::cli
