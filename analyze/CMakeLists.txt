@@ -5,6 +5,8 @@ find_package(Threads REQUIRED)
 add_library(granfd_analyze
   src/correlator.cpp
   src/ensemble.cpp
+  src/ensemble_archive.cpp
+  src/products.cpp
   src/series_correlation.cpp
   src/fit.cpp
   src/temperature.cpp
@@ -18,5 +20,5 @@ add_library(granfd::analyze ALIAS granfd_analyze)
 target_include_directories(granfd_analyze PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_link_libraries(granfd_analyze PUBLIC granfd::formats $<BUILD_INTERFACE:granfd_warnings>
-                      PRIVATE PkgConfig::FFTW3 Threads::Threads Eigen3::Eigen)
+                      PRIVATE PkgConfig::FFTW3 Threads::Threads Eigen3::Eigen $<BUILD_INTERFACE:granfd_version>)
 set_target_properties(granfd_analyze PROPERTIES EXPORT_NAME analyze)

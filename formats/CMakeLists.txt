@@ -11,6 +11,7 @@ add_library(granfd_formats
   src/validate.cpp
   src/estimate.cpp
   src/results_writer.cpp
+  src/archive.cpp
   src/peculiar_temperature.cpp)
 add_library(granfd::formats ALIAS granfd_formats)
 target_include_directories(granfd_formats PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>

@@ -30,8 +30,9 @@ std::string content_digest(TrajectoryReader& reader) {
 }
 
 // Two files that are one realization would be counted as two and shrink every error bar.
-void refuse_duplicates(const std::vector<std::filesystem::path>& files,
-                       std::vector<std::unique_ptr<TrajectoryReader>>& readers) {
+// Returns the files' content digests.
+std::vector<std::string> refuse_duplicates(const std::vector<std::filesystem::path>& files,
+                                           std::vector<std::unique_ptr<TrajectoryReader>>& readers) {
   std::vector<std::string> digests;
   for (std::size_t k = 0; k < readers.size(); ++k) {
     const auto& info = readers[k]->info();
@@ -50,15 +51,17 @@ void refuse_duplicates(const std::vector<std::filesystem::path>& files,
                           "): copies of one realization are not an ensemble");
     }
   }
+  return digests;
 }
 
 }  // namespace
 
-Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOptions options)
-    : m_options(std::move(options)) {
+Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOptions options, ProductMode mode)
+    : m_options(std::move(options)), m_mode(mode) {
+  if (mode == ProductMode::replay) throw StateError("an ensemble of files does not replay: give it the partials");
   if (files.empty()) throw InputError("no input file");
   for (const auto& f : files) m_readers.push_back(open_trajectory(f, m_options.reader));
-  if (files.size() > 1) refuse_duplicates(files, m_readers);
+  if (files.size() > 1 || mode == ProductMode::record) m_digests = refuse_duplicates(files, m_readers);
   const TrajectoryInfo& first = m_readers.front()->info();
   m_dimension = first.dimension;
   m_names = first.species_names;
@@ -101,6 +104,10 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
                        (m_options.window_begin || m_options.window_end ? " in the --window" : ""));
     m_frames.emplace_back(a, b);
   }
+  compute_spacing();
+}
+
+void Ensemble::compute_spacing() {
   // Uniform spacing (relative tolerance 1e-9), the same in every file.
   std::optional<double> spacing;
   bool uniform = true;

@@ -3,13 +3,134 @@
 
 #include "granfd/analyze/observables.hpp"
 #include "granfd/formats/error.hpp"
+#include "products.hpp"
 
 namespace granfd {
+
+namespace {
+
+// One file's drag segments: χ_s(τ) of each segment inside the window (fresh signs each), per
+// species, with the tagged particles per species and the unwrapping's warnings.
+struct FileDrag {
+  std::vector<std::vector<std::vector<double>>> chi;  // [segment][s][m]
+  std::vector<std::size_t> tagged_per_species;
+  std::vector<std::string> warnings;
+};
+
+FileDrag drag_segments_of(Ensemble& ens, std::size_t k) {
+  const std::size_t S = ens.n_species();
+  const auto d = static_cast<std::size_t>(ens.dimension());
+  const auto spacing = ens.frame_spacing();
+  const auto& options = ens.options();
+  auto& reader = ens.reader(k);
+  const auto& info = reader.info();
+  if (!info.markers.has_drag || info.markers.drag.segments.empty())
+    throw InputError(info.path.string() +
+                     ": the mobility needs drag markers (/parameters/granfd/perturbation/drag), which the file lacks");
+  const auto& drag = info.markers.drag;
+  double xi = 0;
+  for (double f : drag.force) xi += f * f;
+  xi = std::sqrt(xi);
+  std::vector<double> direction(d);
+  for (std::size_t a = 0; a < d; ++a) direction[a] = drag.force[a] / xi;
+  const std::vector<std::size_t> tagged_per_species = drag.tagged_per_species(info.species, S);
+  const auto [a, b] = ens.frames(k);
+  // Each segment: origin = first frame at or after its switch-on, end = last frame before it
+  // is switched off (or the end of the window).
+  struct Active {
+    std::size_t origin, end;
+    std::vector<double> x0;                // projected unwrapped position of each tagged particle at the origin
+    std::vector<std::vector<double>> chi;  // [s][m]
+    const DragSegment* segment;
+  };
+  std::vector<Active> segments;
+  for (const auto& seg : drag.segments) {
+    const auto origin = static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), seg.step_on) -
+                                                 info.step.begin());
+    std::size_t end = b;
+    if (seg.step_off >= 0)
+      end =
+          std::min(end, static_cast<std::size_t>(std::upper_bound(info.step.begin(), info.step.end(), seg.step_off) -
+                                                 info.step.begin()));
+    if (origin < a || origin + 1 >= end) continue;
+    std::size_t lags = end - origin;
+    if (options.max_lag)
+      lags = std::min(lags, static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
+    segments.push_back(
+        {origin, origin + lags, {}, std::vector<std::vector<double>>(S, std::vector<double>(lags, 0.0)), &seg});
+  }
+  Unwrapper unwrapper(info, options.unwrap);
+  FrameBlock block;
+  const std::size_t chunk = reader.preferred_block_frames();
+  const std::size_t stop =
+      segments.empty()
+          ? 0
+          : std::max_element(segments.begin(), segments.end(), [](auto& x, auto& y) { return x.end < y.end; })->end;
+  const std::size_t begin =
+      unwrapper.mode() == UnwrapMode::minimum_image ? 0 : (segments.empty() ? 0 : segments.front().origin);
+  for (std::size_t first = begin; first < stop; first += chunk) {
+    const std::size_t count = std::min(chunk, stop - first);
+    block = reader.read(first, count, unwrapper.required_fields(), std::move(block));
+    const auto x = unwrapper.unwrap(block);
+    for (std::size_t t = 0; t < count; ++t) {
+      const std::size_t frame = first + t;
+      const double* xf = x.data() + t * block.frame_stride();
+      for (auto& seg : segments) {
+        if (frame < seg.origin || frame >= seg.end) continue;
+        if (frame == seg.origin) {
+          seg.x0.resize(drag.tagged.size());
+          for (std::size_t j = 0; j < drag.tagged.size(); ++j) {
+            double p = 0;
+            for (std::size_t ax = 0; ax < d; ++ax)
+              p += direction[ax] * xf[static_cast<std::size_t>(drag.tagged[j]) * d + ax];
+            seg.x0[j] = p;
+          }
+        }
+        const std::size_t m = frame - seg.origin;
+        for (std::size_t j = 0; j < drag.tagged.size(); ++j) {
+          const auto i = static_cast<std::size_t>(drag.tagged[j]);
+          double p = 0;
+          for (std::size_t ax = 0; ax < d; ++ax) p += direction[ax] * xf[i * d + ax];
+          const auto s = static_cast<std::size_t>(info.species[i]);
+          seg.chi[s][m] += seg.segment->sign[j] * (p - seg.x0[j]) / (xi * static_cast<double>(tagged_per_species[s]));
+        }
+      }
+    }
+  }
+  FileDrag out;
+  out.tagged_per_species = tagged_per_species;
+  out.warnings = unwrapper.warnings();
+  for (auto& seg : segments) out.chi.push_back(std::move(seg.chi));
+  return out;
+}
+
+void put_drag(Ensemble& ens, std::size_t k, const FileDrag& f) {
+  Archive& a = ens.products();
+  const std::string key = Ensemble::product_key(k, "drag");
+  a.numbers[key + "/segments"] = {static_cast<double>(f.chi.size())};
+  for (std::size_t j = 0; j < f.chi.size(); ++j) detail::put_curves(a, key + "/segment" + std::to_string(j), f.chi[j]);
+  a.numbers[key + "/tagged_per_species"] = {f.tagged_per_species.begin(), f.tagged_per_species.end()};
+  detail::put_lines(a, key + "/warnings", f.warnings);
+  detail::mark_done(ens, k, "drag");
+}
+
+FileDrag get_drag(const Ensemble& ens, std::size_t k) {
+  const Archive& a = ens.products();
+  const std::string where = ens.info(k).path.string(), key = Ensemble::product_key(k, "drag");
+  FileDrag f;
+  const auto n = static_cast<std::size_t>(a.number(key + "/segments", where));
+  for (std::size_t j = 0; j < n; ++j) f.chi.push_back(detail::get_curves(a, key + "/segment" + std::to_string(j), where));
+  for (double x : a.number_array(key + "/tagged_per_species", where)) f.tagged_per_species.push_back(static_cast<std::size_t>(x));
+  f.warnings = detail::get_lines(a, key + "/warnings", where);
+  if (f.tagged_per_species.size() != ens.n_species()) throw FormatError(where + ": " + key + " is for other species");
+  return f;
+}
+
+}  // namespace
 
 MobilityResult compute_mobility(Ensemble& ens) {
   ens.require(Field::position, "the mobility");
   const std::size_t S = ens.n_species();
-  const auto d = static_cast<std::size_t>(ens.dimension());
   const auto spacing = ens.frame_spacing();
   if (!spacing)
     throw InputError(ens.info(0).path.string() + ": frame times are not uniform; χ(τ) needs uniform sampling");
@@ -19,88 +140,15 @@ MobilityResult compute_mobility(Ensemble& ens) {
   MobilityResult r;
   std::vector<std::string> unwrap_warnings;
   for (std::size_t k = 0; k < ens.size(); ++k) {
-    auto& reader = ens.reader(k);
-    const auto& info = reader.info();
-    if (!info.markers.has_drag || info.markers.drag.segments.empty())
-      throw InputError(info.path.string() +
-                       ": the mobility needs drag markers (/parameters/granfd/perturbation/drag), which the file lacks");
-    const auto& drag = info.markers.drag;
-    double xi = 0;
-    for (double f : drag.force) xi += f * f;
-    xi = std::sqrt(xi);
-    std::vector<double> direction(d);
-    for (std::size_t a = 0; a < d; ++a) direction[a] = drag.force[a] / xi;
-    const std::vector<std::size_t> tagged_per_species = drag.tagged_per_species(info.species, S);
-    const auto [a, b] = ens.frames(k);
-    // Each segment: origin = first frame at or after its switch-on, end = last frame before it
-    // is switched off (or the end of the window).
-    struct Active {
-      std::size_t origin, end;
-      std::vector<double> x0;                // projected unwrapped position of each tagged particle at the origin
-      std::vector<std::vector<double>> chi;  // [s][m]
-      const DragSegment* segment;
-    };
-    std::vector<Active> segments;
-    for (const auto& seg : drag.segments) {
-      const auto origin = static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), seg.step_on) -
-                                                   info.step.begin());
-      std::size_t end = b;
-      if (seg.step_off >= 0)
-        end =
-            std::min(end, static_cast<std::size_t>(std::upper_bound(info.step.begin(), info.step.end(), seg.step_off) -
-                                                   info.step.begin()));
-      if (origin < a || origin + 1 >= end) continue;
-      std::size_t lags = end - origin;
-      if (options.max_lag)
-        lags = std::min(lags, static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
-      segments.push_back(
-          {origin, origin + lags, {}, std::vector<std::vector<double>>(S, std::vector<double>(lags, 0.0)), &seg});
-    }
-    Unwrapper unwrapper(info, options.unwrap);
-    FrameBlock block;
-    const std::size_t chunk = reader.preferred_block_frames();
-    const std::size_t stop =
-        segments.empty()
-            ? 0
-            : std::max_element(segments.begin(), segments.end(), [](auto& x, auto& y) { return x.end < y.end; })->end;
-    const std::size_t begin =
-        unwrapper.mode() == UnwrapMode::minimum_image ? 0 : (segments.empty() ? 0 : segments.front().origin);
-    for (std::size_t first = begin; first < stop; first += chunk) {
-      const std::size_t count = std::min(chunk, stop - first);
-      block = reader.read(first, count, unwrapper.required_fields(), std::move(block));
-      const auto x = unwrapper.unwrap(block);
-      for (std::size_t t = 0; t < count; ++t) {
-        const std::size_t frame = first + t;
-        const double* xf = x.data() + t * block.frame_stride();
-        for (auto& seg : segments) {
-          if (frame < seg.origin || frame >= seg.end) continue;
-          if (frame == seg.origin) {
-            seg.x0.resize(drag.tagged.size());
-            for (std::size_t j = 0; j < drag.tagged.size(); ++j) {
-              double p = 0;
-              for (std::size_t ax = 0; ax < d; ++ax)
-                p += direction[ax] * xf[static_cast<std::size_t>(drag.tagged[j]) * d + ax];
-              seg.x0[j] = p;
-            }
-          }
-          const std::size_t m = frame - seg.origin;
-          for (std::size_t j = 0; j < drag.tagged.size(); ++j) {
-            const auto i = static_cast<std::size_t>(drag.tagged[j]);
-            double p = 0;
-            for (std::size_t ax = 0; ax < d; ++ax) p += direction[ax] * xf[i * d + ax];
-            const auto s = static_cast<std::size_t>(info.species[i]);
-            seg.chi[s][m] += seg.segment->sign[j] * (p - seg.x0[j]) / (xi * static_cast<double>(tagged_per_species[s]));
-          }
-        }
-      }
-    }
-    for (const auto& w : unwrapper.warnings()) unwrap_warnings.push_back(w);
-    for (auto& seg : segments) {
-      std::vector<double> g(seg.chi[0].size(), 0.0), w(seg.chi[0].size(), 1.0);
+    const FileDrag f = detail::replaying(ens) ? get_drag(ens, k) : drag_segments_of(ens, k);
+    if (detail::recording(ens)) put_drag(ens, k, f);
+    for (const auto& w : f.warnings) unwrap_warnings.push_back(w);
+    for (const auto& chi : f.chi) {
+      std::vector<double> g(chi[0].size(), 0.0), w(chi[0].size(), 1.0);
       for (std::size_t s = 0; s < S; ++s) {
-        if (tagged_per_species[s] == 0) continue;
-        per_species[s].add(seg.chi[s], w);
-        for (std::size_t m = 0; m < g.size(); ++m) g[m] += ens.fraction(s) * seg.chi[s][m];
+        if (f.tagged_per_species[s] == 0) continue;
+        per_species[s].add(chi[s], w);
+        for (std::size_t m = 0; m < g.size(); ++m) g[m] += ens.fraction(s) * chi[s][m];
       }
       global.add(g, w);
       ++r.segments;

@@ -4,6 +4,7 @@
 
 #include "granfd/analyze/observables.hpp"
 #include "granfd/formats/error.hpp"
+#include "products.hpp"
 #include "series_correlation.hpp"
 
 namespace granfd {
@@ -60,6 +61,113 @@ Estimate jackknife(const CurveSamples& R, const CurveSamples& C, F statistic) {
   return e;
 }
 
+// One file's kicks: R_s(τ) of each kick with a frame at its time inside the window ([kick][s or
+// global][m]), its control variate Y ([kick][s or global]), whether the file allows the control
+// variate (a granfd file with masses), and its kicks' mode n_k.
+struct FileKicks {
+  std::vector<std::vector<std::vector<double>>> R;
+  std::vector<std::vector<double>> Y;
+  bool control_variate = false;
+  int mode = 0;
+};
+
+FileKicks kicks_of(Ensemble& ens, std::size_t k) {
+  const std::size_t S = ens.n_species();
+  const auto d = static_cast<std::size_t>(ens.dimension());
+  const auto spacing = ens.frame_spacing();
+  const auto& options = ens.options();
+  FileKicks out;
+  auto& reader = ens.reader(k);
+  const auto& info = reader.info();
+  if (!info.markers.has_kicks || info.markers.kick.kicks.empty())
+    throw InputError(info.path.string() +
+                     ": the response needs kick markers (/parameters/granfd/perturbation/kick), which the file lacks");
+  const auto& kicks = info.markers.kick.kicks;
+  const auto [a, b] = ens.frames(k);
+  // ẏ(t_k⁻) = ẏ(t_k⁺) − ξγ cos(kx)/m needs the masses, and a frame at a kick that shows the
+  // velocities just after it, which is how granfd writes them (run.hpp).
+  out.control_variate = info.creator == "granfd" && info.has_mass();
+  const bool control_variate = options.response_control_variate && out.control_variate;
+  for (std::size_t j = 0; j < kicks.size(); ++j) {
+    const Kick& kick = kicks[j];
+    if (out.mode == 0) out.mode = kick.mode;
+    if (kick.mode != out.mode)
+      throw FormatError(info.path.string() + ": kicks with different modes n_k (" + std::to_string(out.mode) + ", " +
+                        std::to_string(kick.mode) + ")");
+    const auto origin =
+        static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kick.step) - info.step.begin());
+    if (origin >= b || origin < a || info.step[origin] != kick.step) continue;  // no frame at the kick
+    std::size_t end = b;
+    if (j + 1 < kicks.size())
+      end = std::min(
+          end, static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kicks[j + 1].step) -
+                                        info.step.begin()));
+    if (options.max_lag)
+      end = std::min(end, origin + static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
+    const double k_x =
+        2.0 * std::numbers::pi * kick.mode / info.box.edges[static_cast<std::size_t>(info.markers.kick.wave_axis)];
+    const auto block = reader.read(origin, end - origin, Field::position | Field::velocity);
+    std::vector<std::vector<double>> curve(S + 1, std::vector<double>(end - origin, 0.0));
+    // Y = R(0) − (1/N_s) Σ cos²(k x_i)/m_i (the kick's own part of R(0), ξγ_i² cos²/m_i per ξ).
+    std::vector<double> Y(S + 1, 0.0);
+    if (control_variate) {
+      const double* x = block.position.data();
+      for (std::size_t i = 0; i < info.n_particles; ++i) {
+        const auto s = static_cast<std::size_t>(info.species[i]);
+        const double c = std::cos(k_x * x[i * d + static_cast<std::size_t>(info.markers.kick.wave_axis)]);
+        Y[s] -= c * c / (info.mass[i] * static_cast<double>(ens.count(s)));
+      }
+    }
+    for (std::size_t t = 0; t < block.n_frames; ++t) {
+      const double* x = block.position.data() + t * block.frame_stride();
+      const double* v = block.velocity.data() + t * block.frame_stride();
+      for (std::size_t i = 0; i < info.n_particles; ++i) {
+        const auto s = static_cast<std::size_t>(info.species[i]);
+        const double term = kick.sign[i] * v[i * d + static_cast<std::size_t>(info.markers.kick.kick_axis)] *
+                            std::cos(k_x * x[i * d + static_cast<std::size_t>(info.markers.kick.wave_axis)]);
+        curve[s][t] += term / (kick.amplitude * static_cast<double>(ens.count(s)));
+      }
+    }
+    for (std::size_t s = 0; s < S; ++s)
+      for (std::size_t t = 0; t < curve[S].size(); ++t) curve[S][t] += ens.fraction(s) * curve[s][t];
+    for (std::size_t s = 0; s < S; ++s) {
+      Y[s] += curve[s][0];
+      Y[S] += ens.fraction(s) * Y[s];
+    }
+    out.R.push_back(std::move(curve)), out.Y.push_back(std::move(Y));
+  }
+  return out;
+}
+
+void put_kicks(Ensemble& ens, std::size_t k, const FileKicks& f) {
+  Archive& a = ens.products();
+  const std::string key = Ensemble::product_key(k, "response");
+  a.numbers[key + "/kicks"] = {static_cast<double>(f.R.size())};
+  for (std::size_t j = 0; j < f.R.size(); ++j) {
+    detail::put_curves(a, key + "/kick" + std::to_string(j) + "/R", f.R[j]);
+    a.numbers[key + "/kick" + std::to_string(j) + "/Y"] = f.Y[j];
+  }
+  a.numbers[key + "/control_variate"] = {f.control_variate ? 1.0 : 0.0};
+  a.numbers[key + "/mode"] = {static_cast<double>(f.mode)};
+  detail::mark_done(ens, k, "response");
+}
+
+FileKicks get_kicks(const Ensemble& ens, std::size_t k) {
+  const Archive& a = ens.products();
+  const std::string where = ens.info(k).path.string(), key = Ensemble::product_key(k, "response");
+  FileKicks f;
+  const auto n = static_cast<std::size_t>(a.number(key + "/kicks", where));
+  for (std::size_t j = 0; j < n; ++j) {
+    f.R.push_back(detail::get_curves(a, key + "/kick" + std::to_string(j) + "/R", where));
+    f.Y.push_back(a.number_array(key + "/kick" + std::to_string(j) + "/Y", where));
+    if (f.R.back().size() != ens.n_species() + 1 || f.Y.back().size() != ens.n_species() + 1)
+      throw FormatError(where + ": " + key + " is for other species");
+  }
+  f.control_variate = a.number(key + "/control_variate", where) != 0;
+  f.mode = static_cast<int>(a.number(key + "/mode", where));
+  return f;
+}
+
 }  // namespace
 
 ResponseResult compute_response(Ensemble& ens) {
@@ -67,7 +175,6 @@ ResponseResult compute_response(Ensemble& ens) {
   if (ens.dimension() < 2)
     throw InputError(ens.info(0).path.string() + ": R and C need d ≥ 2 (a kick along y, a wave along x)");
   const std::size_t S = ens.n_species();
-  const auto d = static_cast<std::size_t>(ens.dimension());
   const auto spacing = ens.frame_spacing();
   if (!spacing)
     throw InputError(ens.info(0).path.string() + ": frame times are not uniform; R and C need uniform sampling");
@@ -81,63 +188,15 @@ ResponseResult compute_response(Ensemble& ens) {
   const double L = ens.info(0).box.edges.empty() ? 0.0 : ens.info(0).box.edges[0];
   int mode = 0;
   for (std::size_t k = 0; k < ens.size(); ++k) {
-    auto& reader = ens.reader(k);
-    const auto& info = reader.info();
-    if (!info.markers.has_kicks || info.markers.kick.kicks.empty())
-      throw InputError(info.path.string() +
-                       ": the response needs kick markers (/parameters/granfd/perturbation/kick), which the file lacks");
-    const auto& kicks = info.markers.kick.kicks;
-    const auto [a, b] = ens.frames(k);
-    // ẏ(t_k⁻) = ẏ(t_k⁺) − ξγ cos(kx)/m needs the masses, and a frame at a kick that shows the
-    // velocities just after it, which is how granfd writes them (run.hpp).
-    control_variate = control_variate && info.creator == "granfd" && info.has_mass();
-    for (std::size_t j = 0; j < kicks.size(); ++j) {
-      const Kick& kick = kicks[j];
-      if (mode == 0) mode = kick.mode;
-      if (kick.mode != mode)
-        throw FormatError(info.path.string() + ": kicks with different modes n_k (" + std::to_string(mode) + ", " +
-                          std::to_string(kick.mode) + ")");
-      const auto origin =
-          static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kick.step) - info.step.begin());
-      if (origin >= b || origin < a || info.step[origin] != kick.step) continue;  // no frame at the kick
-      std::size_t end = b;
-      if (j + 1 < kicks.size())
-        end = std::min(
-            end, static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kicks[j + 1].step) -
-                                          info.step.begin()));
-      if (options.max_lag)
-        end = std::min(end, origin + static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
-      const double k_x =
-          2.0 * std::numbers::pi * kick.mode / info.box.edges[static_cast<std::size_t>(info.markers.kick.wave_axis)];
-      const auto block = reader.read(origin, end - origin, Field::position | Field::velocity);
-      std::vector<std::vector<double>> curve(S + 1, std::vector<double>(end - origin, 0.0));
-      // Y = R(0) − (1/N_s) Σ cos²(k x_i)/m_i (the kick's own part of R(0), ξγ_i² cos²/m_i per ξ).
-      std::vector<double> Y(S + 1, 0.0);
-      if (control_variate) {
-        const double* x = block.position.data();
-        for (std::size_t i = 0; i < info.n_particles; ++i) {
-          const auto s = static_cast<std::size_t>(info.species[i]);
-          const double c = std::cos(k_x * x[i * d + static_cast<std::size_t>(info.markers.kick.wave_axis)]);
-          Y[s] -= c * c / (info.mass[i] * static_cast<double>(ens.count(s)));
-        }
-      }
-      for (std::size_t t = 0; t < block.n_frames; ++t) {
-        const double* x = block.position.data() + t * block.frame_stride();
-        const double* v = block.velocity.data() + t * block.frame_stride();
-        for (std::size_t i = 0; i < info.n_particles; ++i) {
-          const auto s = static_cast<std::size_t>(info.species[i]);
-          const double term = kick.sign[i] * v[i * d + static_cast<std::size_t>(info.markers.kick.kick_axis)] *
-                              std::cos(k_x * x[i * d + static_cast<std::size_t>(info.markers.kick.wave_axis)]);
-          curve[s][t] += term / (kick.amplitude * static_cast<double>(ens.count(s)));
-        }
-      }
-      for (std::size_t s = 0; s < S; ++s)
-        for (std::size_t t = 0; t < curve[S].size(); ++t) curve[S][t] += ens.fraction(s) * curve[s][t];
-      for (std::size_t s = 0; s < S; ++s) {
-        Y[s] += curve[s][0];
-        Y[S] += ens.fraction(s) * Y[s];
-      }
-      for (std::size_t s = 0; s <= S; ++s) R_samples[s].push_back(std::move(curve[s])), Y_samples[s].push_back(Y[s]);
+    FileKicks f = detail::replaying(ens) ? get_kicks(ens, k) : kicks_of(ens, k);
+    if (detail::recording(ens)) put_kicks(ens, k, f);
+    control_variate = control_variate && f.control_variate;
+    if (mode == 0) mode = f.mode;
+    if (f.mode != mode)
+      throw FormatError(ens.info(k).path.string() + ": kicks with different modes n_k (" + std::to_string(mode) + ", " +
+                        std::to_string(f.mode) + ")");
+    for (std::size_t j = 0; j < f.R.size(); ++j) {
+      for (std::size_t s = 0; s <= S; ++s) R_samples[s].push_back(std::move(f.R[j][s])), Y_samples[s].push_back(f.Y[j][s]);
       ++r.kicks;
     }
   }

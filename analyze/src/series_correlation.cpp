@@ -9,6 +9,7 @@
 #include "granfd/analyze/observables.hpp"
 #include "granfd/formats/error.hpp"
 #include "huge_page_allocator.hpp"
+#include "products.hpp"
 
 namespace granfd::detail {
 
@@ -334,10 +335,20 @@ std::vector<std::vector<double>> reduce_slot(const Plan& plan, const FileWindow&
   return total;
 }
 
-// One file's correlation, per origin block, normalised per particle (and axis) and per origin;
-// the unwrapping's warnings into out.warnings.
-std::vector<SampleCorrelation> correlate_file(Ensemble& ens, std::size_t file, const Plan& plan,
-                                              CorrelationSamples& out, bool& minimum_image, DragNote& note) {
+// One file's share: its origin blocks' curves, the unwrapping's warnings, whether it unwrapped by
+// minimum image, and the dragged particles it left out or kept.
+struct FileCorrelation {
+  std::vector<SampleCorrelation> blocks;
+  std::vector<std::string> warnings;
+  bool minimum_image = false;
+  DragNote note;
+};
+
+// One file's correlation, per origin block, normalised per particle (and axis) and per origin.
+FileCorrelation correlate_file(Ensemble& ens, std::size_t file, const Plan& plan) {
+  FileCorrelation result;
+  result.note = DragNote{std::vector<std::size_t>(plan.S, 0), std::vector<bool>(plan.S, false)};
+  DragNote& note = result.note;
   const auto& options = ens.options();
   auto& reader = ens.reader(file);
   const auto& info = reader.info();
@@ -345,7 +356,7 @@ std::vector<SampleCorrelation> correlate_file(Ensemble& ens, std::size_t file, c
   const std::size_t T = w.T, K = plan.K, S = plan.S, Lf = w.Lf, threads = plan.threads;
   Unwrapper unwrapper(info, options.unwrap);
   const bool from_start = plan.displacement && unwrapper.mode() == UnwrapMode::minimum_image;
-  minimum_image = minimum_image || from_start;
+  result.minimum_image = from_start;
   const std::size_t budget_particles =
       std::max<std::size_t>(1, options.memory_budget / (sizeof(double) * T * plan.components));
   const std::size_t N = info.n_particles;
@@ -369,8 +380,8 @@ std::vector<SampleCorrelation> correlate_file(Ensemble& ens, std::size_t file, c
     if (from_start && p0 > 0) unwrapper = Unwrapper(info, options.unwrap);
     fill_series(reader, w.sample, plan.kind, plan.wave_number, unwrapper, from_start, p0, np, series);
     for (const auto& warning : unwrapper.warnings())
-      if (std::find(out.warnings.begin(), out.warnings.end(), warning) == out.warnings.end())
-        out.warnings.push_back(warning);
+      if (std::find(result.warnings.begin(), result.warnings.end(), warning) == result.warnings.end())
+        result.warnings.push_back(warning);
     auto work = [&](std::size_t thread) {
       for (std::size_t i = thread; i < np; i += threads)
         if (left_out[p0 + i] == 0)
@@ -405,7 +416,56 @@ std::vector<SampleCorrelation> correlate_file(Ensemble& ens, std::size_t file, c
         blocks[j].per_species[s][m] +=
             blocks[j].weight[m] > 0 ? sign * total[j][m] / (blocks[j].weight[m] * norm) : std::nan("");
   }
-  return blocks;
+  result.blocks = std::move(blocks);
+  return result;
+}
+
+const char* product_name(SeriesKind kind) {
+  return kind == SeriesKind::displacement ? "msd" : kind == SeriesKind::transverse ? "transverse" : "zero_field";
+}
+
+// A file's share as products (Ensemble's record mode) and back (replay), where the curves must
+// stop at the lag this ensemble's plan gives them: partials made to other lags do not merge.
+void put_file(Ensemble& ens, std::size_t file, const Plan& plan, const FileCorrelation& c) {
+  Archive& a = ens.products();
+  const std::string key = Ensemble::product_key(file, product_name(plan.kind));
+  a.numbers[key + "/blocks"] = {static_cast<double>(c.blocks.size())};
+  for (std::size_t j = 0; j < c.blocks.size(); ++j) {
+    put_curves(a, key + "/block" + std::to_string(j) + "/per_species", c.blocks[j].per_species);
+    a.numbers[key + "/block" + std::to_string(j) + "/weight"] = c.blocks[j].weight;
+  }
+  put_lines(a, key + "/warnings", c.warnings);
+  a.numbers[key + "/minimum_image"] = {c.minimum_image ? 1.0 : 0.0};
+  a.numbers[key + "/dragged_left_out"] = {c.note.left_out.begin(), c.note.left_out.end()};
+  a.numbers[key + "/dragged_kept"] = {c.note.kept.begin(), c.note.kept.end()};
+  mark_done(ens, file, product_name(plan.kind));
+}
+
+FileCorrelation get_file(const Ensemble& ens, std::size_t file, const Plan& plan) {
+  const Archive& a = ens.products();
+  const std::string where = ens.info(file).path.string();
+  const std::string key = Ensemble::product_key(file, product_name(plan.kind));
+  FileCorrelation c;
+  const auto blocks = static_cast<std::size_t>(a.number(key + "/blocks", where));
+  const std::size_t T = ens.frames(file).second - ens.frames(file).first, lags = std::min(plan.L, T - 1) + 1;
+  for (std::size_t j = 0; j < blocks; ++j) {
+    SampleCorrelation b;
+    b.per_species = get_curves(a, key + "/block" + std::to_string(j) + "/per_species", where);
+    b.weight = a.number_array(key + "/block" + std::to_string(j) + "/weight", where);
+    if (b.weight.size() != lags)
+      throw InputError(where + ": its partial's curves stop at lag " +
+                       number_text(static_cast<double>(b.weight.size() - 1) * plan.bin) + ", this ensemble's at " +
+                       number_text(static_cast<double>(lags - 1) * plan.bin) +
+                       " (the shortest window of all the files sets it): make every partial with the same --max-lag");
+    c.blocks.push_back(std::move(b));
+  }
+  c.warnings = get_lines(a, key + "/warnings", where);
+  c.minimum_image = a.number(key + "/minimum_image", where) != 0;
+  for (double x : a.number_array(key + "/dragged_left_out", where)) c.note.left_out.push_back(static_cast<std::size_t>(x));
+  for (double x : a.number_array(key + "/dragged_kept", where)) c.note.kept.push_back(x != 0);
+  if (c.note.left_out.size() != plan.S || c.note.kept.size() != plan.S)
+    throw FormatError(where + ": " + key + " has drag notes for another number of species");
+  return c;
 }
 
 // How the curves were computed, for the report: the method, the error bars' samples, the
@@ -451,13 +511,22 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
   plan.spacing = ens.frame_spacing();
   plan.fft = !options.direct && plan.spacing.has_value();
   plan.threads = std::max<std::size_t>(1, options.threads);
-  plan.one_file = ens.size() == 1;
+  // A partial's files are part of a larger ensemble: never origin blocks of one file.
+  plan.one_file = ens.size() == 1 && !recording(ens);
   CorrelationSamples out;
   plan_lags(ens, plan, out);
   DragNote note{std::vector<std::size_t>(plan.S, 0), std::vector<bool>(plan.S, false)};
   bool minimum_image = false;
-  for (std::size_t file = 0; file < ens.size(); ++file)
-    for (auto& block : correlate_file(ens, file, plan, out, minimum_image, note)) out.samples.push_back(std::move(block));
+  for (std::size_t file = 0; file < ens.size(); ++file) {
+    FileCorrelation c = replaying(ens) ? get_file(ens, file, plan) : correlate_file(ens, file, plan);
+    if (recording(ens)) put_file(ens, file, plan, c);
+    for (auto& block : c.blocks) out.samples.push_back(std::move(block));
+    for (const auto& w : c.warnings)
+      if (std::find(out.warnings.begin(), out.warnings.end(), w) == out.warnings.end()) out.warnings.push_back(w);
+    minimum_image = minimum_image || c.minimum_image;
+    for (std::size_t s = 0; s < plan.S; ++s)
+      note.left_out[s] = std::max(note.left_out[s], c.note.left_out[s]), note.kept[s] = note.kept[s] || c.note.kept[s];
+  }
   out.method = describe_method(ens, plan, minimum_image, note);
   return out;
 }

@@ -3,6 +3,7 @@
 #include "granfd/analyze/observables.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/peculiar_temperature.hpp"
+#include "products.hpp"
 
 namespace granfd {
 
@@ -58,6 +59,13 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   std::vector<double> raw(S);
   std::vector<std::vector<double>> all_series(S);  // one file: the frames' T_s, for the ratios
   for (std::size_t k = 0; k < ens.size(); ++k) {
+    const std::string key = Ensemble::product_key(k, "temperature/means");  // [S + 1]: T_s, then T
+    if (detail::replaying(ens)) {
+      const auto& means = ens.products().number_array(key, ens.info(k).path.string());
+      if (means.size() != S + 1) throw FormatError(ens.info(k).path.string() + ": " + key + " is not S + 1 means");
+      for (std::size_t s = 0; s <= S; ++s) file_means[s].push_back(means[s]);
+      continue;
+    }
     auto& reader = ens.reader(k);
     const auto& info = reader.info();
     const auto [a, b] = ens.frames(k);
@@ -95,10 +103,12 @@ TemperatureResult compute_temperature(Ensemble& ens) {
         series[S].push_back(global);
       }
     }
+    std::vector<double> means(S + 1);
     for (std::size_t s = 0; s <= S; ++s) {
       last[s] = blocking_mean(series[s]);
-      file_means[s].push_back(last[s].mean.value);
+      file_means[s].push_back(means[s] = last[s].mean.value);
     }
+    if (detail::recording(ens)) ens.products().numbers[key] = means, detail::mark_done(ens, k, "temperature");
     if (ens.size() == 1)
       for (std::size_t s = 0; s < S; ++s) all_series[s] = std::move(series[s]);
   }

@@ -8,6 +8,7 @@
 #include <string>
 #include <vector>
 
+#include "granfd/formats/archive.hpp"
 #include "granfd/formats/estimate.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"
@@ -44,9 +45,34 @@ struct Curve {
   std::vector<std::size_t> count;
 };
 
+/// What an analysis does with what it takes from each file (its per-file products: a file's
+/// temperature means, correlation curves, drag segments, kicks), for map–reduce (granfd analyze
+/// --partial, granfd merge) and MPI (analysis.md: every number and error is a function of them):
+enum class ProductMode {
+  compute,  ///< compute them and use them (one analysis)
+  record,   ///< compute them, use them and keep them in products(), the files taken as part of a
+            ///< larger ensemble (no origin blocks for one file)
+  replay,   ///< take them from products(): an ensemble rebuilt from partials, without its files
+};
+
 class Ensemble {
  public:
-  Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOptions options);
+  Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOptions options,
+           ProductMode mode = ProductMode::compute);
+  /// The ensemble of every file of `partials` (partial_archive() of each, in order), replaying
+  /// their products; FormatError naming `where` when they are not one ensemble (other species or
+  /// options, a file twice, fewer than two files).
+  Ensemble(const std::vector<Archive>& partials, const std::vector<std::string>& where);
+  Ensemble(Ensemble&&) noexcept = default;
+
+  [[nodiscard]] ProductMode product_mode() const { return m_mode; }
+  [[nodiscard]] Archive& products() { return m_products; }
+  [[nodiscard]] const Archive& products() const { return m_products; }
+  /// Record mode: what the files are (path, species, box, times in the window, run parameters,
+  /// digests, notes), the options that shape the products, and the products.
+  [[nodiscard]] Archive partial_archive() const;
+  /// The key of a product of file k: "file/000003/<name>".
+  [[nodiscard]] static std::string product_key(std::size_t k, const std::string& name);
 
   [[nodiscard]] std::size_t size() const { return m_readers.size(); }
   [[nodiscard]] TrajectoryReader& reader(std::size_t k) { return *m_readers[k]; }
@@ -82,6 +108,10 @@ class Ensemble {
   std::optional<double> m_spacing;
   int m_dimension = 0;
   std::vector<std::string> m_notes;
+  void compute_spacing();  // m_spacing from the windows' times
+  ProductMode m_mode = ProductMode::compute;
+  Archive m_products;
+  std::vector<std::string> m_digests;  // per file: content digest (duplicates across partials)
 };
 
 /// Mean ± standard error over independent samples of a curve (each a vector over lags, possibly
