@@ -33,7 +33,8 @@ granfd_test(test_cli cli
   cli/test_cli_hostile.cpp
   cli/test_mutations.cpp
   cli/test_cli_measure.cpp
-  cli/test_cli_export.cpp)
+  cli/test_cli_export.cpp
+  cli/test_cli_merge.cpp)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)  # the JSON documents, parsed
 add_dependencies(test_cli granfd)
 
@@ -74,10 +75,10 @@ if(GRANFD_SYSTEM_PYTHON)
 endif()
 
 if(GRANFD_MPI)
-  add_test(NAME mpi_simulate_over_two_ranks
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/simulate_over_ranks.sh $<TARGET_FILE:granfd>
+  add_test(NAME mpi_simulate_and_analyze_over_ranks
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/mpi/simulate_and_analyze_over_ranks.sh $<TARGET_FILE:granfd>
                    ${MPIEXEC_EXECUTABLE} ${CMAKE_BINARY_DIR}/mpi-simulate)
-  set_tests_properties(mpi_simulate_over_two_ranks PROPERTIES LABELS cli TIMEOUT 300)
+  set_tests_properties(mpi_simulate_and_analyze_over_ranks PROPERTIES LABELS cli TIMEOUT 300)
 endif()
 
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})

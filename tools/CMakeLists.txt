@@ -10,6 +10,8 @@ add_executable(granfd
   cmd_measure.cpp
   parallel_runs.cpp
   cmd_analyze.cpp
+  analysis_outputs.cpp
+  cmd_merge.cpp
   report_output.cpp
   plots.cpp
   suggestions.cpp

@@ -9,8 +9,11 @@
 #include <iostream>
 #include <sstream>
 
+#include "analysis_outputs.hpp"
+#include "cluster.hpp"
 #include "commands.hpp"
 #include "granfd/analyze/report.hpp"
+#include "granfd/formats/archive.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/results_writer.hpp"
 #include "granfd/version.hpp"
@@ -39,6 +42,7 @@ struct AnalyzeOptions {
   std::size_t threads = 1;
   std::size_t blocks = 8;
   bool fd_only = false;  // `fdr`: the FD checks alone
+  std::string partial;   // --partial OUT.h5: the per-file products, for granfd merge
   ReaderFlags reader;
 };
 
@@ -135,53 +139,61 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   if (!o.json.empty() && o.json != "-") refuse_input_as_output("--json", o.json, files);
   if (!o.results.empty()) refuse_input_as_output("-o", o.results, files);
   if (!o.plot.empty()) refuse_input_as_output("--plot", o.plot, files);
-  Ensemble ensemble(files, a);
-  const AnalysisReport report = analyze(ensemble, wanted, strict);
-  const auto curves = curves_of(report, ensemble);
-  if (o.fd_only)
-    print_fd_checks(report, o.json == "-" ? std::cerr : std::cout);
-  else
-    print_table(report, o.json == "-" ? std::cerr : std::cout);
-  const std::string text = json_text(report_json(report, curves, files));
-  if (!o.json.empty()) {
-    if (o.json == "-") {
-      std::cout << text << std::flush;
-      if (!std::cout) throw StateError("--json -: cannot write to standard output");
-    } else {
-      write_text("--json", o.json, text);
-    }
-  }
-  if (!o.plot.empty()) write_plots(o.plot, report);
-  if (!o.results.empty()) {
-    std::vector<ResultScalar> scalars;
-    auto add = [&](const std::string& name, const std::optional<Estimate>& e) {
-      if (e) scalars.push_back({name, e->value, e->error, e->samples, e->warning});
-    };
-    for (const auto& sp : report.species) {
-      add("temperature_" + sp.name, sp.temperature), add("diffusion_" + sp.name, sp.diffusion),
-          add("mobility_" + sp.name, sp.mobility);
-      add("einstein_temperature_" + sp.name, sp.einstein_temperature),
-          add("rc_temperature_" + sp.name, sp.rc_temperature);
-      add("temperature_ratio_" + sp.name, sp.temperature_ratio), add("einstein_ratio_" + sp.name, sp.einstein_ratio),
-          add("rc_ratio_" + sp.name, sp.rc_ratio);
-    }
-    add("temperature_global", report.global.temperature), add("diffusion_global", report.global.diffusion);
-    add("mobility_global", report.global.mobility),
-        add("einstein_temperature_global", report.global.einstein_temperature);
-    add("einstein_prediction_global", report.global.einstein_prediction),
-        add("rc_temperature_global", report.global.rc_temperature);
-    add("rc_curvature_global", report.global.rc_curvature);
-    std::string provenance;
-    for (const auto& n : report.notes) provenance += n + "\n";
-    const auto partial = partial_path(o.results);
+  const AnalysisOutputs outputs{o.json, o.results, o.plot, o.fd_only};
+  const Cluster& world = Cluster::world();
+  if (!o.partial.empty()) {
+    if (!o.json.empty() || !o.results.empty() || !o.plot.empty())
+      throw InputError("--partial writes the partial sums only: give --json, -o and --plot to granfd merge");
+    refuse_input_as_output("--partial", o.partial, files);
+    if (world.distributed()) throw InputError("--partial under mpirun: the ranks reduce among themselves; drop --partial");
+    Ensemble ensemble(files, a, ProductMode::record);
+    const AnalysisReport report = analyze(ensemble, wanted, strict);
+    Archive archive = ensemble.partial_archive();
+    add_analysis_choice(archive, wanted, strict);
+    const auto partial = partial_path(o.partial);
     try {
-      write_results(partial, curves, scalars, provenance, text);
+      write_archive(partial, partial_root, partial_kind, archive);
     } catch (...) {
       std::filesystem::remove(partial);
       throw;
     }
-    publish(partial, o.results);
+    publish(partial, o.partial);
+    std::cout << "partial analysis of " << files.size() << " file" << (files.size() == 1 ? "" : "s") << " -> "
+              << o.partial << " (granfd merge PARTIAL… combines partials into the ensemble's analysis)\n";
+    for (const auto& n : report.notes)
+      if (n.starts_with("skipped ")) std::cout << "  " << n << '\n';
+    return;
   }
+  if (world.distributed()) {
+    // Contiguous shares, so that rank order is file order and the merge sums as one process does.
+    const std::size_t K = world.size(), k = world.rank(), n = files.size();
+    const std::vector<std::filesystem::path> mine(files.begin() + static_cast<std::ptrdiff_t>(k * n / K),
+                                                  files.begin() + static_cast<std::ptrdiff_t>((k + 1) * n / K));
+    std::string bytes;
+    if (!mine.empty()) {
+      Ensemble part(mine, a, ProductMode::record);
+      (void)analyze(part, wanted, strict);
+      Archive archive = part.partial_archive();
+      add_analysis_choice(archive, wanted, strict);
+      bytes = to_bytes(archive);
+    }
+    const auto all = world.gather(bytes);
+    if (world.rank() != 0) return;
+    std::vector<Archive> partials;
+    std::vector<std::string> names;
+    for (std::size_t r = 0; r < all.size(); ++r)
+      if (!all[r].empty()) {
+        names.push_back("rank " + std::to_string(r));
+        partials.push_back(from_bytes(all[r], names.back()));
+      }
+    Ensemble ensemble(partials, names);
+    const AnalysisReport report = analyze(ensemble, wanted, strict);
+    write_analysis_outputs(outputs, report, ensemble, files);
+    return;
+  }
+  Ensemble ensemble(files, a);
+  const AnalysisReport report = analyze(ensemble, wanted, strict);
+  write_analysis_outputs(outputs, report, ensemble, files);
 }
 
 void add_one(CLI::App& app, const std::string& name, const std::string& help, ObservableSet wanted, bool strict) {
@@ -197,6 +209,9 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
   cmd->add_option("--json", options->json,
                   "write the results as JSON (README: JSON schema); '-': to stdout, the table to stderr");
   cmd->add_option("-o,--output", options->results, "write the curves and numbers as H5MD observables/analysis/<name>");
+  cmd->add_option("--partial", options->partial,
+                  "write the ensemble's partial sums (what every number and error needs from each file) to this "
+                  "file instead of the results, for granfd merge (job arrays)");
   cmd->add_option("--plot", options->plot, "write PNG plots (chi vs B, 2mR vs mC, B(t)) and their gnuplot scripts to this folder");
   cmd->add_option("--window", options->window, "a:b time window of the steady part (either side may be empty)");
   cmd->add_option("--max-lag", options->max_lag,

@@ -12,5 +12,6 @@ void add_export_command(CLI::App& app);
 void add_simulate_command(CLI::App& app);
 void add_analyze_commands(CLI::App& app);
 void add_measure_command(CLI::App& app);
+void add_merge_command(CLI::App& app);
 
 }  // namespace granfd::cli

@@ -33,6 +33,7 @@ int main(int argc, char** argv) {
   granfd::cli::add_simulate_command(app);
   granfd::cli::add_analyze_commands(app);
   granfd::cli::add_measure_command(app);
+  granfd::cli::add_merge_command(app);
   try {
     cluster.emplace(argc, argv);
     app.parse(argc, argv);

@@ -198,6 +198,8 @@ Ensemble::Ensemble(const std::vector<Archive>& partials, const std::vector<std::
       if (!(std::isnan(masses[s]) && std::isnan(m_masses[s])) && masses[s] != m_masses[s])
         throw FormatError(w + ": species " + m_names[s] + " has mass " + number_text(masses[s]) + ", " + first + " " +
                           number_text(m_masses[s]));
+    for (const auto& [key, why] : a.texts)  // the first partial to skip an observable says why
+      if (key.starts_with("skipped/") && !m_products.texts.count(key)) m_products.texts[key] = why;
     const auto n = static_cast<std::size_t>(a.number("files", w));
     for (std::size_t k = 0; k < n; ++k, ++file) {
       const Archive own = a.under(product_key(k, ""));

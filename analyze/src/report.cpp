@@ -2,10 +2,12 @@
 
 #include <cmath>
 #include <cstdio>
+#include <initializer_list>
 
 #include "granfd/analyze/kinetic_theory.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/vocabulary.hpp"
+#include "products.hpp"
 
 namespace granfd {
 
@@ -114,27 +116,36 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
                       " only ([output] particles): temperatures from /observables" +
                       (absent.empty() ? std::string() : ", no D, mu or global D/mu for " + absent + " or the whole"));
   }
-  auto attempt = [&](bool want, const char* name, auto compute, auto& into) {
+  // An observable a partial skipped because one of its files could not give it is skipped by the
+  // merge too, with that file's reason (the error a serial analysis meets first); one whose
+  // per-file products are all there is reduced again, whatever the partial's reduction said.
+  auto attempt = [&](bool want, const char* name, auto compute, auto& into,
+                     std::initializer_list<const char*> products) {
     if (!want) return;
+    const std::string skipped = std::string("skipped/") + name;
     try {
+      if (detail::replaying(ens) && ens.products().texts.count(skipped))
+        throw InputError(ens.products().texts.at(skipped));
       into = compute(ens);
     } catch (const InputError& e) {
+      if (detail::recording(ens)) {
+        bool complete = true;
+        for (const char* p : products) complete = complete && detail::all_done(ens, p);
+        if (!complete) ens.products().texts[skipped] = e.what();
+      }
       if (strict) throw;
       r.notes.push_back(std::string("skipped ") + name + ": " + e.what());
     }
   };
-  attempt(wanted.temperature, "temperature", compute_temperature, r.temperature);
-  attempt(wanted.msd, "msd", compute_msd, r.msd);
-  auto mobility = [](Ensemble& e) {
-    bool weights = true;
-    for (std::size_t k = 0; k < e.size(); ++k) weights = weights && e.info(k).fields.contains(Field::malliavin_weight);
-    const MobilityMethod m = e.options().mobility;
-    return m == MobilityMethod::zero_field || (m == MobilityMethod::automatic && weights)
-               ? compute_zero_field_mobility(e)
-               : compute_mobility(e);
-  };
-  attempt(wanted.mobility, "mobility", mobility, r.mobility);
-  attempt(wanted.response, "response", compute_response, r.response);
+  attempt(wanted.temperature, "temperature", compute_temperature, r.temperature, {"temperature"});
+  attempt(wanted.msd, "msd", compute_msd, r.msd, {"msd"});
+  bool weights = true;
+  for (std::size_t k = 0; k < ens.size(); ++k) weights = weights && ens.info(k).fields.contains(Field::malliavin_weight);
+  const MobilityMethod m = ens.options().mobility;
+  const bool zero_field = m == MobilityMethod::zero_field || (m == MobilityMethod::automatic && weights);
+  auto mobility = [zero_field](Ensemble& e) { return zero_field ? compute_zero_field_mobility(e) : compute_mobility(e); };
+  attempt(wanted.mobility, "mobility", mobility, r.mobility, {zero_field ? "zero_field" : "drag"});
+  attempt(wanted.response, "response", compute_response, r.response, {"response", "transverse"});
 
   if (r.temperature) {
     r.notes.push_back("temperature: " + r.temperature->method);

@@ -1,7 +1,9 @@
 #!/usr/bin/env bash
 # `mpirun -n 2 granfd simulate` writes the files a serial run writes (particles, observables, run
 # parameters: h5diff finds no difference), and rank 0 prints every realization's summary, in
-# realization order, with what each rank ran.
+# realization order, with what each rank ran; `mpirun -n 2 granfd analyze` (and -n 3: shares of
+# 1 and 2 files) prints the serial analysis's table and JSON (the same numbers to the last digit:
+# every rank's products reduced on rank 0 in file order).
 # usage: simulate_over_ranks.sh GRANFD MPIEXEC WORKDIR
 set -eu
 granfd="${1:?granfd}"; mpiexec="${2:?mpiexec}"; work="${3:?work dir}"
@@ -58,5 +60,18 @@ if ! grep -q '^2 MPI ranks: rank 0 ran 3 realizations in .*; rank 1 ran 2 realiz
   tail -2 "$work/mpi.txt" >&2
   status=1
 fi
-[ $status -eq 0 ] && echo "5 realizations over 2 ranks: the serial run's files, summaries in order"
+"$granfd" analyze "$work/serial/run.r000*.h5" --json "$work/serial.json" > "$work/serial-table.txt" 2>/dev/null
+for ranks in 2 3; do
+  "$mpiexec" -n $ranks --oversubscribe "${root[@]}" "$granfd" analyze "$work/serial/run.r000*.h5" \
+    --json "$work/mpi-$ranks.json" > "$work/mpi-table-$ranks.txt" 2>/dev/null
+  if ! diff -q "$work/serial-table.txt" "$work/mpi-table-$ranks.txt" > /dev/null; then
+    echo "mpirun -n $ranks analyze printed another table than the serial analysis" >&2
+    status=1
+  fi
+  if ! diff <(grep -v granfd_version "$work/serial.json") <(grep -v granfd_version "$work/mpi-$ranks.json") > /dev/null; then
+    echo "mpirun -n $ranks analyze wrote another JSON than the serial analysis" >&2
+    status=1
+  fi
+done
+[ $status -eq 0 ] && echo "5 realizations over 2 ranks: the serial run's files, summaries in order; analyze over 2 and 3 ranks: the serial numbers"
 exit $status

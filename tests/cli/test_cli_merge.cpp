@@ -1,0 +1,119 @@
+// Map–reduce from the command line: `analyze FILE… --partial` on shares of an ensemble, then
+// `merge`, gives the analysis of all the files (every number to 1e-12, the table to the byte);
+// partials that are not one ensemble are refused by name.
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+
+#include "../formats/synthetic.hpp"
+#include "run.hpp"
+
+namespace granfd {
+
+namespace {
+
+std::string mixture(const std::string& method, const std::string& measurements, const std::string& perturbation) {
+  return "method = \"" + method + "\"\nseed = 21\nrealizations = 4\nmeasurements = [" + measurements +
+         "]\n[box]\nnumber_density = 0.1\n[[species]]\nname = \"A\"\ncount = 100\nmass = 1.0\n[[species]]\nname = "
+         "\"B\"\ncount = 100\nmass = 3.0\n[restitution]\nall = 0.8\n[thermostat]\nkind = \"white-noise\"\n"
+         "xi0_squared = 0.01\n[time]\ndt = 0.05\nequilibration = 5\nproduction = 60\n" +
+         perturbation;
+}
+
+// Every number of `a` and `b` within 1e-12 (relative to its size, at least 1), every other value equal.
+void expect_same_numbers(const nlohmann::json& a, const nlohmann::json& b, const std::string& path) {
+  ASSERT_EQ(a.type(), b.type()) << path;
+  if (a.is_object()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (auto it = a.begin(); it != a.end(); ++it) {
+      if (it.key() == "granfd_version") continue;
+      ASSERT_TRUE(b.contains(it.key())) << path << "/" << it.key();
+      expect_same_numbers(it.value(), b.at(it.key()), path + "/" + it.key());
+    }
+  } else if (a.is_array()) {
+    ASSERT_EQ(a.size(), b.size()) << path;
+    for (std::size_t k = 0; k < a.size(); ++k) expect_same_numbers(a[k], b[k], path + "[" + std::to_string(k) + "]");
+  } else if (a.is_number_float()) {
+    const double x = a.get<double>(), y = b.get<double>();
+    EXPECT_LE(std::abs(x - y), 1e-12 * std::max(1.0, std::abs(x))) << path << ": " << x << " against " << y;
+  } else {
+    EXPECT_EQ(a, b) << path;
+  }
+}
+
+// Four realizations of `scene`; analyze of all of them against merge of partials of 1 and 3.
+void expect_merge_equals_serial(const std::string& name, const std::string& scene) {
+  const auto dir = test::temp_path(name);
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "scene.toml") << scene;
+  const std::string d = dir.string();
+  ASSERT_EQ(test::granfd("simulate -q " + d + "/scene.toml -o " + d + "/run.h5").exit_code, 0);
+  const std::string all = d + "/run.r0000.h5 " + d + "/run.r0001.h5 " + d + "/run.r0002.h5 " + d + "/run.r0003.h5";
+  const auto serial = test::granfd("analyze " + all + " --json " + d + "/serial.json");
+  ASSERT_EQ(serial.exit_code, 0) << serial.err;
+  const auto one = test::granfd("analyze " + d + "/run.r0000.h5 --partial " + d + "/part1.h5");
+  ASSERT_EQ(one.exit_code, 0) << one.err;
+  EXPECT_NE(one.out.find("partial analysis of 1 file"), std::string::npos) << one.out;
+  const auto three = test::granfd("analyze " + d + "/run.r0001.h5 " + d + "/run.r0002.h5 " + d +
+                                  "/run.r0003.h5 --partial " + d + "/part2.h5");
+  ASSERT_EQ(three.exit_code, 0) << three.err;
+  const auto merged = test::granfd("merge " + d + "/part1.h5 " + d + "/part2.h5 --json " + d + "/merged.json");
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  EXPECT_EQ(merged.out, serial.out);
+  const auto a = nlohmann::json::parse(test::slurp(dir / "serial.json"));
+  const auto b = nlohmann::json::parse(test::slurp(dir / "merged.json"));
+  expect_same_numbers(a, b, name);
+}
+
+}  // namespace
+
+TEST(CliMerge, PartialsOfADraggedMixtureMergeIntoItsEnsembleAnalysis) {
+  expect_merge_equals_serial(
+      "merge_drag", mixture("dsmc-cells", "\"temperature\", \"msd\", \"mobility\"",
+                            "[perturbation.drag]\namplitude = 0.02\ntagged = 20\nsegment = 10.0\n"));
+}
+
+TEST(CliMerge, PartialsOfAKickedMixtureMergeIntoItsEnsembleAnalysis) {
+  expect_merge_equals_serial("merge_kicks",
+                             mixture("dsmc-homogeneous", "\"temperature\", \"response\"",
+                                     "[perturbation.kick]\namplitude = 0.05\nmode = 1\ninterval = 5.0\n"));
+}
+
+TEST(CliMerge, PartialsOfZeroFieldWeightsMergeIntoTheirEnsembleAnalysis) {
+  expect_merge_equals_serial("merge_weights",
+                             mixture("dsmc-homogeneous", "\"temperature\", \"msd\", \"zero-field-mobility\"", ""));
+}
+
+TEST(CliMerge, PartialsThatAreNotOneEnsembleAreRefusedByName) {
+  const auto dir = test::temp_path("merge_refused");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "scene.toml") << mixture("dsmc-homogeneous", "\"temperature\", \"msd\"", "");
+  const std::string d = dir.string();
+  ASSERT_EQ(test::granfd("simulate -q " + d + "/scene.toml -o " + d + "/run.h5").exit_code, 0);
+  ASSERT_EQ(test::granfd("analyze " + d + "/run.r0000.h5 --partial " + d + "/a.h5").exit_code, 0);
+  ASSERT_EQ(test::granfd("analyze " + d + "/run.r0001.h5 --max-lag 5 --partial " + d + "/b.h5").exit_code, 0);
+  ASSERT_EQ(test::granfd("analyze " + d + "/run.r0002.h5 --partial " + d + "/c.h5").exit_code, 0);
+  auto r = test::granfd("merge " + d + "/a.h5 " + d + "/b.h5");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("analysis options differ"), std::string::npos) << r.err;
+  r = test::granfd("merge " + d + "/a.h5 " + d + "/a.h5");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("same realization"), std::string::npos) << r.err;
+  r = test::granfd("merge " + d + "/a.h5");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("two or more"), std::string::npos) << r.err;
+  r = test::granfd("merge " + d + "/run.r0000.h5");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("not a granfd analysis partial"), std::string::npos) << r.err;
+  r = test::granfd("merge " + d + "/a.h5 " + d + "/c.h5");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  r = test::granfd("analyze " + d + "/run.r0000.h5 --partial " + d + "/x.h5 --json " + d + "/x.json");
+  EXPECT_NE(r.exit_code, 0);
+  EXPECT_NE(r.err.find("give --json, -o and --plot to granfd merge"), std::string::npos) << r.err;
+}
+
+}  // namespace granfd
