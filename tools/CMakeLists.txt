@@ -12,6 +12,7 @@ add_executable(granfd
   cmd_analyze.cpp
   analysis_outputs.cpp
   cmd_merge.cpp
+  distributed_analysis.cpp
   report_output.cpp
   plots.cpp
   suggestions.cpp

@@ -80,6 +80,19 @@ std::vector<std::string> Cluster::gather(const std::string& text) const {
 #endif
 }
 
+std::string Cluster::broadcast(const std::string& text) const {
+  if (!distributed()) return text;
+#ifdef GRANFD_HAVE_MPI
+  int length = static_cast<int>(text.size());
+  MPI_Bcast(&length, 1, MPI_INT, 0, MPI_COMM_WORLD);
+  std::string out = m_rank == 0 ? text : std::string(static_cast<std::size_t>(length), '\0');
+  MPI_Bcast(out.data(), length, MPI_CHAR, 0, MPI_COMM_WORLD);
+  return out;
+#else
+  return text;
+#endif
+}
+
 void Cluster::abort([[maybe_unused]] int code) const {
 #ifdef GRANFD_HAVE_MPI
   if (m_initialised && distributed()) MPI_Abort(MPI_COMM_WORLD, code);

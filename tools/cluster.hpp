@@ -5,8 +5,10 @@
 // PMI_SIZE), so that the serial command line never pays for it or depends on it.
 //
 // What granfd distributes: `simulate`'s realizations, round robin (realization first + k runs on
-// rank k mod K), each rank writing the files a serial run writes; rank 0 prints every summary, in
-// realization order. A failure on one rank ends the job (MPI_Abort) with that rank's message.
+// rank k mod K), each rank writing the files a serial run writes, rank 0 printing every summary
+// in realization order; `analyze`'s files, in contiguous shares whose per-file products rank 0
+// reduces (distributed_analysis.hpp); `measure`, both, round after round. A failure on one rank
+// ends the job (MPI_Abort) with that rank's message.
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -29,6 +31,8 @@ class Cluster {
   [[nodiscard]] bool distributed() const { return m_size > 1; }
   /// Every rank's `text`, in rank order, on rank 0 (the others get an empty list). Collective.
   [[nodiscard]] std::vector<std::string> gather(const std::string& text) const;
+  /// Rank 0's `text` on every rank. Collective.
+  [[nodiscard]] std::string broadcast(const std::string& text) const;
   /// Ends every rank of the job with `code` (MPI_Abort); returns only without MPI.
   void abort(int code) const;
   /// Whether this build can run under MPI at all.

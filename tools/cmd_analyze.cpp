@@ -11,6 +11,7 @@
 
 #include "analysis_outputs.hpp"
 #include "cluster.hpp"
+#include "distributed_analysis.hpp"
 #include "commands.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/archive.hpp"
@@ -165,30 +166,8 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
     return;
   }
   if (world.distributed()) {
-    // Contiguous shares, so that rank order is file order and the merge sums as one process does.
-    const std::size_t K = world.size(), k = world.rank(), n = files.size();
-    const std::vector<std::filesystem::path> mine(files.begin() + static_cast<std::ptrdiff_t>(k * n / K),
-                                                  files.begin() + static_cast<std::ptrdiff_t>((k + 1) * n / K));
-    std::string bytes;
-    if (!mine.empty()) {
-      Ensemble part(mine, a, ProductMode::record);
-      (void)analyze(part, wanted, strict);
-      Archive archive = part.partial_archive();
-      add_analysis_choice(archive, wanted, strict);
-      bytes = to_bytes(archive);
-    }
-    const auto all = world.gather(bytes);
-    if (world.rank() != 0) return;
-    std::vector<Archive> partials;
-    std::vector<std::string> names;
-    for (std::size_t r = 0; r < all.size(); ++r)
-      if (!all[r].empty()) {
-        names.push_back("rank " + std::to_string(r));
-        partials.push_back(from_bytes(all[r], names.back()));
-      }
-    Ensemble ensemble(partials, names);
-    const AnalysisReport report = analyze(ensemble, wanted, strict);
-    write_analysis_outputs(outputs, report, ensemble, files);
+    const auto shared = analyze_over_ranks(world, files, a, wanted, strict);
+    if (shared.report) write_analysis_outputs(outputs, *shared.report, *shared.ensemble, files);
     return;
   }
   Ensemble ensemble(files, a);

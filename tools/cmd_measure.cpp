@@ -11,7 +11,9 @@
 #include <optional>
 #include <sstream>
 
+#include "cluster.hpp"
 #include "commands.hpp"
+#include "distributed_analysis.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/error.hpp"
 #include "output_files.hpp"
@@ -230,7 +232,12 @@ void run(const MeasureOptions& o) {
   };
   const auto json_path = dir / "measure.json";
   refuse_existing("-o", json_path, o.overwrite);
-  const std::size_t jobs = o.jobs > 0 ? o.jobs : available_cores();
+  // Under MPI, every rank runs its share of each round's realizations (realization r on rank
+  // r mod K, --jobs at a time, one by default) and analyses its share of the files; rank 0
+  // reduces, judges, prints and tells the others what comes next.
+  const Cluster& world = Cluster::world();
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : world.distributed() ? 1 : available_cores();
+  const std::size_t width = jobs * world.size();  // realizations at a time over the job
   const auto start = std::chrono::steady_clock::now();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const double cpu_at_start = cpu_seconds_of_this_process();
@@ -241,8 +248,8 @@ void run(const MeasureOptions& o) {
   std::vector<Standing> standing;
   bool met = false;
   std::string stop_reason;
-  std::size_t batch = std::max(o.min_realizations, jobs);
-  batch = (batch + jobs - 1) / jobs * jobs;
+  std::size_t batch = std::max(o.min_realizations, width);
+  batch = (batch + width - 1) / width * width;
   double seconds_per_realization = 0;  // wall, with `jobs` at a time
   for (std::size_t round = 1;; ++round) {
     batch = std::min(batch, o.max_realizations - files.size());
@@ -250,15 +257,26 @@ void run(const MeasureOptions& o) {
     for (std::size_t k = 0; k < batch; ++k) {
       const std::size_t r = files.size() + k;
       refuse_existing("-o", file_of(r), o.overwrite);
-      runs.push_back({r, file_of(r)});
+      if (r % world.size() == world.rank()) runs.push_back({r, file_of(r)});
     }
     const double batch_start = elapsed();
     run_realizations(
-        scene, runs, jobs, [](const RunSummary&) { return std::string(); },
-        [&](const FinishedRun& f) { run_cpu += f.cpu_seconds; });
-    for (const auto& r : runs) files.push_back(r.output);
+        scene, runs, std::max<std::size_t>(1, std::min(jobs, runs.size())),
+        [](const RunSummary&) { return std::string(); }, [&](const FinishedRun& f) { run_cpu += f.cpu_seconds; });
+    for (std::size_t k = 0; k < batch; ++k) files.push_back(file_of(files.size()));
+    if (world.distributed()) (void)world.gather("");  // every rank's share written
     seconds_per_realization = (elapsed() - batch_start) / static_cast<double>(batch);
-    {
+    if (world.distributed()) {
+      auto shared = analyze_over_ranks(world, files, AnalysisOptions{}, {true, true, true, true}, false);
+      if (!shared.report) {  // not rank 0: rank 0 says whether another round comes, and how large
+        const std::string next = world.broadcast("");
+        if (next == "stop") break;
+        batch = std::stoull(next);
+        continue;
+      }
+      report = std::move(shared.report);
+      curves = curves_of(*report, *shared.ensemble);
+    } else {
       AnalysisOptions a;
       Ensemble ensemble(files, a);
       report = analyze(ensemble, {true, true, true, true}, false);
@@ -285,9 +303,16 @@ void run(const MeasureOptions& o) {
       for (const auto& s : standing) line << "  " << s.label << " " << s.reached << (s.met ? " met" : "");
       std::cerr << line.str() << '\n';
     }
-    if (met) break;
+    auto stop = [&] {
+      if (world.distributed()) (void)world.broadcast("stop");
+    };
+    if (met) {
+      stop();
+      break;
+    }
     if (files.size() >= o.max_realizations) {
       stop_reason = "--max-realizations " + std::to_string(o.max_realizations) + " reached";
+      stop();
       break;
     }
     // The next batch: the realizations the worst target still needs (errors fall as 1/√n), at
@@ -296,19 +321,28 @@ void run(const MeasureOptions& o) {
     for (const auto& s : standing)
       if (!s.met) factor = std::max(factor, s.shortfall);
     auto needed = static_cast<std::size_t>(std::ceil(static_cast<double>(files.size()) * (std::min(factor, 2.0) - 1)));
-    needed = std::max(needed, jobs);
-    needed = (needed + jobs - 1) / jobs * jobs;
+    needed = std::max(needed, width);
+    needed = (needed + width - 1) / width * width;
     const double left = o.max_time - elapsed();
     const double affordable = left > 0 ? std::floor(left / std::max(seconds_per_realization, 1e-9)) : 0.0;
     const std::size_t affordable_batch =
-        static_cast<std::size_t>(std::min(affordable, static_cast<double>(o.max_realizations))) / jobs * jobs;
+        static_cast<std::size_t>(std::min(affordable, static_cast<double>(o.max_realizations))) / width * width;
     if (affordable_batch == 0) {
-      stop_reason = "--max-time " + number_text(o.max_time) + " s: another " + std::to_string(jobs) +
-                    " realizations would take about " + short_number(seconds_per_realization * static_cast<double>(jobs)) +
-                    " s, and " + short_number(std::max(0.0, left)) + " s are left";
+      stop_reason = "--max-time " + number_text(o.max_time) + " s: another " + std::to_string(width) +
+                    " realizations would take about " +
+                    short_number(seconds_per_realization * static_cast<double>(width)) + " s, and " +
+                    short_number(std::max(0.0, left)) + " s are left";
+      stop();
       break;
     }
     batch = std::min(needed, affordable_batch);
+    if (world.distributed()) (void)world.broadcast(std::to_string(batch));
+  }
+  if (world.distributed()) {  // every rank's realizations' CPU time, on rank 0
+    const auto cpus = world.gather(number_text(run_cpu + cpu_seconds_of_this_process() - cpu_at_start));
+    if (world.rank() != 0) return;
+    run_cpu = -(cpu_seconds_of_this_process() - cpu_at_start);  // so that cpu below is the sum of the ranks'
+    for (const auto& c : cpus) run_cpu += std::stod(c);
   }
   const double wall = elapsed();
   const double cpu = run_cpu + cpu_seconds_of_this_process() - cpu_at_start;
@@ -316,7 +350,7 @@ void run(const MeasureOptions& o) {
   std::ostringstream o_text;
   o_text << (met ? "measure: every target met" : "measure: targets NOT met (" + stop_reason + ")") << " with "
          << files.size() << " realizations in " << short_number(wall) << " s wall, " << short_number(cpu)
-         << " s CPU (" << jobs << " at a time)\n";
+         << " s CPU (" << width << " at a time" << (world.distributed() ? ", over " + std::to_string(world.size()) + " MPI ranks" : std::string()) << ")\n";
   for (const auto& s : standing)
     o_text << "  " << s.label << ": " << s.reached << (s.met ? ", met" : ", NOT met") << (s.why.empty() ? "" : "; " + s.why)
            << '\n';
@@ -326,7 +360,8 @@ void run(const MeasureOptions& o) {
                  {"realizations", files.size()},
                  {"wall_seconds", json_number(wall)},
                  {"cpu_seconds", json_number(cpu)},
-                 {"jobs", jobs},
+                 {"jobs", width},
+                 {"mpi_ranks", world.size()},
                  {"targets", Json::array()}};
   for (const auto& s : standing) {
     Json target = {{"name", s.label}, {"reached", s.reached}, {"met", s.met}};

@@ -3,7 +3,8 @@
 # parameters: h5diff finds no difference), and rank 0 prints every realization's summary, in
 # realization order, with what each rank ran; `mpirun -n 2 granfd analyze` (and -n 3: shares of
 # 1 and 2 files) prints the serial analysis's table and JSON (the same numbers to the last digit:
-# every rank's products reduced on rank 0 in file order).
+# every rank's products reduced on rank 0 in file order), and `mpirun -n 2 granfd measure` the serial
+# measure's measure.json.
 # usage: simulate_over_ranks.sh GRANFD MPIEXEC WORKDIR
 set -eu
 granfd="${1:?granfd}"; mpiexec="${2:?mpiexec}"; work="${3:?work dir}"
@@ -73,5 +74,17 @@ for ranks in 2 3; do
     status=1
   fi
 done
-[ $status -eq 0 ] && echo "5 realizations over 2 ranks: the serial run's files, summaries in order; analyze over 2 and 3 ranks: the serial numbers"
+# measure: 2 realizations at a time in both (--jobs 2 serially, one per rank over 2 ranks), so the
+# same rounds run the same realizations, and the same numbers come out.
+"$granfd" measure "$work/scene.toml" --target temperature=0.05 -o "$work/measure" --jobs 2 --quiet > /dev/null
+cp "$work/measure/measure.json" "$work/measure-serial.json"
+"$mpiexec" -n 2 --oversubscribe "${root[@]}" "$granfd" measure "$work/scene.toml" --target temperature=0.05 \
+  -o "$work/measure" --overwrite --quiet > "$work/measure-mpi.txt"
+skip='"(granfd_version|wall_seconds|cpu_seconds|mpi_ranks)"'
+if ! diff <(grep -Ev "$skip" "$work/measure-serial.json") <(grep -Ev "$skip" "$work/measure/measure.json") > /dev/null; then
+  echo "mpirun -n 2 measure wrote another measure.json than the serial measure" >&2
+  status=1
+fi
+grep -q "over 2 MPI ranks" "$work/measure-mpi.txt" || { echo "measure did not run over 2 ranks" >&2; status=1; }
+[ $status -eq 0 ] && echo "5 realizations over 2 ranks: the serial run's files, summaries in order; analyze over 2 and 3 ranks, measure over 2: the serial numbers"
 exit $status
