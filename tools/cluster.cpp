@@ -80,6 +80,12 @@ std::vector<std::string> Cluster::gather(const std::string& text) const {
 #endif
 }
 
+void Cluster::barrier() const {
+#ifdef GRANFD_HAVE_MPI
+  if (distributed()) MPI_Barrier(MPI_COMM_WORLD);
+#endif
+}
+
 std::string Cluster::broadcast(const std::string& text) const {
   if (!distributed()) return text;
 #ifdef GRANFD_HAVE_MPI

@@ -31,6 +31,9 @@ class Cluster {
   [[nodiscard]] bool distributed() const { return m_size > 1; }
   /// Every rank's `text`, in rank order, on rank 0 (the others get an empty list). Collective.
   [[nodiscard]] std::vector<std::string> gather(const std::string& text) const;
+  /// Returns when every rank has called it (MPI_Barrier). A gather is no barrier: ranks other than
+  /// 0 may leave it before rank 0 arrives.
+  void barrier() const;
   /// Rank 0's `text` on every rank. Collective.
   [[nodiscard]] std::string broadcast(const std::string& text) const;
   /// Ends every rank of the job with `code` (MPI_Abort); returns only without MPI.

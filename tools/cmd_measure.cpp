@@ -264,7 +264,7 @@ void run(const MeasureOptions& o) {
         scene, runs, std::max<std::size_t>(1, std::min(jobs, runs.size())),
         [](const RunSummary&) { return std::string(); }, [&](const FinishedRun& f) { run_cpu += f.cpu_seconds; });
     for (std::size_t k = 0; k < batch; ++k) files.push_back(file_of(files.size()));
-    if (world.distributed()) (void)world.gather("");  // every rank's share written
+    world.barrier();  // every rank's share written before any rank reads them
     seconds_per_realization = (elapsed() - batch_start) / static_cast<double>(batch);
     if (world.distributed()) {
       auto shared = analyze_over_ranks(world, files, AnalysisOptions{}, {true, true, true, true}, false);
