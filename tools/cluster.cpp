@@ -105,4 +105,53 @@ void Cluster::abort([[maybe_unused]] int code) const {
 #endif
 }
 
+#ifdef GRANFD_HAVE_MPI
+struct SharedCounter::Window {
+  MPI_Win win = MPI_WIN_NULL;
+  long* count = nullptr;  // on rank 0
+};
+#else
+struct SharedCounter::Window {};
+#endif
+
+SharedCounter::SharedCounter([[maybe_unused]] const Cluster& world, std::size_t start) : m_local(start) {
+#ifdef GRANFD_HAVE_MPI
+  if (!world.distributed()) return;
+  m_window = new Window;
+  const MPI_Aint bytes = world.rank() == 0 ? static_cast<MPI_Aint>(sizeof(long)) : 0;
+  MPI_Win_allocate(bytes, sizeof(long), MPI_INFO_NULL, MPI_COMM_WORLD, &m_window->count, &m_window->win);
+  if (world.rank() == 0) {
+    MPI_Win_lock(MPI_LOCK_EXCLUSIVE, 0, 0, m_window->win);
+    *m_window->count = static_cast<long>(start);
+    MPI_Win_unlock(0, m_window->win);
+  }
+  MPI_Barrier(MPI_COMM_WORLD);  // the count is set before anyone draws
+  MPI_Win_lock_all(0, m_window->win);
+#endif
+}
+
+SharedCounter::~SharedCounter() {
+#ifdef GRANFD_HAVE_MPI
+  if (m_window == nullptr) return;
+  MPI_Win_unlock_all(m_window->win);
+  MPI_Win_free(&m_window->win);
+  delete m_window;
+#endif
+}
+
+std::size_t SharedCounter::take(std::size_t n) {
+#ifdef GRANFD_HAVE_MPI
+  if (m_window != nullptr) {
+    const long add = static_cast<long>(n);
+    long before = 0;
+    MPI_Fetch_and_op(&add, &before, MPI_LONG, 0, 0, MPI_SUM, m_window->win);
+    MPI_Win_flush(0, m_window->win);
+    return static_cast<std::size_t>(before);
+  }
+#endif
+  const std::size_t before = m_local;
+  m_local += n;
+  return before;
+}
+
 }  // namespace granfd::cli

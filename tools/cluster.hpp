@@ -4,9 +4,9 @@
 // launcher's environment says so (Open MPI's OMPI_COMM_WORLD_SIZE, PMIx's PMIX_RANK, PMI's
 // PMI_SIZE), so that the serial command line never pays for it or depends on it.
 //
-// What granfd distributes: `simulate`'s realizations, round robin (realization first + k runs on
-// rank k mod K), each rank writing the files a serial run writes, rank 0 printing every summary
-// in realization order; `analyze`'s files, in contiguous shares whose per-file products rank 0
+// What granfd distributes: `simulate`'s realizations, to whichever rank is free (dynamic, the
+// default: SharedCounter) or round robin (static: realization first + k on rank k mod K), each
+// rank writing the files a serial run writes, rank 0 printing every summary in realization order; `analyze`'s files, in contiguous shares whose per-file products rank 0
 // reduces (distributed_analysis.hpp); `measure`, both, round after round. A failure on one rank
 // ends the job (MPI_Abort) with that rank's message.
 #include <cstddef>
@@ -14,6 +14,26 @@
 #include <vector>
 
 namespace granfd::cli {
+
+class Cluster;
+
+/// A count shared by every rank of the job, kept on rank 0 and drawn from by one-sided atomic
+/// fetch-and-add (MPI_Fetch_and_op): the next realization of a dynamic schedule, whichever rank
+/// is free first. Creating and destroying it are collective; without MPI it counts locally.
+class SharedCounter {
+ public:
+  SharedCounter(const Cluster& world, std::size_t start);
+  ~SharedCounter();
+  SharedCounter(const SharedCounter&) = delete;
+  SharedCounter& operator=(const SharedCounter&) = delete;
+  /// The count before adding `n`.
+  std::size_t take(std::size_t n);
+
+ private:
+  struct Window;
+  Window* m_window = nullptr;
+  std::size_t m_local = 0;
+};
 
 class Cluster {
  public:

@@ -259,6 +259,7 @@ void run(const MeasureOptions& o) {
       refuse_existing("-o", file_of(r), o.overwrite);
       if (r % world.size() == world.rank()) runs.push_back({r, file_of(r)});
     }
+    world.barrier();  // every rank has looked at every output before any rank writes one
     const double batch_start = elapsed();
     run_realizations(
         scene, runs, std::max<std::size_t>(1, std::min(jobs, runs.size())),

@@ -29,7 +29,8 @@ struct SimulateOptions {
   bool quiet = false;
   bool overwrite = false;
   bool check = false;
-  std::size_t jobs = 0;  // 0: every available core
+  std::size_t jobs = 0;  // 0: every available core (under MPI: one per rank)
+  std::string schedule = "dynamic";  // under MPI: dynamic or static
   std::vector<std::string> overrides;
 };
 
@@ -111,6 +112,39 @@ void print_rank_summaries(const Cluster& world, const std::string& mine, std::si
   std::cout << '\n' << std::flush;
 }
 
+// Under MPI: realizations [first, last) over the ranks, --jobs at a time on each (one by
+// default), either drawn by whichever rank is free (dynamic) or realization first + k on rank
+// k mod K (static); rank 0 prints the summaries.
+void run_over_ranks(const Cluster& world, const Scene& scene, const SimulateOptions& o, std::size_t first,
+                    std::size_t last, bool several) {
+  const std::size_t jobs = o.jobs > 0 ? o.jobs : 1;
+  std::string summaries;  // "realization \x1f summary \x1e", for rank 0
+  std::size_t ran = 0;
+  const auto started = std::chrono::steady_clock::now();
+  auto describe = [&scene](const RunSummary& s) { return describe_run(scene, s); };
+  auto finished = [&](const FinishedRun& f) {
+    summaries += std::to_string(f.realization) + '\x1f' + f.summary + '\x1e';
+    ++ran;
+  };
+  if (o.schedule == "static") {
+    std::vector<RealizationRun> runs;
+    for (std::size_t r = first; r < last; ++r)
+      if ((r - first) % world.size() == world.rank()) runs.push_back({r, output_for(o.output, r, several)});
+    run_realizations(scene, runs, std::max<std::size_t>(1, std::min(jobs, runs.size())), describe, finished);
+  } else if (o.schedule == "dynamic") {
+    SharedCounter next(world, first);
+    for (std::size_t a = next.take(jobs); a < last; a = next.take(jobs)) {
+      std::vector<RealizationRun> runs;
+      for (std::size_t r = a; r < std::min(a + jobs, last); ++r) runs.push_back({r, output_for(o.output, r, several)});
+      run_realizations(scene, runs, runs.size(), describe, finished);
+    }
+  } else {
+    throw InputError("--schedule '" + o.schedule + "' is not dynamic or static");
+  }
+  print_rank_summaries(world, summaries, ran,
+                       std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
+}
+
 }  // namespace
 
 void add_simulate_command(CLI::App& app) {
@@ -123,6 +157,9 @@ void add_simulate_command(CLI::App& app) {
   cmd->add_option("-j,--jobs", options->jobs,
                   "realizations run at once, each in its own process (default: every available core)")
       ->check(CLI::Range(1, 1024));
+  cmd->add_option("--schedule", options->schedule,
+                  "under mpirun: dynamic (default: the next realization to whichever rank is free) or static "
+                  "(realization first + k on rank k mod K)");
   cmd->add_flag("-q,--quiet", options->quiet, "no progress bar");
   cmd->add_flag("--overwrite", options->overwrite, "replace existing output files");
   cmd->add_flag("--check", options->check, "parse and check the scene, print what it describes, run nothing");
@@ -146,13 +183,17 @@ void add_simulate_command(CLI::App& app) {
       refuse_input_as_output("-o", out, inputs);
       refuse_existing("-o", out, options->overwrite);
     }
-    const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0 && !world.distributed();
-    // Under MPI, realization first + k runs on rank k mod K, one at a time unless --jobs says more.
+    if (world.distributed()) {
+      world.barrier();  // every rank has looked at every output before any rank writes one
+      run_over_ranks(world, scene, *options, first, last, several);
+      return;
+    }
+    if (options->schedule != "dynamic" && options->schedule != "static")
+      throw InputError("--schedule '" + options->schedule + "' is not dynamic or static");
+    const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0;
     std::vector<RealizationRun> runs;
-    for (std::size_t r = first; r < last; ++r)
-      if ((r - first) % world.size() == world.rank()) runs.push_back({r, output_for(options->output, r, several)});
-    const std::size_t default_jobs = world.distributed() ? 1 : available_cores();
-    const std::size_t jobs = std::max<std::size_t>(1, std::min(options->jobs > 0 ? options->jobs : default_jobs, runs.size()));
+    for (std::size_t r = first; r < last; ++r) runs.push_back({r, output_for(options->output, r, several)});
+    const std::size_t jobs = std::min(options->jobs > 0 ? options->jobs : available_cores(), last - first);
     auto progress_of = [bar](std::size_t r) {
       Progress progress;
       if (bar) {
@@ -177,17 +218,12 @@ void add_simulate_command(CLI::App& app) {
     };
     std::size_t done = 0;
     const auto started = std::chrono::steady_clock::now();
-    std::string summaries;  // under MPI: "realization \x1f summary \x1e" for rank 0
     if (jobs > 1 && bar)
       std::fprintf(stderr, "  %zu realizations, %zu at a time\r", runs.size(), jobs), std::fflush(stderr);
     run_realizations(
         scene, runs, jobs, [&scene](const RunSummary& s) { return describe_run(scene, s); },
         [&](const FinishedRun& f) {
           ++done;
-          if (world.distributed()) {
-            summaries += std::to_string(f.realization) + '\x1f' + f.summary + '\x1e';
-            return;
-          }
           if (bar) std::fprintf(stderr, "\r%*s\r", 76, "");
           std::cout << f.summary << std::flush;
           if (jobs > 1 && bar) {
@@ -199,9 +235,6 @@ void add_simulate_command(CLI::App& app) {
         },
         progress_of);
     if (jobs > 1 && bar) std::fprintf(stderr, "\r%*s\r", 76, "");
-    if (world.distributed())
-      print_rank_summaries(world, summaries, runs.size(),
-                           std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
   });
 }
 

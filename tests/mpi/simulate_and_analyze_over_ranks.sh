@@ -1,14 +1,14 @@
 #!/usr/bin/env bash
-# `mpirun -n 2 granfd simulate` writes the files a serial run writes (particles, observables, run
-# parameters: h5diff finds no difference), and rank 0 prints every realization's summary, in
-# realization order, with what each rank ran; `mpirun -n 2 granfd analyze` (and -n 3: shares of
+# `mpirun -n 2 granfd simulate` (dynamic and static schedules) writes the files a serial run writes
+# (particles, observables, run parameters: h5diff finds no difference), and rank 0 prints every
+# realization's summary, in realization order, with what each rank ran; `mpirun -n 2 granfd analyze` (and -n 3: shares of
 # 1 and 2 files) prints the serial analysis's table and JSON (the same numbers to the last digit:
 # every rank's products reduced on rank 0 in file order), and `mpirun -n 2 granfd measure` the serial
 # measure's measure.json.
 # usage: simulate_over_ranks.sh GRANFD MPIEXEC WORKDIR
 set -eu
 granfd="${1:?granfd}"; mpiexec="${2:?mpiexec}"; work="${3:?work dir}"
-rm -rf "$work" && mkdir -p "$work/serial" "$work/mpi"
+rm -rf "$work" && mkdir -p "$work/serial"
 cat > "$work/scene.toml" <<'SCENE'
 method = "dsmc-cells"
 seed = 3
@@ -40,27 +40,32 @@ production = 30
 SCENE
 root=(); [ "$(id -u)" = 0 ] && root=(--allow-run-as-root)
 "$granfd" simulate "$work/scene.toml" -o "$work/serial/run.h5" --quiet > "$work/serial.txt"
-"$mpiexec" -n 2 --oversubscribe "${root[@]}" "$granfd" simulate "$work/scene.toml" -o "$work/mpi/run.h5" --quiet \
-  > "$work/mpi.txt"
 status=0
-for r in 0 1 2 3 4; do
-  for group in /particles /observables /parameters/granfd/physics /parameters/granfd/perturbation; do
-    if ! h5diff -q "$work/serial/run.r000$r.h5" "$work/mpi/run.r000$r.h5" "$group"; then
-      echo "realization $r: $group differs between the serial and the MPI run" >&2
-      status=1
-    fi
+for schedule in dynamic static; do
+  mkdir -p "$work/mpi-$schedule"
+  "$mpiexec" -n 2 --oversubscribe "${root[@]}" "$granfd" simulate "$work/scene.toml" -o "$work/mpi-$schedule/run.h5" \
+    --schedule $schedule --quiet > "$work/mpi-$schedule.txt"
+  for r in 0 1 2 3 4; do
+    for group in /particles /observables /parameters/granfd/physics /parameters/granfd/perturbation; do
+      if ! h5diff -q "$work/serial/run.r000$r.h5" "$work/mpi-$schedule/run.r000$r.h5" "$group"; then
+        echo "$schedule: realization $r: $group differs between the serial and the MPI run" >&2
+        status=1
+      fi
+    done
   done
+  order=$(grep -o '^realization [0-9]*' "$work/mpi-$schedule.txt" | awk '{print $2}' | tr '\n' ' ')
+  if [ "$order" != "0 1 2 3 4 " ]; then
+    echo "$schedule: rank 0 printed the realizations as '$order', not 0 1 2 3 4 in order" >&2
+    status=1
+  fi
+  ranks=$(grep '^2 MPI ranks:' "$work/mpi-$schedule.txt" | sed -E 's/.*rank 0 ran ([0-9]+) .*rank 1 ran ([0-9]+) .*/\1 \2/')
+  expected=$([ $schedule = static ] && echo "3 2" || echo "$ranks")
+  if [ -z "$ranks" ] || [ $(( ${ranks% *} + ${ranks#* } )) -ne 5 ] || [ "$ranks" != "$expected" ]; then
+    echo "$schedule: the per-rank line says '$ranks' (static: 3 2; dynamic: 5 in all):" >&2
+    tail -1 "$work/mpi-$schedule.txt" >&2
+    status=1
+  fi
 done
-order=$(grep -o '^realization [0-9]*' "$work/mpi.txt" | awk '{print $2}' | tr '\n' ' ')
-if [ "$order" != "0 1 2 3 4 " ]; then
-  echo "rank 0 printed the realizations as '$order', not 0 1 2 3 4 in order" >&2
-  status=1
-fi
-if ! grep -q '^2 MPI ranks: rank 0 ran 3 realizations in .*; rank 1 ran 2 realizations in' "$work/mpi.txt"; then
-  echo "no per-rank line in the MPI run's output:" >&2
-  tail -2 "$work/mpi.txt" >&2
-  status=1
-fi
 "$granfd" analyze "$work/serial/run.r000*.h5" --json "$work/serial.json" > "$work/serial-table.txt" 2>/dev/null
 for ranks in 2 3; do
   "$mpiexec" -n $ranks --oversubscribe "${root[@]}" "$granfd" analyze "$work/serial/run.r000*.h5" \
