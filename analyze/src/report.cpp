@@ -95,7 +95,10 @@ std::vector<std::string> AnalysisReport::warnings() const {
   return out;
 }
 
-AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
+namespace {
+
+// The species rows of the report, and the note on files that hold part of the system.
+AnalysisReport species_rows(const Ensemble& ens) {
   AnalysisReport r;
   const std::size_t S = ens.n_species();
   for (std::size_t s = 0; s < S; ++s) {
@@ -116,6 +119,11 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
                       " only ([output] particles): temperatures from /observables" +
                       (absent.empty() ? std::string() : ", no D, mu or global D/mu for " + absent + " or the whole"));
   }
+  return r;
+}
+
+// Each observable wanted, or a note on why it is skipped (an error when strict).
+void compute_observables(Ensemble& ens, ObservableSet wanted, bool strict, AnalysisReport& r) {
   // An observable a partial skipped because one of its files could not give it is skipped by the
   // merge too, with that file's reason (the error a serial analysis meets first); one whose
   // per-file products are all there is reduced again, whatever the partial's reduction said.
@@ -146,7 +154,11 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   auto mobility = [zero_field](Ensemble& e) { return zero_field ? compute_zero_field_mobility(e) : compute_mobility(e); };
   attempt(wanted.mobility, "mobility", mobility, r.mobility, {zero_field ? "zero_field" : "drag"});
   attempt(wanted.response, "response", compute_response, r.response, {"response", "transverse"});
+}
 
+// The observables' numbers into the species rows and the global row, with their methods as notes.
+void take_results(const Ensemble& ens, AnalysisReport& r) {
+  const std::size_t S = ens.n_species();
   if (r.temperature) {
     r.notes.push_back("temperature: " + r.temperature->method);
     for (std::size_t s = 0; s < S; ++s) r.species[s].temperature = r.temperature->species[s];
@@ -190,6 +202,11 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
     r.global.rc_temperature = r.response->global_rc_temperature;
     r.global.rc_curvature = r.response->global_rc_curvature;
   }
+}
+
+// The Gaussian kinetic theory's T_s, for simulated runs (their parameters in the file).
+void add_theory(const Ensemble& ens, AnalysisReport& r) {
+  const std::size_t S = ens.n_species();
   if (const auto& physics = ens.info(0).physics; physics && ens.info(0).box.volume() > 0) {
     KineticTheoryInput in;
     in.physics = *physics;
@@ -203,6 +220,10 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
                         (kind_named(physics->method, method_names) == Method::edmd ? "Henderson" : "1"));
     }
   }
+}
+
+// T_Einstein = D/mu, the ratios to T_s, the global D/mu and Eq. (global), with their errors.
+void derive_fd_quantities(AnalysisReport& r) {
   auto ratio = [](const std::vector<double>& v) { return v[0] / v[1]; };
   for (auto& sp : r.species) {
     if (sp.diffusion && sp.mobility) sp.einstein_temperature = propagate({*sp.diffusion, *sp.mobility}, ratio);
@@ -222,7 +243,10 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   for (const auto& sp : r.species) x.push_back(sp.fraction);
   if (all && !inputs.empty())
     r.global.einstein_prediction = propagate(inputs, [&x](const std::vector<double>& v) { return eq_global(x, v); });
-  // Nothing that is not a number is reported as a result.
+}
+
+// Nothing that is not a number is reported as a result: each goes, with a note.
+void drop_nonfinite(AnalysisReport& r) {
   auto drop_nonfinite = [&](std::optional<Estimate>& e, const std::string& name) {
     if (e && !std::isfinite(e->value)) {
       r.notes.push_back("skipped " + name + ": it is not a number (" + (e->warning.empty() ? "no fit" : e->warning) +
@@ -242,8 +266,12 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   drop_nonfinite(r.global.mobility, "mu"), drop_nonfinite(r.global.einstein_temperature, "D/mu");
   drop_nonfinite(r.global.einstein_prediction, "Eq. (global)"), drop_nonfinite(r.global.rc_temperature, "T_RC");
   drop_nonfinite(r.global.rc_curvature, "the R(C) curvature");
+}
 
-  // What the numbers decide.
+// What the numbers decide: the FD checks per species, and the global ones.
+void decide_checks(AnalysisReport& r) {
+  std::vector<double> x;
+  for (const auto& sp : r.species) x.push_back(sp.fraction);
   for (const auto& sp : r.species) {
     if (usable(sp.einstein_ratio))
       r.checks.push_back(make_check(sp.name, "D/mu", "T", minus_one(*sp.einstein_ratio),
@@ -284,6 +312,18 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   if (usable(r.global.rc_curvature))
     r.checks.push_back(make_check("global", "R(C) curvature", "0", *r.global.rc_curvature,
                                   "b/a C(0) = " + format_estimate(*r.global.rc_curvature)));
+}
+
+}  // namespace
+
+AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
+  AnalysisReport r = species_rows(ens);
+  compute_observables(ens, wanted, strict, r);
+  take_results(ens, r);
+  add_theory(ens, r);
+  derive_fd_quantities(r);
+  drop_nonfinite(r);
+  decide_checks(r);
   return r;
 }
 
