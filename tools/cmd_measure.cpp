@@ -205,7 +205,8 @@ double cpu_seconds_of_this_process() {
          1e-6 * static_cast<double>(u.ru_utime.tv_usec + u.ru_stime.tv_usec);
 }
 
-void run(const MeasureOptions& o) {
+// The options, checked; the targets parsed.
+std::vector<Target> checked_targets(const MeasureOptions& o) {
   if (o.targets.empty()) throw InputError("measure: give at least one --target NAME=GOAL");
   std::vector<Target> targets;
   for (const auto& t : o.targets) targets.push_back(parse_target(t));
@@ -217,6 +218,107 @@ void run(const MeasureOptions& o) {
     throw InputError("--max-realizations " + std::to_string(o.max_realizations) + " is below --min-realizations " +
                      std::to_string(o.min_realizations));
   if (o.output.empty()) throw InputError("measure: -o DIR is required");
+  return targets;
+}
+
+struct NextBatch {
+  std::optional<std::size_t> batch;  ///< none: stop
+  std::string why;                   ///< why not
+};
+
+// The next batch: the realizations the worst target still needs (errors fall as 1/√n), at
+// least `width` (one per core and rank), at most as many as there are, and no more than the
+// `left` seconds allow at `seconds_per_realization`.
+NextBatch next_batch(const MeasureOptions& o, const std::vector<Standing>& standing, std::size_t done,
+                     std::size_t width, double left, double seconds_per_realization) {
+  double factor = 1;
+  for (const auto& s : standing)
+    if (!s.met) factor = std::max(factor, s.shortfall);
+  auto needed = static_cast<std::size_t>(std::ceil(static_cast<double>(done) * (std::min(factor, 2.0) - 1)));
+  needed = std::max(needed, width);
+  needed = (needed + width - 1) / width * width;
+  const double affordable = left > 0 ? std::floor(left / std::max(seconds_per_realization, 1e-9)) : 0.0;
+  const std::size_t affordable_batch =
+      static_cast<std::size_t>(std::min(affordable, static_cast<double>(o.max_realizations))) / width * width;
+  if (affordable_batch == 0)
+    return {std::nullopt, "--max-time " + number_text(o.max_time) + " s: another " + std::to_string(width) +
+                              " realizations would take about " +
+                              short_number(seconds_per_realization * static_cast<double>(width)) + " s, and " +
+                              short_number(std::max(0.0, left)) + " s are left"};
+  return {std::min(needed, affordable_batch), ""};
+}
+
+// The table, the outcome in words, and measure.json; `stopped` empty when every target is met.
+void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>& curves,
+                   const std::vector<Standing>& standing, const std::string& stopped,
+                   const std::vector<std::filesystem::path>& files, double wall, double cpu, std::size_t width,
+                   std::size_t ranks, const std::filesystem::path& dir, const std::string& stem) {
+  const bool met = stopped.empty();
+  const std::string& stop_reason = stopped;
+  const auto json_path = dir / "measure.json";
+  print_table(report, std::cout);
+  std::ostringstream o_text;
+  o_text << (met ? "measure: every target met" : "measure: targets NOT met (" + stop_reason + ")") << " with "
+         << files.size() << " realizations in " << short_number(wall) << " s wall, " << short_number(cpu)
+         << " s CPU (" << width << " at a time" << (ranks > 1 ? ", over " + std::to_string(ranks) + " MPI ranks" : std::string()) << ")\n";
+  for (const auto& s : standing)
+    o_text << "  " << s.label << ": " << s.reached << (s.met ? ", met" : ", NOT met") << (s.why.empty() ? "" : "; " + s.why)
+           << '\n';
+  std::cout << o_text.str() << std::flush;
+  Json record = {{"met", met},
+                 {"stopped", met ? "targets met" : stop_reason},
+                 {"realizations", files.size()},
+                 {"wall_seconds", json_number(wall)},
+                 {"cpu_seconds", json_number(cpu)},
+                 {"jobs", width},
+                 {"mpi_ranks", ranks},
+                 {"targets", Json::array()}};
+  for (const auto& s : standing) {
+    Json target = {{"name", s.label}, {"reached", s.reached}, {"met", s.met}};
+    if (!s.why.empty()) target["why"] = s.why;
+    record["targets"].push_back(std::move(target));
+  }
+  write_text("-o", json_path, json_text(report_json(report, curves, files, record)));
+  std::cout << "files: " << dir.string() << "/" << stem << ".r*.h5, results: " << json_path.string() << '\n';
+}
+
+// The analysis of every file so far, in this process or over the ranks: false on the ranks
+// that are not 0 (rank 0 holds the report).
+bool analyse_files(const Cluster& world, const std::vector<std::filesystem::path>& files,
+                   std::optional<AnalysisReport>& report, std::vector<ResultCurve>& curves) {
+  if (world.distributed()) {
+    auto shared = analyze_over_ranks(world, files, AnalysisOptions{}, {true, true, true, true}, false);
+    if (!shared.report) return false;
+    report = std::move(shared.report);
+    curves = curves_of(*report, *shared.ensemble);
+    return true;
+  }
+  Ensemble ensemble(files, AnalysisOptions{});
+  report = analyze(ensemble, {true, true, true, true}, false);
+  curves = curves_of(*report, ensemble);
+  return true;
+}
+
+// Each target's standing. A number the scene's files cannot give (no drag, no kicks, …) will not
+// come with more of them: after the first round that is an error, not a run to the time limit.
+std::vector<Standing> standing_of(const std::vector<Target>& targets, const AnalysisReport& report, bool first_round) {
+  std::vector<Standing> standing;
+  for (const auto& t : targets)
+    for (auto& s : judge(t, report)) standing.push_back(std::move(s));
+  if (first_round)
+    for (const auto& s : standing)
+      if (s.missing) {
+        std::string skipped;
+        for (const auto& n : report.notes)
+          if (n.rfind("skipped", 0) == 0) skipped += (skipped.empty() ? "" : "; ") + n;
+        throw InputError("--target " + s.label + ": the scene's runs give no such number" +
+                         (skipped.empty() ? std::string() : " (" + skipped + ")"));
+      }
+  return standing;
+}
+
+void run(const MeasureOptions& o) {
+  const std::vector<Target> targets = checked_targets(o);
   Scene scene = load_scene(o.scene, o.overrides);
   scene.realizations = o.max_realizations;
   const std::filesystem::path dir = o.output;
@@ -267,36 +369,13 @@ void run(const MeasureOptions& o) {
     for (std::size_t k = 0; k < batch; ++k) files.push_back(file_of(files.size()));
     world.barrier();  // every rank's share written before any rank reads them
     seconds_per_realization = (elapsed() - batch_start) / static_cast<double>(batch);
-    if (world.distributed()) {
-      auto shared = analyze_over_ranks(world, files, AnalysisOptions{}, {true, true, true, true}, false);
-      if (!shared.report) {  // not rank 0: rank 0 says whether another round comes, and how large
-        const std::string next = world.broadcast("");
-        if (next == "stop") break;
-        batch = std::stoull(next);
-        continue;
-      }
-      report = std::move(shared.report);
-      curves = curves_of(*report, *shared.ensemble);
-    } else {
-      AnalysisOptions a;
-      Ensemble ensemble(files, a);
-      report = analyze(ensemble, {true, true, true, true}, false);
-      curves = curves_of(*report, ensemble);
+    if (!analyse_files(world, files, report, curves)) {  // not rank 0: it says what comes next
+      const std::string next = world.broadcast("");
+      if (next == "stop") break;
+      batch = std::stoull(next);
+      continue;
     }
-    standing.clear();
-    for (const auto& t : targets)
-      for (auto& s : judge(t, *report)) standing.push_back(std::move(s));
-    // A number the scene's files cannot give (no drag, no kicks, …) will not come with more of
-    // them: say so after the first round instead of running to the time limit.
-    if (round == 1)
-      for (const auto& s : standing)
-        if (s.missing) {
-          std::string skipped;
-          for (const auto& n : report->notes)
-            if (n.rfind("skipped", 0) == 0) skipped += (skipped.empty() ? "" : "; ") + n;
-          throw InputError("--target " + s.label + ": the scene's runs give no such number" +
-                           (skipped.empty() ? std::string() : " (" + skipped + ")"));
-        }
+    standing = standing_of(targets, *report, round == 1);
     met = std::all_of(standing.begin(), standing.end(), [](const Standing& s) { return s.met; });
     if (!o.quiet) {
       std::ostringstream line;
@@ -316,27 +395,13 @@ void run(const MeasureOptions& o) {
       stop();
       break;
     }
-    // The next batch: the realizations the worst target still needs (errors fall as 1/√n), at
-    // least one per core, at most as many as there are, and no more than the time left allows.
-    double factor = 1;
-    for (const auto& s : standing)
-      if (!s.met) factor = std::max(factor, s.shortfall);
-    auto needed = static_cast<std::size_t>(std::ceil(static_cast<double>(files.size()) * (std::min(factor, 2.0) - 1)));
-    needed = std::max(needed, width);
-    needed = (needed + width - 1) / width * width;
-    const double left = o.max_time - elapsed();
-    const double affordable = left > 0 ? std::floor(left / std::max(seconds_per_realization, 1e-9)) : 0.0;
-    const std::size_t affordable_batch =
-        static_cast<std::size_t>(std::min(affordable, static_cast<double>(o.max_realizations))) / width * width;
-    if (affordable_batch == 0) {
-      stop_reason = "--max-time " + number_text(o.max_time) + " s: another " + std::to_string(width) +
-                    " realizations would take about " +
-                    short_number(seconds_per_realization * static_cast<double>(width)) + " s, and " +
-                    short_number(std::max(0.0, left)) + " s are left";
+    const auto next = next_batch(o, standing, files.size(), width, o.max_time - elapsed(), seconds_per_realization);
+    if (!next.batch) {
+      stop_reason = next.why;
       stop();
       break;
     }
-    batch = std::min(needed, affordable_batch);
+    batch = *next.batch;
     if (world.distributed()) (void)world.broadcast(std::to_string(batch));
   }
   if (world.distributed()) {  // every rank's realizations' CPU time, on rank 0
@@ -347,30 +412,7 @@ void run(const MeasureOptions& o) {
   }
   const double wall = elapsed();
   const double cpu = run_cpu + cpu_seconds_of_this_process() - cpu_at_start;
-  print_table(*report, std::cout);
-  std::ostringstream o_text;
-  o_text << (met ? "measure: every target met" : "measure: targets NOT met (" + stop_reason + ")") << " with "
-         << files.size() << " realizations in " << short_number(wall) << " s wall, " << short_number(cpu)
-         << " s CPU (" << width << " at a time" << (world.distributed() ? ", over " + std::to_string(world.size()) + " MPI ranks" : std::string()) << ")\n";
-  for (const auto& s : standing)
-    o_text << "  " << s.label << ": " << s.reached << (s.met ? ", met" : ", NOT met") << (s.why.empty() ? "" : "; " + s.why)
-           << '\n';
-  std::cout << o_text.str() << std::flush;
-  Json record = {{"met", met},
-                 {"stopped", met ? "targets met" : stop_reason},
-                 {"realizations", files.size()},
-                 {"wall_seconds", json_number(wall)},
-                 {"cpu_seconds", json_number(cpu)},
-                 {"jobs", width},
-                 {"mpi_ranks", world.size()},
-                 {"targets", Json::array()}};
-  for (const auto& s : standing) {
-    Json target = {{"name", s.label}, {"reached", s.reached}, {"met", s.met}};
-    if (!s.why.empty()) target["why"] = s.why;
-    record["targets"].push_back(std::move(target));
-  }
-  write_text("-o", json_path, json_text(report_json(*report, curves, files, record)));
-  std::cout << "files: " << dir.string() << "/" << stem << ".r*.h5, results: " << json_path.string() << '\n';
+  write_outcome(*report, curves, standing, met ? "" : stop_reason, files, wall, cpu, width, world.size(), dir, stem);
 }
 
 }  // namespace
