@@ -107,8 +107,7 @@ FileDrag drag_segments_of(Ensemble& ens, std::size_t k) {
 void put_drag(Ensemble& ens, std::size_t k, const FileDrag& f) {
   Archive& a = ens.products();
   const std::string key = Ensemble::product_key(k, "drag");
-  a.numbers[key + "/segments"] = {static_cast<double>(f.chi.size())};
-  for (std::size_t j = 0; j < f.chi.size(); ++j) detail::put_curves(a, key + "/segment" + std::to_string(j), f.chi[j]);
+  detail::put_curve_sets(a, key + "/segments", f.chi);
   a.numbers[key + "/tagged_per_species"] = {f.tagged_per_species.begin(), f.tagged_per_species.end()};
   detail::put_lines(a, key + "/warnings", f.warnings);
   detail::mark_done(ens, k, "drag");
@@ -118,8 +117,7 @@ FileDrag get_drag(const Ensemble& ens, std::size_t k) {
   const Archive& a = ens.products();
   const std::string where = ens.info(k).path.string(), key = Ensemble::product_key(k, "drag");
   FileDrag f;
-  const auto n = static_cast<std::size_t>(a.number(key + "/segments", where));
-  for (std::size_t j = 0; j < n; ++j) f.chi.push_back(detail::get_curves(a, key + "/segment" + std::to_string(j), where));
+  f.chi = detail::get_curve_sets(a, key + "/segments", where);
   for (double x : a.number_array(key + "/tagged_per_species", where)) f.tagged_per_species.push_back(static_cast<std::size_t>(x));
   f.warnings = detail::get_lines(a, key + "/warnings", where);
   if (f.tagged_per_species.size() != ens.n_species()) throw FormatError(where + ": " + key + " is for other species");

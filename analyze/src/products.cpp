@@ -28,6 +28,19 @@ std::vector<std::vector<double>> get_curves(const Archive& a, const std::string&
   return out;
 }
 
+void put_curve_sets(Archive& a, const std::string& key, const std::vector<std::vector<std::vector<double>>>& sets) {
+  a.numbers[key + "/count"] = {static_cast<double>(sets.size())};
+  for (std::size_t j = 0; j < sets.size(); ++j) put_curves(a, key + "/" + std::to_string(j), sets[j]);
+}
+
+std::vector<std::vector<std::vector<double>>> get_curve_sets(const Archive& a, const std::string& key,
+                                                             const std::string& where) {
+  std::vector<std::vector<std::vector<double>>> sets;
+  const auto n = static_cast<std::size_t>(a.number(key + "/count", where));
+  for (std::size_t j = 0; j < n; ++j) sets.push_back(get_curves(a, key + "/" + std::to_string(j), where));
+  return sets;
+}
+
 void put_lines(Archive& a, const std::string& key, const std::vector<std::string>& lines) {
   std::string text;
   for (const auto& l : lines) text += (text.empty() ? "" : "\n") + l;

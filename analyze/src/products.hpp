@@ -14,6 +14,10 @@ namespace granfd::detail {
 void put_curves(Archive& a, const std::string& key, const std::vector<std::vector<double>>& curves);
 [[nodiscard]] std::vector<std::vector<double>> get_curves(const Archive& a, const std::string& key,
                                                           const std::string& where);
+/// A list of curve sets (a file's drag segments, its kicks: [j][curve][m]): key/count, then key/<j>.
+void put_curve_sets(Archive& a, const std::string& key, const std::vector<std::vector<std::vector<double>>>& sets);
+[[nodiscard]] std::vector<std::vector<std::vector<double>>> get_curve_sets(const Archive& a, const std::string& key,
+                                                                           const std::string& where);
 void put_lines(Archive& a, const std::string& key, const std::vector<std::string>& lines);
 [[nodiscard]] std::vector<std::string> get_lines(const Archive& a, const std::string& key, const std::string& where);
 

@@ -142,11 +142,8 @@ FileKicks kicks_of(Ensemble& ens, std::size_t k) {
 void put_kicks(Ensemble& ens, std::size_t k, const FileKicks& f) {
   Archive& a = ens.products();
   const std::string key = Ensemble::product_key(k, "response");
-  a.numbers[key + "/kicks"] = {static_cast<double>(f.R.size())};
-  for (std::size_t j = 0; j < f.R.size(); ++j) {
-    detail::put_curves(a, key + "/kick" + std::to_string(j) + "/R", f.R[j]);
-    a.numbers[key + "/kick" + std::to_string(j) + "/Y"] = f.Y[j];
-  }
+  detail::put_curve_sets(a, key + "/R", f.R);  // [kick][s or global][m]
+  detail::put_curves(a, key + "/Y", f.Y);       // [kick][s or global]
   a.numbers[key + "/control_variate"] = {f.control_variate ? 1.0 : 0.0};
   a.numbers[key + "/mode"] = {static_cast<double>(f.mode)};
   detail::mark_done(ens, k, "response");
@@ -156,13 +153,12 @@ FileKicks get_kicks(const Ensemble& ens, std::size_t k) {
   const Archive& a = ens.products();
   const std::string where = ens.info(k).path.string(), key = Ensemble::product_key(k, "response");
   FileKicks f;
-  const auto n = static_cast<std::size_t>(a.number(key + "/kicks", where));
-  for (std::size_t j = 0; j < n; ++j) {
-    f.R.push_back(detail::get_curves(a, key + "/kick" + std::to_string(j) + "/R", where));
-    f.Y.push_back(a.number_array(key + "/kick" + std::to_string(j) + "/Y", where));
-    if (f.R.back().size() != ens.n_species() + 1 || f.Y.back().size() != ens.n_species() + 1)
+  f.R = detail::get_curve_sets(a, key + "/R", where);
+  f.Y = detail::get_curves(a, key + "/Y", where);
+  if (f.Y.size() != f.R.size()) throw FormatError(where + ": " + key + " has R and Y of other numbers of kicks");
+  for (std::size_t j = 0; j < f.R.size(); ++j)
+    if (f.R[j].size() != ens.n_species() + 1 || f.Y[j].size() != ens.n_species() + 1)
       throw FormatError(where + ": " + key + " is for other species");
-  }
   f.control_variate = a.number(key + "/control_variate", where) != 0;
   f.mode = static_cast<int>(a.number(key + "/mode", where));
   return f;

@@ -85,6 +85,14 @@ inline void wrap(double& x, std::int32_t& n, double L) {
   }
 }
 
+// Components [first, last) back into [0, L) when the block's least or greatest position left it.
+inline void wrap_block_if_outside(double* x, std::int32_t* image, std::size_t first, std::size_t last, double lowest,
+                                  double highest, double L) {
+  if (lowest < 0.0 || highest >= L) [[unlikely]]
+    for (std::size_t k = first; k < last; ++k)
+      if (x[k] >= L || x[k] < 0.0) wrap(x[k], image[k], L);
+}
+
 // Σ values[k] in four fixed partial sums (k mod 4), whatever the vector width of the caller.
 inline double sum_in_four(const double* values, std::size_t n) {
   double de[4] = {0, 0, 0, 0};
@@ -124,9 +132,7 @@ __attribute__((target_clones("avx2", "default"))) double ornstein_uhlenbeck_step
       v[k] = v1;
       normals[k] = v1 * v1 - v0 * v0;
     }
-    if (lowest < 0.0 || highest >= L) [[unlikely]]
-      for (std::size_t k = first; k < last; ++k)
-        if (x[k] >= L || x[k] < 0.0) wrap(x[k], image[k], L);
+    wrap_block_if_outside(x, image, first, last, lowest, highest, L);
   }
   return sum_in_four(normals, n);
 }
@@ -169,9 +175,7 @@ __attribute__((target_clones("avx2", "default"))) void shift_and_wrap(double* __
       highest = std::max(highest, r);
       x[k] = r;
     }
-    if (lowest < 0.0 || highest >= L) [[unlikely]]
-      for (std::size_t k = first; k < last; ++k)
-        if (x[k] >= L || x[k] < 0.0) wrap(x[k], image[k], L);
+    wrap_block_if_outside(x, image, first, last, lowest, highest, L);
   }
 }
 
