@@ -35,7 +35,7 @@ granfd_test(test_cli cli
   cli/test_cli_measure.cpp
   cli/test_cli_export.cpp
   cli/test_cli_merge.cpp)
-target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json)  # the JSON documents, parsed
+target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json granfd::analyze)  # JSON parsed; partials damaged  # the JSON documents, parsed
 add_dependencies(test_cli granfd)
 
 # The install rules: granfd installed under a fresh prefix runs from there.

@@ -59,6 +59,16 @@ void write_analysis_outputs(const AnalysisOutputs& o, const AnalysisReport& repo
   }
 }
 
+Archive partial_analysis(const std::vector<std::filesystem::path>& files, const AnalysisOptions& options,
+                         ObservableSet wanted, bool strict, std::vector<std::string>* notes) {
+  Ensemble ensemble(files, options, ProductMode::record);
+  const AnalysisReport report = analyze(ensemble, wanted, strict);
+  if (notes != nullptr) *notes = report.notes;
+  Archive archive = ensemble.partial_archive();
+  add_analysis_choice(archive, wanted, strict);
+  return archive;
+}
+
 void add_analysis_choice(Archive& archive, const ObservableSet& wanted, bool strict) {
   archive.numbers["analysis/wanted"] = {wanted.temperature ? 1.0 : 0.0, wanted.msd ? 1.0 : 0.0,
                                         wanted.mobility ? 1.0 : 0.0, wanted.response ? 1.0 : 0.0};

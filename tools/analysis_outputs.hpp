@@ -27,6 +27,11 @@ void write_analysis_outputs(const AnalysisOutputs& out, const AnalysisReport& re
 void add_analysis_choice(Archive& archive, const ObservableSet& wanted, bool strict);
 [[nodiscard]] std::pair<ObservableSet, bool> analysis_choice(const Archive& archive, const std::string& where);
 
+/// The partial analysis of `files` (record mode): what `merge` and rank 0 of an MPI analysis
+/// reduce, with the observables chosen; the report's notes into `notes` when given.
+[[nodiscard]] Archive partial_analysis(const std::vector<std::filesystem::path>& files, const AnalysisOptions& options,
+                                       ObservableSet wanted, bool strict, std::vector<std::string>* notes = nullptr);
+
 /// The root group and kind of a partial analysis file (granfd analyze --partial).
 inline constexpr const char* partial_root = "/granfd_partial";
 inline constexpr const char* partial_kind = "granfd analysis partial";

@@ -13,20 +13,12 @@ namespace granfd::cli {
 namespace {
 const Cluster* the_world = nullptr;
 
-bool launched_by_mpi() {
+[[maybe_unused]] bool launched_by_mpi() {  // used only when built with MPI
   for (const char* name : {"OMPI_COMM_WORLD_SIZE", "PMIX_RANK", "PMI_SIZE"})
     if (std::getenv(name) != nullptr) return true;
   return false;
 }
 }  // namespace
-
-bool Cluster::built_with_mpi() {
-#ifdef GRANFD_HAVE_MPI
-  return true;
-#else
-  return false;
-#endif
-}
 
 Cluster::Cluster([[maybe_unused]] int& argc, [[maybe_unused]] char**& argv) {
   the_world = this;
@@ -39,8 +31,7 @@ Cluster::Cluster([[maybe_unused]] int& argc, [[maybe_unused]] char**& argv) {
   MPI_Comm_size(MPI_COMM_WORLD, &size);
   m_rank = static_cast<std::size_t>(rank), m_size = static_cast<std::size_t>(size);
 #else
-  if (launched_by_mpi() && std::getenv("OMPI_COMM_WORLD_SIZE") != nullptr &&
-      std::string(std::getenv("OMPI_COMM_WORLD_SIZE")) != "1")
+  if (const char* ranks = std::getenv("OMPI_COMM_WORLD_SIZE"); ranks != nullptr && std::string(ranks) != "1")
     throw InputError("granfd was built without MPI (GRANFD_MPI=OFF): every rank would run the whole command");
 #endif
 }

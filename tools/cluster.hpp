@@ -58,8 +58,6 @@ class Cluster {
   [[nodiscard]] std::string broadcast(const std::string& text) const;
   /// Ends every rank of the job with `code` (MPI_Abort); returns only without MPI.
   void abort(int code) const;
-  /// Whether this build can run under MPI at all.
-  [[nodiscard]] static bool built_with_mpi();
 
  private:
   std::size_t m_rank = 0, m_size = 1;

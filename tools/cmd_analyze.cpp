@@ -147,10 +147,8 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
       throw InputError("--partial writes the partial sums only: give --json, -o and --plot to granfd merge");
     refuse_input_as_output("--partial", o.partial, files);
     if (world.distributed()) throw InputError("--partial under mpirun: the ranks reduce among themselves; drop --partial");
-    Ensemble ensemble(files, a, ProductMode::record);
-    const AnalysisReport report = analyze(ensemble, wanted, strict);
-    Archive archive = ensemble.partial_archive();
-    add_analysis_choice(archive, wanted, strict);
+    std::vector<std::string> notes;
+    const Archive archive = partial_analysis(files, a, wanted, strict, &notes);
     const auto partial = partial_path(o.partial);
     try {
       write_archive(partial, partial_root, partial_kind, archive);
@@ -161,7 +159,7 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
     publish(partial, o.partial);
     std::cout << "partial analysis of " << files.size() << " file" << (files.size() == 1 ? "" : "s") << " -> "
               << o.partial << " (granfd merge PARTIAL… combines partials into the ensemble's analysis)\n";
-    for (const auto& n : report.notes)
+    for (const auto& n : notes)
       if (n.starts_with("skipped ")) std::cout << "  " << n << '\n';
     return;
   }

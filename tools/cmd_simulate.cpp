@@ -131,15 +131,13 @@ void run_over_ranks(const Cluster& world, const Scene& scene, const SimulateOpti
     for (std::size_t r = first; r < last; ++r)
       if ((r - first) % world.size() == world.rank()) runs.push_back({r, output_for(o.output, r, several)});
     run_realizations(scene, runs, std::max<std::size_t>(1, std::min(jobs, runs.size())), describe, finished);
-  } else if (o.schedule == "dynamic") {
+  } else {  // dynamic (CLI11 admits no other value)
     SharedCounter next(world, first);
     for (std::size_t a = next.take(jobs); a < last; a = next.take(jobs)) {
       std::vector<RealizationRun> runs;
       for (std::size_t r = a; r < std::min(a + jobs, last); ++r) runs.push_back({r, output_for(o.output, r, several)});
       run_realizations(scene, runs, runs.size(), describe, finished);
     }
-  } else {
-    throw InputError("--schedule '" + o.schedule + "' is not dynamic or static");
   }
   print_rank_summaries(world, summaries, ran,
                        std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count());
@@ -159,7 +157,8 @@ void add_simulate_command(CLI::App& app) {
       ->check(CLI::Range(1, 1024));
   cmd->add_option("--schedule", options->schedule,
                   "under mpirun: dynamic (default: the next realization to whichever rank is free) or static "
-                  "(realization first + k on rank k mod K)");
+                  "(realization first + k on rank k mod K)")
+      ->check(CLI::IsMember({"dynamic", "static"}));
   cmd->add_flag("-q,--quiet", options->quiet, "no progress bar");
   cmd->add_flag("--overwrite", options->overwrite, "replace existing output files");
   cmd->add_flag("--check", options->check, "parse and check the scene, print what it describes, run nothing");
@@ -188,8 +187,6 @@ void add_simulate_command(CLI::App& app) {
       run_over_ranks(world, scene, *options, first, last, several);
       return;
     }
-    if (options->schedule != "dynamic" && options->schedule != "static")
-      throw InputError("--schedule '" + options->schedule + "' is not dynamic or static");
     const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0;
     std::vector<RealizationRun> runs;
     for (std::size_t r = first; r < last; ++r) runs.push_back({r, output_for(options->output, r, several)});

@@ -13,13 +13,7 @@ DistributedAnalysis analyze_over_ranks(const Cluster& world, const std::vector<s
   const std::vector<std::filesystem::path> mine(files.begin() + static_cast<std::ptrdiff_t>(k * n / K),
                                                 files.begin() + static_cast<std::ptrdiff_t>((k + 1) * n / K));
   std::string bytes;
-  if (!mine.empty()) {
-    Ensemble part(mine, options, ProductMode::record);
-    (void)analyze(part, wanted, strict);
-    Archive archive = part.partial_archive();
-    add_analysis_choice(archive, wanted, strict);
-    bytes = to_bytes(archive);
-  }
+  if (!mine.empty()) bytes = to_bytes(partial_analysis(mine, options, wanted, strict));
   const auto all = world.gather(bytes);
   DistributedAnalysis out;
   if (world.rank() != 0) return out;

@@ -73,8 +73,11 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
   for (const auto& r : m_readers) {
     const auto& info = r->info();
     const std::string where = info.path.string();
-    for (const auto& w : info.warnings) m_notes.push_back("warning: " + w);
-    if (const auto why = incompleteness(info); !why.empty()) m_notes.push_back("warning: " + where + ": " + why);
+    std::vector<std::string> notes;
+    for (const auto& w : info.warnings) notes.push_back("warning: " + w);
+    if (const auto why = incompleteness(info); !why.empty()) notes.push_back("warning: " + where + ": " + why);
+    m_notes.insert(m_notes.end(), notes.begin(), notes.end());
+    m_file_notes.push_back(std::move(notes));
     if (info.dimension != m_dimension || info.species_names != m_names)
       throw FormatError(where + ": its dimension or species differ from " + first.path.string() +
                         "'s; not one ensemble");

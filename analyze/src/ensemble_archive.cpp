@@ -9,6 +9,7 @@
 #include "granfd/analyze/ensemble.hpp"
 #include "granfd/formats/error.hpp"
 #include "granfd/version.hpp"
+#include "products.hpp"
 
 namespace granfd {
 
@@ -16,20 +17,6 @@ namespace {
 
 constexpr double schema_version = 1;
 constexpr std::array<Field, 4> every_field = {Field::position, Field::image, Field::velocity, Field::malliavin_weight};
-
-std::string joined(const std::vector<std::string>& lines) {
-  std::string out;
-  for (const auto& l : lines) out += (out.empty() ? "" : "\n") + l;
-  return out;
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
-  std::vector<std::string> out;
-  if (text.empty()) return out;
-  std::stringstream in(text);
-  for (std::string l; std::getline(in, l);) out.push_back(l);
-  return out;
-}
 
 std::vector<double> numbers_of(const std::vector<std::size_t>& v) { return {v.begin(), v.end()}; }
 
@@ -58,9 +45,9 @@ std::string product_options(const AnalysisOptions& o) {
 void put_optional(Archive& a, const std::string& key, const std::optional<double>& x) {
   if (x) a.numbers[key] = {*x};
 }
-std::optional<double> get_optional(const Archive& a, const std::string& key) {
-  if (!a.numbers.count(key)) return std::nullopt;
-  return a.numbers.at(key).at(0);
+std::optional<double> get_optional(const Archive& a, const std::string& key, const std::string& where) {
+  if (!a.has(key)) return std::nullopt;
+  return a.number(key, where);
 }
 
 void put_physics(Archive& a, const std::string& key, const RunParameters& p) {
@@ -116,6 +103,10 @@ std::string Ensemble::product_key(std::size_t k, const std::string& name) {
   return std::string("file/") + index + "/" + name;
 }
 
+std::string Ensemble::product_source(std::size_t k) const {
+  return m_sources.empty() ? info(k).path.string() : m_sources.at(k);
+}
+
 Archive Ensemble::partial_archive() const {
   if (m_mode != ProductMode::record) throw StateError("partial_archive: the ensemble does not record its products");
   Archive a = m_products;
@@ -128,7 +119,7 @@ Archive Ensemble::partial_archive() const {
   a.numbers["options/direct"] = {m_options.direct ? 1.0 : 0.0};
   a.numbers["options/mobility"] = {static_cast<double>(m_options.mobility)};
   a.numbers["options/control_variate"] = {m_options.response_control_variate ? 1.0 : 0.0};
-  a.texts["ensemble/species_names"] = joined(m_names);
+  detail::put_lines(a, "ensemble/species_names", m_names);
   a.numbers["ensemble/dimension"] = {static_cast<double>(m_dimension)};
   a.numbers["ensemble/counts"] = numbers_of(m_counts);
   a.numbers["ensemble/system_counts"] = numbers_of(m_system_counts);
@@ -146,15 +137,11 @@ Archive Ensemble::partial_archive() const {
     for (Field f : every_field) fields.push_back(info.fields.contains(f) ? 1.0 : 0.0);
     a.numbers[key("fields")] = fields;
     a.numbers[key("n_particles")] = {static_cast<double>(info.n_particles)};
-    a.numbers[key("has_mass")] = {info.has_mass() ? 1.0 : 0.0};
     a.numbers[key("box/edges")] = info.box.edges;
     a.numbers[key("box/periodic")] = {info.box.periodic.begin(), info.box.periodic.end()};
     a.numbers[key("time")] = {info.time.begin() + static_cast<std::ptrdiff_t>(first),
                               info.time.begin() + static_cast<std::ptrdiff_t>(last)};
-    std::vector<std::string> notes;
-    for (const auto& w : info.warnings) notes.push_back("warning: " + w);
-    if (const auto why = incompleteness(info); !why.empty()) notes.push_back("warning: " + info.path.string() + ": " + why);
-    a.texts[key("notes")] = joined(notes);
+    detail::put_lines(a, key("notes"), m_file_notes.at(k));
     if (info.physics) put_physics(a, key("physics"), *info.physics);
   }
   return a;
@@ -165,15 +152,15 @@ Ensemble::Ensemble(const std::vector<Archive>& partials, const std::vector<std::
   if (partials.empty()) throw InputError("merge: no partial");
   const Archive& head = partials.front();
   const std::string& first = where.front();
-  m_names = lines_of(head.text("ensemble/species_names", first));
+  m_names = detail::get_lines(head, "ensemble/species_names", first);
   m_dimension = static_cast<int>(head.number("ensemble/dimension", first));
   for (double c : head.number_array("ensemble/counts", first)) m_counts.push_back(static_cast<std::size_t>(c));
   for (double c : head.number_array("ensemble/system_counts", first))
     m_system_counts.push_back(static_cast<std::size_t>(c));
   m_masses = head.number_array("ensemble/masses", first);
-  m_options.fit_begin = get_optional(head, "options/fit_begin");
-  m_options.fit_end = get_optional(head, "options/fit_end");
-  m_options.max_lag = get_optional(head, "options/max_lag");
+  m_options.fit_begin = get_optional(head, "options/fit_begin", first);
+  m_options.fit_end = get_optional(head, "options/fit_end", first);
+  m_options.max_lag = get_optional(head, "options/max_lag", first);
   m_options.direct = head.number("options/direct", first) != 0;
   m_options.mobility = static_cast<MobilityMethod>(static_cast<int>(head.number("options/mobility", first)));
   m_options.response_control_variate = head.number("options/control_variate", first) != 0;
@@ -188,13 +175,14 @@ Ensemble::Ensemble(const std::vector<Archive>& partials, const std::vector<std::
     if (a.text("options/text", w) != options)
       throw InputError(w + ": its analysis options differ from " + first + "'s (" + a.text("options/text", w) + " against " +
                        options + "): partials merge only when made with the same options");
-    if (lines_of(a.text("ensemble/species_names", w)) != m_names ||
+    if (detail::get_lines(a, "ensemble/species_names", w) != m_names ||
         a.number_array("ensemble/counts", w) != numbers_of(m_counts) ||
         a.number_array("ensemble/system_counts", w) != numbers_of(m_system_counts) ||
         static_cast<int>(a.number("ensemble/dimension", w)) != m_dimension)
       throw FormatError(w + ": its species, counts or dimension differ from " + first + "'s; not one ensemble");
     const auto& masses = a.number_array("ensemble/masses", w);
-    for (std::size_t s = 0; s < m_masses.size() && s < masses.size(); ++s)
+    if (masses.size() != m_masses.size()) throw FormatError(w + ": ensemble/masses is not one mass per species");
+    for (std::size_t s = 0; s < m_masses.size(); ++s)
       if (!(std::isnan(masses[s]) && std::isnan(m_masses[s])) && masses[s] != m_masses[s])
         throw FormatError(w + ": species " + m_names[s] + " has mass " + number_text(masses[s]) + ", " + first + " " +
                           number_text(m_masses[s]));
@@ -221,8 +209,8 @@ Ensemble::Ensemble(const std::vector<Archive>& partials, const std::vector<std::
       info.time = own.number_array("info/time", w);
       info.n_frames = info.time.size();
       if (own.has("info/physics/method")) info.physics = get_physics(own, "info/physics", w);
-      if (own.number("info/has_mass", w) != 0) info.mass.assign(1, 1.0);  // only has_mass() is asked
-      for (const auto& note : lines_of(own.text("info/notes", w))) m_notes.push_back(note);
+      m_file_notes.push_back(detail::get_lines(own, "info/notes", w));
+      m_notes.insert(m_notes.end(), m_file_notes.back().begin(), m_file_notes.back().end());
       const std::string digest = own.text("info/digest", w);
       for (std::size_t j = 0; j < m_readers.size(); ++j) {
         const auto& other = m_readers[j]->info();
@@ -232,6 +220,8 @@ Ensemble::Ensemble(const std::vector<Archive>& partials, const std::vector<std::
                                    "ensemble");
       }
       m_digests.push_back(digest);
+      m_sources.push_back(w + ", its file " + std::to_string(k) + " (" + info.path.string() + "), file " +
+                          std::to_string(file) + " of the merge");
       if (info.n_frames < 2) throw FormatError(w + ": " + info.path.string() + " has fewer than 2 frames in the window");
       m_frames.emplace_back(0, info.n_frames);
       m_readers.push_back(std::make_unique<ArchivedFile>(std::move(info)));

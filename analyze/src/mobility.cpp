@@ -115,12 +115,17 @@ void put_drag(Ensemble& ens, std::size_t k, const FileDrag& f) {
 
 FileDrag get_drag(const Ensemble& ens, std::size_t k) {
   const Archive& a = ens.products();
-  const std::string where = ens.info(k).path.string(), key = Ensemble::product_key(k, "drag");
+  const std::string where = ens.product_source(k), key = Ensemble::product_key(k, "drag");
   FileDrag f;
   f.chi = detail::get_curve_sets(a, key + "/segments", where);
   for (double x : a.number_array(key + "/tagged_per_species", where)) f.tagged_per_species.push_back(static_cast<std::size_t>(x));
   f.warnings = detail::get_lines(a, key + "/warnings", where);
   if (f.tagged_per_species.size() != ens.n_species()) throw FormatError(where + ": " + key + " is for other species");
+  for (const auto& segment : f.chi) {
+    bool fits = segment.size() == ens.n_species() && !segment[0].empty();
+    for (const auto& curve : segment) fits = fits && curve.size() == segment[0].size();
+    if (!fits) throw FormatError(where + ": " + key + " has a segment that is not one curve per species, of one length");
+  }
   return f;
 }
 

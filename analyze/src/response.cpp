@@ -151,7 +151,7 @@ void put_kicks(Ensemble& ens, std::size_t k, const FileKicks& f) {
 
 FileKicks get_kicks(const Ensemble& ens, std::size_t k) {
   const Archive& a = ens.products();
-  const std::string where = ens.info(k).path.string(), key = Ensemble::product_key(k, "response");
+  const std::string where = ens.product_source(k), key = Ensemble::product_key(k, "response");
   FileKicks f;
   f.R = detail::get_curve_sets(a, key + "/R", where);
   f.Y = detail::get_curves(a, key + "/Y", where);

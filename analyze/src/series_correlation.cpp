@@ -203,6 +203,7 @@ void plan_lags(Ensemble& ens, Plan& plan, CorrelationSamples& out) {
 // For the method's note: the most dragged particles left out of a species in any file, and the
 // species kept although dragged (all of its particles are).
 struct DragNote {
+  explicit DragNote(std::size_t species = 0) : left_out(species, 0), kept(species, false) {}
   std::vector<std::size_t> left_out;
   std::vector<bool> kept;
 };
@@ -347,7 +348,7 @@ struct FileCorrelation {
 // One file's correlation, per origin block, normalised per particle (and axis) and per origin.
 FileCorrelation correlate_file(Ensemble& ens, std::size_t file, const Plan& plan) {
   FileCorrelation result;
-  result.note = DragNote{std::vector<std::size_t>(plan.S, 0), std::vector<bool>(plan.S, false)};
+  result.note = DragNote(plan.S);
   DragNote& note = result.note;
   const auto& options = ens.options();
   auto& reader = ens.reader(file);
@@ -429,11 +430,11 @@ const char* product_name(SeriesKind kind) {
 void put_file(Ensemble& ens, std::size_t file, const Plan& plan, const FileCorrelation& c) {
   Archive& a = ens.products();
   const std::string key = Ensemble::product_key(file, product_name(plan.kind));
-  a.numbers[key + "/blocks"] = {static_cast<double>(c.blocks.size())};
-  for (std::size_t j = 0; j < c.blocks.size(); ++j) {
-    put_curves(a, key + "/block" + std::to_string(j) + "/per_species", c.blocks[j].per_species);
-    a.numbers[key + "/block" + std::to_string(j) + "/weight"] = c.blocks[j].weight;
-  }
+  std::vector<std::vector<std::vector<double>>> per_species;  // [block][s][m]
+  std::vector<std::vector<double>> weights;                  // [block][m]
+  for (const auto& b : c.blocks) per_species.push_back(b.per_species), weights.push_back(b.weight);
+  put_curve_sets(a, key + "/per_species", per_species);
+  put_curves(a, key + "/weight", weights);
   put_lines(a, key + "/warnings", c.warnings);
   a.numbers[key + "/minimum_image"] = {c.minimum_image ? 1.0 : 0.0};
   a.numbers[key + "/dragged_left_out"] = {c.note.left_out.begin(), c.note.left_out.end()};
@@ -443,24 +444,30 @@ void put_file(Ensemble& ens, std::size_t file, const Plan& plan, const FileCorre
 
 FileCorrelation get_file(const Ensemble& ens, std::size_t file, const Plan& plan) {
   const Archive& a = ens.products();
-  const std::string where = ens.info(file).path.string();
+  const std::string where = ens.product_source(file);
   const std::string key = Ensemble::product_key(file, product_name(plan.kind));
   FileCorrelation c;
-  const auto blocks = static_cast<std::size_t>(a.number(key + "/blocks", where));
   const std::size_t T = ens.frames(file).second - ens.frames(file).first, lags = std::min(plan.L, T - 1) + 1;
-  for (std::size_t j = 0; j < blocks; ++j) {
-    SampleCorrelation b;
-    b.per_species = get_curves(a, key + "/block" + std::to_string(j) + "/per_species", where);
-    b.weight = a.number_array(key + "/block" + std::to_string(j) + "/weight", where);
-    if (b.weight.size() != lags)
+  auto per_species = get_curve_sets(a, key + "/per_species", where);
+  auto weights = get_curves(a, key + "/weight", where);
+  if (per_species.size() != weights.size())
+    throw FormatError(where + ": " + key + " has curves and weights of other numbers of origin blocks");
+  for (std::size_t j = 0; j < weights.size(); ++j) {
+    SampleCorrelation b{std::move(per_species[j]), std::move(weights[j])};
+    if (b.weight.size() != lags && !b.weight.empty())
       throw InputError(where + ": its partial's curves stop at lag " +
                        number_text(static_cast<double>(b.weight.size() - 1) * plan.bin) + ", this ensemble's at " +
                        number_text(static_cast<double>(lags - 1) * plan.bin) +
                        " (the shortest window of all the files sets it): make every partial with the same --max-lag");
+    if (b.per_species.size() != plan.S || b.weight.empty())
+      throw FormatError(where + ": " + key + " is not one curve per species and a weight per lag");
+    for (const auto& curve : b.per_species)
+      if (curve.size() != lags) throw FormatError(where + ": " + key + " has curves of other lengths than its weights");
     c.blocks.push_back(std::move(b));
   }
   c.warnings = get_lines(a, key + "/warnings", where);
   c.minimum_image = a.number(key + "/minimum_image", where) != 0;
+  c.note = DragNote();
   for (double x : a.number_array(key + "/dragged_left_out", where)) c.note.left_out.push_back(static_cast<std::size_t>(x));
   for (double x : a.number_array(key + "/dragged_kept", where)) c.note.kept.push_back(x != 0);
   if (c.note.left_out.size() != plan.S || c.note.kept.size() != plan.S)
@@ -515,7 +522,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
   plan.one_file = ens.size() == 1 && !recording(ens);
   CorrelationSamples out;
   plan_lags(ens, plan, out);
-  DragNote note{std::vector<std::size_t>(plan.S, 0), std::vector<bool>(plan.S, false)};
+  DragNote note(plan.S);
   bool minimum_image = false;
   for (std::size_t file = 0; file < ens.size(); ++file) {
     FileCorrelation c = replaying(ens) ? get_file(ens, file, plan) : correlate_file(ens, file, plan);

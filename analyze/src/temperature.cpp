@@ -61,8 +61,8 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   for (std::size_t k = 0; k < ens.size(); ++k) {
     const std::string key = Ensemble::product_key(k, "temperature/means");  // [S + 1]: T_s, then T
     if (detail::replaying(ens)) {
-      const auto& means = ens.products().number_array(key, ens.info(k).path.string());
-      if (means.size() != S + 1) throw FormatError(ens.info(k).path.string() + ": " + key + " is not S + 1 means");
+      const auto& means = ens.products().number_array(key, ens.product_source(k));
+      if (means.size() != S + 1) throw FormatError(ens.product_source(k) + ": " + key + " is not S + 1 means");
       for (std::size_t s = 0; s <= S; ++s) file_means[s].push_back(means[s]);
       continue;
     }

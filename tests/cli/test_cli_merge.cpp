@@ -5,11 +5,14 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 
 #include "../formats/synthetic.hpp"
+#include "granfd/analyze/ensemble.hpp"
+#include "granfd/formats/archive.hpp"
 #include "run.hpp"
 
 namespace granfd {
@@ -111,6 +114,24 @@ TEST(CliMerge, PartialsThatAreNotOneEnsembleAreRefusedByName) {
   EXPECT_NE(r.err.find("not a granfd analysis partial"), std::string::npos) << r.err;
   r = test::granfd("merge " + d + "/a.h5 " + d + "/c.h5");
   EXPECT_EQ(r.exit_code, 0) << r.err;
+  // A partial that lost a product, or whose curves were cut: one line naming it, the file behind
+  // it and the key.
+  Archive damaged = read_archive(dir / "c.h5", "/granfd_partial", "granfd analysis partial");
+  damaged.numbers.erase(Ensemble::product_key(0, "temperature/means"));
+  write_archive(dir / "lost.h5", "/granfd_partial", "granfd analysis partial", damaged);
+  r = test::granfd("merge " + d + "/a.h5 " + d + "/lost.h5");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find(d + "/lost.h5, its file 0 (" + d + "/run.r0002.h5), file 1 of the merge: "
+                       "file/000001/temperature/means is missing"),
+            std::string::npos)
+      << r.err;
+  damaged = read_archive(dir / "c.h5", "/granfd_partial", "granfd analysis partial");
+  damaged.numbers.at(Ensemble::product_key(0, "msd/per_species/0/values")).pop_back();
+  write_archive(dir / "cut.h5", "/granfd_partial", "granfd analysis partial", damaged);
+  r = test::granfd("merge " + d + "/a.h5 " + d + "/cut.h5");
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.err.find("holds fewer values than its lengths"), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
   r = test::granfd("analyze " + d + "/run.r0000.h5 --partial " + d + "/x.h5 --json " + d + "/x.json");
   EXPECT_NE(r.exit_code, 0);
   EXPECT_NE(r.err.find("give --json, -o and --plot to granfd merge"), std::string::npos) << r.err;

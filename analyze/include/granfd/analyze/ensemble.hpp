@@ -47,7 +47,8 @@ struct Curve {
 
 /// What an analysis does with what it takes from each file (its per-file products: a file's
 /// temperature means, correlation curves, drag segments, kicks), for map–reduce (granfd analyze
-/// --partial, granfd merge) and MPI (analysis.md: every number and error is a function of them):
+/// --partial, granfd merge) and MPI (ARCHITECTURE.md, "Map–reduce": every number and error is a
+/// function of them):
 enum class ProductMode {
   compute,  ///< compute them and use them (one analysis)
   record,   ///< compute them, use them and keep them in products(), the files taken as part of a
@@ -73,6 +74,9 @@ class Ensemble {
   [[nodiscard]] Archive partial_archive() const;
   /// The key of a product of file k: "file/000003/<name>".
   [[nodiscard]] static std::string product_key(std::size_t k, const std::string& name);
+  /// Where file k's products come from, for messages: its path, or in replay "PARTIAL, its file
+  /// j (PATH), file k of the merge" (the products' keys are numbered by k).
+  [[nodiscard]] std::string product_source(std::size_t k) const;
 
   [[nodiscard]] std::size_t size() const { return m_readers.size(); }
   [[nodiscard]] TrajectoryReader& reader(std::size_t k) { return *m_readers[k]; }
@@ -112,6 +116,8 @@ class Ensemble {
   ProductMode m_mode = ProductMode::compute;
   Archive m_products;
   std::vector<std::string> m_digests;  // per file: content digest (duplicates across partials)
+  std::vector<std::vector<std::string>> m_file_notes;  // per file: the reader's warnings, incompleteness
+  std::vector<std::string> m_sources;                  // replay: per file, its partial and index there
 };
 
 /// Mean ± standard error over independent samples of a curve (each a vector over lags, possibly
