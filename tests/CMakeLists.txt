@@ -104,7 +104,8 @@ granfd_test(test_simulate unit
 target_link_libraries(test_simulate PRIVATE granfd::simulate)
 
 granfd_test(test_simulate_validation validation
-  simulate/test_dsmc_validation.cpp)
+  simulate/test_dsmc_validation.cpp
+  simulate/test_test_particles.cpp)
 target_link_libraries(test_simulate_validation PRIVATE granfd::simulate)
 
 granfd_test(test_analyze unit

@@ -33,6 +33,7 @@ struct MeasureOptions {
   std::size_t jobs = 0;
   std::size_t min_realizations = 8;
   std::size_t max_realizations = 100000;
+  std::optional<double> max_lag;  // as for analyze
   bool overwrite = false;
   bool quiet = false;
 };
@@ -285,15 +286,16 @@ void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>&
 // The analysis of every file so far, in this process or over the ranks: false on the ranks
 // that are not 0 (rank 0 holds the report).
 bool analyse_files(const Cluster& world, const std::vector<std::filesystem::path>& files,
-                   std::optional<AnalysisReport>& report, std::vector<ResultCurve>& curves) {
+                   const AnalysisOptions& options, std::optional<AnalysisReport>& report,
+                   std::vector<ResultCurve>& curves) {
   if (world.distributed()) {
-    auto shared = analyze_over_ranks(world, files, AnalysisOptions{}, {true, true, true, true}, false);
+    auto shared = analyze_over_ranks(world, files, options, {true, true, true, true}, false);
     if (!shared.report) return false;
     report = std::move(shared.report);
     curves = curves_of(*report, *shared.ensemble);
     return true;
   }
-  Ensemble ensemble(files, AnalysisOptions{});
+  Ensemble ensemble(files, options);
   report = analyze(ensemble, {true, true, true, true}, false);
   curves = curves_of(*report, ensemble);
   return true;
@@ -338,6 +340,10 @@ void run(const MeasureOptions& o) {
   // r mod K, --jobs at a time, one by default) and analyses its share of the files; rank 0
   // reduces, judges, prints and tells the others what comes next.
   const Cluster& world = Cluster::world();
+  AnalysisOptions analysis;
+  if (o.max_lag && !(*o.max_lag > 0 && std::isfinite(*o.max_lag)))
+    throw InputError("--max-lag " + number_text(*o.max_lag) + " is not a positive number");
+  analysis.max_lag = o.max_lag;
   const std::size_t jobs = o.jobs > 0 ? o.jobs : world.distributed() ? 1 : available_cores();
   const std::size_t width = jobs * world.size();  // realizations at a time over the job
   const auto start = std::chrono::steady_clock::now();
@@ -369,7 +375,7 @@ void run(const MeasureOptions& o) {
     for (std::size_t k = 0; k < batch; ++k) files.push_back(file_of(files.size()));
     world.barrier();  // every rank's share written before any rank reads them
     seconds_per_realization = (elapsed() - batch_start) / static_cast<double>(batch);
-    if (!analyse_files(world, files, report, curves)) {  // not rank 0: it says what comes next
+    if (!analyse_files(world, files, analysis, report, curves)) {  // not rank 0: it says what comes next
       const std::string next = world.broadcast("");
       if (next == "stop") break;
       batch = std::stoull(next);
@@ -434,6 +440,8 @@ void add_measure_command(CLI::App& app) {
                   "realizations before the first verdict (default 8: error bars over files need a few)");
   cmd->add_option("--max-realizations", options->max_realizations, "at most this many realizations (default 100000)");
   cmd->add_option("--set", options->overrides, "KEY=VALUE: override a scene value, as for simulate; repeatable");
+  cmd->add_option("--max-lag", options->max_lag,
+                  "longest lag time of the curves, as for analyze (default: a quarter of the window)");
   cmd->add_flag("--overwrite", options->overwrite, "replace existing files in the folder");
   cmd->add_flag("-q,--quiet", options->quiet, "no line per round on stderr");
   cmd->callback([options] { run(*options); });

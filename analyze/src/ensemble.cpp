@@ -127,9 +127,13 @@ void Ensemble::compute_spacing() {
 }
 
 double Ensemble::fraction(std::size_t s) const {
+  const auto& physics = info(0).physics;
+  auto acts = [&](std::size_t r) {  // test particles are at infinite dilution
+    return !physics || r >= physics->test_particles.size() || physics->test_particles[r] == 0;
+  };
   std::size_t n = 0;
-  for (auto c : m_system_counts) n += c;
-  return static_cast<double>(m_system_counts[s]) / static_cast<double>(n);
+  for (std::size_t r = 0; r < m_system_counts.size(); ++r) n += acts(r) ? m_system_counts[r] : 0;
+  return acts(s) ? static_cast<double>(m_system_counts[s]) / static_cast<double>(n) : 0.0;
 }
 
 void Ensemble::require(FieldSet fields, const std::string& what) const {

@@ -58,6 +58,7 @@ void put_physics(Archive& a, const std::string& key, const RunParameters& p) {
   a.numbers[key + "/count"] = numbers_of(p.count);
   a.numbers[key + "/mass"] = p.mass;
   a.numbers[key + "/coupled"] = {p.coupled.begin(), p.coupled.end()};
+  a.numbers[key + "/test_particles"] = {p.test_particles.begin(), p.test_particles.end()};
   std::vector<double> alpha;
   for (const auto& row : p.alpha) alpha.insert(alpha.end(), row.begin(), row.end());
   a.numbers[key + "/restitution"] = alpha;
@@ -74,9 +75,11 @@ RunParameters get_physics(const Archive& a, const std::string& key, const std::s
   for (double c : a.number_array(key + "/count", where)) p.count.push_back(static_cast<std::size_t>(c));
   p.mass = a.number_array(key + "/mass", where);
   for (double c : a.number_array(key + "/coupled", where)) p.coupled.push_back(static_cast<int>(c));
+  for (double c : a.number_array(key + "/test_particles", where)) p.test_particles.push_back(static_cast<int>(c));
   const auto& alpha = a.number_array(key + "/restitution", where);
   const std::size_t S = p.diameter.size();
   if (alpha.size() != S * S) throw FormatError(where + ": " + key + "/restitution is not S × S");
+  if (p.test_particles.size() != S) throw FormatError(where + ": " + key + "/test_particles is not one per species");
   for (std::size_t r = 0; r < S; ++r)
     p.alpha.emplace_back(alpha.begin() + static_cast<std::ptrdiff_t>(r * S),
                          alpha.begin() + static_cast<std::ptrdiff_t>((r + 1) * S));

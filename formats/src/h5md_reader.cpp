@@ -337,6 +337,15 @@ void H5mdReader::read_run_parameters(hid_t f) {
   for (std::size_t r = 0; r < S; ++r)
     p.alpha.emplace_back(alpha.begin() + static_cast<std::ptrdiff_t>(r * S),
                          alpha.begin() + static_cast<std::ptrdiff_t>((r + 1) * S));
+  p.test_particles.assign(S, 0);
+  if (hdf5::is_dataset(g.id(), "test_particles")) {
+    const auto test =
+        hdf5::read_all<std::int32_t>(hdf5::open_dataset(g.id(), "test_particles", w).id(), w + "/test_particles");
+    if (test.size() != S)
+      throw FormatError(w + "/test_particles has " + std::to_string(test.size()) + " values for " + std::to_string(S) +
+                        " species");
+    p.test_particles.assign(test.begin(), test.end());
+  }
   if (hdf5::is_dataset(g.id(), "count")) {
     const auto count = hdf5::read_all<std::int64_t>(hdf5::open_dataset(g.id(), "count", w).id(), w + "/count");
     if (count.size() != S) throw FormatError(w + "/count has " + std::to_string(count.size()) + " values for " +

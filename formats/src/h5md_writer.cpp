@@ -325,6 +325,9 @@ void write_run_parameters(H5mdWriter::Impl& w, hid_t f) {
       hdf5::write_unit(species_mass.id(), units::mass, w.where);
     }
     hdf5::write_fixed(g.id(), "coupled", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, coupled.data(), w.where);
+    std::vector<std::int32_t> test_particles(p.test_particles.begin(), p.test_particles.end());
+    test_particles.resize(S, 0);
+    hdf5::write_fixed(g.id(), "test_particles", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, test_particles.data(), w.where);
     hdf5::write_fixed(g.id(), "restitution", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S, S}, alpha.data(), w.where);
   }
 }

@@ -336,6 +336,7 @@ double Driving::remove_com_velocity(ParticleState& state) const {
   double total_mass = 0.0;
   double* v = state.velocity.data();
   for (std::size_t s = 0; s < m_species.size(); ++s) {
+    if (m_species[s].test_particles) continue;  // their momentum is not the gas's (nor conserved)
     const std::size_t begin = state.species_begin[s] * d, end = state.species_begin[s + 1] * d;
     double part[width] = {};
     std::size_t k = begin;
@@ -349,11 +350,14 @@ double Driving::remove_com_velocity(ParticleState& state) const {
   double u[width], u2 = 0.0;
   for (std::size_t j = 0; j < width; ++j) u[j] = momentum[j % d] / total_mass;
   for (std::size_t a = 0; a < d; ++a) u2 += u[a] * u[a];
-  const std::size_t n = state.n * d;
-  std::size_t k = 0;
-  for (; k + width <= n; k += width)
-    for (std::size_t j = 0; j < width; ++j) v[k + j] -= u[j];
-  for (std::size_t j = 0; k + j < n; ++j) v[k + j] -= u[j];
+  for (std::size_t s = 0; s < m_species.size(); ++s) {
+    if (m_species[s].test_particles) continue;
+    const std::size_t end = state.species_begin[s + 1] * d;
+    std::size_t k = state.species_begin[s] * d;  // a multiple of d: u[j] is axis j mod d
+    for (; k + width <= end; k += width)
+      for (std::size_t j = 0; j < width; ++j) v[k + j] -= u[j];
+    for (std::size_t j = 0; k + j < end; ++j) v[k + j] -= u[j];
+  }
   return -0.5 * total_mass * u2;
 }
 

@@ -43,6 +43,7 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
   for (const auto& species : scene.species) m_species_mass.push_back(species.mass);
   m_alpha.resize(m_pairs);
   m_cross_section.resize(m_pairs);
+  m_felt.resize(m_pairs);
   m_g_max.resize(m_pairs);
   m_g_seen.assign(m_pairs, 0.0);
   m_seen_count.assign(m_pairs, 0);
@@ -51,15 +52,17 @@ Dsmc::Dsmc(const Scene& scene, ParticleState state, std::uint64_t realization, b
     for (std::size_t s = r; s < m_species; ++s) {
       const std::size_t p = pair_index(r, s, m_species);
       const double sigma = 0.5 * (scene.species[r].diameter + scene.species[s].diameter);
+      const bool test_r = scene.species[r].test_particles, test_s = scene.species[s].test_particles;
       m_alpha[p] = scene.alpha[r][s];
-      m_cross_section[p] = beta * std::pow(sigma, d - 1);
+      m_cross_section[p] = test_r && test_s ? 0.0 : beta * std::pow(sigma, d - 1);
+      m_felt[p] = test_r ? Felt::by_r_only : test_s ? Felt::by_s_only : Felt::by_both;
       // Start from a generous majorant: 5 standard deviations of the relative speed at T0.
       const double spread =
           std::sqrt(scene.initial_temperature * (1.0 / scene.species[r].mass + 1.0 / scene.species[s].mass));
       m_g_max[p] = 5.0 * spread;
       const double nr = static_cast<double>(scene.species[r].count) / scene.volume();
       const double ns = static_cast<double>(scene.species[s].count) / scene.volume();
-      collision_density += (r == s ? 1.0 : 2.0) * nr * ns * m_cross_section[p];
+      if (!test_r && !test_s) collision_density += (r == s ? 1.0 : 2.0) * nr * ns * m_cross_section[p];
     }
   const double n = scene.number_density();
   // Mean free path of the mixture at equal temperatures: λ = n / (√2 Σ n_r n_s β σ_rs^{d−1}).
@@ -166,13 +169,23 @@ void Dsmc::collide_in_cell(std::size_t slot) {
       const double pairs = r == s ? 0.5 * static_cast<double>(n_r) * static_cast<double>(n_r - 1)
                                   : static_cast<double>(n_r) * static_cast<double>(n_s);
       if (pairs <= 0.0) continue;
-      double& remainder = m_remainder[cell * m_pairs + p];
-      const double expected = pairs * m_cross_section[p] * m_g_max[p] * m_dt / m_cell_volume + remainder;
-      const auto candidates = static_cast<std::uint64_t>(expected);
-      remainder = expected - static_cast<double>(candidates);
+      const double expected = pairs * m_cross_section[p] * m_g_max[p] * m_dt / m_cell_volume;
+      std::uint64_t candidates;
+      if (m_cells) {
+        double& remainder = m_remainder[cell * m_pairs + p];
+        const double with_carry = expected + remainder;
+        candidates = static_cast<std::uint64_t>(with_carry);
+        remainder = with_carry - static_cast<double>(candidates);
+      } else {
+        // Rounded at random, not carried: with a carry, the candidates of a lone particle (a
+        // single tracer) came at regular intervals, and a bath that changes its velocity between
+        // them made its collisions lose their memorylessness: a coupled tracer's temperature came
+        // out 2.5 % low against as many test particles (examples/paper/README.md, Fig. 6 A).
+        candidates = static_cast<std::uint64_t>(expected + m_random.uniform());
+      }
       m_counters.candidates += candidates;
       if (candidates == 0) continue;  // most (cell, pair) batches with cells of about a particle each
-      const SpeciesPair pair{list_r, list_s, n_r, n_s, r == s, p, m_species_mass[r], m_species_mass[s]};
+      const SpeciesPair pair{list_r, list_s, n_r, n_s, r == s, p, m_species_mass[r], m_species_mass[s], m_felt[p]};
       if (m_state.dimension == 2)
         collide_candidates<2>(pair, candidates);
       else
@@ -249,15 +262,20 @@ void Dsmc::collide_candidates(const SpeciesPair& pair, std::uint64_t candidates)
       continue;
     }
     if (g2 == 0.0) continue;
+    // A test particle's partner keeps its velocity: saved here, put back after the collision.
+    double* unmoved = pair.felt == Felt::by_both ? nullptr : pair.felt == Felt::by_r_only ? vj : vi;
+    double saved[D];
+    if (unmoved) std::copy_n(unmoved, D, saved);
     // σ̂ from the kernel Θ(σ̂·ĝ)(σ̂·ĝ): at angle θ from ĝ with sin θ uniform in [−1, 1] (d = 2),
     // cos θ = √u (d = 3), u its own uniform.
     const double u_sigma = RandomStream::uniform(draw[3]);
+    double dissipated;
     if constexpr (D == 2) {
       // Along n = |g| σ̂ = cos θ g + sin θ g⊥ (|n|² = g²): no square root of g² is needed.
       const double sine = 2.0 * u_sigma - 1.0;
       const double cosine = std::sqrt(1.0 - sine * sine);
       const double n[2] = {cosine * g[0] - sine * g[1], cosine * g[1] + sine * g[0]};
-      m_counters.energy_dissipated += collide_along({vi, D}, {vj, D}, mi, mj, alpha, {n, D}, g2);
+      dissipated = collide_along({vi, D}, {vj, D}, mi, mj, alpha, {n, D}, g2);
     } else {
       double sigma_hat[3];
       const double inverse_g = 1.0 / std::sqrt(g2);
@@ -277,8 +295,16 @@ void Dsmc::collide_candidates(const SpeciesPair& pair, std::uint64_t candidates)
       const double c = std::cos(phi), sn = std::sin(phi);
       const double gh[3] = {gx, gy, gz};
       for (int a = 0; a < 3; ++a) sigma_hat[a] = cosine * gh[a] + sine * (c * e1[a] + sn * e2[a]);
-      m_counters.energy_dissipated += collide({vi, D}, {vj, D}, mi, mj, alpha, {sigma_hat, D});
+      dissipated = collide({vi, D}, {vj, D}, mi, mj, alpha, {sigma_hat, D});
     }
+    if (unmoved) {
+      // ΔE of the pair less the partner's gain, restored: what the test particle lost.
+      double partner = 0.0;
+      for (std::size_t a = 0; a < D; ++a) partner += unmoved[a] * unmoved[a] - saved[a] * saved[a];
+      dissipated += 0.5 * (unmoved == vi ? mi : mj) * partner;
+      std::copy_n(saved, D, unmoved);
+    }
+    m_counters.energy_dissipated += dissipated;
     ++m_counters.collisions[p];
     if (!m_last_partner.empty()) {
       const auto a = static_cast<std::uint32_t>(draw[0]), b = static_cast<std::uint32_t>(draw[1]);

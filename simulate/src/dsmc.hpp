@@ -2,7 +2,8 @@
 // Direct Simulation Monte Carlo of the Enskog–Boltzmann equation (Bird 1994), no-time-counter
 // scheme per species pair: each step, in each cell of volume V_c, for each pair (r, s),
 //   candidates = N_r N_s (or N_r(N_r − 1)/2) · β_d σ_rs^{d−1} g_max dt / V_c   (β_2 = 2, β_3 = π),
-// fractional parts carried to the next step; a candidate (i, j) drawn uniformly collides with
+// rounded at random in homogeneous DSMC (so that a lone particle's candidates are memoryless),
+// fractional parts carried to the next step in cells; a candidate (i, j) drawn uniformly collides with
 // probability |v_ij| / g_max, with σ̂ drawn from the kernel Θ(σ̂·v_ij)(σ̂·v_ij). g_max, the
 // majorant, adapts to the largest relative speed seen among at least 1000 candidates of the
 // pair; candidates above it are counted
@@ -20,6 +21,10 @@
 //                with an uncorrelated partner. With avoid_repeat_collisions a candidate pair of
 //                such partners is replaced by the next pair of its cell (another partner for the
 //                second particle in the cell's list) when the cell has one.
+// Test particles (scene.hpp) are drawn as partners like any other, at the density of the
+// species they meet, but a collision of a test particle changes its velocity alone, and two test
+// particles never collide: the energy a test particle gains or loses is counted as dissipated, so
+// that the energy balance stays exact.
 #include <cstdint>
 #include <vector>
 
@@ -40,6 +45,8 @@ class Dsmc final : public Integrator {
  private:
   void sort_into_cells();
   void collide_in_cell(std::size_t slot);  // the cell m_busy[slot]
+  // Which of a colliding pair changes velocity: both, or the test particle alone (of species r or s).
+  enum class Felt : std::uint8_t { by_both, by_r_only, by_s_only };
   // The particles of species r and s in one cell (r = s: same_species), pair index p.
   struct SpeciesPair {
     const std::uint32_t* list_r;
@@ -48,6 +55,7 @@ class Dsmc final : public Integrator {
     bool same_species;
     std::size_t index;
     double mass_r, mass_s;
+    Felt felt;
   };
   // The NTC acceptance and the collisions of `candidates` pairs drawn from `pair`, in dimension D
   // (a template, so that the loops over components unroll).
@@ -60,11 +68,12 @@ class Dsmc final : public Integrator {
   std::size_t m_pairs;
   std::vector<double> m_species_mass;   // per species (every particle of a species has its mass)
   std::vector<double> m_alpha;          // per pair
-  std::vector<double> m_cross_section;  // β_d σ_rs^{d−1}, per pair
+  std::vector<double> m_cross_section;  // β_d σ_rs^{d−1}, per pair (0 between test particles)
+  std::vector<Felt> m_felt;             // per pair
   std::vector<double> m_g_max;          // per pair
   std::vector<double> m_g_seen;         // largest g among candidates since the last adaptation
   std::vector<std::uint64_t> m_seen_count;  // candidates since the last adaptation
-  std::vector<double> m_remainder;      // per cell and pair
+  std::vector<double> m_remainder;          // per cell and pair (cells: the carried fractional candidates)
   bool m_cells;
   std::size_t m_cells_per_axis = 1;
   std::size_t m_n_cells = 1;

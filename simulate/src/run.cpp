@@ -27,7 +27,8 @@ RunParameters run_parameters(const Scene& scene) {
   physics.packing_fraction = scene.packing_fraction();
   for (const auto& sp : scene.species)
     physics.diameter.push_back(sp.diameter), physics.coupled.push_back(sp.coupled ? 1 : 0),
-        physics.count.push_back(sp.count), physics.mass.push_back(sp.mass);
+        physics.test_particles.push_back(sp.test_particles ? 1 : 0), physics.count.push_back(sp.count),
+        physics.mass.push_back(sp.mass);
   physics.alpha = scene.alpha;
   physics.thermostat = std::string(name_of(scene.thermostat.kind));
   physics.xi0_squared = scene.thermostat.xi0_squared;

@@ -1,5 +1,6 @@
 #include "granfd/simulate/scene.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <fstream>
@@ -125,10 +126,15 @@ std::size_t Scene::n_particles() const {
   return n;
 }
 double Scene::volume() const { return std::pow(box, dimension); }
-double Scene::number_density() const { return static_cast<double>(n_particles()) / volume(); }
+double Scene::number_density() const {
+  std::size_t n = 0;
+  for (const auto& s : species) n += s.test_particles ? 0 : s.count;
+  return static_cast<double>(n) / volume();
+}
 double Scene::packing_fraction() const {
   double v = 0.0;
-  for (const auto& s : species) v += static_cast<double>(s.count) * ball_volume(dimension, 0.5 * s.diameter);
+  for (const auto& s : species)
+    if (!s.test_particles) v += static_cast<double>(s.count) * ball_volume(dimension, 0.5 * s.diameter);
   return v / volume();
 }
 const char* Scene::method_name() const { return name_of(method).data(); }
@@ -183,7 +189,7 @@ void require_utf8_text(const std::string& text, const std::string& name) {
 
 namespace {
 
-// [[species]]: name, count, mass, diameter, coupled.
+// [[species]]: name, count, mass, diameter, coupled, test_particles.
 void parse_species(Table& top, Scene& s, const std::string& name) {
   if (!top.has("species")) throw InputError(name + ": [[species]] is missing");
   const auto& list = top.get("species");
@@ -201,9 +207,14 @@ void parse_species(Table& top, Scene& s, const std::string& name) {
     sp.mass = t.number("mass", std::nullopt, 0.0, 1e12, true);
     sp.diameter = t.number("diameter", 1.0, 0.0, 1e6);
     sp.coupled = t.boolean("coupled", true);
+    sp.test_particles = t.boolean("test_particles", false);
     t.refuse_unknown();
     s.species.push_back(sp);
   }
+  if (std::all_of(s.species.begin(), s.species.end(), [](const SpeciesSpec& sp) { return sp.test_particles; }))
+    throw InputError(name +
+                     ": every species has test_particles = true: test particles need a species that is not, "
+                     "to collide with");
 }
 
 // [restitution]: "A-B" keys, or "AB" when that concatenation is unambiguous; `all` fills the rest.
@@ -246,7 +257,13 @@ void parse_box(Table& top, Scene& s, const std::string& name) {
   const int given = static_cast<int>(box->has("side")) + static_cast<int>(box->has("packing_fraction")) +
                     static_cast<int>(box->has("number_density"));
   if (given != 1) throw InputError(name + ": [box] needs exactly one of side, packing_fraction, number_density");
-  const double N = static_cast<double>(s.n_particles());
+  // The density and φ are those of the particles that act: test particles are at infinite dilution.
+  double N = 0.0, particle_volume = 0.0;
+  for (const auto& sp : s.species)
+    if (!sp.test_particles) {
+      N += static_cast<double>(sp.count);
+      particle_volume += static_cast<double>(sp.count) * ball_volume(s.dimension, 0.5 * sp.diameter);
+    }
   if (box->has("side")) {
     s.box = box->number("side", std::nullopt, 0.0, 1e9, true);
   } else if (box->has("number_density")) {
@@ -255,9 +272,6 @@ void parse_box(Table& top, Scene& s, const std::string& name) {
   } else {
     const double phi_max = s.method == Method::edmd ? 0.5 : 0.9;
     const double phi = box->number("packing_fraction", std::nullopt, 0.0, phi_max, true);  // given: exact limit
-    double particle_volume = 0.0;
-    for (const auto& sp : s.species)
-      particle_volume += static_cast<double>(sp.count) * ball_volume(s.dimension, 0.5 * sp.diameter);
     if (particle_volume == 0.0) throw box->error("packing_fraction", "needs species with non-zero diameter");
     s.box = std::pow(particle_volume / phi, 1.0 / s.dimension);
   }
@@ -441,9 +455,14 @@ void parse_edmd(Table& top, Scene& s, const std::string& name) {
 // What the sections imply together: a measurement needs its perturbation, and so on.
 void check_consistency(const Scene& s, const std::string& name) {
   if (s.method == Method::edmd)
-    for (const auto& sp : s.species)
+    for (const auto& sp : s.species) {
       if (!(sp.diameter > 0.0))
         throw InputError(name + ": species " + sp.name + " has diameter 0, which edmd cannot simulate");
+      if (sp.test_particles)
+        throw InputError(name + ": species " + sp.name +
+                         " has test_particles = true, which edmd cannot simulate (its contacts are geometric: use "
+                         "dsmc-homogeneous or dsmc-cells)");
+    }
   if (s.measurements.mobility && !s.drag.enabled)
     throw InputError(name + ": measurements has \"mobility\" but [perturbation.drag] is missing");
   if (s.measurements.zero_field_mobility) {

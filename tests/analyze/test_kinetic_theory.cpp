@@ -58,4 +58,31 @@ TEST(KineticTheory, UndrivenOrThreeDimensionalIsNotClaimed) {
   EXPECT_FALSE(gaussian_temperatures(in));
 }
 
+TEST(KineticTheory, LeavesTestParticlesOut) {
+  // The gas's temperature is that of the gas alone, whatever the tracers' number; the tracers'
+  // is the limit of a single tracer (its density → 0).
+  auto input = [](double n_tracer, int test) {
+    KineticTheoryInput in;
+    in.number_density = {0.1, n_tracer};
+    in.mass = {1.0, 4.0};
+    in.physics.method = "dsmc-homogeneous";
+    in.physics.thermostat = "heat-bath";
+    in.physics.bath_temperature = 1.0;
+    in.physics.bath_gamma = 0.05;
+    in.physics.diameter = {1.0, 1.0};
+    in.physics.coupled = {1, 0};
+    in.physics.test_particles = {0, test};
+    in.physics.alpha = {{0.7, 0.7}, {0.7, 0.7}};
+    return in;
+  };
+  const auto many = gaussian_temperatures(input(0.1, 1));
+  const auto few = gaussian_temperatures(input(1e-9, 0));
+  ASSERT_TRUE(many && few);
+  EXPECT_NEAR((*many)[0], (*few)[0], 1e-8);
+  EXPECT_NEAR((*many)[1], (*few)[1], 1e-8);
+  const auto physical = gaussian_temperatures(input(0.1, 0));  // as many real tracers: they cool the gas
+  ASSERT_TRUE(physical);
+  EXPECT_GT(std::abs((*physical)[0] - (*many)[0]), 1e-3);
+}
+
 }  // namespace granfd

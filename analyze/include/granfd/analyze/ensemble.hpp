@@ -91,7 +91,9 @@ class Ensemble {
   /// ([output] particles), else count(s).
   [[nodiscard]] std::size_t system_count(std::size_t s) const { return m_system_counts[s]; }
   [[nodiscard]] bool holds_part_of_the_system() const { return m_system_counts != m_counts; }
-  [[nodiscard]] double fraction(std::size_t s) const;  ///< x_s = N_s/N of the system
+  /// x_s = N_s/N of the system, N over the species that are not test particles (simulate's
+  /// scene.hpp); 0 for test particles, which are at infinite dilution.
+  [[nodiscard]] double fraction(std::size_t s) const;
   [[nodiscard]] double mass(std::size_t s) const { return m_masses[s]; }        ///< m_s, NaN when unknown
   /// Frames [first, last) of file k inside the time window.
   [[nodiscard]] std::pair<std::size_t, std::size_t> frames(std::size_t k) const { return m_frames[k]; }

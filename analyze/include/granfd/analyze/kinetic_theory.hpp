@@ -7,7 +7,8 @@
 //                           uncoupled species 0
 //   collisions with r:      n_r χ σ_rs 4√(π/2) τ^{3/2} (1 + α_rs) m_s μ_r [½ μ_r (α_rs − 1) − (T_s − T_r)/(M τ)]
 //                           with μ_r = m_r/(m_s + m_r), M = m_s + m_r, τ = T_s/m_s + T_r/m_r
-// (the mean energy change of an s particle per unit time between Maxwellians at T_s, T_r).
+// (the mean energy change of an s particle per unit time between Maxwellians at T_s, T_r);
+// r runs over the species that are not test particles (no one feels those: scene.hpp).
 // χ is the pair correlation at contact: 1 for DSMC (molecular chaos), Henderson's
 // (1 − 7φ/16)/(1 − φ)² for MD. Solved by Newton's method.
 #include <optional>

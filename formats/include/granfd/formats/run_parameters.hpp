@@ -19,6 +19,9 @@ struct RunParameters {
   std::vector<std::size_t> count;
   std::vector<double> mass;  ///< m_s (the same empty case)
   std::vector<int> coupled;                     ///< 1 when species s is driven
+  /// 1 when species s are test particles (scene.hpp: they act on no one, n and φ leave them out).
+  /// All 0 for files without the dataset (written before 2026-12-16).
+  std::vector<int> test_particles;
   std::vector<std::vector<double>> alpha;       ///< α_rs
   std::string thermostat;                       ///< white-noise, heat-bath, none
   double xi0_squared = 0, zeta = 0;             ///< white noise

@@ -21,6 +21,11 @@ struct SpeciesSpec {
   double mass = 1.0;      ///< m_s
   double diameter = 1.0;  ///< σ_s; 0 makes the species point-like (no collisions), for validation
   bool coupled = true;    ///< driven by the thermostat (false: the thermometer case)
+  /// Test particles (the tracer limit of the Boltzmann–Lorentz equation): they collide with the
+  /// other species' particles, which do not feel it, and never with each other, so that N_s of
+  /// them are N_s independent single tracers at infinite dilution. DSMC only; they do not count
+  /// in the density n (nor φ) the box is derived from.
+  bool test_particles = false;
 };
 
 struct ThermostatSpec {
@@ -95,11 +100,12 @@ struct Scene {
   std::uint64_t seed = 1;
   std::size_t realizations = 1;
 
+  /// N, test particles included (the rows of the state).
   [[nodiscard]] std::size_t n_particles() const;
   [[nodiscard]] double volume() const;
-  /// n = N / V
+  /// n = N / V, over the species that are not test particles
   [[nodiscard]] double number_density() const;
-  /// φ = Σ_s N_s v_d(σ_s/2) / V
+  /// φ = Σ_s N_s v_d(σ_s/2) / V, over the species that are not test particles
   [[nodiscard]] double packing_fraction() const;
   [[nodiscard]] const char* method_name() const;
   [[nodiscard]] std::string thermostat_description() const;
