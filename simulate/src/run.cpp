@@ -97,26 +97,44 @@ H5mdWriterConfig writer_config(const Scene& scene, const ParticleState& state, s
 // The observables written every observables_interval: per species kinetic energy and temperature
 // (with the centre-of-mass velocity removed, unbiased: raw kinetic temperatures are low by about
 // 1/N), collisions per pair and the energy balance since production began; the temperatures
-// are kept for the run summary's time averages.
+// are kept for the run summary's time averages. A species part of which is dragged has the
+// temperature of the rest: the drift of the dragged ones would add m (μξ)²/d to theirs.
 class ObservableRecorder {
  public:
-  ObservableRecorder(const Scene& scene, const ParticleState& state, const EngineCounters& at_start)
-      : m_species(scene.species.size()), m_at_start(at_start), m_temperatures(m_species),
+  ObservableRecorder(const Scene& scene, const ParticleState& state, const EngineCounters& at_start,
+                     const std::vector<std::size_t>& dragged)
+      : m_species(scene.species.size()), m_at_start(at_start), m_undragged(m_species), m_temperatures(m_species),
         m_kinetic(m_species), m_temperature(m_species), m_raw(m_species),
         m_counts(m_species * (m_species + 1) / 2), m_balance(2) {
     if (scene.thermostat.remove_com_velocity && state.n > 1) {
       std::vector<std::size_t> counts;
       std::vector<double> masses;
-      for (const auto& sp : scene.species) counts.push_back(sp.count), masses.push_back(sp.mass);
-      m_unbias = peculiar_temperature_correction(counts, masses);
+      std::vector<int> test;
+      for (const auto& sp : scene.species)
+        counts.push_back(sp.count), masses.push_back(sp.mass), test.push_back(sp.test_particles ? 1 : 0);
+      m_unbias = peculiar_temperature_correction(counts, masses, test);
+    }
+    for (std::size_t s = 0; s < m_species; ++s) {
+      std::vector<std::size_t> rest;
+      for (std::size_t i = state.species_begin[s]; i < state.species_begin[s + 1]; ++i)
+        if (!std::binary_search(dragged.begin(), dragged.end(), i)) rest.push_back(i);
+      if (!rest.empty() && rest.size() < state.species_begin[s + 1] - state.species_begin[s])
+        m_undragged[s] = std::move(rest);
     }
   }
 
   void record(H5mdWriter& writer, std::int64_t c, double t, const ParticleState& state, const EngineCounters& now) {
     const std::size_t S = m_species;
+    const auto d = static_cast<std::size_t>(state.dimension);
     for (std::size_t s = 0; s < S; ++s) {
       m_kinetic[s] = state.kinetic_energy(s);
       m_raw[s] = state.temperature(s);
+      if (const auto& rest = m_undragged[s]; !rest.empty()) {
+        double twice_kinetic = 0;
+        for (const std::size_t i : rest)
+          for (std::size_t a = 0; a < d; ++a) twice_kinetic += state.mass[i] * state.velocity[i * d + a] * state.velocity[i * d + a];
+        m_raw[s] = twice_kinetic / static_cast<double>(rest.size() * d);
+      }
     }
     for (std::size_t s = 0; s < S; ++s) {
       m_temperature[s] = m_raw[s];
@@ -143,6 +161,7 @@ class ObservableRecorder {
   std::size_t m_species;
   EngineCounters m_at_start;
   std::vector<double> m_unbias;
+  std::vector<std::vector<std::size_t>> m_undragged;  // per species partly dragged: the others (else empty)
   std::vector<std::vector<double>> m_temperatures;
   std::vector<double> m_kinetic, m_temperature, m_raw, m_counts, m_balance;  // scratch of one record
 };
@@ -207,7 +226,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   if (config.fields.contains(Field::malliavin_weight)) engine->driving().accumulate_malliavin_weights();
   const std::int64_t origin = state.step;  // production steps and times are counted from here
   const EngineCounters at_start = engine->counters();
-  ObservableRecorder recorder(scene, state, at_start);
+  ObservableRecorder recorder(scene, state, at_start, drag.tagged());
   RunSummary summary;
   summary.output = output;
   summary.realization = realization;

@@ -31,4 +31,15 @@ TEST(PeculiarTemperature, InverseOfTheBiasMatrix) {
   EXPECT_THROW((void)peculiar_temperature_correction({1}, {2.0}), StateError);
 }
 
+TEST(PeculiarTemperature, TestParticlesAreOutsideTheCentreOfMass) {
+  // A gas of 10 and test particles: the gas's correction is that of the gas alone, the test
+  // particles' temperature is taken as it is.
+  const auto c = peculiar_temperature_correction({10, 4}, {2.0, 5.0}, {0, 1});
+  ASSERT_EQ(c.size(), 4U);
+  EXPECT_DOUBLE_EQ(c[0], 10.0 / 9.0);
+  EXPECT_DOUBLE_EQ(c[1], 0.0);
+  EXPECT_DOUBLE_EQ(c[2], 0.0);
+  EXPECT_DOUBLE_EQ(c[3], 1.0);
+}
+
 }  // namespace granfd

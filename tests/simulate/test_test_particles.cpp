@@ -98,7 +98,7 @@ TEST(TestParticles, AreForDsmcAndNeedAGas) {
   EXPECT_THROW(
       {
         try {
-          parse_scene(
+          (void)parse_scene(
               "method = \"edmd\"\nseed = 1\n[box]\npacking_fraction = 0.1\n[[species]]\nname = \"A\"\ncount = 10\nmass "
               "= "
               "1.0\n[[species]]\nname = \"t\"\ncount = 2\nmass = 1.0\ntest_particles = true\n" +
@@ -115,7 +115,7 @@ TEST(TestParticles, AreForDsmcAndNeedAGas) {
   EXPECT_THROW(
       {
         try {
-          parse_scene(
+          (void)parse_scene(
               "method = \"dsmc-homogeneous\"\nseed = 1\n[box]\nnumber_density = 0.1\n[[species]]\nname = \"t\"\ncount "
               "= "
               "2\nmass = 1.0\ntest_particles = true\n" +
@@ -177,7 +177,7 @@ production = 1
   ASSERT_GT(at.size(), 500U);
   ASSERT_LT(lambda, 0.5);
   std::size_t short_gaps = 0;
-  for (std::size_t i = 1; i < at.size(); ++i) short_gaps += (at[i] - at[i - 1]) < 0.5 / lambda ? 1 : 0;
+  for (std::size_t i = 1; i < at.size(); ++i) short_gaps += static_cast<double>(at[i] - at[i - 1]) < 0.5 / lambda ? 1 : 0;
   const double fraction = static_cast<double>(short_gaps) / static_cast<double>(at.size() - 1);
   std::cout << at.size() << " collisions, " << lambda << " candidates per step, " << 100 * fraction
             << " % of gaps under half the candidates' mean spacing\n";

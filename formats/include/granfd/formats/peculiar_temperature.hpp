@@ -12,8 +12,10 @@
 namespace granfd {
 
 /// A⁻¹ above, row-major S × S, from N_s and m_s (Eigen's full-pivot LU); StateError when A is
-/// singular (a single particle).
+/// singular (a single particle). Species with test_particles[s] ≠ 0 are outside V (their
+/// velocities are neither part of it nor shifted by it): their rows and columns are the identity.
 [[nodiscard]] std::vector<double> peculiar_temperature_correction(const std::vector<std::size_t>& counts,
-                                                                  const std::vector<double>& masses);
+                                                                  const std::vector<double>& masses,
+                                                                  const std::vector<int>& test_particles = {});
 
 }  // namespace granfd
