@@ -63,6 +63,21 @@ TEST(Scene, ParsesAValidScene) {
   EXPECT_EQ(fields_needed(s.measurements), FieldSet(Field::velocity));
 }
 
+TEST(Scene, TestParticlesAreLeftOutOfTheDensityAndNeedDsmcAndAGas) {
+  const std::string tracers = replace(base, "mass = 2.0", "mass = 2.0\ntest_particles = true");
+  const Scene s = parse_scene(tracers, "s.toml");
+  EXPECT_TRUE(s.species[1].test_particles);
+  EXPECT_EQ(s.n_particles(), 15U);
+  EXPECT_DOUBLE_EQ(s.volume(), 10 / 0.1);  // from the 10 of A alone
+  EXPECT_DOUBLE_EQ(s.number_density(), 0.1);
+  EXPECT_EQ(error_of(replace(tracers, "dsmc-homogeneous", "edmd")),
+            "s.toml: species B has test_particles = true, which edmd cannot simulate (its contacts are geometric: use "
+            "dsmc-homogeneous or dsmc-cells)");
+  EXPECT_EQ(error_of(replace(tracers, "mass = 1.0", "mass = 1.0\ntest_particles = true")),
+            "s.toml: every species has test_particles = true: test particles need a species that is not, to collide "
+            "with");
+}
+
 TEST(Scene, RefusesBadValuesNamingFileKeyAndValue) {
   EXPECT_EQ(error_of(replace(base, "AB = 0.8", "AB = 1.3")), "s.toml: [restitution] AB = 1.3 is outside [0, 1]");
   EXPECT_EQ(error_of(replace(base, "mass = 2.0", "mass = -2.0")),

@@ -1,6 +1,7 @@
 // Test particles (scene.hpp: the tracer limit): the gas does not feel them, they never meet, they
 // collide at the gas's Boltzmann rate and, when elastic, reach the bath's temperature; the box's
-// density leaves them out (the kinetic theory's: tests/analyze/test_kinetic_theory.cpp).
+// density leaves them out (the kinetic theory's: tests/analyze/test_kinetic_theory.cpp; the
+// scene's refusals: tests/simulate/test_scene.cpp).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -11,7 +12,6 @@
 
 #include "../formats/synthetic.hpp"
 #include "../sigma.hpp"
-#include "granfd/formats/error.hpp"
 #include "granfd/simulate/engines.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
@@ -89,46 +89,6 @@ TEST(TestParticles, CollideAtTheGasRateAndReachTheBathTemperature) {
   EXPECT_WITHIN_SIGMA(s.species[1].temperature, T, 4);
   std::cout << "gas-tracer collisions per tracer " << nu.value << " ± " << nu.error << ", Boltzmann " << exact
             << "; T_tracer " << s.species[1].temperature.value << " ± " << s.species[1].temperature.error << '\n';
-}
-
-TEST(TestParticles, AreForDsmcAndNeedAGas) {
-  const std::string tail =
-      "[restitution]\nall = 1.0\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.01\n[time]\ndt = "
-      "0.1\nproduction = 1\n";
-  EXPECT_THROW(
-      {
-        try {
-          (void)parse_scene(
-              "method = \"edmd\"\nseed = 1\n[box]\npacking_fraction = 0.1\n[[species]]\nname = \"A\"\ncount = 10\nmass "
-              "= "
-              "1.0\n[[species]]\nname = \"t\"\ncount = 2\nmass = 1.0\ntest_particles = true\n" +
-                  tail,
-              "md.toml");
-        } catch (const InputError& e) {
-          EXPECT_NE(std::string(e.what()).find("md.toml: species t has test_particles = true, which edmd cannot"),
-                    std::string::npos)
-              << e.what();
-          throw;
-        }
-      },
-      InputError);
-  EXPECT_THROW(
-      {
-        try {
-          (void)parse_scene(
-              "method = \"dsmc-homogeneous\"\nseed = 1\n[box]\nnumber_density = 0.1\n[[species]]\nname = \"t\"\ncount "
-              "= "
-              "2\nmass = 1.0\ntest_particles = true\n" +
-                  tail,
-              "alone.toml");
-        } catch (const InputError& e) {
-          EXPECT_NE(std::string(e.what()).find("alone.toml: every species has test_particles = true"),
-                    std::string::npos)
-              << e.what();
-          throw;
-        }
-      },
-      InputError);
 }
 
 TEST(TestParticles, ALoneParticleCollidesWithoutMemory) {
