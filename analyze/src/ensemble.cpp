@@ -108,6 +108,7 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
     m_frames.emplace_back(a, b);
   }
   compute_spacing();
+  compute_fractions();
 }
 
 void Ensemble::compute_spacing() {
@@ -126,14 +127,14 @@ void Ensemble::compute_spacing() {
   if (uniform) m_spacing = spacing;
 }
 
-double Ensemble::fraction(std::size_t s) const {
+void Ensemble::compute_fractions() {
   const auto& physics = info(0).physics;
-  auto acts = [&](std::size_t r) {  // test particles are at infinite dilution
-    return !physics || r >= physics->test_particles.size() || physics->test_particles[r] == 0;
-  };
+  auto acts = [&](std::size_t r) { return !physics || !physics->are_test_particles(r); };  // infinite dilution
   std::size_t n = 0;
   for (std::size_t r = 0; r < m_system_counts.size(); ++r) n += acts(r) ? m_system_counts[r] : 0;
-  return acts(s) ? static_cast<double>(m_system_counts[s]) / static_cast<double>(n) : 0.0;
+  m_fractions.clear();
+  for (std::size_t s = 0; s < m_system_counts.size(); ++s)
+    m_fractions.push_back(acts(s) ? static_cast<double>(m_system_counts[s]) / static_cast<double>(n) : 0.0);
 }
 
 void Ensemble::require(FieldSet fields, const std::string& what) const {

@@ -235,6 +235,7 @@ Ensemble::Ensemble(const std::vector<Archive>& partials, const std::vector<std::
                      " file: an ensemble needs two or more (analyze one file directly: its error bars come from "
                      "blocks of its origins)");
   compute_spacing();
+  compute_fractions();
 }
 
 }  // namespace granfd

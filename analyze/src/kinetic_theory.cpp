@@ -26,7 +26,7 @@ std::vector<double> balance(const std::vector<double>& T, const KineticTheoryInp
         f[s] += d * p.bath_gamma * (p.bath_temperature - T[s]) / m;
     }
     for (std::size_t r = 0; r < S; ++r) {
-      if (r < p.test_particles.size() && p.test_particles[r]) continue;  // no one feels a test particle
+      if (p.are_test_particles(r)) continue;  // no one feels a test particle
       const double M = m + in.mass[r], mu = in.mass[r] / M, tau = T[s] / m + T[r] / in.mass[r];
       const double sigma = 0.5 * (p.diameter[s] + p.diameter[r]);
       const double a = p.alpha[s][r];

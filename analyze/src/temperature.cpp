@@ -56,7 +56,7 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   for (std::size_t s = 0; s < S; ++s) counts.push_back(ens.count(s)), masses.push_back(ens.mass(s));
   const auto& physics = ens.info(0).physics;
   const std::vector<int> test = physics ? physics->test_particles : std::vector<int>{};
-  auto is_test = [&](std::size_t s) { return s < test.size() && test[s] != 0; };
+  auto is_test = [&](std::size_t s) { return physics && physics->are_test_particles(s); };
   const std::vector<double> unbias =
       from_observables ? std::vector<double>{} : peculiar_temperature_correction(counts, masses, test);
   std::vector<double> raw(S);

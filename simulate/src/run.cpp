@@ -128,13 +128,16 @@ class ObservableRecorder {
     const auto d = static_cast<std::size_t>(state.dimension);
     for (std::size_t s = 0; s < S; ++s) {
       m_kinetic[s] = state.kinetic_energy(s);
-      m_raw[s] = state.temperature(s);
-      if (const auto& rest = m_undragged[s]; !rest.empty()) {
-        double twice_kinetic = 0;
-        for (const std::size_t i : rest)
-          for (std::size_t a = 0; a < d; ++a) twice_kinetic += state.mass[i] * state.velocity[i * d + a] * state.velocity[i * d + a];
-        m_raw[s] = twice_kinetic / static_cast<double>(rest.size() * d);
+      const auto& rest = m_undragged[s];
+      if (rest.empty()) {
+        m_raw[s] = state.temperature(s);
+        continue;
       }
+      double twice_kinetic = 0;
+      for (const std::size_t i : rest)
+        for (std::size_t a = 0; a < d; ++a)
+          twice_kinetic += state.mass[i] * state.velocity[i * d + a] * state.velocity[i * d + a];
+      m_raw[s] = twice_kinetic / static_cast<double>(rest.size() * d);
     }
     for (std::size_t s = 0; s < S; ++s) {
       m_temperature[s] = m_raw[s];

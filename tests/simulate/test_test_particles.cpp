@@ -95,8 +95,8 @@ TEST(TestParticles, ALoneParticleCollidesWithoutMemory) {
   // One tracer among point particles (σ = 0: the gas never collides with itself), both under the
   // bath: every candidate is the tracer's. Its candidates per step must be independent draws: with
   // the fractional candidates carried from step to step they came every 1/λ steps exactly (λ the
-  // candidates per step), no collision followed another sooner, and the bath, acting between
-  // them, left a coupled tracer 2.5 % cooler than as many test particles (Fig. 6 A).
+  // candidates per step), and the bath, acting between them, left a coupled tracer 2.5 % cooler
+  // than as many test particles (Fig. 6 A).
   const std::string text = R"(method = "dsmc-homogeneous"
 seed = 41
 measurements = ["temperature"]
@@ -124,24 +124,31 @@ production = 1
 )";
   const Scene scene = parse_scene(text, "lone_tracer");
   auto engine = make_integrator(scene, initial_state(scene, 0), 0);
+  // Each step's candidate count: with λ < 1 a Bernoulli draw if memoryless, so that two steps in a
+  // row both have one (λ² of the pairs of steps) as often as chance says; with the carry, never.
   const std::int64_t steps = 100000;
-  std::vector<std::int64_t> at;  // steps with a collision
+  std::vector<std::uint64_t> candidates;
   std::uint64_t seen = 0;
   for (std::int64_t k = 0; k < steps; ++k) {
     engine->advance(1);
-    const std::uint64_t now = engine->counters().collisions[1];  // pairs: gas-gas, gas-tracer, tracer-tracer
-    if (now > seen) at.push_back(k);
+    const std::uint64_t now = engine->counters().candidates;
+    candidates.push_back(now - seen);
     seen = now;
   }
-  const double lambda = static_cast<double>(engine->counters().candidates) / static_cast<double>(steps);
-  ASSERT_GT(at.size(), 500U);
+  const double lambda = static_cast<double>(seen) / static_cast<double>(steps);
   ASSERT_LT(lambda, 0.5);
-  std::size_t short_gaps = 0;
-  for (std::size_t i = 1; i < at.size(); ++i) short_gaps += static_cast<double>(at[i] - at[i - 1]) < 0.5 / lambda ? 1 : 0;
-  const double fraction = static_cast<double>(short_gaps) / static_cast<double>(at.size() - 1);
-  std::cout << at.size() << " collisions, " << lambda << " candidates per step, " << 100 * fraction
-            << " % of gaps under half the candidates' mean spacing\n";
-  EXPECT_GT(fraction, 0.02);
+  std::size_t more_than_one = 0, in_a_row = 0;
+  for (std::size_t k = 0; k < candidates.size(); ++k) {
+    more_than_one += candidates[k] > 1 ? 1 : 0;
+    if (k > 0) in_a_row += candidates[k] > 0 && candidates[k - 1] > 0 ? 1 : 0;
+  }
+  EXPECT_EQ(more_than_one, 0U);  // λ < 1: 0 or 1 a step
+  // The adapted majorant moves λ by a few % between adaptations, which raises λ² by less than
+  // a tenth of the bound's 4σ (σ² ≈ the Poisson count's mean).
+  const double expected = lambda * lambda * static_cast<double>(steps - 1);
+  std::cout << lambda << " candidates per step, " << in_a_row
+            << " pairs of steps in a row with one (chance: " << expected << ")\n";
+  EXPECT_NEAR(static_cast<double>(in_a_row), expected, 4.0 * std::sqrt(expected));
 }
 
 }  // namespace granfd

@@ -93,7 +93,7 @@ class Ensemble {
   [[nodiscard]] bool holds_part_of_the_system() const { return m_system_counts != m_counts; }
   /// x_s = N_s/N of the system, N over the species that are not test particles (simulate's
   /// scene.hpp); 0 for test particles, which are at infinite dilution.
-  [[nodiscard]] double fraction(std::size_t s) const;
+  [[nodiscard]] double fraction(std::size_t s) const { return m_fractions[s]; }
   [[nodiscard]] double mass(std::size_t s) const { return m_masses[s]; }        ///< m_s, NaN when unknown
   /// Frames [first, last) of file k inside the time window.
   [[nodiscard]] std::pair<std::size_t, std::size_t> frames(std::size_t k) const { return m_frames[k]; }
@@ -114,7 +114,9 @@ class Ensemble {
   std::optional<double> m_spacing;
   int m_dimension = 0;
   std::vector<std::string> m_notes;
-  void compute_spacing();  // m_spacing from the windows' times
+  std::vector<double> m_fractions;
+  void compute_spacing();    // m_spacing from the windows' times
+  void compute_fractions();  // m_fractions from the system's counts and its test particles
   ProductMode m_mode = ProductMode::compute;
   Archive m_products;
   std::vector<std::string> m_digests;  // per file: content digest (duplicates across partials)

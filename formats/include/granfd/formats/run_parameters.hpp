@@ -26,6 +26,10 @@ struct RunParameters {
   std::string thermostat;                       ///< white-noise, heat-bath, none
   double xi0_squared = 0, zeta = 0;             ///< white noise
   double bath_temperature = 0, bath_gamma = 0;  ///< heat bath
+
+  [[nodiscard]] bool are_test_particles(std::size_t s) const {
+    return s < test_particles.size() && test_particles[s] != 0;
+  }
 };
 
 }  // namespace granfd
