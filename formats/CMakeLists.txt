@@ -1,6 +1,7 @@
 add_library(granfd_formats
   src/hdf5.cpp
   src/trajectory.cpp
+  src/axis_selection.cpp
   src/h5md_reader.cpp
   src/h5md_writer.cpp
   src/lammps_dump_reader.cpp

@@ -60,6 +60,12 @@ if(GRANFD_SYSTEM_PYTHON)
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/open_with_mdanalysis.py
                    $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-tests)
   set_tests_properties(mdanalysis_and_h5py_open_a_granfd_file PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  # A 2-D run's exports in MDAnalysis (H5MD, LAMMPSDUMP), ASE (extxyz) and LAMMPS (read_dump), and a
+  # 2-D run stored in a 3-D file analysed in 2-D.
+  add_test(NAME exports_open_in_mdanalysis_ase_and_lammps
+           COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/exports_open_in_their_tools.py
+                   $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-exports)
+  set_tests_properties(exports_open_in_mdanalysis_ase_and_lammps PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
   # The README's quickstart blocks are what the code prints (scripts/regenerate-docs rewrites them).
   add_test(NAME docs_quickstart_block_matches
            COMMAND ${GRANFD_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/regenerate-docs --check --granfd $<TARGET_FILE:granfd>)

@@ -64,7 +64,11 @@ void print_text(const TrajectoryInfo& info) {
     }
     o << '\n';
   }
-  o << "particles:   N = " << info.n_particles << ", d = " << info.dimension << '\n';
+  o << "particles:   N = " << info.n_particles << ", d = " << info.dimension;
+  if (info.stored_dimension > info.dimension)
+    o << " (" << info.stored_dimension << " axes stored; "
+      << (info.system_dimension ? "the rest are padding, flat" : "the rest are flat or left out") << ')';
+  o << '\n';
   o << "box:         ";
   if (info.box.edges.empty()) o << "open";
   for (std::size_t a = 0; a < info.box.edges.size(); ++a)
@@ -129,6 +133,7 @@ void print_json(const TrajectoryInfo& info) {
             {"particle_group", info.particle_group},
             {"n_particles", info.n_particles},
             {"dimension", info.dimension},
+            {"stored_dimension", info.stored_dimension},
             {"n_frames", info.n_frames}};
   Json edges = Json::array(), periodic = Json::array();
   for (double e : info.box.edges) edges.push_back(json_number(e));

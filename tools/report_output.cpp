@@ -48,6 +48,15 @@ std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens)
 }
 
 // The table goes to `out`: stdout, or stderr when the JSON itself goes to stdout (--json -).
+namespace {
+// What the readers guessed or fixed (a flat axis dropped, unwrapped positions, masses given) is
+// in the notes and, since it changes what the numbers mean, on stderr too.
+void print_reader_warnings(const AnalysisReport& r) {
+  for (const auto& n : r.notes)
+    if (n.rfind("warning: ", 0) == 0) std::cerr << n << '\n';
+}
+}  // namespace
+
 void print_table(const AnalysisReport& r, std::ostream& out) {
   std::ostringstream o;
   char line[512];
@@ -85,6 +94,7 @@ void print_table(const AnalysisReport& r, std::ostream& out) {
   out << o.str();
   out.flush();
   for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
+  print_reader_warnings(r);
 }
 
 void print_fd_checks(const AnalysisReport& r, std::ostream& out) {
@@ -110,6 +120,7 @@ void print_fd_checks(const AnalysisReport& r, std::ostream& out) {
   out << o.str();
   out.flush();
   for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
+  print_reader_warnings(r);
 }
 
 Json json_number(double x) { return std::isfinite(x) ? Json(x) : Json(nullptr); }

@@ -100,6 +100,7 @@ namespace {
 // The species rows of the report, and the note on files that hold part of the system.
 AnalysisReport species_rows(const Ensemble& ens) {
   AnalysisReport r;
+  r.notes = ens.notes();
   const std::size_t S = ens.n_species();
   for (std::size_t s = 0; s < S; ++s) {
     SpeciesReport sp;

@@ -24,10 +24,12 @@ struct XyzFrame {
   std::optional<double> time;
   std::optional<std::int64_t> step;
   std::string properties;
+  bool extended = false;  // the comment line has Properties or Lattice (else plain XYZ)
 };
 
 struct Layout {
   int species = -1, mass = -1, id = -1;
+  bool species_from_type = false;
   int position = -1, velocity = -1, momenta = -1;
   std::size_t count = 0;
 };
@@ -82,8 +84,10 @@ Layout parse_properties(const std::string& properties, const std::string& where)
       throw FormatError(where + ": Properties " + name + " has " + std::to_string(count) +
                         " columns (at least 1, at most 1024)");
     const int n = static_cast<int>(count);
-    if (name == "species" || name == "element")
+    if ((name == "species" || name == "element") && !l.species_from_type)
       l.species = column;
+    else if (name == "type" && type == "S" && n == 1)  // granfd's export: the species name beside its symbol
+      l.species = column, l.species_from_type = true;
     else if (name == "pos")
       l.position = column;
     else if (name == "vel" || name == "velo" || name == "velocities")
@@ -141,6 +145,7 @@ void ExtxyzReader::scan() {
     const std::string cwhere = m_where + ":" + std::to_string(line_number);
     const auto kv = parse_comment(line);
     f.properties = kv.count("Properties") ? kv.at("Properties") : "species:S:1:pos:R:3";
+    f.extended = kv.count("Properties") > 0 || kv.count("Lattice") > 0;
     if (kv.count("Lattice")) {
       split_words(kv.at("Lattice"), words);
       if (words.size() != 9)
@@ -197,10 +202,12 @@ void ExtxyzReader::scan() {
 ExtxyzReader::ExtxyzReader(const std::filesystem::path& path, const ReaderOptions& options)
     : m_where(path.string()), m_in(path, std::ios::binary) {
   m_info.path = path;
-  m_info.format = "extended XYZ";
+  m_info.format = "extended XYZ";  // or plain XYZ, once the frames are scanned
   if (!m_in) throw FormatError(m_where + ": cannot open for reading");
   scan();
   const XyzFrame& f0 = m_frames.front();
+  if (std::none_of(m_frames.begin(), m_frames.end(), [](const XyzFrame& f) { return f.extended; }))
+    m_info.format = "XYZ";
   m_layout = parse_properties(f0.properties, m_where);
   m_in.clear();
   m_in.seekg(f0.atoms_offset);

@@ -292,6 +292,13 @@ void H5mdReader::read_granfd_parameters(hid_t f) {
     if (planned.size() != 1 || planned[0] < 0) throw FormatError(w + "/planned_frames is not one non-negative count");
     m_info.planned_frames = static_cast<std::size_t>(planned[0]);
   }
+  if (hdf5::has_attribute(params.id(), "system_dimension")) {
+    const auto d = hdf5::read_int_attribute(params.id(), "system_dimension", w).at(0);
+    if (d < 1 || d >= m_info.dimension)
+      throw FormatError(w + ": system_dimension is " + std::to_string(d) + " for " + std::to_string(m_info.dimension) +
+                        " stored axes");
+    m_info.system_dimension = static_cast<int>(d);
+  }
   if (hdf5::has_attribute(params.id(), "run_id"))
     m_info.run_id = hdf5::read_string_attribute(params.id(), "run_id", w);
   if (hdf5::has_attribute(params.id(), "realization")) {
@@ -532,7 +539,31 @@ void H5mdReader::read_fixed_particle_data(hid_t file, const std::string& group) 
 
 void H5mdReader::detect_unwrapped_positions() {
   m_info.positions = PositionConvention::wrapped;
-  if (!m_info.fields.contains(Field::image) || m_info.n_frames == 0) return;
+  if (!m_info.fields.contains(Field::position) || m_info.n_frames == 0) return;
+  if (!m_info.fields.contains(Field::image)) {
+    // Without images, positions that span more than an edge are not wrapped: they are continuous
+    // paths (MDAnalysis and pyh5md write them so), used as they are.
+    const std::size_t T = m_info.n_frames;
+    const auto d = static_cast<std::size_t>(m_info.dimension);
+    for (std::size_t frame : {T - 1, T / 2, std::size_t{0}}) {
+      FrameBlock b = read(frame, 1, Field::position);
+      const auto x = b.position_of(0);
+      const auto edges = b.box_edges_of(0);
+      for (std::size_t a = 0; a < d; ++a) {
+        if (!m_info.box.periodic[a]) continue;
+        double lo = INFINITY, hi = -INFINITY;
+        for (std::size_t i = 0; i < m_info.n_particles; ++i) lo = std::min(lo, x[i * d + a]), hi = std::max(hi, x[i * d + a]);
+        if (hi - lo > edges[a] * (1 + 1e-9) + 1e-12) {
+          m_info.positions = PositionConvention::unwrapped;
+          m_info.warnings.push_back(m_where + ": positions span " + number_text(lo) + " to " + number_text(hi) +
+                                    " on axis " + std::to_string(a) + ", more than the edge " + number_text(edges[a]) +
+                                    ", and no images are stored: they are taken as unwrapped");
+          return;
+        }
+      }
+    }
+    return;
+  }
   // LAMMPS' `dump_modify unwrap yes` stores unwrapped positions and the true images. In a frame
   // with non-zero images exactly one of these holds: the positions span at most L (wrapped), or
   // position − L·image does (unwrapped). Look at the last frame first: images grow with time.

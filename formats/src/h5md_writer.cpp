@@ -233,6 +233,7 @@ void write_provenance(H5mdWriter::Impl& w, hid_t f) {
   hdf5::write_string_attribute(params.id(), "host", host_name(), w.where);
   hdf5::write_strings_attribute(params.id(), "species_names", c.species_names, w.where);
   if (!c.imported_from.empty()) hdf5::write_string_attribute(params.id(), "imported_from", c.imported_from, w.where);
+  if (c.system_dimension > 0) hdf5::write_int_attribute(params.id(), "system_dimension", {c.system_dimension}, true, w.where);
   if (c.planned_frames) {
     const auto planned = static_cast<std::int64_t>(*c.planned_frames);
     hdf5::write_fixed(f, "/parameters/granfd/planned_frames", H5T_NATIVE_INT64, H5T_STD_I64LE, {1}, &planned, w.where);
@@ -274,8 +275,8 @@ void create_perturbation_markers(H5mdWriter::Impl& w, hid_t f) {
   if (c.kicks) {
     const std::string base = "/parameters/granfd/perturbation/kick";
     auto amp = hdf5::create_group(f, base + "/amplitude", w.where);
-    hdf5::write_int_attribute(amp.id(), "kick_axis", {1}, true, w.where);
-    hdf5::write_int_attribute(amp.id(), "wave_axis", {0}, true, w.where);
+    hdf5::write_int_attribute(amp.id(), "kick_axis", {c.kick_axis}, true, w.where);
+    hdf5::write_int_attribute(amp.id(), "wave_axis", {c.wave_axis}, true, w.where);
     w.kick_step = hdf5::create_extensible(f, base + "/amplitude/step", H5T_STD_I64LE, {}, 64, w.where);
     w.kick_time = hdf5::create_extensible(f, base + "/amplitude/time", H5T_IEEE_F64LE, {}, 64, w.where);
     w.kick_amplitude = hdf5::create_extensible(f, base + "/amplitude/value", H5T_IEEE_F64LE, {}, 64, w.where);

@@ -10,7 +10,7 @@
 namespace granfd {
 
 ImportSummary import_trajectory(const std::filesystem::path& input, const std::filesystem::path& output,
-                                const ReaderOptions& options) {
+                                const ReaderOptions& options, int padded_dimension) {
   if (std::filesystem::exists(output) && std::filesystem::equivalent(input, output))
     throw InputError("-o " + output.string() + " is the input file");
   auto reader = open_trajectory(input, options);
@@ -27,12 +27,19 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
   if (!info.box.any_periodic())
     throw FormatError(where + ": the box is open (no periodic axis); the granfd contract needs a periodic box");
 
+  const auto d = static_cast<std::size_t>(info.dimension);
+  const std::size_t D = std::max<std::size_t>(d, static_cast<std::size_t>(std::max(padded_dimension, 0)));
   H5mdWriterConfig config;
   config.author = info.author.empty() ? "granfd import" : info.author;
   config.n_particles = info.n_particles;
-  config.dimension = info.dimension;
+  config.dimension = static_cast<int>(D);
   config.box_edges = info.box.edges;
   config.periodic = info.box.periodic;
+  if (D > d) {
+    config.system_dimension = info.dimension;
+    config.box_edges.resize(D, 1.0);
+    config.periodic.resize(D, false);
+  }
   config.species = info.species;
   config.species_names = info.species_names;
   config.mass = info.mass;
@@ -55,13 +62,16 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
   config.drag = info.markers.has_drag;
   config.drag_tagged = info.markers.drag.tagged;
   config.drag_force = info.markers.drag.force;
+  config.drag_force.resize(D, 0.0);
   config.kicks = info.markers.has_kicks;
+  config.kick_axis = info.markers.kick.kick_axis;
+  config.wave_axis = info.markers.kick.wave_axis;
   H5mdWriter writer(output, config);
 
   ImportSummary summary;
   summary.warnings = info.warnings;
   summary.n_particles = info.n_particles;
-  const std::size_t stride = info.n_particles * static_cast<std::size_t>(info.dimension);
+  const std::size_t stride = info.n_particles * d, padded_stride = info.n_particles * D;
   const std::size_t block = std::max<std::size_t>(1, (std::size_t{1} << 22U) / std::max<std::size_t>(stride, 1));
   // Positions are unwrapped as the analysis of the input would (images, or minimum image), then
   // folded into [0, L) with their image counts, so position + L·image is that unwrapped path.
@@ -71,9 +81,15 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
     unwrapper.emplace(info, UnwrapMode::automatic);
     read_fields |= unwrapper->required_fields();
   }
-  const auto d = static_cast<std::size_t>(info.dimension);
-  std::vector<double> wrapped(stride);
-  std::vector<std::int32_t> image(stride);
+  std::vector<double> wrapped(stride), padded(D > d ? padded_stride : 0), padded_velocity(padded.size());
+  std::vector<std::int32_t> image(stride), padded_image(D > d ? padded_stride : 0);
+  // Rows of d values spread into rows of D, the rest left 0.
+  auto pad = [&](std::span<const double> from, std::vector<double>& to) -> std::span<const double> {
+    if (D == d || from.empty()) return from;
+    for (std::size_t i = 0; i < info.n_particles; ++i)
+      for (std::size_t a = 0; a < d; ++a) to[i * D + a] = from[i * d + a];
+    return to;
+  };
   for (std::size_t first = 0; first < info.n_frames; first += block) {
     const std::size_t count = std::min(block, info.n_frames - first);
     FrameBlock b = reader->read(first, count, read_fields);
@@ -105,6 +121,17 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
         }
       }
       if (fields.contains(Field::velocity)) velocity = b.velocity_of(t);
+      if (D > d) {
+        position = pad(position, padded);
+        velocity = pad(velocity, padded_velocity);
+        if (!images.empty()) {
+          for (std::size_t i = 0; i < info.n_particles; ++i)
+            for (std::size_t a = 0; a < d; ++a) padded_image[i * D + a] = images[i * d + a];
+          images = padded_image;
+        }
+        writer.append_frame(b.step[t], b.time[t], position, images, velocity);
+        continue;
+      }
       writer.append_frame(b.step[t], b.time[t], position, images, velocity);
     }
   }

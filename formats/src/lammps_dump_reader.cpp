@@ -222,6 +222,9 @@ void LammpsDumpReader::scan() {
   std::vector<std::string_view> words;
   DumpFrame frame;
   bool in_frame = false;
+  // LAMMPS writes ITEM: TIME (dump_modify time yes) before ITEM: TIMESTEP (dump_custom.cpp);
+  // other writers put it after. Before a TIMESTEP it waits for the frame that TIMESTEP opens.
+  std::optional<double> pending_time;
   while (true) {
     if (!read_line(m_in, line)) break;
     ++line_number;
@@ -233,6 +236,8 @@ void LammpsDumpReader::scan() {
       if (in_frame)
         throw FormatError(where + ": frame at timestep " + std::to_string(frame.timestep) + " has no ATOMS section");
       frame = DumpFrame{};
+      frame.time = pending_time;
+      pending_time.reset();
       in_frame = true;
       // The value line is read first, so that the message names its line, not the ITEM line
       // (the order in which a call's arguments are evaluated is unspecified).
@@ -240,7 +245,10 @@ void LammpsDumpReader::scan() {
       frame.timestep = parse_int(value, m_where + ":" + std::to_string(line_number));
     } else if (line.rfind("ITEM: TIME", 0) == 0) {
       const std::string& value = next("a time");
-      frame.time = parse_double(value, m_where + ":" + std::to_string(line_number));
+      const double t = parse_double(value, m_where + ":" + std::to_string(line_number));
+      std::optional<double>& slot = in_frame ? frame.time : pending_time;
+      if (slot) throw FormatError(where + ": a second ITEM: TIME for one frame");
+      slot = t;
     } else if (line.rfind("ITEM: NUMBER OF ATOMS", 0) == 0) {
       const std::string& value = next("an atom count");
       const auto n = parse_int(value, m_where + ":" + std::to_string(line_number));
@@ -294,6 +302,7 @@ void LammpsDumpReader::scan() {
       next("a value");
     }
   }
+  if (pending_time) throw FormatError(m_where + ": ITEM: TIME at the end of the file, with no frame after it");
   if (in_frame)
     throw FormatError(m_where + ": last frame (timestep " + std::to_string(frame.timestep) +
                       ") is cut before its ATOMS");

@@ -18,6 +18,13 @@ void assign_species(TrajectoryInfo& info, const std::vector<std::string>& labels
 /// checks the result. Every reader calls it last in its constructor.
 void apply_options(TrajectoryInfo& info, const ReaderOptions& options);
 
+/// The trajectory through the axes it is analysed in: those `--dimension d` keeps (the first d),
+/// or, without it, all but the flat ones (positions constant and velocities zero in frames spread
+/// over the file: a 2-D run in a 3-D file), with a warning; a flat axis that moves in a frame read
+/// later is a FormatError naming the frame. Markers are mapped to the kept axes.
+[[nodiscard]] std::unique_ptr<TrajectoryReader> select_axes(std::unique_ptr<TrajectoryReader> reader,
+                                                            const ReaderOptions& options);
+
 /// d = 2 when a 3-column file holds a flat third coordinate (LAMMPS and ASE write z for 2-D).
 [[nodiscard]] bool third_axis_is_flat(const std::vector<double>& z);
 

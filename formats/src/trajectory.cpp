@@ -294,6 +294,7 @@ void check_content(const TrajectoryInfo& info, std::vector<std::string>* sink) {
 
 void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
   const std::string where = info.path.string();
+  info.stored_dimension = info.dimension;
   check_content(info, options.content_problems);
   if (options.dt) {
     if (!(*options.dt > 0.0) || !std::isfinite(*options.dt))
@@ -422,7 +423,7 @@ std::unique_ptr<TrajectoryReader> open_trajectory(const std::filesystem::path& p
     case FileFormat::automatic:
       break;
   }
-  return reader;
+  return detail::select_axes(std::move(reader), options);
 }
 
 }  // namespace granfd

@@ -106,7 +106,10 @@ ParticleState initial_state(const Scene& scene, std::uint64_t realization) {
   if (!scene.initial_state.empty()) {
     // The last frame of a trajectory: same N, d, box and species layout, positions (and
     // velocities, when it has them).
-    auto reader = open_trajectory(scene.initial_state);
+    // In the scene's d: a configuration may well have an axis on which nothing moves yet.
+    ReaderOptions in_scene_dimension;
+    in_scene_dimension.dimension = scene.dimension;
+    auto reader = open_trajectory(scene.initial_state, in_scene_dimension);
     const auto& info = reader->info();
     const std::string where = scene.initial_state.string();
     if (info.n_particles != st.n || info.dimension != scene.dimension)

@@ -57,7 +57,8 @@ Whole read_whole(const std::filesystem::path& path) {
   return w;
 }
 
-void expect_same_trajectory(const Whole& a, const Whole& b, bool up_to_first_frame_images) {
+// velocity_ulps: extended XYZ stores momenta m·v, from which v comes back to a rounding or two.
+void expect_same_trajectory(const Whole& a, const Whole& b, bool up_to_first_frame_images, bool from_momenta = false) {
   ASSERT_EQ(a.info.n_frames, b.info.n_frames);
   ASSERT_EQ(a.info.n_particles, b.info.n_particles);
   ASSERT_EQ(a.info.dimension, b.info.dimension);
@@ -66,7 +67,13 @@ void expect_same_trajectory(const Whole& a, const Whole& b, bool up_to_first_fra
   EXPECT_EQ(a.info.species, b.info.species);
   EXPECT_EQ(a.info.mass, b.info.mass);
   EXPECT_EQ(a.info.box.edges, b.info.box.edges);
-  EXPECT_EQ(a.velocity, b.velocity);  // 17 significant digits: exact
+  if (!from_momenta) {
+    EXPECT_EQ(a.velocity, b.velocity);  // 17 significant digits: exact
+  } else {
+    ASSERT_EQ(a.velocity.size(), b.velocity.size());
+    for (std::size_t k = 0; k < a.velocity.size(); ++k)
+      ASSERT_NEAR(a.velocity[k], b.velocity[k], 4e-16 * std::abs(a.velocity[k])) << k;
+  }
   const std::size_t stride = a.info.n_particles * static_cast<std::size_t>(a.info.dimension);
   double worst = 0;
   for (std::size_t k = 0; k < a.unwrapped.size(); ++k) {
@@ -85,18 +92,33 @@ TEST(CliExport, LammpsDumpAndExtendedXyzImportBackToTheSameTrajectory) {
   const auto run = test::temp_path("export_run.h5");
   ASSERT_EQ(test::granfd("simulate -q --overwrite " + scene_path.string() + " -o " + run.string()).exit_code, 0);
   const Whole original = read_whole(run);
-  for (const std::string to : {"lammps", "extxyz"}) {
+  for (const std::string to : {"lammps", "extxyz", "h5md3"}) {
     const auto text = test::temp_path("export." + to), back = test::temp_path("export_back_" + to + ".h5");
     const auto e = test::granfd("export " + run.string() + " --to " + to + " -o " + text.string());
     ASSERT_EQ(e.exit_code, 0) << e.err;
     EXPECT_NE(e.out.find("41 frames of 50 particles"), std::string::npos) << e.out;
-    // The dump names species by type (1, 2) and by element (A, B); the importer reads the type.
+    if (to == "h5md3") {
+      // Three axes stored, z flat and marked as padding: read back in 2-D, without a warning.
+      const Whole padded = read_whole(text);
+      EXPECT_EQ(padded.info.stored_dimension, 3);
+      EXPECT_TRUE(padded.info.warnings.empty()) << padded.info.warnings.front();
+      expect_same_trajectory(original, padded, false);
+      continue;
+    }
+    // The dump has no ITEM: TIME (MDAnalysis does not parse it): time = step · dt, with dt in the
+    // summary; it names species by type (1, 2) and by element (A, B); the importer reads the type.
+    std::string dt;
+    if (to == "lammps") {
+      const auto at = e.out.find("dt = ");
+      ASSERT_NE(at, std::string::npos) << e.out;
+      dt = " --dt " + e.out.substr(at + 5, e.out.find_first_of(" \n", at + 5) - at - 5);
+    }
     const auto i = test::granfd("import " + text.string() + " -o " + back.string() +
-                                (to == "lammps" ? " --species-map 1=A,2=B" : ""));
+                                (to == "lammps" ? " --species-map 1=A,2=B" + dt : ""));
     ASSERT_EQ(i.exit_code, 0) << i.err;
     const Whole imported = read_whole(back);
     EXPECT_EQ(imported.info.species_names, original.info.species_names) << to;
-    expect_same_trajectory(original, imported, to == "extxyz");
+    expect_same_trajectory(original, imported, to == "extxyz", to == "extxyz");
   }
 }
 
@@ -107,7 +129,7 @@ TEST(CliExport, BadRequestsAreOneLine) {
   ASSERT_EQ(test::granfd("simulate -q --overwrite " + scene_path.string() + " -o " + run.string()).exit_code, 0);
   const auto r = test::granfd("export " + run.string() + " --to pdb -o " + test::temp_path("x.pdb").string());
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("--to 'pdb' is not one of lammps, extxyz"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("--to 'pdb' is not one of lammps, extxyz, h5md3"), std::string::npos) << r.err;
   const auto same = test::granfd("export " + run.string() + " --to lammps -o " + run.string());
   EXPECT_EQ(same.exit_code, 2) << same.err;
   // An open box has no edges to write: refused, not made up (pyh5md's 1-D random walk).

@@ -5,8 +5,7 @@ Usage: open_with_mdanalysis.py GRANFD_BINARY WORK_DIR
 
 Simulates a 3-D DSMC run with a drag (so that the perturbation markers are written), then checks
 that MDAnalysis (Debian's python3-mdanalysis) reads every frame with the positions, velocities,
-times and box that granfd's own extended-XYZ export gives, and that h5py finds the unit
-attributes. Exits 77 (skipped) when MDAnalysis or h5py is missing, unless
+times and box that h5py reads from the datasets, and that h5py finds the unit attributes. Exits 77 (skipped) when MDAnalysis or h5py is missing, unless
 GRANFD_REQUIRE_PYTHON_TOOLS=1 (scripts/test sets it, so CI cannot skip it).
 """
 import os
@@ -60,24 +59,14 @@ segment = 4.0
 """
 
 
-def read_extxyz(path):
-    """Frames of granfd's extended-XYZ export: (lattice diagonal, time, positions, velocities)."""
-    frames = []
-    with open(path) as f:
-        while True:
-            line = f.readline()
-            if not line:
-                return frames
-            n = int(line)
-            comment = f.readline()
-            lattice = comment.split('Lattice="')[1].split('"')[0].split()
-            time = float(comment.split("Time=")[1].split()[0])
-            rows = [f.readline().split() for _ in range(n)]
-            # species x y z vx vy vz mass (Properties=species:S:1:pos:R:3:velo:R:3:mass:R:1)
-            pos = np.array([[float(v) for v in r[1:4]] for r in rows])
-            vel = np.array([[float(v) for v in r[4:7]] for r in rows])
-            diag = [float(lattice[0]), float(lattice[4]), float(lattice[8])]
-            frames.append((diag, time, pos, vel))
+def read_stored(path):
+    """Frames as the file stores them, through h5py: (box diagonal, time, positions, velocities)."""
+    with h5py.File(path, "r") as f:
+        g = f["/particles/all"]
+        edges = g["box/edges/value"][()]
+        times = g["position/time"][()]
+        pos, vel = g["position/value"][()], g["velocity/value"][()]
+    return [(list(np.diag(edges[t])), times[t], pos[t], vel[t]) for t in range(len(times))]
 
 
 def main():
@@ -85,13 +74,10 @@ def main():
     os.makedirs(work, exist_ok=True)
     scene = os.path.join(work, "scene3d.toml")
     run = os.path.join(work, "run3d.h5")
-    xyz = os.path.join(work, "run3d.extxyz")
     with open(scene, "w") as f:
         f.write(SCENE)
     subprocess.run([granfd, "simulate", scene, "-o", run, "-q", "--overwrite"], check=True, stdout=subprocess.DEVNULL)
-    subprocess.run([granfd, "export", run, "-o", xyz, "--to", "extxyz", "--overwrite"], check=True,
-                   stdout=subprocess.DEVNULL)
-    reference = read_extxyz(xyz)
+    reference = read_stored(run)
 
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")

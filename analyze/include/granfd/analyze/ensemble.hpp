@@ -102,7 +102,9 @@ class Ensemble {
   /// Throws InputError naming the file when a field or the time is missing for `what`.
   void require(FieldSet fields, const std::string& what) const;
   void require_masses(const std::string& what) const;
+  /// What the readers guessed or fixed, per file ("warning: …"), and incompleteness.
   [[nodiscard]] std::vector<std::string>& notes() { return m_notes; }
+  [[nodiscard]] const std::vector<std::string>& notes() const { return m_notes; }
 
  private:
   AnalysisOptions m_options;

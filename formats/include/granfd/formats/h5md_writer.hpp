@@ -48,6 +48,7 @@ struct H5mdWriterConfig {
   std::vector<std::int64_t> drag_tagged;
   std::vector<double> drag_force;  ///< [d]
   bool kicks = false;              ///< declare the kick markers
+  int kick_axis = 1, wave_axis = 0;  ///< the kicked axis and the wave vector's (KickMarkers)
   // /parameters/granfd
   std::string scene_text;
   std::uint64_t seed = 0;
@@ -56,6 +57,10 @@ struct H5mdWriterConfig {
   std::string method;
   std::string thermostat;
   std::string imported_from;             ///< `granfd import`: the source file, format and creator
+  /// The system's dimension when it is less than `dimension`: the axes beyond it are flat padding
+  /// (z = 0, v_z = 0: `granfd export --to h5md3` of a 2-D run, for readers that need three axes).
+  /// Written as /parameters/granfd/system_dimension; 0: the system has `dimension` axes.
+  int system_dimension = 0;
   std::optional<std::size_t> planned_frames;  ///< frames the run will write (/parameters/granfd/planned_frames)
   std::optional<RunParameters> physics;  ///< /parameters/granfd/physics (simulated runs)
 };

@@ -37,7 +37,10 @@ struct TrajectoryInfo {
   std::vector<std::string> particle_groups;  ///< all particle groups found (H5MD)
 
   std::size_t n_particles = 0;  ///< N
-  int dimension = 0;            ///< d (the extent of position/value, see docs/file-format.md)
+  int dimension = 0;            ///< d: the axes analysed (the stored ones but flat ones, or --dimension)
+  int stored_dimension = 0;     ///< the axes the file stores (d, or more when some are flat or left out)
+  /// granfd files padded to more axes than the system has (/parameters/granfd/system_dimension).
+  std::optional<int> system_dimension;
   std::size_t n_frames = 0;     ///< T
   Box box;                      ///< the box of the first frame
   bool box_varies = false;      ///< edges differ between frames
@@ -100,7 +103,7 @@ struct ReaderOptions {
   std::map<std::string, double> masses;            ///< species label → mass, for files without mass
   std::map<std::string, std::string> species_map;  ///< file label → species name (merges labels)
   std::string particle_group;                      ///< H5MD group name; "" = the only / the "all" group
-  std::optional<int> dimension;                    ///< text formats: d, instead of guessing 2 from a flat z
+  std::optional<int> dimension;                    ///< d: the first d stored axes, instead of dropping flat ones
   /// `validate`: content problems (species ids, time, masses, markers, run parameters) are
   /// collected here, one line each, instead of stopping at the first. Analyses never set it.
   std::vector<std::string>* content_problems = nullptr;
