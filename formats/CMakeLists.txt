@@ -1,3 +1,4 @@
+find_package(toml11 CONFIG REQUIRED)
 add_library(granfd_formats
   src/hdf5.cpp
   src/trajectory.cpp
@@ -9,6 +10,7 @@ add_library(granfd_formats
   src/unwrap.cpp
   src/import.cpp
   src/export.cpp
+  src/protocol_file.cpp
   src/validate.cpp
   src/estimate.cpp
   src/results_writer.cpp
@@ -19,7 +21,7 @@ target_include_directories(granfd_formats PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRE
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_include_directories(granfd_formats SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(granfd_formats PRIVATE ${HDF5_DEFINITIONS})
-target_link_libraries(granfd_formats PRIVATE ${HDF5_C_LIBRARIES} $<BUILD_INTERFACE:granfd_version> Boost::headers
+target_link_libraries(granfd_formats PRIVATE ${HDF5_C_LIBRARIES} toml11::toml11 $<BUILD_INTERFACE:granfd_version> Boost::headers
                       Eigen3::Eigen
                       PUBLIC $<BUILD_INTERFACE:granfd_warnings>)
 set_target_properties(granfd_formats PROPERTIES EXPORT_NAME formats)

@@ -34,7 +34,8 @@ granfd_test(test_cli cli
   cli/test_mutations.cpp
   cli/test_cli_measure.cpp
   cli/test_cli_export.cpp
-  cli/test_cli_merge.cpp)
+  cli/test_cli_merge.cpp
+  cli/test_cli_protocol.cpp)
 target_link_libraries(test_cli PRIVATE nlohmann_json::nlohmann_json granfd::analyze)  # JSON parsed; partials damaged  # the JSON documents, parsed
 add_dependencies(test_cli granfd)
 

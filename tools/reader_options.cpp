@@ -16,6 +16,8 @@ void add_reader_flags(CLI::App& command, ReaderFlags& flags) {
   command.add_option("--group", flags.group, "H5MD particle group (default: the only one, or 'all')");
   command.add_option("--dimension", flags.dimension, "the d axes to analyse (default: the stored ones but any flat axis)")
       ->check(CLI::Range(1, 3));
+  command.add_option("--protocol", flags.protocol,
+                     "P.toml: the drag and kicks the run applied, which its file does not record (docs/protocol.md)");
 }
 
 static std::pair<std::string, std::string> split_pair(const std::string& item, const std::string& option) {
@@ -54,6 +56,7 @@ ReaderOptions to_reader_options(const ReaderFlags& flags) {
   }
   o.particle_group = flags.group;
   if (flags.dimension) o.dimension = *flags.dimension;
+  o.protocol = flags.protocol;
   return o;
 }
 

@@ -17,6 +17,7 @@ struct ReaderFlags {
   std::string species_map;
   std::string group;
   std::optional<int> dimension;
+  std::string protocol;
 };
 
 void add_reader_flags(CLI::App& command, ReaderFlags& flags);

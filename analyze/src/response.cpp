@@ -86,7 +86,9 @@ FileKicks kicks_of(Ensemble& ens, std::size_t k) {
   const auto [a, b] = ens.frames(k);
   // ẏ(t_k⁻) = ẏ(t_k⁺) − ξγ cos(kx)/m needs the masses, and a frame at a kick that shows the
   // velocities just after it, which is how granfd writes them (run.hpp).
-  out.control_variate = info.creator == "granfd" && info.has_mass();
+  // The pre-kick velocities come from the frame at the kick, which shows them just after it in
+  // granfd's runs and by a protocol's definition.
+  out.control_variate = (info.creator == "granfd" || info.markers.from_protocol) && info.has_mass();
   const bool control_variate = options.response_control_variate && out.control_variate;
   for (std::size_t j = 0; j < kicks.size(); ++j) {
     const Kick& kick = kicks[j];
@@ -265,7 +267,7 @@ ResponseResult compute_response(Ensemble& ens) {
   }
   r.method = "R over " + std::to_string(r.kicks) + " kicks (fresh signs each" +
              (control_variate ? "; control variate: the pre-kick part subtracted with its coefficient fitted per lag"
-                              : options.response_control_variate ? "; no control variate (needs a granfd file with "
+                              : options.response_control_variate ? "; no control variate (needs a granfd file or a protocol, with "
                                                                    "masses and at least 8 kicks)"
                                                                  : "; plain, no control variate") +
              "), C " + corr.method + ", n_k = " + std::to_string(mode);

@@ -49,6 +49,13 @@ std::optional<double> exact_dt(const TrajectoryInfo& info) {
 
 }  // namespace
 
+std::vector<std::int64_t> lammps_ids(const TrajectoryInfo& info) {
+  std::vector<std::int64_t> ids(info.n_particles);
+  const bool own = !info.id.empty() && std::all_of(info.id.begin(), info.id.end(), [](auto id) { return id >= 1; });
+  for (std::size_t i = 0; i < ids.size(); ++i) ids[i] = own ? info.id[i] : static_cast<std::int64_t>(i + 1);
+  return ids;
+}
+
 bool is_element_symbol(const std::string& symbol) {
   return std::any_of(std::begin(element_symbols), std::end(element_symbols),
                      [&](const char* e) { return symbol == e; });
@@ -124,6 +131,7 @@ ExportSummary export_trajectory(const std::filesystem::path& input, const std::f
   std::vector<bool> periodic(3, false);
   for (std::size_t a = 0; a < d && a < info.box.edges.size(); ++a) edges[a] = info.box.edges[a];
   for (std::size_t a = 0; a < d && a < info.box.periodic.size(); ++a) periodic[a] = info.box.periodic[a];
+  const std::vector<std::int64_t> ids = lammps_ids(info);
   FrameBlock block;
   const std::size_t chunk = reader->preferred_block_frames();
   for (std::size_t first = 0; first < info.n_frames; first += chunk) {
@@ -178,7 +186,7 @@ ExportSummary export_trajectory(const std::filesystem::path& input, const std::f
         const auto s = static_cast<std::size_t>(info.species[i]);
         const std::string& name = info.species_names[s];
         const double mass = info.has_mass() ? info.mass[i] : 1.0;
-        const std::int64_t id = info.id.empty() ? static_cast<std::int64_t>(i + 1) : info.id[i];
+        const std::int64_t id = ids[i];
         auto c = [&](const std::vector<double>& v, std::size_t a) { return a < d ? v[a] : 0.0; };
         const double vx = velocities ? block.velocity[k] : 0.0, vy = velocities && d > 1 ? block.velocity[k + 1] : 0.0,
                      vz = velocities && d > 2 ? block.velocity[k + 2] : 0.0;

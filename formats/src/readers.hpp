@@ -7,6 +7,10 @@
 
 namespace granfd::detail {
 
+struct ReaderAccess {
+  static TrajectoryInfo& info(TrajectoryReader& reader) { return reader.m_info; }
+};
+
 std::unique_ptr<TrajectoryReader> open_h5md(const std::filesystem::path& path, const ReaderOptions& options);
 std::unique_ptr<TrajectoryReader> open_lammps_dump(const std::filesystem::path& path, const ReaderOptions& options);
 std::unique_ptr<TrajectoryReader> open_extxyz(const std::filesystem::path& path, const ReaderOptions& options);

@@ -11,6 +11,7 @@
 
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/input_file.hpp"
+#include "granfd/formats/protocol_file.hpp"
 #include "hdf5.hpp"
 #include "readers.hpp"
 
@@ -423,7 +424,12 @@ std::unique_ptr<TrajectoryReader> open_trajectory(const std::filesystem::path& p
     case FileFormat::automatic:
       break;
   }
-  return detail::select_axes(std::move(reader), options);
+  reader = detail::select_axes(std::move(reader), options);
+  if (!options.protocol.empty()) {
+    TrajectoryInfo& info = detail::ReaderAccess::info(*reader);
+    info.markers = read_protocol(options.protocol, info);
+  }
+  return reader;
 }
 
 }  // namespace granfd

@@ -12,107 +12,18 @@
 
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/input_file.hpp"
+#include "granfd/formats/toml_table.hpp"
 
 namespace granfd {
 
 namespace {
-
-// A TOML table with the file name and its dotted path, for messages; remembers the keys read so
-// that the unknown ones can be refused.
-class Table {
- public:
-  Table(const toml::value& v, std::string file, std::string path)
-      : m_v(v), m_file(std::move(file)), m_path(std::move(path)) {
-    if (!v.is_table()) throw InputError(m_file + ": " + where() + " is not a table");
-  }
-  [[nodiscard]] std::string where() const { return m_path.empty() ? "top level" : "[" + m_path + "]"; }
-  [[nodiscard]] std::string key_name(const std::string& key) const {
-    return m_path.empty() ? key : "[" + m_path + "] " + key;
-  }
-  [[nodiscard]] bool has(const std::string& key) const { return m_v.as_table().count(key) > 0; }
-  [[nodiscard]] InputError error(const std::string& key, const std::string& what) const {
-    return InputError(m_file + ": " + key_name(key) + " " + what);
-  }
-  const toml::value& get(const std::string& key) {
-    m_seen.insert(key);
-    return m_v.as_table().at(key);
-  }
-  double number(const std::string& key, std::optional<double> fallback, double lo, double hi, bool open_lo = false) {
-    if (!has(key)) {
-      if (!fallback) throw error(key, "is missing");
-      return *fallback;
-    }
-    const auto& v = get(key);
-    double x = 0.0;
-    if (v.is_floating())
-      x = v.as_floating();
-    else if (v.is_integer())
-      x = static_cast<double>(v.as_integer());
-    else
-      throw error(key, "= " + toml::format(v) + " is not a number");
-    const bool below = open_lo ? !(x > lo) : !(x >= lo);
-    if (below || !(x <= hi) || !std::isfinite(x))
-      throw error(key, "= " + number_text(x) + " is outside " + (open_lo ? "(" : "[") + number_text(lo) + ", " +
-                           number_text(hi) + "]");
-    return x;
-  }
-  std::int64_t integer(const std::string& key, std::optional<std::int64_t> fallback, std::int64_t lo, std::int64_t hi) {
-    if (!has(key)) {
-      if (!fallback) throw error(key, "is missing");
-      return *fallback;
-    }
-    const auto& v = get(key);
-    if (!v.is_integer()) throw error(key, "= " + toml::format(v) + " is not an integer");
-    const auto x = v.as_integer();
-    if (x < lo || x > hi)
-      throw error(key,
-                  "= " + std::to_string(x) + " is outside [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-    return x;
-  }
-  std::string string(const std::string& key, std::optional<std::string> fallback,
-                     const std::vector<std::string>& allowed = {}) {
-    if (!has(key)) {
-      if (!fallback) throw error(key, "is missing");
-      return *fallback;
-    }
-    const auto& v = get(key);
-    if (!v.is_string()) throw error(key, "= " + toml::format(v) + " is not a string");
-    std::string s = v.as_string();
-    if (!allowed.empty() && std::find(allowed.begin(), allowed.end(), s) == allowed.end()) {
-      std::string list;
-      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw error(key, "= \"" + s + "\" is not one of " + list);
-    }
-    return s;
-  }
-  bool boolean(const std::string& key, bool fallback) {
-    if (!has(key)) return fallback;
-    const auto& v = get(key);
-    if (!v.is_boolean()) throw error(key, "= " + toml::format(v) + " is not true or false");
-    return v.as_boolean();
-  }
-  std::optional<Table> table(const std::string& key) {
-    if (!has(key)) return std::nullopt;
-    return Table(get(key), m_file, m_path.empty() ? key : m_path + "." + key);
-  }
-  void refuse_unknown() const {
-    for (const auto& [key, value] : m_v.as_table())
-      if (!m_seen.count(key)) throw InputError(m_file + ": " + key_name(key) + " is not a known key");
-  }
-  [[nodiscard]] const std::string& file() const { return m_file; }
-
- private:
-  const toml::value& m_v;
-  std::string m_file, m_path;
-  std::set<std::string> m_seen;
-};
 
 double ball_volume(int d, double radius) {
   return d == 2 ? std::numbers::pi * radius * radius : 4.0 / 3.0 * std::numbers::pi * radius * radius * radius;
 }
 
 // A duration that must be a whole number of time steps.
-void require_multiple_of_dt(const Table& t, const std::string& key, double value, double dt) {
+void require_multiple_of_dt(const TomlTable& t, const std::string& key, double value, double dt) {
   const double steps = value / dt;
   if (std::abs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps))
     throw t.error(key, "= " + number_text(value) + " is not a multiple of dt = " + number_text(dt));
@@ -154,50 +65,19 @@ std::string Scene::thermostat_description() const {
 
 namespace {
 
-// TOML is UTF-8 text without control characters other than tab and line ends. Checked before
-// toml11 sees the text: on malformed UTF-8 inside a literal string its parser reads past its
-// buffer (found by scripts/fuzz scene; tests/corpus/findings/scene-invalid-utf8.toml).
-void require_utf8_text(const std::string& text, const std::string& name) {
-  std::size_t line = 1;
-  for (std::size_t i = 0; i < text.size();) {
-    const auto c = static_cast<unsigned char>(text[i]);
-    const std::string where = name + ":" + std::to_string(line) + ": ";
-    if (c < 0x80) {
-      if (c == '\n') ++line;
-      if ((c < 0x20 && c != '\t' && c != '\n' && c != '\r') || c == 0x7f)
-        throw InputError(where + "control character " + std::to_string(c) + " (a scene is text)");
-      ++i;
-      continue;
-    }
-    const std::size_t length = c >= 0xf0 && c <= 0xf4 ? 4 : c >= 0xe0 ? 3 : c >= 0xc2 && c <= 0xdf ? 2 : 0;
-    bool valid = length > 0 && i + length <= text.size();
-    for (std::size_t k = 1; valid && k < length; ++k) valid = (static_cast<unsigned char>(text[i + k]) & 0xc0) == 0x80;
-    if (valid && length == 3) {  // no overlong forms, no surrogates
-      const auto c1 = static_cast<unsigned char>(text[i + 1]);
-      valid = !(c == 0xe0 && c1 < 0xa0) && !(c == 0xed && c1 >= 0xa0);
-    }
-    if (valid && length == 4) {  // no overlong forms, nothing above U+10FFFF
-      const auto c1 = static_cast<unsigned char>(text[i + 1]);
-      valid = !(c == 0xf0 && c1 < 0x90) && !(c == 0xf4 && c1 >= 0x90);
-    }
-    if (!valid) throw InputError(where + "byte " + std::to_string(i) + " is not UTF-8 (a scene is UTF-8 text)");
-    i += length;
-  }
-}
-
 }  // namespace
 
 namespace {
 
 // [[species]]: name, count, mass, diameter, coupled, test_particles.
-void parse_species(Table& top, Scene& s, const std::string& name) {
+void parse_species(TomlTable& top, Scene& s, const std::string& name) {
   if (!top.has("species")) throw InputError(name + ": [[species]] is missing");
   const auto& list = top.get("species");
   if (!list.is_array() || list.as_array().empty())
     throw InputError(name + ": species must be an array of tables [[species]]");
   std::set<std::string> names;
   for (std::size_t k = 0; k < list.as_array().size(); ++k) {
-    Table t(list.as_array()[k], name, "species." + std::to_string(k + 1));
+    TomlTable t(list.as_array()[k], name, "species." + std::to_string(k + 1));
     SpeciesSpec sp;
     sp.name = t.string("name", std::nullopt);
     if (sp.name.empty() || sp.name.find_first_of(" -=,") != std::string::npos)
@@ -218,7 +98,7 @@ void parse_species(Table& top, Scene& s, const std::string& name) {
 }
 
 // [restitution]: "A-B" keys, or "AB" when that concatenation is unambiguous; `all` fills the rest.
-void parse_restitution(Table& top, Scene& s, const std::string& name) {
+void parse_restitution(TomlTable& top, Scene& s, const std::string& name) {
   const std::size_t S = s.species.size();
   s.alpha.assign(S, std::vector<double>(S, -1.0));
   if (auto r = top.table("restitution")) {
@@ -251,7 +131,7 @@ void parse_restitution(Table& top, Scene& s, const std::string& name) {
 }
 
 // [box]: exactly one of side, packing_fraction, number_density; the cells of dsmc-cells.
-void parse_box(Table& top, Scene& s, const std::string& name) {
+void parse_box(TomlTable& top, Scene& s, const std::string& name) {
   auto box = top.table("box");
   if (!box) throw InputError(name + ": [box] is missing");
   const int given = static_cast<int>(box->has("side")) + static_cast<int>(box->has("packing_fraction")) +
@@ -299,7 +179,7 @@ void parse_box(Table& top, Scene& s, const std::string& name) {
 }
 
 // [thermostat]: white noise, heat bath or none.
-void parse_thermostat(Table& top, Scene& s, const std::string& name) {
+void parse_thermostat(TomlTable& top, Scene& s, const std::string& name) {
   std::vector<std::string> thermostat_choices;
   for (const auto& [kind, label] : thermostat_names) thermostat_choices.emplace_back(label);
   auto th = top.table("thermostat");
@@ -319,7 +199,7 @@ void parse_thermostat(Table& top, Scene& s, const std::string& name) {
 }
 
 // [time]: dt, equilibration, production.
-void parse_time(Table& top, Scene& s, const std::string& name) {
+void parse_time(TomlTable& top, Scene& s, const std::string& name) {
   auto time = top.table("time");
   if (!time) throw InputError(name + ": [time] is missing");
   s.dt = time->number("dt", std::nullopt, 0.0, 1e6, true);
@@ -334,7 +214,7 @@ void parse_time(Table& top, Scene& s, const std::string& name) {
 }
 
 // [output]: frame and observables intervals, compression, the species written.
-void parse_output(Table& top, Scene& s) {
+void parse_output(TomlTable& top, Scene& s) {
   if (auto out = top.table("output")) {
     s.output_interval = out->number("interval", s.dt, s.dt, s.production);
     s.observables_interval = out->number("observables_interval", s.output_interval, s.dt, s.production);
@@ -371,7 +251,7 @@ void parse_output(Table& top, Scene& s) {
 }
 
 // measurements = [...]: what the run writes fields for.
-void parse_measurements(Table& top, Scene& s, const std::string& name) {
+void parse_measurements(TomlTable& top, Scene& s, const std::string& name) {
   if (top.has("measurements")) {
     const auto& m = top.get("measurements");
     if (!m.is_array()) throw InputError(name + ": measurements must be an array of strings");
@@ -397,7 +277,7 @@ void parse_measurements(Table& top, Scene& s, const std::string& name) {
 }
 
 // [perturbation.drag] and [perturbation.kick].
-void parse_perturbations(Table& top, Scene& s) {
+void parse_perturbations(TomlTable& top, Scene& s) {
   const std::size_t S = s.species.size();
   if (auto p = top.table("perturbation")) {
     if (auto d = p->table("drag")) {
@@ -441,7 +321,7 @@ void parse_perturbations(Table& top, Scene& s) {
 }
 
 // [edmd]: the TC model, the collapse guard, the overlap checks.
-void parse_edmd(Table& top, Scene& s, const std::string& name) {
+void parse_edmd(TomlTable& top, Scene& s, const std::string& name) {
   if (auto md = top.table("edmd")) {
     if (s.method != Method::edmd)
       throw InputError(name + ": [edmd] is given but method is \"" + s.method_name() + "\"");
@@ -492,19 +372,10 @@ void check_consistency(const Scene& s, const std::string& name) {
 }  // namespace
 
 Scene parse_scene(const std::string& text, const std::string& name) {
-  require_utf8_text(text, name);
-  toml::value root;
-  try {
-    std::istringstream in(text);
-    root = toml::parse(in, name);
-  } catch (const toml::syntax_error& e) {
-    std::string what = e.what();
-    std::replace(what.begin(), what.end(), '\n', ' ');
-    throw InputError(name + ": TOML syntax error: " + what.substr(0, 300));
-  }
+  const toml::value root = parse_toml_text(text, name);
   Scene s;
   s.text = text;
-  Table top(root, name, "");
+  TomlTable top(root, name, "");
   std::vector<std::string> method_choices;
   for (const auto& [kind, label] : method_names) method_choices.emplace_back(label);
   s.method = *kind_named(top.string("method", std::nullopt, method_choices), method_names);
@@ -589,16 +460,7 @@ Scene load_scene(const std::filesystem::path& path, const std::vector<std::strin
   buffer << in.rdbuf();
   std::string text = buffer.str();
   if (!overrides.empty()) {
-    require_utf8_text(text, path.string());
-    toml::value root;
-    try {
-      std::istringstream stream(text);
-      root = toml::parse(stream, path.string());
-    } catch (const toml::syntax_error& e) {
-      std::string what = e.what();
-      std::replace(what.begin(), what.end(), '\n', ' ');
-      throw InputError(path.string() + ": TOML syntax error: " + what.substr(0, 300));
-    }
+    toml::value root = parse_toml_text(text, path.string());
     std::string header = "# " + path.filename().string() + " with";
     for (const auto& o : overrides) {
       apply_override(root, o, path.string());

@@ -15,6 +15,7 @@
 // (velocities from extended XYZ's momenta to the last bit or two).
 // A 2-D trajectory gets z = 0 (LAMMPS' 2-D box: periodic z bounds [−0.5, 0.5]; extxyz a
 // non-periodic z of 1).
+#include <cstdint>
 #include <filesystem>
 #include <map>
 #include <string>
@@ -40,6 +41,10 @@ using ElementMap = std::map<std::string, std::string>;
 /// for an output that is the input, WriteError when the disk refuses a write.
 ExportSummary export_trajectory(const std::filesystem::path& input, const std::filesystem::path& output,
                                 ExportFormat format, const ReaderOptions& options, const ElementMap& elements = {});
+
+/// The particle ids a LAMMPS dump of this trajectory holds: the file's own when they are all ≥ 1
+/// (LAMMPS ids are positive), else row + 1 (granfd's and most H5MD files count from 0).
+[[nodiscard]] std::vector<std::int64_t> lammps_ids(const TrajectoryInfo& info);
 
 /// Whether `symbol` is a chemical element's symbol as ASE spells it ("He", not "HE"), or X.
 [[nodiscard]] bool is_element_symbol(const std::string& symbol);

@@ -56,6 +56,9 @@ struct PerturbationMarkers {
   DragMarkers drag;
   bool has_kicks = false;
   KickMarkers kick;
+  /// Declared by a perturbation protocol (protocol_file.hpp), not read from the file: the frame
+  /// at a kick then shows the velocities just after it, as in granfd's own runs.
+  bool from_protocol = false;
 };
 
 }  // namespace granfd

@@ -104,10 +104,17 @@ struct ReaderOptions {
   std::map<std::string, std::string> species_map;  ///< file label → species name (merges labels)
   std::string particle_group;                      ///< H5MD group name; "" = the only / the "all" group
   std::optional<int> dimension;                    ///< d: the first d stored axes, instead of dropping flat ones
+  /// A perturbation protocol (protocol_file.hpp): the drag and kicks a foreign run applied,
+  /// declared beside its trajectory, become its markers. Empty: none.
+  std::filesystem::path protocol;
   /// `validate`: content problems (species ids, time, masses, markers, run parameters) are
   /// collected here, one line each, instead of stopping at the first. Analyses never set it.
   std::vector<std::string>* content_problems = nullptr;
 };
+
+namespace detail {
+struct ReaderAccess;  // open_trajectory's access to a reader's info (a protocol's markers)
+}
 
 /// Streams a trajectory in blocks of frames. Implementations read only the fields asked for.
 class TrajectoryReader {
@@ -137,6 +144,7 @@ class TrajectoryReader {
   virtual void read_frames(std::size_t first, std::size_t count, FieldSet fields, std::size_t first_particle,
                            std::size_t n_particles, FrameBlock& out);
   TrajectoryInfo m_info;
+  friend struct detail::ReaderAccess;
 };
 
 /// Opens any supported trajectory, applies the options (dt, masses, species map) and checks the
