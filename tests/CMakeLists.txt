@@ -67,6 +67,11 @@ if(GRANFD_SYSTEM_PYTHON)
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/exports_open_in_their_tools.py
                    $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-exports)
   set_tests_properties(exports_open_in_mdanalysis_ase_and_lammps PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  # A real LAMMPS run with fix addforce, analysed through its protocol (examples/lammps-drag).
+  add_test(NAME lammps_run_with_a_protocol
+           COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/lammps_run_with_a_protocol.py
+                   $<TARGET_FILE:granfd> ${CMAKE_SOURCE_DIR}/examples/lammps-drag ${CMAKE_BINARY_DIR}/lammps-drag)
+  set_tests_properties(lammps_run_with_a_protocol PROPERTIES LABELS validation SKIP_RETURN_CODE 77)
   # The README's quickstart blocks are what the code prints (scripts/regenerate-docs rewrites them).
   add_test(NAME docs_quickstart_block_matches
            COMMAND ${GRANFD_SYSTEM_PYTHON} ${CMAKE_SOURCE_DIR}/scripts/regenerate-docs --check --granfd $<TARGET_FILE:granfd>)
