@@ -121,6 +121,7 @@ class ExtxyzReader final : public TrajectoryReader {
   std::vector<XyzFrame> m_frames;
   Layout m_layout;
   bool m_from_momenta = false;
+  std::vector<double> m_flat_z;  // per particle: the first frame's z, when d = 2 drops a flat z
 };
 
 void ExtxyzReader::scan() {
@@ -229,6 +230,12 @@ ExtxyzReader::ExtxyzReader(const std::filesystem::path& path, const ReaderOption
   int d = options.dimension ? *options.dimension : (third_axis_is_flat(z) ? 2 : 3);
   if (d < 1 || d > 3) throw InputError("--dimension " + std::to_string(d) + " is outside [1, 3]");
   m_info.dimension = d;
+  if (d == 2 && !options.dimension) {
+    m_flat_z = z;
+    m_info.warnings.push_back(m_where + ": z is flat (" + number_text(z.front()) +
+                              " in the first frame): analysed as d = 2 (every frame read is checked; --dimension 3 "
+                              "keeps it)");
+  }
   m_info.n_particles = f0.n_atoms;
   m_info.n_frames = m_frames.size();
   m_info.box.dimension = d;
@@ -287,6 +294,13 @@ void ExtxyzReader::read_frames(std::size_t first, std::size_t count, FieldSet fi
       read_line(m_in, line);
       const std::string where = m_where + ":" + std::to_string(f.atoms_line + i);
       split_words(line, words);
+      if (!m_flat_z.empty() && fields.contains(Field::position)) {
+        const double z = parse_double(words[static_cast<std::size_t>(m_layout.position) + 2], where);
+        if (z != m_flat_z[i])
+          throw FormatError(where + ": z of particle " + std::to_string(i) + " is " + number_text(z) + " in frame " +
+                            std::to_string(first + t) + ", " + number_text(m_flat_z[i]) +
+                            " in the first: z is not flat; give --dimension 3");
+      }
       for (std::size_t a = 0; a < d; ++a) {
         if (fields.contains(Field::position))
           out.position[t * stride + i * d + a] =

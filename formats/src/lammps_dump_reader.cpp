@@ -91,6 +91,7 @@ class LammpsDumpReader final : public TrajectoryReader {
   std::ifstream m_in;
   std::vector<DumpFrame> m_frames;
   std::vector<double> m_first_mass;  // per row, as the first frame gives it (before any --mass)
+  std::vector<double> m_flat_z;      // per row: the z the first frame gives, when d = 2 drops a flat z column
   std::vector<std::int64_t> m_sorted_ids;
   std::vector<std::size_t> m_dense_row;  // id → row when ids are dense
   std::int64_t m_min_id = 0;
@@ -168,6 +169,14 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
     d = 2;
   if (d < 1 || d > 3) throw InputError("--dimension " + std::to_string(d) + " is outside [1, 3]");
   m_info.dimension = d;
+  // A z column dropped as flat from the first frame is held to it in every frame read.
+  if (d == 2 && !options.dimension && c0.position[2] >= 0) {
+    m_flat_z.resize(order.size());
+    for (std::size_t r = 0; r < order.size(); ++r) m_flat_z[r] = z[order[r]];
+    m_info.warnings.push_back(m_where + ": the z column is flat (" + number_text(z.front()) +
+                              " in the first frame): analysed as d = 2 (every frame read is checked; --dimension 3 "
+                              "keeps it)");
+  }
   m_info.n_particles = f0.n_atoms;
   m_info.n_frames = m_frames.size();
   m_info.box.dimension = d;
@@ -182,8 +191,14 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
     for (int a = 0; a < d; ++a)
       if (f.hi[a] - f.lo[a] != m_info.box.edges[static_cast<std::size_t>(a)]) m_info.box_varies = true;
   }
-  if (all_time)
+  if (all_time) {
     for (const auto& f : m_frames) m_info.time.push_back(*f.time);
+  } else {
+    const auto timed = std::count_if(m_frames.begin(), m_frames.end(), [](const DumpFrame& f) { return f.time.has_value(); });
+    if (timed > 0)
+      m_info.warnings.push_back(m_where + ": ITEM: TIME in " + std::to_string(timed) + " of " +
+                                std::to_string(m_frames.size()) + " frames: the time is not read (give --dt)");
+  }
 
   // Fields present in every frame.
   bool position = true, image = true, velocity = true, unwrapped = true, wrapped = true;
@@ -358,6 +373,13 @@ void LammpsDumpReader::read_frames(std::size_t first, std::size_t count, FieldSe
                             number_text(m_first_mass[row]) + " in the first");
       }
       const std::size_t at = t * stride + row * d;
+      if (!m_flat_z.empty() && fields.contains(Field::position)) {
+        const double z = parse_double(words[static_cast<std::size_t>(c.position[2])], where);
+        if (z != m_flat_z[row])
+          throw FormatError(where + ": z of atom id " + std::to_string(m_sorted_ids[row]) + " is " + number_text(z) +
+                            " in frame " + std::to_string(first + t) + ", " + number_text(m_flat_z[row]) +
+                            " in the first: z is not flat; give --dimension 3");
+      }
       for (std::size_t a = 0; a < d; ++a) {
         if (fields.contains(Field::position)) {
           double x = parse_double(words[static_cast<std::size_t>(c.position[a])], where);

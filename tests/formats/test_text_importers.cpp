@@ -128,6 +128,83 @@ TEST(LammpsDump, DimensionCanBeForced) {
   EXPECT_EQ(open_trajectory(path, o)->info().dimension, 3);
 }
 
+// The dump with an ITEM: TIME block per frame, before or after its TIMESTEP.
+std::string with_times(const std::string& dump, const std::vector<double>& times, bool before) {
+  std::string text;
+  std::size_t frame = 0, at = 0;
+  while ((at = dump.find("ITEM: TIMESTEP\n", at)) != std::string::npos) {
+    const std::size_t value_end = dump.find('\n', at + 15);
+    const std::string time = "ITEM: TIME\n" + g17(times.at(frame)) + "\n";
+    const std::size_t next = dump.find("ITEM: TIMESTEP\n", value_end);
+    const std::string rest = dump.substr(value_end + 1, (next == std::string::npos ? dump.size() : next) - value_end - 1);
+    text += before ? time + dump.substr(at, value_end + 1 - at) + rest : dump.substr(at, value_end + 1 - at) + time + rest;
+    ++frame, at = value_end;
+  }
+  return text;
+}
+
+TEST(LammpsDump, TimeIsReadBeforeOrAfterTheTimestep) {
+  // LAMMPS writes ITEM: TIME before ITEM: TIMESTEP (dump_modify time yes); other writers after.
+  const test::Synthetic s;
+  const std::string dump = lammps_dump(s, Coordinates::unwrapped_xyz);
+  std::vector<double> times;
+  for (std::size_t t = 0; t < s.n_frames; ++t) times.push_back(0.25 * static_cast<double>(t));
+  for (const bool before : {true, false}) {
+    const auto path = test::temp_path(std::string("time_") + (before ? "before" : "after") + ".lammpstrj");
+    std::ofstream(path) << with_times(dump, times, before);
+    const auto reader = open_trajectory(path);
+    ASSERT_EQ(reader->info().time.size(), s.n_frames) << before;
+    EXPECT_EQ(reader->info().time.back(), times.back()) << before;
+  }
+  // A time that decreases is refused, naming the frame.
+  std::swap(times[1], times[2]);
+  const auto path = test::temp_path("time_decreasing.lammpstrj");
+  std::ofstream(path) << with_times(dump, times, true);
+  try {
+    (void)open_trajectory(path);
+    FAIL() << "a decreasing time was accepted";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("time does not increase at frame 2"), std::string::npos) << e.what();
+  }
+}
+
+TEST(LammpsDump, AFlatZColumnThatMovesLaterIsRefusedWhenItsFrameIsRead) {
+  // d = 2 is taken from a z column that is flat in the first frame; a later frame's z is checked.
+  const test::Synthetic s;
+  std::string dump = lammps_dump(s, Coordinates::unwrapped_xyz);
+  const auto path = test::temp_path("moving_z.lammpstrj");
+  std::ofstream(path) << dump;
+  auto reader = open_trajectory(path);
+  ASSERT_EQ(reader->info().dimension, 2);
+  EXPECT_NE(reader->info().warnings.back().find("the z column is flat"), std::string::npos);
+  // Frame 3's first atom line (a frame the open does not sample): its z (the fourth word) 0
+  // becomes 0.5.
+  std::size_t items = 0;
+  for (int k = 0; k < 4; ++k) items = dump.find("ITEM: ATOMS", items + 1);
+  const std::size_t line = dump.find('\n', items) + 1;
+  std::size_t word = line;
+  for (int k = 0; k < 3; ++k) word = dump.find(' ', word) + 1;
+  ASSERT_EQ(dump.substr(word, 2), "0 ");
+  dump.replace(word, 1, "0.5");
+  std::ofstream(path) << dump;
+  reader = open_trajectory(path);
+  (void)reader->read(0, 3, Field::position);
+  (void)reader->read(0, s.n_frames, Field::velocity);  // velocities alone do not look at z
+  try {
+    (void)reader->read(3, 1, Field::position);
+    FAIL() << "a moving z was read as flat";
+  } catch (const FormatError& e) {
+    EXPECT_NE(std::string(e.what()).find("in frame 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("give --dimension 3"), std::string::npos) << e.what();
+  }
+}
+
+TEST(Extxyz, APlainXyzFileIsCalledXyz) {
+  const auto path = test::temp_path("plain.xyz");
+  std::ofstream(path) << "2\nplain\nH 0 0 0\nH 1 1 0\n2\nplain\nH 0.1 0 0\nH 1 1.1 0\n";
+  EXPECT_EQ(open_trajectory(path)->info().format, "XYZ");
+}
+
 TEST(LammpsDump, ChangingAtomCountIsRefused) {
   test::Synthetic s;
   s.n_frames = 2;

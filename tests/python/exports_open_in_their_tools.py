@@ -215,6 +215,17 @@ def check_flat_axis(granfd, run_path, padded_path, work):
             check(abs(x - y) <= 1e-12 * abs(x), f"flat z: {key} of {a['name']} is {y}, the 2-D file's {x}")
     info = json.loads(run(granfd, "info", foreign, "--json").stdout)
     check(info["dimension"] == 2 and info["stored_dimension"] == 3, f"flat z: info says d = {info['dimension']}")
+    # --dimension 3 keeps z (then T_s counts three axes, one of them still).
+    kept = subprocess.run([granfd, "info", foreign, "--json", "--dimension", "3"], capture_output=True, text=True)
+    check(kept.returncode == 0 and json.loads(kept.stdout)["dimension"] == 3, "flat z: --dimension 3 does not keep z")
+    # A z that moves in a frame the open did not look at is refused when that frame is read.
+    with h5py.File(foreign, "r+") as f:
+        z = f["/particles/all/position/value"]
+        frames = z.shape[0]
+        z[frames // 4 + 1, 7, 2] = 0.25
+    moved = subprocess.run([granfd, "analyze", foreign, "--observables", "msd"], capture_output=True, text=True)
+    check(moved.returncode == 3 and f"moves at frame {frames // 4 + 1} (particle 7)" in moved.stderr,
+          f"a moving z: exit {moved.returncode}, {moved.stderr.strip()[-300:]}")
 
 
 def main():
