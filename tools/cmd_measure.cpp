@@ -1,23 +1,28 @@
 // granfd measure SCENE.toml --target NAME=GOAL … [--max-time S] -o DIR: realizations of a scene in
 // batches on every core, the ensemble analysed after each batch, until every target is met or the
-// time is up. The composition of simulate and analyze; neither knows of the other.
+// time is up. The composition of simulate and analyze; neither knows of the other. Each
+// realization is analysed into its partial (the per-file products of analyze --partial) as soon
+// as it is written, and its trajectory deleted unless --keep-trajectories: the ensemble of every
+// round is rebuilt from the partials (what granfd merge does), so the disk holds megabytes.
 #include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <iostream>
 #include <optional>
 #include <sstream>
 
+#include "analysis_outputs.hpp"
 #include "cluster.hpp"
 #include "commands.hpp"
-#include "distributed_analysis.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/error.hpp"
 #include "output_files.hpp"
 #include "parallel_runs.hpp"
+#include "plots.hpp"
 #include "report_output.hpp"
 
 namespace granfd::cli {
@@ -34,6 +39,8 @@ struct MeasureOptions {
   std::size_t min_realizations = 8;
   std::size_t max_realizations = 100000;
   std::optional<double> max_lag;  // as for analyze
+  std::string plot;               // --plot DIR, as for analyze
+  bool keep_trajectories = false;
   bool overwrite = false;
   bool quiet = false;
 };
@@ -249,11 +256,25 @@ NextBatch next_batch(const MeasureOptions& o, const std::vector<Standing>& stand
   return {std::min(needed, affordable_batch), ""};
 }
 
+// What a measure leaves in its folder.
+struct Kept {
+  bool trajectories = false;
+  std::uintmax_t trajectory_bytes = 0, partial_bytes = 0;  // written; the trajectories deleted unless kept
+  std::size_t partials = 0;
+};
+
+std::string size_text(std::uintmax_t bytes) {
+  const double b = static_cast<double>(bytes);
+  char text[32];
+  std::snprintf(text, sizeof text, b >= 1e9 ? "%.3g GB" : "%.3g MB", b >= 1e9 ? b / 1e9 : b / 1e6);
+  return text;
+}
+
 // The table, the outcome in words, and measure.json; `stopped` empty when every target is met.
 void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>& curves,
                    const std::vector<Standing>& standing, const std::string& stopped,
                    const std::vector<std::filesystem::path>& files, double wall, double cpu, std::size_t width,
-                   std::size_t ranks, const std::filesystem::path& dir, const std::string& stem) {
+                   std::size_t ranks, const std::filesystem::path& dir, const std::string& stem, const Kept& kept) {
   const bool met = stopped.empty();
   const std::string& stop_reason = stopped;
   const auto json_path = dir / "measure.json";
@@ -273,6 +294,10 @@ void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>&
                  {"cpu_seconds", json_number(cpu)},
                  {"jobs", width},
                  {"mpi_ranks", ranks},
+                 {"kept", {{"trajectories", kept.trajectories},
+                           {"trajectory_bytes", kept.trajectory_bytes},
+                           {"partials", kept.partials},
+                           {"partial_bytes", kept.partial_bytes}}},
                  {"targets", Json::array()}};
   for (const auto& s : standing) {
     Json target = {{"name", s.label}, {"reached", s.reached}, {"met", s.met}};
@@ -280,25 +305,58 @@ void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>&
     record["targets"].push_back(std::move(target));
   }
   write_text("-o", json_path, json_text(report_json(report, curves, files, record)));
-  std::cout << "files: " << dir.string() << "/" << stem << ".r*.h5, results: " << json_path.string() << '\n';
+  const std::string folder = dir.string() + "/" + stem;
+  if (kept.trajectories)
+    std::cout << "kept: the trajectories " << folder << ".r*.h5 (" << size_text(kept.trajectory_bytes)
+              << ") and their partials " << folder << ".r*.partial.h5 (" << size_text(kept.partial_bytes) << ")";
+  else
+    std::cout << "kept: the partials " << folder << ".r*.partial.h5 (" << size_text(kept.partial_bytes)
+              << "; granfd merge reads them); the trajectories (" << size_text(kept.trajectory_bytes)
+              << ") were deleted once analysed (--keep-trajectories keeps them)";
+  std::cout << "; results: " << json_path.string() << '\n';
 }
 
-// The analysis of every file so far, in this process or over the ranks: false on the ranks
-// that are not 0 (rank 0 holds the report).
-bool analyse_files(const Cluster& world, const std::vector<std::filesystem::path>& files,
-                   const AnalysisOptions& options, std::optional<AnalysisReport>& report,
-                   std::vector<ResultCurve>& curves) {
-  if (world.distributed()) {
-    auto shared = analyze_over_ranks(world, files, options, {true, true, true, true}, false);
-    if (!shared.report) return false;
-    report = std::move(shared.report);
-    curves = curves_of(*report, *shared.ensemble);
-    return true;
+// Every observable, computed where the runs allow it (a target names what it needs).
+constexpr ObservableSet everything{true, true, true, true};
+
+// Each realization of `runs` (this rank's) analysed into its partial, written beside it; the
+// trajectory then deleted unless it is kept. Returns the bytes the trajectories held.
+std::uintmax_t analyse_into_partials(const std::vector<RealizationRun>& runs, const AnalysisOptions& options,
+                                     bool keep_trajectories,
+                                     const std::function<std::filesystem::path(std::size_t)>& partial_of) {
+  std::uintmax_t bytes = 0;
+  for (const auto& run : runs) {
+    const Archive archive = partial_analysis({run.output}, options, everything, false);
+    const auto partial = partial_path(partial_of(run.realization));
+    try {
+      write_archive(partial, partial_root, partial_kind, archive);
+    } catch (...) {
+      std::filesystem::remove(partial);
+      throw;
+    }
+    publish(partial, partial_of(run.realization));
+    std::error_code ec;
+    bytes += std::filesystem::file_size(run.output, ec);
+    if (!keep_trajectories && !std::filesystem::remove(run.output, ec))
+      throw WriteError("measure: " + run.output.string() + ": cannot delete the trajectory after its partial: " +
+                       ec.message());
   }
-  Ensemble ensemble(files, options);
-  report = analyze(ensemble, {true, true, true, true}, false);
+  return bytes;
+}
+
+// The analysis of every realization so far, from their partials (rank 0 reads them all).
+void analyse_partials(const std::vector<std::filesystem::path>& partials, std::vector<Archive>& archives,
+                      std::optional<AnalysisReport>& report, std::vector<ResultCurve>& curves,
+                      std::vector<std::filesystem::path>& files) {
+  for (std::size_t k = archives.size(); k < partials.size(); ++k)
+    archives.push_back(read_archive(partials[k], partial_root, partial_kind));
+  std::vector<std::string> names;
+  for (const auto& p : partials) names.push_back(p.string());
+  Ensemble ensemble(archives, names);
+  report = analyze(ensemble, everything, false);
   curves = curves_of(*report, ensemble);
-  return true;
+  files.clear();
+  for (std::size_t k = 0; k < ensemble.size(); ++k) files.push_back(ensemble.info(k).path);
 }
 
 // Each target's standing. A number the scene's files cannot give (no drag, no kicks, …) will not
@@ -334,11 +392,16 @@ void run(const MeasureOptions& o) {
     std::snprintf(name, sizeof name, ".r%04zu.h5", r);
     return dir / (stem + name);
   };
+  const std::function<std::filesystem::path(std::size_t)> partial_of = [&](std::size_t r) {
+    char name[64];
+    std::snprintf(name, sizeof name, ".r%04zu.partial.h5", r);
+    return dir / (stem + name);
+  };
   const auto json_path = dir / "measure.json";
   refuse_existing("-o", json_path, o.overwrite);
   // Under MPI, every rank runs its share of each round's realizations (realization r on rank
-  // r mod K, --jobs at a time, one by default) and analyses its share of the files; rank 0
-  // reduces, judges, prints and tells the others what comes next.
+  // r mod K, --jobs at a time, one by default) and analyses them into their partials; rank 0
+  // reads every partial, judges, prints and tells the others what comes next.
   const Cluster& world = Cluster::world();
   AnalysisOptions analysis;
   if (o.max_lag && !(*o.max_lag > 0 && std::isfinite(*o.max_lag)))
@@ -350,7 +413,10 @@ void run(const MeasureOptions& o) {
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
   const double cpu_at_start = cpu_seconds_of_this_process();
   double run_cpu = 0;  // the realizations' processes
-  std::vector<std::filesystem::path> files;
+  std::vector<std::filesystem::path> files, partials;  // files: what the partials were made from
+  std::vector<Archive> archives;                         // rank 0: the partials read so far
+  std::uintmax_t trajectory_bytes = 0;                   // this rank's trajectories, before deletion
+  std::size_t done = 0;                                  // realizations run
   std::optional<AnalysisReport> report;
   std::vector<ResultCurve> curves;
   std::vector<Standing> standing;
@@ -360,11 +426,12 @@ void run(const MeasureOptions& o) {
   batch = (batch + width - 1) / width * width;
   double seconds_per_realization = 0;  // wall, with `jobs` at a time
   for (std::size_t round = 1;; ++round) {
-    batch = std::min(batch, o.max_realizations - files.size());
+    batch = std::min(batch, o.max_realizations - done);
     std::vector<RealizationRun> runs;
     for (std::size_t k = 0; k < batch; ++k) {
-      const std::size_t r = files.size() + k;
+      const std::size_t r = done + k;
       refuse_existing("-o", file_of(r), o.overwrite);
+      refuse_existing("-o", partial_of(r), o.overwrite);
       if (r % world.size() == world.rank()) runs.push_back({r, file_of(r)});
     }
     world.barrier();  // every rank has looked at every output before any rank writes one
@@ -372,15 +439,18 @@ void run(const MeasureOptions& o) {
     run_realizations(
         scene, runs, std::max<std::size_t>(1, std::min(jobs, runs.size())),
         [](const RunSummary&) { return std::string(); }, [&](const FinishedRun& f) { run_cpu += f.cpu_seconds; });
-    for (std::size_t k = 0; k < batch; ++k) files.push_back(file_of(files.size()));
-    world.barrier();  // every rank's share written before any rank reads them
+    trajectory_bytes += analyse_into_partials(runs, analysis, o.keep_trajectories, partial_of);
+    for (std::size_t k = 0; k < batch; ++k) partials.push_back(partial_of(done + k));
+    done += batch;
+    world.barrier();  // every rank's partials written before rank 0 reads them
     seconds_per_realization = (elapsed() - batch_start) / static_cast<double>(batch);
-    if (!analyse_files(world, files, analysis, report, curves)) {  // not rank 0: it says what comes next
+    if (world.rank() != 0) {  // rank 0 says what comes next
       const std::string next = world.broadcast("");
       if (next == "stop") break;
       batch = std::stoull(next);
       continue;
     }
+    analyse_partials(partials, archives, report, curves, files);
     standing = standing_of(targets, *report, round == 1);
     met = std::all_of(standing.begin(), standing.end(), [](const Standing& s) { return s.met; });
     if (!o.quiet) {
@@ -396,12 +466,12 @@ void run(const MeasureOptions& o) {
       stop();
       break;
     }
-    if (files.size() >= o.max_realizations) {
+    if (done >= o.max_realizations) {
       stop_reason = "--max-realizations " + std::to_string(o.max_realizations) + " reached";
       stop();
       break;
     }
-    const auto next = next_batch(o, standing, files.size(), width, o.max_time - elapsed(), seconds_per_realization);
+    const auto next = next_batch(o, standing, done, width, o.max_time - elapsed(), seconds_per_realization);
     if (!next.batch) {
       stop_reason = next.why;
       stop();
@@ -410,15 +480,23 @@ void run(const MeasureOptions& o) {
     batch = *next.batch;
     if (world.distributed()) (void)world.broadcast(std::to_string(batch));
   }
-  if (world.distributed()) {  // every rank's realizations' CPU time, on rank 0
+  if (world.distributed()) {  // every rank's realizations' CPU time and trajectory bytes, on rank 0
     const auto cpus = world.gather(number_text(run_cpu + cpu_seconds_of_this_process() - cpu_at_start));
+    const auto bytes = world.gather(std::to_string(trajectory_bytes));
     if (world.rank() != 0) return;
     run_cpu = -(cpu_seconds_of_this_process() - cpu_at_start);  // so that cpu below is the sum of the ranks'
     for (const auto& c : cpus) run_cpu += std::stod(c);
+    trajectory_bytes = 0;
+    for (const auto& b : bytes) trajectory_bytes += std::stoull(b);
   }
   const double wall = elapsed();
   const double cpu = run_cpu + cpu_seconds_of_this_process() - cpu_at_start;
-  write_outcome(*report, curves, standing, met ? "" : stop_reason, files, wall, cpu, width, world.size(), dir, stem);
+  std::uintmax_t partial_bytes = 0;
+  for (const auto& p : partials) partial_bytes += std::filesystem::file_size(p, ec);
+  const Kept kept{o.keep_trajectories, trajectory_bytes, partial_bytes, partials.size()};
+  write_outcome(*report, curves, standing, met ? "" : stop_reason, files, wall, cpu, width, world.size(), dir, stem,
+                kept);
+  if (!o.plot.empty()) write_plots(o.plot, *report);
 }
 
 }  // namespace
@@ -428,7 +506,8 @@ void add_measure_command(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "measure", "Run realizations of a scene in batches on every core until each target precision is reached");
   cmd->add_option("scene", options->scene, "scene file (TOML); each realization is one run of it")->required();
-  cmd->add_option("-o,--output", options->output, "folder for the trajectories and measure.json")->required();
+  cmd->add_option("-o,--output", options->output, "folder for the partials (and trajectories) and measure.json")
+      ->required();
   cmd->add_option("--target", options->targets,
                   "NAME[:SPECIES]=GOAL: a relative standard error (einstein_ratio=0.01, temperature_ratio:B=0.003), "
                   "or Zsigma for a check (global_einstein=5sigma); repeatable")
@@ -442,6 +521,9 @@ void add_measure_command(CLI::App& app) {
   cmd->add_option("--set", options->overrides, "KEY=VALUE: override a scene value, as for simulate; repeatable");
   cmd->add_option("--max-lag", options->max_lag,
                   "longest lag time of the curves, as for analyze (default: a quarter of the window)");
+  cmd->add_option("--plot", options->plot, "write PNG plots and their gnuplot scripts to this folder, as analyze");
+  cmd->add_flag("--keep-trajectories", options->keep_trajectories,
+                "keep each realization's trajectory (default: deleted once analysed into its partial)");
   cmd->add_flag("--overwrite", options->overwrite, "replace existing files in the folder");
   cmd->add_flag("-q,--quiet", options->quiet, "no line per round on stderr");
   cmd->callback([options] { run(*options); });

@@ -5,6 +5,7 @@
 
 #include <filesystem>
 #include <fstream>
+#include <functional>
 
 #include "../formats/synthetic.hpp"
 #include "run.hpp"
@@ -90,11 +91,16 @@ TEST(CliMeasure, StopsWhenTheTargetsAreMetAndSaysSo) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("measure: every target met with 8 realizations"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("temperature_ratio:B"), std::string::npos) << r.out;
-  EXPECT_TRUE(std::filesystem::exists(dir / (s.stem().string() + ".r0007.h5")));
-  EXPECT_FALSE(std::filesystem::exists(dir / (s.stem().string() + ".r0008.h5")));
+  // Each realization analysed into its partial, its trajectory deleted (--keep-trajectories keeps it).
+  EXPECT_TRUE(std::filesystem::exists(dir / (s.stem().string() + ".r0007.partial.h5")));
+  EXPECT_FALSE(std::filesystem::exists(dir / (s.stem().string() + ".r0007.h5")));
+  EXPECT_FALSE(std::filesystem::exists(dir / (s.stem().string() + ".r0008.partial.h5")));
+  EXPECT_NE(r.out.find("were deleted once analysed"), std::string::npos) << r.out;
   const auto record = nlohmann::json::parse(test::slurp(dir / "measure.json")).at("measure");
   EXPECT_EQ(record.at("met"), true) << record;
   EXPECT_EQ(record.at("realizations"), 8);
+  EXPECT_EQ(record.at("kept").at("trajectories"), false);
+  EXPECT_EQ(record.at("kept").at("partials"), 8);
   ASSERT_EQ(record.at("targets").size(), 2U) << record;  // T_B/T_A (the ratio of B to A) and the global check
   EXPECT_EQ(record.at("targets").at(0).at("name"), "temperature_ratio:B");
   EXPECT_EQ(record.at("targets").at(1).at("met"), true);
@@ -136,6 +142,54 @@ TEST(CliMeasure, BadTargetsAreOneLine) {
     EXPECT_EQ(r.exit_code, 2) << t << ": " << r.err;
     EXPECT_NE(r.err.find("--target"), std::string::npos) << t << ": " << r.err;
   }
+}
+
+}  // namespace granfd
+
+namespace granfd {
+
+TEST(CliMeasure, ItsPartialsGiveTheAnalysisOfItsKeptTrajectories) {
+  // measure judges from the partials; with --keep-trajectories, analyze of the trajectories
+  // themselves gives the same numbers (to 1e-12), and granfd merge of the partials the same table.
+  const auto s = scene_file("measure_kept.toml");
+  const auto dir = fresh_folder("measure_kept");
+  const auto r = test::granfd("measure " + s.string() + " --target temperature_ratio=0.5 --keep-trajectories -o " +
+                              dir.string());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("kept: the trajectories"), std::string::npos) << r.out;
+  std::string trajectories, partials;
+  for (int k = 0; k < 8; ++k) {
+    char name[32];
+    std::snprintf(name, sizeof name, ".r%04d", k);
+    trajectories += " " + (dir / (s.stem().string() + name + ".h5")).string();
+    partials += " " + (dir / (s.stem().string() + name + ".partial.h5")).string();
+  }
+  const auto a = test::granfd("analyze" + trajectories + " --json " + (dir / "analyze.json").string());
+  ASSERT_EQ(a.exit_code, 0) << a.err;
+  const auto measured = nlohmann::json::parse(test::slurp(dir / "measure.json"));
+  const auto analysed = nlohmann::json::parse(test::slurp(dir / "analyze.json"));
+  for (const auto* part : {"species", "global"}) {
+    const auto& x = measured.at(part);
+    const auto& y = analysed.at(part);
+    ASSERT_EQ(x.dump().size() > 10, true);
+    std::function<void(const nlohmann::json&, const nlohmann::json&, const std::string&)> same =
+        [&](const nlohmann::json& u, const nlohmann::json& v, const std::string& path) {
+          if (u.is_object()) {
+            for (auto it = u.begin(); it != u.end(); ++it) same(it.value(), v.at(it.key()), path + "/" + it.key());
+          } else if (u.is_array()) {
+            for (std::size_t k = 0; k < u.size(); ++k) same(u[k], v.at(k), path + "[" + std::to_string(k) + "]");
+          } else if (u.is_number_float()) {
+            EXPECT_LE(std::abs(u.get<double>() - v.get<double>()), 1e-12 * std::max(1.0, std::abs(u.get<double>())))
+                << path;
+          } else {
+            EXPECT_EQ(u, v) << path;
+          }
+        };
+    same(x, y, part);
+  }
+  const auto m = test::granfd("merge" + partials);
+  ASSERT_EQ(m.exit_code, 0) << m.err;
+  EXPECT_EQ(m.out, a.out);
 }
 
 }  // namespace granfd
