@@ -158,11 +158,10 @@ TEST(CliMeasure, ItsPartialsGiveTheAnalysisOfItsKeptTrajectories) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("kept: the trajectories"), std::string::npos) << r.out;
   std::string trajectories, partials;
-  for (int k = 0; k < 8; ++k) {
-    char name[32];
-    std::snprintf(name, sizeof name, ".r%04d", k);
-    trajectories += " " + (dir / (s.stem().string() + name + ".h5")).string();
-    partials += " " + (dir / (s.stem().string() + name + ".partial.h5")).string();
+  const std::string stem = (dir / s.stem()).string() + ".r000";
+  for (const char* k : {"0", "1", "2", "3", "4", "5", "6", "7"}) {
+    trajectories.append(" ").append(stem).append(k).append(".h5");
+    partials.append(" ").append(stem).append(k).append(".partial.h5");
   }
   const auto a = test::granfd("analyze" + trajectories + " --json " + (dir / "analyze.json").string());
   ASSERT_EQ(a.exit_code, 0) << a.err;
