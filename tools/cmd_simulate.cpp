@@ -187,6 +187,12 @@ void add_simulate_command(CLI::App& app) {
       run_over_ranks(world, scene, *options, first, last, several);
       return;
     }
+    // Said before a large write begins, so that a full disk is not the first news of it.
+    const std::uintmax_t bytes = planned_trajectory_bytes(scene) * (last - first);
+    if (bytes > std::uintmax_t{1000000000})
+      std::cerr << "simulate: about " << short_number(static_cast<double>(bytes) / 1e9) << " GB to write ("
+                << short_number(static_cast<double>(planned_trajectory_bytes(scene)) / 1e9)
+                << " GB a realization; fewer fields, frames or particles, or [output] deflate, make it less)\n";
     const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0;
     std::vector<RealizationRun> runs;
     for (std::size_t r = first; r < last; ++r) runs.push_back({r, output_for(options->output, r, several)});

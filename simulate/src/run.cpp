@@ -199,6 +199,22 @@ RunSummary summarize(const Scene& scene, const Integrator& engine, const EngineC
 
 }  // namespace
 
+std::uintmax_t planned_trajectory_bytes(const Scene& scene) {
+  std::uintmax_t particles = 0;
+  for (std::size_t s = 0; s < scene.species.size(); ++s)
+    if (scene.written_species.empty() ||
+        std::find(scene.written_species.begin(), scene.written_species.end(), s) != scene.written_species.end())
+      particles += scene.species[s].count;
+  const FieldSet fields = fields_needed(scene.measurements);
+  std::uintmax_t per_value = 0;
+  for (Field f : {Field::position, Field::velocity, Field::malliavin_weight})
+    if (fields.contains(f)) per_value += sizeof(double);
+  if (fields.contains(Field::image)) per_value += sizeof(std::int32_t);
+  const auto frames = static_cast<std::uintmax_t>(steps_of(scene.production, scene.dt) /
+                                                  steps_of(scene.output_interval, scene.dt)) + 1;
+  return frames * particles * static_cast<std::uintmax_t>(scene.dimension) * per_value;
+}
+
 RunSummary run_realization(const Scene& scene, std::size_t realization, const std::filesystem::path& output,
                            const Progress& progress) {
   const auto start = std::chrono::steady_clock::now();

@@ -40,6 +40,10 @@ struct RunSummary {
 /// Called now and then with the fraction done in [0, 1].
 using Progress = std::function<void(double)>;
 
+/// About how many bytes one realization's trajectory takes: its frames' fields (the measurements'
+/// and images with positions, uncompressed), before any deflate.
+[[nodiscard]] std::uintmax_t planned_trajectory_bytes(const Scene& scene);
+
 /// Runs realization `realization` of `scene` into `output`.
 RunSummary run_realization(const Scene& scene, std::size_t realization, const std::filesystem::path& output,
                            const Progress& progress = {});
