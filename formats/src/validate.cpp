@@ -18,20 +18,49 @@ haddr_t address_of(hid_t file, const std::string& path) {
 
 }  // namespace
 
+namespace {
+
+// Every frame must read back with finite values.
+void read_every_frame(TrajectoryReader& reader, std::vector<std::string>& problems) {
+  const TrajectoryInfo& info = reader.info();
+  try {
+    const std::size_t stride = std::max<std::size_t>(1, info.n_particles * static_cast<std::size_t>(info.dimension));
+    const std::size_t block = std::max<std::size_t>(1, (std::size_t{1} << 22U) / stride);
+    for (std::size_t first = 0; first < info.n_frames; first += block)
+      (void)reader.read(first, std::min(block, info.n_frames - first), info.fields);
+  } catch (const Error& e) {
+    problems.push_back(e.what());
+  }
+}
+
+}  // namespace
+
 std::vector<std::string> validate_trajectory(const std::filesystem::path& path) {
-  std::vector<std::string> problems;
+  Validation v = validate_file(path);
+  if (!v.foreign) v.problems.insert(v.problems.end(), v.differences.begin(), v.differences.end());
+  return v.problems;
+}
+
+Validation validate_file(const std::filesystem::path& path) {
+  Validation result;
+  std::vector<std::string>& problems = result.differences;
   const std::string w = path.string();
   std::unique_ptr<TrajectoryReader> reader;
   try {
     ReaderOptions options;
-    options.content_problems = &problems;  // every content problem, not just the first
+    options.content_problems = &result.problems;  // every content problem, not just the first
     reader = open_trajectory(path, options);
   } catch (const Error& e) {
-    problems.push_back(e.what());
-    return problems;
+    result.problems.push_back(e.what());
+    return result;
   }
   const TrajectoryInfo& info = reader->info();
-  if (info.format != "H5MD") return {w + ": is a " + info.format + " file, not H5MD; convert it with granfd import"};
+  result.foreign = info.creator != "granfd";
+  if (info.format != "H5MD") {
+    problems.push_back(w + ": is a " + info.format + " file, not H5MD (granfd import converts it)");
+    read_every_frame(*reader, result.problems);
+    return result;
+  }
   for (const auto& warning : info.warnings) problems.push_back(warning);
 
   hdf5::Handle file = hdf5::open_file(path);
@@ -90,16 +119,8 @@ std::vector<std::string> validate_trajectory(const std::filesystem::path& path) 
   // Time-dependent box edges (a fixed edges dataset is H5MD too, but MDAnalysis cannot read it).
   if (info.box.any_periodic() && !hdf5::is_dataset(f, g + "/box/edges/value"))
     problems.push_back(w + ": " + g + "/box/edges is not a time-dependent element");
-  // Every frame must read back with finite values.
-  try {
-    const std::size_t stride = std::max<std::size_t>(1, info.n_particles * static_cast<std::size_t>(info.dimension));
-    const std::size_t block = std::max<std::size_t>(1, (std::size_t{1} << 22U) / stride);
-    for (std::size_t first = 0; first < info.n_frames; first += block)
-      (void)reader->read(first, std::min(block, info.n_frames - first), info.fields);
-  } catch (const Error& e) {
-    problems.push_back(e.what());
-  }
-  return problems;
+  read_every_frame(*reader, result.problems);
+  return result;
 }
 
 }  // namespace granfd

@@ -102,11 +102,19 @@ TEST(Cli, ImportThenValidate) {
   EXPECT_EQ(test::granfd("validate " + xyz).exit_code, 0);
 }
 
-TEST(Cli, ValidateReportsForeignFilesProblemByProblem) {
+TEST(Cli, ValidateReadsAForeignFileAndListsItsDifferencesFromTheContract) {
+  // A valid LAMMPS H5MD file is readable: its departures from granfd's own contract are listed,
+  // and are not problems (exit 0).
   const auto r = test::granfd("validate " + samples + "/lammps-h5md/lammps2d_h5md.h5");
-  EXPECT_EQ(r.exit_code, 3);
-  EXPECT_NE(r.out.find("H5MD version 1.0"), std::string::npos) << r.out;
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("readable: every frame reads"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("lammps2d_h5md.h5: H5MD version 1.0, the contract is 1.1"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("/particles/all/mass is missing"), std::string::npos) << r.out;
+  // A foreign file that does not read is still a problem.
+  const auto bad = test::temp_path("bad_species.lammpstrj");
+  std::ofstream(bad) << "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n0 1\n0 1\n-0.5 0.5\n"
+                        "ITEM: ATOMS id type x y z\n1 1 0.5 nan 0\n";
+  EXPECT_EQ(test::granfd("validate " + bad.string()).exit_code, 3);
 }
 
 TEST(Cli, ExitCodes) {
