@@ -110,6 +110,9 @@ struct Standing {
   std::string label;     // "einstein_ratio:A"
   std::string reached;   // "1.4 % (goal 1 %)", "6.2 sigma (goal 5)"
   bool met = false;
+  double value = NAN;    // what was reached: the relative error (0.014), or the sigmas (6.2)
+  double goal = NAN;     // and the goal, in the same unit
+  const char* unit = "";  // "relative error" or "sigma"
   double shortfall = 1;  // (reached error / goal)², the factor of realizations still needed (≥ 1 when unmet)
   std::string why;       // not met although the number is there: a warning, or missing
   bool missing = false;  // the analysis gave no such number (or check) at all
@@ -142,7 +145,7 @@ std::optional<Estimate> global_value(const GlobalReport& g, const std::string& n
 }
 
 Standing judge_relative(const std::string& label, const std::optional<Estimate>& e, double goal) {
-  Standing s{label, "-", false, 4.0, "", false};
+  Standing s{label, "-", false, NAN, goal, "relative error", 4.0, "", false};
   if (!e || !std::isfinite(e->error)) {
     s.why = "no number (see the notes)";
     s.missing = true;
@@ -150,6 +153,7 @@ Standing judge_relative(const std::string& label, const std::optional<Estimate>&
   }
   const double rel = e->error / std::abs(e->value);
   s.reached = percent(rel) + " (goal " + percent(goal) + ")";
+  s.value = rel;
   s.shortfall = (rel / goal) * (rel / goal);
   s.met = rel <= goal && e->warning.empty();
   if (!e->warning.empty()) s.why = "flagged: " + e->warning;
@@ -157,7 +161,7 @@ Standing judge_relative(const std::string& label, const std::optional<Estimate>&
 }
 
 Standing judge_sigmas(const std::string& label, const std::optional<Check>& c, double goal) {
-  Standing s{label, "-", false, 4.0, "", false};
+  Standing s{label, "-", false, NAN, goal, "sigma", 4.0, "", false};
   if (!c) {
     s.why = "no check (see the notes)";
     s.missing = true;
@@ -166,6 +170,7 @@ Standing judge_sigmas(const std::string& label, const std::optional<Check>& c, d
   char b[64];
   std::snprintf(b, sizeof b, "%.3g sigma (goal %.3g)", c->sigmas, goal);
   s.reached = b;
+  s.value = c->sigmas;
   // σ grows like √n: (goal/sigmas)² more realizations, if the difference is real.
   s.shortfall = c->sigmas > 0 ? (goal / c->sigmas) * (goal / c->sigmas) : 4.0;
   s.met = c->sigmas >= goal && c->warning.empty();
@@ -300,7 +305,8 @@ void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>&
                            {"partial_bytes", kept.partial_bytes}}},
                  {"targets", Json::array()}};
   for (const auto& s : standing) {
-    Json target = {{"name", s.label}, {"reached", s.reached}, {"met", s.met}};
+    Json target = {{"name", s.label}, {"reached", json_number(s.value)}, {"goal", json_number(s.goal)},
+                   {"unit", s.unit},   {"text", s.reached},                 {"met", s.met}};
     if (!s.why.empty()) target["why"] = s.why;
     record["targets"].push_back(std::move(target));
   }

@@ -103,6 +103,9 @@ TEST(CliMeasure, StopsWhenTheTargetsAreMetAndSaysSo) {
   EXPECT_EQ(record.at("kept").at("partials"), 8);
   ASSERT_EQ(record.at("targets").size(), 2U) << record;  // T_B/T_A (the ratio of B to A) and the global check
   EXPECT_EQ(record.at("targets").at(0).at("name"), "temperature_ratio:B");
+  EXPECT_TRUE(record.at("targets").at(0).at("reached").is_number()) << record;  // numbers as numbers
+  EXPECT_EQ(record.at("targets").at(0).at("goal"), 0.01) << record;
+  EXPECT_EQ(record.at("targets").at(0).at("unit"), "relative error") << record;
   EXPECT_EQ(record.at("targets").at(1).at("met"), true);
   // The folder is not overwritten by accident.
   const auto again = test::granfd("measure " + s.string() + " --target temperature_ratio=0.01 -o " + dir.string());
