@@ -16,7 +16,7 @@ void write_analysis_outputs(const AnalysisOutputs& o, const AnalysisReport& repo
   if (o.fd_only)
     print_fd_checks(report, o.json == "-" ? std::cerr : std::cout);
   else
-    print_table(report, o.json == "-" ? std::cerr : std::cout);
+    print_table(report, o.json == "-" ? std::cerr : std::cout, o.wide);
   const std::string text = json_text(report_json(report, curves, files));
   if (!o.json.empty()) {
     if (o.json == "-") {

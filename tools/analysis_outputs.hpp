@@ -17,6 +17,7 @@ struct AnalysisOutputs {
   std::string results;  ///< -o FILE.h5
   std::string plot;     ///< --plot DIR
   bool fd_only = false;  ///< `fdr`: the FD checks instead of the table
+  bool wide = false;     ///< --wide: the table in one block, the lines below unwrapped
 };
 
 void write_analysis_outputs(const AnalysisOutputs& out, const AnalysisReport& report, const Ensemble& ensemble,

@@ -43,6 +43,7 @@ struct AnalyzeOptions {
   std::size_t threads = 1;
   std::size_t blocks = 8;
   bool fd_only = false;  // `fdr`: the FD checks alone
+  bool wide = false;
   std::string partial;   // --partial OUT.h5: the per-file products, for granfd merge
   ReaderFlags reader;
 };
@@ -140,7 +141,7 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   if (!o.json.empty() && o.json != "-") refuse_input_as_output("--json", o.json, files);
   if (!o.results.empty()) refuse_input_as_output("-o", o.results, files);
   if (!o.plot.empty()) refuse_input_as_output("--plot", o.plot, files);
-  const AnalysisOutputs outputs{o.json, o.results, o.plot, o.fd_only};
+  const AnalysisOutputs outputs{o.json, o.results, o.plot, o.fd_only, o.wide};
   const Cluster& world = Cluster::world();
   if (!o.partial.empty()) {
     if (!o.json.empty() || !o.results.empty() || !o.plot.empty())
@@ -201,6 +202,7 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
                   "files have them)");
   cmd->add_flag("--plain-response", options->plain_response,
                 "R_s without the control variate (the pre-kick part of each kick is not subtracted)");
+  cmd->add_flag("--wide", options->wide, "the table in one block and the notes unwrapped (default: 100 columns)");
   cmd->add_flag("--direct", options->direct, "MSD and C by the direct sum instead of FFT (for checks)");
   cmd->add_option("--threads", options->threads, "threads for the FFT correlations")->check(CLI::Range(1, 256));
   cmd->add_option("--blocks", options->blocks,

@@ -40,6 +40,7 @@ struct MeasureOptions {
   std::size_t max_realizations = 100000;
   std::optional<double> max_lag;  // as for analyze
   std::string plot;               // --plot DIR, as for analyze
+  bool wide = false;              // --wide, as for analyze
   bool keep_trajectories = false;
   bool overwrite = false;
   bool quiet = false;
@@ -279,11 +280,12 @@ std::string size_text(std::uintmax_t bytes) {
 void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>& curves,
                    const std::vector<Standing>& standing, const std::string& stopped,
                    const std::vector<std::filesystem::path>& files, double wall, double cpu, std::size_t width,
-                   std::size_t ranks, const std::filesystem::path& dir, const std::string& stem, const Kept& kept) {
+                   std::size_t ranks, const std::filesystem::path& dir, const std::string& stem, const Kept& kept,
+                   bool wide) {
   const bool met = stopped.empty();
   const std::string& stop_reason = stopped;
   const auto json_path = dir / "measure.json";
-  print_table(report, std::cout);
+  print_table(report, std::cout, wide);
   std::ostringstream o_text;
   o_text << (met ? "measure: every target met" : "measure: targets NOT met (" + stop_reason + ")") << " with "
          << files.size() << " realizations in " << short_number(wall) << " s wall, " << short_number(cpu)
@@ -501,7 +503,7 @@ void run(const MeasureOptions& o) {
   for (const auto& p : partials) partial_bytes += std::filesystem::file_size(p, ec);
   const Kept kept{o.keep_trajectories, trajectory_bytes, partial_bytes, partials.size()};
   write_outcome(*report, curves, standing, met ? "" : stop_reason, files, wall, cpu, width, world.size(), dir, stem,
-                kept);
+                kept, o.wide);
   if (!o.plot.empty()) write_plots(o.plot, *report);
 }
 
@@ -528,6 +530,7 @@ void add_measure_command(CLI::App& app) {
   cmd->add_option("--max-lag", options->max_lag,
                   "longest lag time of the curves, as for analyze (default: a quarter of the window)");
   cmd->add_option("--plot", options->plot, "write PNG plots and their gnuplot scripts to this folder, as analyze");
+  cmd->add_flag("--wide", options->wide, "the table in one block and the notes unwrapped (default: 100 columns)");
   cmd->add_flag("--keep-trajectories", options->keep_trajectories,
                 "keep each realization's trajectory (default: deleted once analysed into its partial)");
   cmd->add_flag("--overwrite", options->overwrite, "replace existing files in the folder");

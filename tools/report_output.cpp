@@ -57,24 +57,99 @@ void print_reader_warnings(const AnalysisReport& r) {
 }
 }  // namespace
 
-void print_table(const AnalysisReport& r, std::ostream& out) {
+namespace {
+
+// The Gaussian theory's T_s to the decimals of the measured T_s beside it (it has no error bar of
+// its own: it is not a measurement), else to four significant digits.
+std::string theory_cell(const SpeciesReport& sp) {
+  if (!sp.theory_temperature) return "-";
+  char b[32];
+  const auto& t = sp.temperature;
+  if (t && std::isfinite(t->error) && t->error > 0) {
+    const int decimals = std::max(0, 1 - static_cast<int>(std::floor(std::log10(t->error))));
+    std::snprintf(b, sizeof b, "%.*f", decimals, *sp.theory_temperature);
+  } else {
+    std::snprintf(b, sizeof b, "%.4g", *sp.theory_temperature);
+  }
+  return b;
+}
+
+// Columns on a terminal: UTF-8 characters, not bytes (±, τ, ≥ take one each).
+std::size_t columns(const std::string& text) {
+  std::size_t n = 0;
+  for (const char c : text) n += (static_cast<unsigned char>(c) & 0xC0U) != 0x80U ? 1 : 0;
+  return n;
+}
+
+// A line of text wrapped at `width` columns between words, continued with two spaces.
+std::string wrapped(const std::string& text, std::size_t width) {
+  if (columns(text) <= width) return text;
+  std::string out, line;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find(' ', at);
+    if (end == std::string::npos) end = text.size();
+    const std::string word = text.substr(at, end - at);
+    if (!line.empty() && columns(line) + 1 + columns(word) > width) {
+      out += line + "\n";
+      line = "  " + word;
+    } else {
+      line += (line.empty() ? "" : " ") + word;
+    }
+    at = end + 1;
+  }
+  return out + line;
+}
+
+}  // namespace
+
+void print_table(const AnalysisReport& r, std::ostream& out, bool wide) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n", "species", "N",
-                "mass", "T", "D", "mu", "T_Einstein=D/mu", "T_Einstein/T", "T_RC", "T_RC/T", "T_theory");
-  o << line;
-  for (const auto& sp : r.species) {
-    std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n", sp.name.c_str(),
-                  sp.count, std::isnan(sp.mass) ? "-" : number_text(sp.mass).c_str(), cell(sp.temperature).c_str(),
-                  cell(sp.diffusion).c_str(), cell(sp.mobility).c_str(), cell(sp.einstein_temperature).c_str(),
-                  cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(), cell(sp.rc_ratio).c_str(),
-                  sp.theory_temperature ? number_text(*sp.theory_temperature).substr(0, 9).c_str() : "-");
+  auto mass_text = [](const SpeciesReport& sp) { return std::isnan(sp.mass) ? std::string("-") : number_text(sp.mass); };
+  if (wide) {
+    std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n", "species", "N",
+                  "mass", "T", "D", "mu", "T_Einstein=D/mu", "T_Einstein/T", "T_RC", "T_RC/T", "T_Gauss");
+    o << line;
+    for (const auto& sp : r.species) {
+      std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n",
+                    sp.name.c_str(), sp.count, mass_text(sp).c_str(), cell(sp.temperature).c_str(),
+                    cell(sp.diffusion).c_str(), cell(sp.mobility).c_str(), cell(sp.einstein_temperature).c_str(),
+                    cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(), cell(sp.rc_ratio).c_str(),
+                    theory_cell(sp).c_str());
+      o << line;
+    }
+    std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s\n", "global", "", "",
+                  cell(r.global.temperature).c_str(), cell(r.global.diffusion).c_str(), cell(r.global.mobility).c_str(),
+                  cell(r.global.einstein_temperature).c_str(), "", cell(r.global.rc_temperature).c_str());
+    o << line;
+  } else {
+    // Two tables of at most 100 columns: what was measured, then the FD temperatures.
+    std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s\n", "species", "N", "mass", "T", "D", "mu");
+    o << line;
+    for (const auto& sp : r.species) {
+      std::snprintf(line, sizeof line, "%-8s %6zu %-7s %-19s %-19s %-19s\n", sp.name.c_str(), sp.count,
+                    mass_text(sp).c_str(), cell(sp.temperature).c_str(), cell(sp.diffusion).c_str(),
+                    cell(sp.mobility).c_str());
+      o << line;
+    }
+    std::snprintf(line, sizeof line, "%-8s %6s %-7s %-19s %-19s %-19s\n", "global", "", "",
+                  cell(r.global.temperature).c_str(), cell(r.global.diffusion).c_str(),
+                  cell(r.global.mobility).c_str());
+    o << line;
+    std::snprintf(line, sizeof line, "%-8s %-19s %-16s %-19s %-16s %-9s\n", "species", "T_Einstein=D/mu",
+                  "T_Einstein/T", "T_RC", "T_RC/T", "T_Gauss");
+    o << line;
+    for (const auto& sp : r.species) {
+      std::snprintf(line, sizeof line, "%-8s %-19s %-16s %-19s %-16s %-9s\n", sp.name.c_str(),
+                    cell(sp.einstein_temperature).c_str(), cell(sp.einstein_ratio).c_str(),
+                    cell(sp.rc_temperature).c_str(), cell(sp.rc_ratio).c_str(), theory_cell(sp).c_str());
+      o << line;
+    }
+    std::snprintf(line, sizeof line, "%-8s %-19s %-16s %-19s\n", "global", cell(r.global.einstein_temperature).c_str(),
+                  "", cell(r.global.rc_temperature).c_str());
     o << line;
   }
-  std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s\n", "global", "", "",
-                cell(r.global.temperature).c_str(), cell(r.global.diffusion).c_str(), cell(r.global.mobility).c_str(),
-                cell(r.global.einstein_temperature).c_str(), "", cell(r.global.rc_temperature).c_str());
-  o << line;
   for (const auto& sp : r.species)
     if (sp.temperature_ratio)
       o << "T_" << sp.name << "/T_" << r.species.front().name << " = " << cell(sp.temperature_ratio) << '\n';
@@ -85,12 +160,13 @@ void print_table(const AnalysisReport& r, std::ostream& out) {
       << '\n';
   if (r.global.rc_curvature)
     o << "global R(C) curvature (0 for a straight line): " << format_estimate(*r.global.rc_curvature) << '\n';
-  o << "D in the standard convention <|dr|^2> = 2dD t (the paper's D is half); T_Einstein = D/mu (= 2D/mu in the "
-       "paper's).\n";
+  o << "D in the standard convention <|dr|^2> = 2dD t (the paper's D is half); T_Einstein = D/mu (= 2D/mu in\n"
+       "the paper's). T_Gauss: the Gaussian Enskog-Boltzmann theory's stationary T_s (not measured).\n";
+  const std::size_t width = wide ? std::string::npos : 100;
   const auto flagged = r.warnings();
-  for (const auto& w : flagged) o << "* " << w << '\n';
-  for (const auto& c : r.checks) o << c.text << '\n';
-  for (const auto& n : r.notes) o << n << '\n';
+  for (const auto& w : flagged) o << wrapped("* " + w, width) << '\n';
+  for (const auto& c : r.checks) o << wrapped(c.text, width) << '\n';
+  for (const auto& n : r.notes) o << wrapped(n, width) << '\n';
   out << o.str();
   out.flush();
   for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
@@ -100,23 +176,23 @@ void print_table(const AnalysisReport& r, std::ostream& out) {
 void print_fd_checks(const AnalysisReport& r, std::ostream& out) {
   std::ostringstream o;
   char line[512];
-  std::snprintf(line, sizeof line, "%-8s %-21s %-21s %-19s %-21s %-19s\n", "species", "T", "T_Einstein=D/mu",
+  std::snprintf(line, sizeof line, "%-8s %-18s %-18s %-16s %-18s %-16s\n", "species", "T", "T_Einstein=D/mu",
                 "T_Einstein/T", "T_RC", "T_RC/T");
   o << line;
   for (const auto& sp : r.species) {
-    std::snprintf(line, sizeof line, "%-8s %-21s %-21s %-19s %-21s %-19s\n", sp.name.c_str(), cell(sp.temperature).c_str(),
+    std::snprintf(line, sizeof line, "%-8s %-18s %-18s %-16s %-18s %-16s\n", sp.name.c_str(), cell(sp.temperature).c_str(),
                   cell(sp.einstein_temperature).c_str(), cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(),
                   cell(sp.rc_ratio).c_str());
     o << line;
   }
-  std::snprintf(line, sizeof line, "%-8s %-21s %-21s %-19s %-21s\n", "global", cell(r.global.temperature).c_str(),
+  std::snprintf(line, sizeof line, "%-8s %-18s %-18s %-16s %-18s\n", "global", cell(r.global.temperature).c_str(),
                 cell(r.global.einstein_temperature).c_str(), "", cell(r.global.rc_temperature).c_str());
   o << line;
   if (r.global.einstein_prediction) o << "Eq. (global): " << format_estimate(*r.global.einstein_prediction) << '\n';
   if (r.checks.empty()) o << "no FD check: the files give neither D and mu nor R and C (see granfd analyze)\n";
-  for (const auto& c : r.checks) o << c.text << '\n';
+  for (const auto& c : r.checks) o << wrapped(c.text, 100) << '\n';
   const auto flagged = r.warnings();
-  for (const auto& w : flagged) o << "* " << w << '\n';
+  for (const auto& w : flagged) o << wrapped("* " + w, 100) << '\n';
   out << o.str();
   out.flush();
   for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';

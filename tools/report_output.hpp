@@ -16,7 +16,9 @@ namespace granfd::cli {
 [[nodiscard]] std::vector<ResultCurve> curves_of(const AnalysisReport& report, const Ensemble& ensemble);
 /// The table, the ratio lines, the footnotes of flagged numbers, the checks and the notes, to
 /// `out`; each flagged number also as "warning: …" on stderr.
-void print_table(const AnalysisReport& report, std::ostream& out);
+/// Two tables of at most 100 columns (T, D, μ; then T_Einstein, T_RC, their ratios to T_s and the
+/// Gaussian theory's T_s) and the lines below wrapped at 100; `wide`: one table, one line each.
+void print_table(const AnalysisReport& report, std::ostream& out, bool wide = false);
 /// `granfd fdr`: per species T_s, T_Einstein, T_Einstein/T_s, T_RC, T_RC/T_s; the global T, D/μ and
 /// Eq. (global); then the checks in words and the footnotes of flagged numbers.
 void print_fd_checks(const AnalysisReport& report, std::ostream& out);
