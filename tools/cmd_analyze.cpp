@@ -44,6 +44,7 @@ struct AnalyzeOptions {
   std::size_t blocks = 8;
   bool fd_only = false;  // `fdr`: the FD checks alone
   bool wide = false;
+  bool overwrite = false;
   std::string partial;   // --partial OUT.h5: the per-file products, for granfd merge
   ReaderFlags reader;
 };
@@ -138,9 +139,14 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
     }
   }
   const auto files = expand(o.files);
+  // No output replaces an input, nor any existing file (another run's trajectory, a partial, an
+  // earlier result) unless --overwrite.
   if (!o.json.empty() && o.json != "-") refuse_input_as_output("--json", o.json, files);
   if (!o.results.empty()) refuse_input_as_output("-o", o.results, files);
   if (!o.plot.empty()) refuse_input_as_output("--plot", o.plot, files);
+  if (!o.json.empty() && o.json != "-") refuse_existing("--json", o.json, o.overwrite);
+  if (!o.results.empty()) refuse_existing("-o", o.results, o.overwrite);
+  if (!o.partial.empty()) refuse_existing("--partial", o.partial, o.overwrite);
   const AnalysisOutputs outputs{o.json, o.results, o.plot, o.fd_only, o.wide};
   const Cluster& world = Cluster::world();
   if (!o.partial.empty()) {
@@ -202,6 +208,7 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
                   "files have them)");
   cmd->add_flag("--plain-response", options->plain_response,
                 "R_s without the control variate (the pre-kick part of each kick is not subtracted)");
+  cmd->add_flag("--overwrite", options->overwrite, "replace existing output files (--json, -o, --partial)");
   cmd->add_flag("--wide", options->wide, "the table in one block and the notes unwrapped (default: 100 columns)");
   cmd->add_flag("--direct", options->direct, "MSD and C by the direct sum instead of FFT (for checks)");
   cmd->add_option("--threads", options->threads, "threads for the FFT correlations")->check(CLI::Range(1, 256));

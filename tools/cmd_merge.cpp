@@ -15,6 +15,7 @@ namespace {
 struct MergeOptions {
   std::vector<std::string> partials;
   AnalysisOutputs outputs;
+  bool overwrite = false;
 };
 
 void run(const MergeOptions& o) {
@@ -28,6 +29,8 @@ void run(const MergeOptions& o) {
   }
   if (!o.outputs.json.empty() && o.outputs.json != "-") refuse_input_as_output("--json", o.outputs.json, inputs);
   if (!o.outputs.results.empty()) refuse_input_as_output("-o", o.outputs.results, inputs);
+  if (!o.outputs.json.empty() && o.outputs.json != "-") refuse_existing("--json", o.outputs.json, o.overwrite);
+  if (!o.outputs.results.empty()) refuse_existing("-o", o.outputs.results, o.overwrite);
   const auto [wanted, strict] = analysis_choice(partials.front(), names.front());
   for (std::size_t k = 1; k < partials.size(); ++k) {
     const auto [w, s] = analysis_choice(partials[k], names[k]);
@@ -57,6 +60,7 @@ void add_merge_command(CLI::App& app) {
                   "write the curves and numbers as H5MD observables/analysis/<name>");
   cmd->add_option("--plot", options->outputs.plot, "write PNG plots and their gnuplot scripts to this folder");
   cmd->add_flag("--fd-only", options->outputs.fd_only, "the FD checks alone (as granfd fdr prints them)");
+  cmd->add_flag("--overwrite", options->overwrite, "replace existing output files (--json, -o)");
   cmd->add_flag("--wide", options->outputs.wide, "the table in one block and the notes unwrapped (default: 100 columns)");
   cmd->callback([options] { run(*options); });
 }

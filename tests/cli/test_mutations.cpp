@@ -117,7 +117,7 @@ void mutation_run(const std::string& format, const std::string& extension, bool 
 
 TEST(Mutations, H5mdFilesNeverCrashHangOrFail) {
   mutation_run("h5md", ".h5", false, 60,
-               {"info FILE", "validate FILE", "analyze FILE --json " + test::temp_path("m.json").string(),
+               {"info FILE", "validate FILE", "analyze FILE --overwrite --json " + test::temp_path("m.json").string(),
                 "info --json FILE", "import FILE -o " + test::temp_path("m.h5").string() + " --overwrite"});
 }
 

@@ -66,9 +66,9 @@ for schedule in dynamic static; do
     status=1
   fi
 done
-"$granfd" analyze "$work/serial/run.r000*.h5" --json "$work/serial.json" > "$work/serial-table.txt" 2>/dev/null
+"$granfd" analyze "$work/serial/run.r000*.h5" --overwrite --json "$work/serial.json" > "$work/serial-table.txt" 2>/dev/null
 for ranks in 2 3; do
-  "$mpiexec" -n $ranks --oversubscribe "${root[@]}" "$granfd" analyze "$work/serial/run.r000*.h5" \
+  "$mpiexec" -n $ranks --oversubscribe "${root[@]}" "$granfd" analyze "$work/serial/run.r000*.h5" --overwrite \
     --json "$work/mpi-$ranks.json" > "$work/mpi-table-$ranks.txt" 2>/dev/null
   if ! diff -q "$work/serial-table.txt" "$work/mpi-table-$ranks.txt" > /dev/null; then
     echo "mpirun -n $ranks analyze printed another table than the serial analysis" >&2

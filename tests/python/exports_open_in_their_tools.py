@@ -192,7 +192,7 @@ def check_ase(path, ref):
 
 def fd_numbers(granfd, path, work, name):
     out = os.path.join(work, name + ".json")
-    r = run(granfd, "analyze", path, "--observables", "temperature,msd", "--json", out)
+    r = run(granfd, "analyze", path, "--observables", "temperature,msd", "--json", out, "--overwrite")
     with open(out) as f:
         return json.load(f), r.stderr
 

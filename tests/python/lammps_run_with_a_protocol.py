@@ -32,7 +32,7 @@ def main():
         sys.exit(f"lmp: exit {r.returncode}: {r.stdout[-400:]}{r.stderr[-400:]}")
     dump = os.path.join(work, "drag.lammpstrj")
     out = os.path.join(work, "drag.json")
-    r = subprocess.run([granfd, "analyze", dump, "--protocol", os.path.join(example, "protocol.toml"), "--max-lag", "25",
+    r = subprocess.run([granfd, "analyze", dump, "--overwrite", "--protocol", os.path.join(example, "protocol.toml"), "--max-lag", "25",
                         "--blocks", "4", "--json", out], capture_output=True, text=True)
     if r.returncode != 0:
         sys.exit(f"granfd analyze: exit {r.returncode}: {r.stderr.strip()}")
