@@ -12,6 +12,7 @@
 #include "granfd/version.hpp"
 
 int main(int argc, char** argv) {
+  granfd::option_spelling() = granfd::OptionSpelling::command_line;  // messages say "--dt", not "option dt"
   std::optional<granfd::cli::Cluster> cluster;  // the MPI job's ranks, or one (cluster.hpp)
   // One line on stderr; under MPI it names the rank, and ends every rank of the job.
   auto fail = [&](const std::string& message, granfd::ExitCode code) {

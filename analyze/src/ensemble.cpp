@@ -93,7 +93,7 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
                           first.path.string() + " " + number_text(m_masses[s]));
     }
     if (info.n_frames == 0) throw FormatError(where + ": holds no frame");
-    if (!info.has_time()) throw FormatError(where + ": has no time; give --dt (time = step · dt)");
+    if (!info.has_time()) throw FormatError(where + ": has no time; give " + option_name("dt") + " (time = step · dt)");
     // Window
     std::size_t a = 0, b = info.n_frames;
     if (m_options.window_begin)
@@ -104,7 +104,7 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
                                    info.time.begin());
     if (b <= a + 1)
       throw InputError(where + ": has fewer than 2 frames" +
-                       (m_options.window_begin || m_options.window_end ? " in the --window" : ""));
+                       (m_options.window_begin || m_options.window_end ? " in the " + option_name("window") + "" : ""));
     m_frames.emplace_back(a, b);
   }
   compute_spacing();
@@ -155,7 +155,7 @@ void Ensemble::require_masses(const std::string& what) const {
   for (std::size_t s = 0; s < m_masses.size(); ++s)
     if (std::isnan(m_masses[s]))
       throw InputError(info(0).path.string() + ": " + what + " needs the mass of species " + m_names[s] +
-                       "; give --mass " + m_names[s] + "=M");
+                       "; give " + option_name("mass") + " " + m_names[s] + "=M");
 }
 
 void CurveSamples::add(const std::vector<double>& value, const std::vector<double>& weight) {

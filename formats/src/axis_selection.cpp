@@ -142,7 +142,7 @@ class AxisSelection final : public TrajectoryReader {
                               ", taken as flat from the frames checked when the file was opened, " +
                               (moved ? "moves" : "has a velocity") + " at frame " + std::to_string(b.first_frame + t) +
                               " (particle " + std::to_string(first_particle + i) +
-                              "); give --dimension " + std::to_string(D) + " to analyse every axis");
+                              "); give " + option_name("dimension") + " " + std::to_string(D) + " to analyse every axis");
         }
     }
   }
@@ -160,9 +160,9 @@ std::unique_ptr<TrajectoryReader> select_axes(std::unique_ptr<TrajectoryReader> 
   const int D = info.dimension;
   if (options.dimension) {
     const int d = *options.dimension;
-    if (d < 1 || d > 3) throw InputError("--dimension " + std::to_string(d) + " is outside [1, 3]");
+    if (d < 1 || d > 3) throw InputError(option_name("dimension") + " " + std::to_string(d) + " is outside [1, 3]");
     if (d > D)
-      throw InputError("--dimension " + std::to_string(d) + ": " + info.path.string() + " stores " +
+      throw InputError(option_name("dimension") + " " + std::to_string(d) + ": " + info.path.string() + " stores " +
                        std::to_string(D) + " axes");
     if (d == D) return reader;
     std::vector<int> kept;
@@ -171,7 +171,7 @@ std::unique_ptr<TrajectoryReader> select_axes(std::unique_ptr<TrajectoryReader> 
       kept.push_back(a);
       names += std::string(names.empty() ? "" : ", ") + axis_name[a];
     }
-    const std::string note = info.path.string() + ": --dimension " + std::to_string(d) + ": axes " + names +
+    const std::string note = info.path.string() + ": " + option_name("dimension") + " " + std::to_string(d) + ": axes " + names +
                              " of the " + std::to_string(D) + " stored are analysed";
     return std::make_unique<AxisSelection>(std::move(reader), kept, std::vector<int>{},
                                            std::vector<std::vector<double>>{}, note);
@@ -217,7 +217,7 @@ std::unique_ptr<TrajectoryReader> select_axes(std::unique_ptr<TrajectoryReader> 
       info.path.string() + ": axis " + names + " is flat (" +
       (info.fields.contains(Field::velocity) ? "positions constant, velocities zero" : "positions constant") +
       " in the frames checked): analysed as d = " + std::to_string(kept.size()) +
-      " (every frame read is checked; --dimension " + std::to_string(D) + " keeps every axis)";
+      " (every frame read is checked; " + option_name("dimension") + " " + std::to_string(D) + " keeps every axis)";
   return std::make_unique<AxisSelection>(std::move(reader), kept, flat, flat_position, warning);
 }
 

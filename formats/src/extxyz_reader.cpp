@@ -228,12 +228,12 @@ ExtxyzReader::ExtxyzReader(const std::filesystem::path& path, const ReaderOption
   assign_species(m_info, labels);
   m_info.mass = masses;
   int d = options.dimension ? *options.dimension : (third_axis_is_flat(z) ? 2 : 3);
-  if (d < 1 || d > 3) throw InputError("--dimension " + std::to_string(d) + " is outside [1, 3]");
+  if (d < 1 || d > 3) throw InputError(option_name("dimension") + " " + std::to_string(d) + " is outside [1, 3]");
   m_info.dimension = d;
   if (d == 2 && !options.dimension) {
     m_flat_z = z;
     m_info.warnings.push_back(m_where + ": z is flat (" + number_text(z.front()) +
-                              " in the first frame): analysed as d = 2 (every frame read is checked; --dimension 3 "
+                              " in the first frame): analysed as d = 2 (every frame read is checked; " + option_name("dimension") + " 3 "
                               "keeps it)");
   }
   m_info.n_particles = f0.n_atoms;
@@ -269,7 +269,7 @@ ExtxyzReader::ExtxyzReader(const std::filesystem::path& path, const ReaderOption
       m_info.fields |= Field::velocity;
       m_from_momenta = true;
     } else {
-      m_info.warnings.push_back(m_where + ": momenta are not converted to velocities without masses (give --mass)");
+      m_info.warnings.push_back(m_where + ": momenta are not converted to velocities without masses (give " + option_name("mass") + ")");
     }
   }
 }
@@ -299,7 +299,7 @@ void ExtxyzReader::read_frames(std::size_t first, std::size_t count, FieldSet fi
         if (z != m_flat_z[i])
           throw FormatError(where + ": z of particle " + std::to_string(i) + " is " + number_text(z) + " in frame " +
                             std::to_string(first + t) + ", " + number_text(m_flat_z[i]) +
-                            " in the first: z is not flat; give --dimension 3");
+                            " in the first: z is not flat; give " + option_name("dimension") + " 3");
       }
       for (std::size_t a = 0; a < d; ++a) {
         if (fields.contains(Field::position))

@@ -190,7 +190,7 @@ std::string H5mdReader::choose_particle_group(hid_t f, const ReaderOptions& opti
              m_info.particle_groups.end()) {
     group = "all";
   } else {
-    throw InputError(m_where + ": several particle groups and none named 'all'; choose one with --group");
+    throw InputError(m_where + ": several particle groups and none named 'all'; choose one with " + option_name("group") + "");
   }
   m_info.particle_group = "/particles/" + group;
   return m_info.particle_group;

@@ -16,9 +16,9 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
   auto reader = open_trajectory(input, options);
   const TrajectoryInfo& info = reader->info();
   const std::string where = input.string();
-  if (!info.has_time()) throw FormatError(where + ": has no time; give --dt (time = step · dt)");
+  if (!info.has_time()) throw FormatError(where + ": has no time; give " + option_name("dt") + " (time = step · dt)");
   if (!info.has_mass())
-    throw FormatError(where + ": has no masses; give --mass LABEL=M for each species (" + [&] {
+    throw FormatError(where + ": has no masses; give " + option_name("mass") + " LABEL=M for each species (" + [&] {
       std::string s;
       for (const auto& n : info.species_names) s += (s.empty() ? "" : ", ") + n;
       return s;

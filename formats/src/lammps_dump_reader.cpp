@@ -167,14 +167,14 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
     d = *options.dimension;
   else if (c0.position[2] < 0 || third_axis_is_flat(z))
     d = 2;
-  if (d < 1 || d > 3) throw InputError("--dimension " + std::to_string(d) + " is outside [1, 3]");
+  if (d < 1 || d > 3) throw InputError(option_name("dimension") + " " + std::to_string(d) + " is outside [1, 3]");
   m_info.dimension = d;
   // A z column dropped as flat from the first frame is held to it in every frame read.
   if (d == 2 && !options.dimension && c0.position[2] >= 0) {
     m_flat_z.resize(order.size());
     for (std::size_t r = 0; r < order.size(); ++r) m_flat_z[r] = z[order[r]];
     m_info.warnings.push_back(m_where + ": the z column is flat (" + number_text(z.front()) +
-                              " in the first frame): analysed as d = 2 (every frame read is checked; --dimension 3 "
+                              " in the first frame): analysed as d = 2 (every frame read is checked; " + option_name("dimension") + " 3 "
                               "keeps it)");
   }
   m_info.n_particles = f0.n_atoms;
@@ -197,7 +197,7 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
     const auto timed = std::count_if(m_frames.begin(), m_frames.end(), [](const DumpFrame& f) { return f.time.has_value(); });
     if (timed > 0)
       m_info.warnings.push_back(m_where + ": ITEM: TIME in " + std::to_string(timed) + " of " +
-                                std::to_string(m_frames.size()) + " frames: the time is not read (give --dt)");
+                                std::to_string(m_frames.size()) + " frames: the time is not read (give " + option_name("dt") + ")");
   }
 
   // Fields present in every frame.
@@ -378,7 +378,7 @@ void LammpsDumpReader::read_frames(std::size_t first, std::size_t count, FieldSe
         if (z != m_flat_z[row])
           throw FormatError(where + ": z of atom id " + std::to_string(m_sorted_ids[row]) + " is " + number_text(z) +
                             " in frame " + std::to_string(first + t) + ", " + number_text(m_flat_z[row]) +
-                            " in the first: z is not flat; give --dimension 3");
+                            " in the first: z is not flat; give " + option_name("dimension") + " 3");
       }
       for (std::size_t a = 0; a < d; ++a) {
         if (fields.contains(Field::position)) {

@@ -238,9 +238,9 @@ PerturbationMarkers read_protocol(const std::filesystem::path& path, const Traje
   const std::string file = path.string();
   if (const auto why = not_a_regular_file(path); !why.empty()) throw InputError(why);
   if (info.markers.has_drag || info.markers.has_kicks)
-    throw InputError("--protocol " + file + ": " + info.path.string() +
+    throw InputError(option_name("protocol") + " " + file + ": " + info.path.string() +
                      " records its own perturbation markers; a protocol would replace them");
-  if (!info.has_time()) throw InputError("--protocol " + file + ": " + info.path.string() + " has no time; give --dt");
+  if (!info.has_time()) throw InputError(option_name("protocol") + " " + file + ": " + info.path.string() + " has no time; give " + option_name("dt") + "");
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open the protocol file");
   std::stringstream buffer;

@@ -299,9 +299,9 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
   check_content(info, options.content_problems);
   if (options.dt) {
     if (!(*options.dt > 0.0) || !std::isfinite(*options.dt))
-      throw InputError("--dt " + number_text(*options.dt) + " is not positive");
+      throw InputError(option_name("dt") + " " + number_text(*options.dt) + " is not positive");
     if (info.has_time()) {
-      info.warnings.push_back(where + ": the file has time; --dt is not used");
+      info.warnings.push_back(where + ": the file has time; " + option_name("dt") + " is not used");
     } else {
       info.time.resize(info.step.size());
       for (std::size_t t = 0; t < info.step.size(); ++t) info.time[t] = static_cast<double>(info.step[t]) * *options.dt;
@@ -312,7 +312,7 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
     std::vector<std::string> labels(info.species.size());
     for (const auto& [from, to] : options.species_map) {
       if (std::find(info.species_names.begin(), info.species_names.end(), from) == info.species_names.end())
-        throw InputError("--species-map: " + where + " has no species '" + from + "'");
+        throw InputError(option_name("species-map") + ": " + where + " has no species '" + from + "'");
     }
     for (std::size_t i = 0; i < labels.size(); ++i) {
       const auto& label = info.species_names[static_cast<std::size_t>(info.species[i])];
@@ -322,12 +322,12 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
     detail::assign_species(info, labels);
   }
   if (!options.masses.empty()) {
-    if (info.has_mass()) info.warnings.push_back(where + ": the file has masses; --mass overrides them");
+    if (info.has_mass()) info.warnings.push_back(where + ": the file has masses; " + option_name("mass") + " overrides them");
     for (const auto& [label, m] : options.masses) {
       if (std::find(info.species_names.begin(), info.species_names.end(), label) == info.species_names.end())
-        throw InputError("--mass: " + where + " has no species '" + label + "'");
+        throw InputError(option_name("mass") + ": " + where + " has no species '" + label + "'");
       if (!(m > 0.0) || !std::isfinite(m))
-        throw InputError("--mass " + label + "=" + number_text(m) + " is not positive");
+        throw InputError(option_name("mass") + " " + label + "=" + number_text(m) + " is not positive");
     }
     std::vector<double> mass(info.n_particles, std::nan(""));
     for (std::size_t i = 0; i < info.n_particles; ++i) {
@@ -338,7 +338,7 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
       else if (info.has_mass())
         mass[i] = info.mass[i];
       else
-        throw InputError("--mass: no mass given for species '" + label + "' of " + where);
+        throw InputError(option_name("mass") + ": no mass given for species '" + label + "' of " + where);
     }
     info.mass = std::move(mass);
   }

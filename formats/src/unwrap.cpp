@@ -25,14 +25,14 @@ UnwrapMode parse_unwrap_mode(const std::string& text) {
   if (text == "images") return UnwrapMode::images;
   if (text == "minimum-image") return UnwrapMode::minimum_image;
   if (text == "none") return UnwrapMode::none;
-  throw InputError("--unwrap '" + text + "' is not one of auto, images, minimum-image, none");
+  throw InputError(option_name("unwrap") + " '" + text + "' is not one of auto, images, minimum-image, none");
 }
 
 UnwrapMode resolve_unwrap_mode(const TrajectoryInfo& info, UnwrapMode requested) {
   if (requested == UnwrapMode::images && !info.fields.contains(Field::image))
-    throw InputError(info.path.string() + ": --unwrap images, but the file has no images");
+    throw InputError(info.path.string() + ": " + option_name("unwrap") + " images, but the file has no images");
   if (requested == UnwrapMode::minimum_image && !info.box.any_periodic())
-    throw InputError(info.path.string() + ": --unwrap minimum-image, but the box is not periodic");
+    throw InputError(info.path.string() + ": " + option_name("unwrap") + " minimum-image, but the box is not periodic");
   if (requested != UnwrapMode::automatic) return requested;
   if (info.positions != PositionConvention::wrapped) return UnwrapMode::none;
   return info.fields.contains(Field::image) ? UnwrapMode::images : UnwrapMode::minimum_image;

@@ -215,7 +215,7 @@ TEST(Trust, FitWindowOutsideTheCurveIsAnError) {
   const auto samples = noisy_samples([](double t) { return t; }, 1.0, 50, 4, 0.01);
   EXPECT_NE(message_of([&] {
               (void)linear_fit_window(samples, 1.0, 100.0, 200.0, INFINITY, "B(τ)");
-            }).find("InputError: --fit 100:200"),
+            }).find("InputError: option fit 100:200"),
             std::string::npos);
 }
 

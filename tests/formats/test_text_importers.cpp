@@ -195,7 +195,7 @@ TEST(LammpsDump, AFlatZColumnThatMovesLaterIsRefusedWhenItsFrameIsRead) {
     FAIL() << "a moving z was read as flat";
   } catch (const FormatError& e) {
     EXPECT_NE(std::string(e.what()).find("in frame 3"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("give --dimension 3"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("give option dimension 3"), std::string::npos) << e.what();
   }
 }
 

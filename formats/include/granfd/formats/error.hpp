@@ -54,6 +54,30 @@ class WriteError : public StateError {
   using StateError::StateError;
 };
 
+/// How messages name an option: as the front end in use spells it. The library's own spelling is
+/// the member name (ReaderOptions::dt: "option dt"); granfd's command line sets command_line
+/// ("--dt"), a Python binding keyword ("dt=").
+enum class OptionSpelling { library, command_line, keyword };
+inline OptionSpelling& option_spelling() {
+  static OptionSpelling spelling = OptionSpelling::library;
+  return spelling;
+}
+/// `name` as the command line spells it after "--" ("max-lag", "species-map").
+[[nodiscard]] inline std::string option_name(const std::string& name) {
+  std::string member = name;
+  for (char& c : member)
+    if (c == '-') c = '_';
+  switch (option_spelling()) {
+    case OptionSpelling::command_line:
+      return "--" + name;
+    case OptionSpelling::keyword:
+      return member + "=";
+    case OptionSpelling::library:
+      break;
+  }
+  return "option " + member;
+}
+
 /// A number as a message shows it: shortest round-trip-ish form (%.10g), "nan", "inf".
 [[nodiscard]] inline std::string number_text(double x) {
   char buffer[32];
