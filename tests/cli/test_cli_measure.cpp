@@ -5,9 +5,9 @@
 
 #include <filesystem>
 #include <fstream>
-#include <functional>
 
 #include "../formats/synthetic.hpp"
+#include "json_compare.hpp"
 #include "run.hpp"
 
 namespace granfd {
@@ -170,25 +170,8 @@ TEST(CliMeasure, ItsPartialsGiveTheAnalysisOfItsKeptTrajectories) {
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const auto measured = nlohmann::json::parse(test::slurp(dir / "measure.json"));
   const auto analysed = nlohmann::json::parse(test::slurp(dir / "analyze.json"));
-  for (const auto* part : {"species", "global"}) {
-    const auto& x = measured.at(part);
-    const auto& y = analysed.at(part);
-    ASSERT_EQ(x.dump().size() > 10, true);
-    std::function<void(const nlohmann::json&, const nlohmann::json&, const std::string&)> same =
-        [&](const nlohmann::json& u, const nlohmann::json& v, const std::string& path) {
-          if (u.is_object()) {
-            for (auto it = u.begin(); it != u.end(); ++it) same(it.value(), v.at(it.key()), path + "/" + it.key());
-          } else if (u.is_array()) {
-            for (std::size_t k = 0; k < u.size(); ++k) same(u[k], v.at(k), path + "[" + std::to_string(k) + "]");
-          } else if (u.is_number_float()) {
-            EXPECT_LE(std::abs(u.get<double>() - v.get<double>()), 1e-12 * std::max(1.0, std::abs(u.get<double>())))
-                << path;
-          } else {
-            EXPECT_EQ(u, v) << path;
-          }
-        };
-    same(x, y, part);
-  }
+  for (const auto* part : {"species", "global"})
+    EXPECT_GT(test::expect_same_numbers(measured.at(part), analysed.at(part), part), 0U) << part;
   const auto m = test::granfd("merge" + partials);
   ASSERT_EQ(m.exit_code, 0) << m.err;
   EXPECT_EQ(m.out, a.out);

@@ -13,6 +13,7 @@
 #include "../formats/synthetic.hpp"
 #include "granfd/analyze/ensemble.hpp"
 #include "granfd/formats/archive.hpp"
+#include "json_compare.hpp"
 #include "run.hpp"
 
 namespace granfd {
@@ -25,27 +26,6 @@ std::string mixture(const std::string& method, const std::string& measurements, 
          "\"B\"\ncount = 100\nmass = 3.0\n[restitution]\nall = 0.8\n[thermostat]\nkind = \"white-noise\"\n"
          "xi0_squared = 0.01\n[time]\ndt = 0.05\nequilibration = 5\nproduction = 60\n" +
          perturbation;
-}
-
-// Every number of `a` and `b` within 1e-12 (relative to its size, at least 1), every other value equal.
-void expect_same_numbers(const nlohmann::json& a, const nlohmann::json& b, const std::string& path) {
-  ASSERT_EQ(a.type(), b.type()) << path;
-  if (a.is_object()) {
-    ASSERT_EQ(a.size(), b.size()) << path;
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      if (it.key() == "granfd_version") continue;
-      ASSERT_TRUE(b.contains(it.key())) << path << "/" << it.key();
-      expect_same_numbers(it.value(), b.at(it.key()), path + "/" + it.key());
-    }
-  } else if (a.is_array()) {
-    ASSERT_EQ(a.size(), b.size()) << path;
-    for (std::size_t k = 0; k < a.size(); ++k) expect_same_numbers(a[k], b[k], path + "[" + std::to_string(k) + "]");
-  } else if (a.is_number_float()) {
-    const double x = a.get<double>(), y = b.get<double>();
-    EXPECT_LE(std::abs(x - y), 1e-12 * std::max(1.0, std::abs(x))) << path << ": " << x << " against " << y;
-  } else {
-    EXPECT_EQ(a, b) << path;
-  }
 }
 
 // Four realizations of `scene`; analyze of all of them against merge of partials of 1 and 3.
@@ -69,7 +49,7 @@ void expect_merge_equals_serial(const std::string& name, const std::string& scen
   EXPECT_EQ(merged.out, serial.out);
   const auto a = nlohmann::json::parse(test::slurp(dir / "serial.json"));
   const auto b = nlohmann::json::parse(test::slurp(dir / "merged.json"));
-  expect_same_numbers(a, b, name);
+  test::expect_same_numbers(a, b, name, 1e-12, {"granfd_version"});
 }
 
 }  // namespace

@@ -9,6 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "../formats/synthetic.hpp"
+#include "json_compare.hpp"
 #include "run.hpp"
 
 namespace granfd {
@@ -49,37 +50,6 @@ mode = 1
 interval = 10.0
 )";
 
-// Every number of `a` within `tolerance` of `b` (relative, at least 1 in size); other values
-// equal; keys in `skip` not compared. Returns how many numbers were compared.
-std::size_t expect_same_numbers(const nlohmann::json& a, const nlohmann::json& b, const std::string& path,
-                                double tolerance, const std::vector<std::string>& skip) {
-  std::size_t compared = 0;
-  if (a.is_object()) {
-    for (auto it = a.begin(); it != a.end(); ++it) {
-      if (std::find(skip.begin(), skip.end(), it.key()) != skip.end()) continue;
-      if (!b.contains(it.key())) {
-        ADD_FAILURE() << path << "/" << it.key() << " is missing";
-        continue;
-      }
-      compared += expect_same_numbers(it.value(), b.at(it.key()), path + "/" + it.key(), tolerance, skip);
-    }
-  } else if (a.is_array()) {
-    if (a.size() != b.size()) {
-      ADD_FAILURE() << path << ": " << a.size() << " entries against " << b.size();
-      return compared;
-    }
-    for (std::size_t k = 0; k < a.size(); ++k)
-      compared += expect_same_numbers(a[k], b[k], path + "[" + std::to_string(k) + "]", tolerance, skip);
-  } else if (a.is_number_float()) {
-    const double x = a.get<double>(), y = b.get<double>();
-    EXPECT_LE(std::abs(x - y), tolerance * std::max(1.0, std::abs(x))) << path << ": " << x << " against " << y;
-    ++compared;
-  } else {
-    EXPECT_EQ(a, b) << path;
-  }
-  return compared;
-}
-
 struct Exported {
   std::filesystem::path dir, run, dump, protocol;
   std::string dt;
@@ -119,7 +89,7 @@ TEST(CliProtocol, AnExportedRunImportedWithItsProtocolGetsTheSameFullAnalysis) {
   // The original run has what the kinetic theory needs; an import does not (no run parameters).
   const std::vector<std::string> skip = {"theory_temperature"};
   for (const auto* part : {"species", "global", "checks", "series", "fits"})
-    EXPECT_GT(expect_same_numbers(original.at(part), imported.at(part), part, 1e-10, skip), 0U) << part;
+    EXPECT_GT(test::expect_same_numbers(original.at(part), imported.at(part), part, 1e-10, skip), 0U) << part;
   // What the protocol gave: the mobility of both species and the R–C temperatures.
   for (const auto& sp : imported.at("species")) {
     EXPECT_TRUE(sp.at("mobility").is_object()) << sp.dump();
@@ -130,7 +100,7 @@ TEST(CliProtocol, AnExportedRunImportedWithItsProtocolGetsTheSameFullAnalysis) {
                                    e.protocol.string() + " --json " + (e.dir / "direct.json").string());
   ASSERT_EQ(direct.exit_code, 0) << direct.err;
   const auto from_dump = nlohmann::json::parse(test::slurp(e.dir / "direct.json"));
-  expect_same_numbers(original.at("species"), from_dump.at("species"), "species", 1e-10, skip);
+  test::expect_same_numbers(original.at("species"), from_dump.at("species"), "species", 1e-10, skip);
 }
 
 TEST(CliProtocol, AProtocolThatDoesNotFitItsTrajectoryIsOneLineNamingTheKey) {
