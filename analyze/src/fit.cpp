@@ -47,6 +47,10 @@ Estimate jackknife_curve(const CurveSamples& samples, F statistic) {
   std::vector<double> leave(n);
   for (std::size_t k = 0; k < n; ++k) leave[k] = statistic(samples.mean(k));
   e.error = student_t_factor(n) * jackknife_error(leave);
+  if (!samples.source().empty()) {
+    e.replicates = std::move(leave);
+    e.replicate_of = samples.source() + ":" + std::to_string(n);
+  }
   return e;
 }
 

@@ -1,5 +1,8 @@
 #include "granfd/analyze/report.hpp"
 
+#include <algorithm>
+#include <map>
+
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
@@ -15,7 +18,6 @@ Estimate propagate(const std::vector<Estimate>& x, const std::function<double(co
   std::vector<double> v(x.size());
   for (std::size_t k = 0; k < x.size(); ++k) v[k] = x[k].value;
   const double f0 = f(v);
-  double var = 0;
   std::size_t samples = 0;
   std::string warning;
   for (const auto& e : x) {
@@ -23,18 +25,54 @@ Estimate propagate(const std::vector<Estimate>& x, const std::function<double(co
     if (!e.warning.empty() && warning.find(e.warning) == std::string::npos)
       warning += (warning.empty() ? "" : "; ") + e.warning;
   }
+  // The inputs jackknifed over one set of samples (the set most of them share) are combined
+  // sample by sample: f of the k-th leave-one-out values, whose spread carries their correlation
+  // (D_s and μ_s of one set of files or origin blocks are correlated: r = 0.67 for B's of the
+  // quickstart). The others enter by linear propagation, as independent.
+  std::map<std::string, std::size_t> sets;
+  for (const auto& e : x)
+    if (e.error > 0 && !e.replicates.empty()) ++sets[e.replicate_of];
+  std::string joint;
+  std::size_t most = 0;
+  for (const auto& [set, count] : sets)
+    if (count > most) joint = set, most = count;
+  std::vector<bool> in_joint(x.size(), false);
+  for (std::size_t k = 0; k < x.size(); ++k) in_joint[k] = !joint.empty() && x[k].error > 0 && x[k].replicate_of == joint;
+  double var = 0;
+  Estimate out{f0, 0.0, samples, warning};
+  if (!joint.empty()) {
+    const std::size_t n = x[static_cast<std::size_t>(std::find(in_joint.begin(), in_joint.end(), true) - in_joint.begin())]
+                              .replicates.size();
+    std::vector<double> leave(n);
+    for (std::size_t r = 0; r < n; ++r) {
+      auto u = v;
+      for (std::size_t k = 0; k < x.size(); ++k)
+        if (in_joint[k]) u[k] = x[k].replicates[r];
+      leave[r] = f(u);
+    }
+    const double e = student_t_factor(n) * jackknife_error(leave);
+    var += e * e;
+    out.replicates = std::move(leave);
+    out.replicate_of = joint;
+  }
+  bool independent = false;
   for (std::size_t k = 0; k < x.size(); ++k) {
+    if (in_joint[k]) continue;
     if (!(x[k].error > 0)) {
       if (std::isnan(x[k].error)) var = std::nan("");
       continue;
     }
+    independent = true;
     const double h = 1e-6 * std::max(std::abs(v[k]), x[k].error);
     auto up = v, down = v;
     up[k] += h, down[k] -= h;
     const double derivative = (f(up) - f(down)) / (2 * h);
     var += derivative * derivative * x[k].error * x[k].error;
   }
-  return {f0, std::sqrt(var), samples, warning};
+  // A result that also depends on independent inputs is no longer a function of the set alone.
+  if (independent) out.replicates.clear(), out.replicate_of.clear();
+  out.error = std::sqrt(var);
+  return out;
 }
 
 namespace {

@@ -107,6 +107,11 @@ SpeciesCurves species_curves(const CorrelationSamples& corr, const Ensemble& ens
   const std::size_t S = ens.n_species();
   SpeciesCurves out;
   out.species.resize(S);
+  // One sample per file of an ensemble, or per origin block of one file: the same samples for
+  // every curve of the engine (B_s, χ_s at zero field, C_s), so their fits are jackknifed jointly.
+  const std::string source = ens.size() > 1 ? "files" : "origin blocks";
+  for (auto& c : out.species) c.set_source(source);
+  out.global.set_source(source);
   for (const auto& sample : corr.samples) {
     std::vector<double> g(sample.weight.size(), 0.0);
     for (std::size_t s = 0; s < S; ++s) {

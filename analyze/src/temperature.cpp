@@ -149,7 +149,7 @@ TemperatureResult compute_temperature(Ensemble& ens) {
     result.ratio.push_back(e);
   }
   for (std::size_t s = 0; s <= S; ++s) {
-    const Estimate e = ens.size() > 1 ? sample_mean(file_means[s]) : last[s].mean;
+    const Estimate e = ens.size() > 1 ? sample_mean(file_means[s], "files") : last[s].mean;
     if (s < S)
       result.species.push_back(e);
     else

@@ -42,7 +42,7 @@ double student_t_factor(std::size_t samples) {
   return student_t_quantile(samples, 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0)));
 }
 
-Estimate sample_mean(std::span<const double> samples) {
+Estimate sample_mean(std::span<const double> samples, const std::string& over) {
   Estimate e{std::nan(""), std::nan(""), samples.size(), {}};
   if (samples.empty()) {
     e.warning = "no sample";
@@ -56,6 +56,11 @@ Estimate sample_mean(std::span<const double> samples) {
     return e;
   }
   e.error = student_t_factor(samples.size()) * std::sqrt(stats.sample_variance() / static_cast<double>(samples.size()));
+  if (!over.empty()) {
+    const double n = static_cast<double>(samples.size()), sum = e.value * n;
+    for (double x : samples) e.replicates.push_back((sum - x) / (n - 1));
+    e.replicate_of = over + ":" + std::to_string(samples.size());
+  }
   return e;
 }
 

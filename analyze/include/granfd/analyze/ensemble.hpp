@@ -139,9 +139,14 @@ class CurveSamples {
   [[nodiscard]] std::vector<double> mean(std::size_t leave_out = SIZE_MAX) const;
   [[nodiscard]] std::size_t samples() const { return m_values.size(); }
   [[nodiscard]] const std::vector<std::vector<double>>& values() const { return m_values; }
+  /// Which samples these are ("files", "origin blocks"): numbers fitted to curves of the same
+  /// samples are jackknifed jointly (Estimate::replicates). Empty: samples no other curve shares.
+  void set_source(std::string source) { m_source = std::move(source); }
+  [[nodiscard]] const std::string& source() const { return m_source; }
 
  private:
   std::vector<std::vector<double>> m_values, m_weights;
+  std::string m_source;
 };
 
 }  // namespace granfd

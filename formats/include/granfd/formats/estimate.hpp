@@ -7,15 +7,26 @@
 #include <cstddef>
 #include <span>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace granfd {
 
 /// A number, its error bar and how far it can be trusted.
 struct Estimate {
+  Estimate() = default;
+  Estimate(double value_, double error_, std::size_t samples_ = 0, std::string warning_ = {})
+      : value(value_), error(error_), samples(samples_), warning(std::move(warning_)) {}
   double value = 0.0;
   double error = 0.0;       ///< one standard error (Student-t widened for few samples, see below)
   std::size_t samples = 0;  ///< independent samples behind the error (0: not from samples)
   std::string warning;      ///< empty when the number can be trusted, else why it cannot
+  /// Its leave-one-out values θ_k over independent samples (a jackknife: files, or the origin
+  /// blocks of one file), and which samples those are (`replicate_of`, e.g. "files:20"):
+  /// numbers jackknifed over the same samples are combined sample by sample (propagate(), in
+  /// analyze/report.hpp), so that their correlation enters the error. Empty when not from one.
+  std::vector<double> replicates;
+  std::string replicate_of;
 };
 
 /// The factor that turns the standard error of a mean of n independent samples into the
@@ -28,7 +39,9 @@ struct Estimate {
 [[nodiscard]] double student_t_quantile(std::size_t samples, double p);
 
 /// Mean ± widened standard error of independent samples (NaN error and a warning for fewer than 2).
-[[nodiscard]] Estimate sample_mean(std::span<const double> samples);
+/// With `over` (which samples these are, e.g. "files"), the leave-one-out means are kept as its
+/// replicates, of set "over:n".
+[[nodiscard]] Estimate sample_mean(std::span<const double> samples, const std::string& over = {});
 
 /// The jackknife standard error of a statistic from its n leave-one-out values θ_k:
 /// √((n−1)/n · Σ (θ_k − θ̄)²), not widened (NaN for n < 2).
