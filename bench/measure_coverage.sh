@@ -2,7 +2,7 @@
 # The coverage of granfd measure's error bars under its stopping rule (docs/work-precision.md):
 # RUNS measures of T_B/T_A to ±0.1 % on the quickstart (temperature only), seeds 1 … RUNS; prints
 # seed, value, error, realizations and wall seconds of each, then the spread against the mean
-# printed error. About 15 s per measure on 2 cores. Usage: bench/measure_coverage.sh [RUNS]
+# printed error. About 15 s per measure on 2 cores. Usage: [JOBS=n] bench/measure_coverage.sh [RUNS]
 set -euo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 granfd="${GRANFD:-$root/build/bin/granfd}"
@@ -11,7 +11,7 @@ work="$(mktemp -d)"
 trap 'rm -rf "$work"' EXIT
 for seed in $(seq 1 "$runs"); do
   "$granfd" measure "$root/examples/quickstart/scene.toml" --set seed="$seed" --set 'measurements=["temperature"]' \
-    --target temperature_ratio=0.001 --max-time 120 -q -o "$work/m$seed" > /dev/null
+    --target temperature_ratio=0.001 --max-time 120 --jobs "${JOBS:-2}" -q -o "$work/m$seed" > /dev/null
   python3 - "$work/m$seed/measure.json" "$seed" <<'PY'
 import json, sys
 d = json.load(open(sys.argv[1]))
