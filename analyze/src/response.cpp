@@ -182,6 +182,7 @@ ResponseResult compute_response(Ensemble& ens) {
   // The control variate of each kick: the pre-kick part Y = (1/ξN_s) Σ γ_i ẏ_i(t_k⁻) cos(k x_i), of
   // mean zero (the signs are drawn independently of the state), [s or global][kick].
   std::vector<std::vector<double>> Y_samples(S + 1);
+  std::vector<std::size_t> kick_file;  // the file of each kick
   bool control_variate = options.response_control_variate;
   const double L = ens.info(0).box.edges.empty() ? 0.0 : ens.info(0).box.edges[0];
   int mode = 0;
@@ -195,6 +196,7 @@ ResponseResult compute_response(Ensemble& ens) {
                         std::to_string(f.mode) + ")");
     for (std::size_t j = 0; j < f.R.size(); ++j) {
       for (std::size_t s = 0; s <= S; ++s) R_samples[s].push_back(std::move(f.R[j][s])), Y_samples[s].push_back(f.Y[j][s]);
+      kick_file.push_back(k);
       ++r.kicks;
     }
   }
@@ -236,9 +238,30 @@ ResponseResult compute_response(Ensemble& ens) {
     }
     C_samples[S].push_back(g);
   }
+  // R's samples: the kicks of each file (an ensemble), or for one file `blocks` runs of
+  // consecutive kicks. Kicks are not independent samples of R: the control variate leaves at
+  // τ = 0 the exact (1/N_s) Σ cos²(kx_i)/m_i, a function of positions that change little from
+  // one kick to the next (its spread over kicks made R(0)'s error bar half the true one).
+  const std::size_t groups = ens.size() > 1 ? ens.size() : std::min<std::size_t>(options.blocks, r.kicks);
+  std::vector<std::size_t> group_of(r.kicks);
+  for (std::size_t j = 0; j < r.kicks; ++j) group_of[j] = ens.size() > 1 ? kick_file[j] : j * groups / r.kicks;
+  auto kick_groups = [&](const std::vector<std::vector<double>>& per_kick) {
+    CurveSamples out;
+    for (std::size_t g = 0; g < groups; ++g) {
+      std::vector<double> sum, count;
+      for (std::size_t j = 0; j < per_kick.size(); ++j) {
+        if (group_of[j] != g) continue;
+        if (per_kick[j].size() > sum.size()) sum.resize(per_kick[j].size(), 0.0), count.resize(per_kick[j].size(), 0.0);
+        for (std::size_t m = 0; m < per_kick[j].size(); ++m) sum[m] += per_kick[j][m], count[m] += 1;
+      }
+      if (sum.empty()) continue;
+      for (std::size_t m = 0; m < sum.size(); ++m) sum[m] /= count[m];
+      out.add(sum, count);
+    }
+    return out;
+  };
   for (std::size_t s = 0; s <= S; ++s) {
-    CurveSamples Rs, Cs;
-    for (const auto& v : R_samples[s]) Rs.add(v, std::vector<double>(v.size(), 1.0));
+    CurveSamples Rs = kick_groups(R_samples[s]), Cs;
     for (std::size_t k = 0; k < C_samples[s].size(); ++k) Cs.add(C_samples[s][k], corr.samples[k].weight);
     Estimate T = jackknife(Rs, Cs, rc_temperature);
     // The lags the fit uses (C > C(0)/10) must have trustworthy error bars on C.
@@ -270,6 +293,9 @@ ResponseResult compute_response(Ensemble& ens) {
                               : options.response_control_variate ? "; no control variate (needs a granfd file or a protocol, with "
                                                                    "masses and at least 8 kicks)"
                                                                  : "; plain, no control variate") +
+             "; error bars over " +
+             (ens.size() > 1 ? std::to_string(groups) + " files"
+                             : std::to_string(groups) + " runs of consecutive kicks (kicks are not independent)") +
              "), C " + corr.method + ", n_k = " + std::to_string(mode);
   return r;
 }
