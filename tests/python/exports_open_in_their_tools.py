@@ -23,16 +23,15 @@ import subprocess
 import sys
 import warnings
 
+from missing_tool import missing
+
 try:
     import ase.io
     import h5py
     import MDAnalysis as mda
     import numpy as np
 except ImportError as e:
-    if os.environ.get("GRANFD_REQUIRE_PYTHON_TOOLS") == "1":
-        sys.exit(f"exports_open_in_their_tools: {e} (install python3-mdanalysis, python3-ase and python3-h5py)")
-    print(f"skipped: {e}")
-    sys.exit(77)
+    missing("exports_open_in_their_tools", e, "python3-mdanalysis, python3-ase and python3-h5py")
 
 SCENE = """
 method = "dsmc-homogeneous"

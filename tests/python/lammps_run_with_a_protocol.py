@@ -16,15 +16,14 @@ import shutil
 import subprocess
 import sys
 
+from missing_tool import missing
+
 
 def main():
     granfd, example, work = sys.argv[1], sys.argv[2], sys.argv[3]
     lmp = shutil.which("lmp") or shutil.which("lmp_serial")
     if lmp is None:
-        if os.environ.get("GRANFD_REQUIRE_PYTHON_TOOLS") == "1":
-            sys.exit("lammps_run_with_a_protocol: LAMMPS (Debian's lammps, lmp) is not installed")
-        print("skipped: no lmp")
-        sys.exit(77)
+        missing("lammps_run_with_a_protocol", "LAMMPS (lmp) is not installed", "lammps")
     os.makedirs(work, exist_ok=True)
     r = subprocess.run([lmp, "-in", os.path.join(example, "in.drag"), "-log", "none", "-screen", "none"], cwd=work,
                        capture_output=True, text=True)

@@ -13,15 +13,14 @@ import subprocess
 import sys
 import warnings
 
+from missing_tool import missing
+
 try:
     import h5py
     import MDAnalysis as mda
     import numpy as np
 except ImportError as e:
-    if os.environ.get("GRANFD_REQUIRE_PYTHON_TOOLS") == "1":
-        sys.exit(f"open_with_mdanalysis: {e} (install python3-mdanalysis and python3-h5py)")
-    print(f"skipped: {e}")
-    sys.exit(77)
+    missing("open_with_mdanalysis", e, "python3-mdanalysis and python3-h5py")
 
 SCENE = """
 method = "dsmc-cells"
