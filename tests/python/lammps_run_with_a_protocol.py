@@ -20,7 +20,7 @@ from missing_tool import missing
 
 
 def main():
-    granfd, example, work = sys.argv[1], sys.argv[2], sys.argv[3]
+    granfd, example, work = os.path.abspath(sys.argv[1]), os.path.abspath(sys.argv[2]), sys.argv[3]
     lmp = shutil.which("lmp") or shutil.which("lmp_serial")
     if lmp is None:
         missing("lammps_run_with_a_protocol", "LAMMPS (lmp) is not installed", "lammps")
