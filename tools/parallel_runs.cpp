@@ -1,6 +1,7 @@
 #include "parallel_runs.hpp"
 
 #include <sched.h>
+#include <sys/prctl.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -9,7 +10,9 @@
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <algorithm>
 #include <map>
+#include <vector>
 
 #include "granfd/formats/error.hpp"
 
@@ -69,6 +72,33 @@ std::string read_all(int fd) {
   _exit(kind == 'O' ? 0 : 1);  // no atexit handlers: they belong to the parent
 }
 
+// SIGINT or SIGTERM to the parent while realizations run in children: noted, so that the parent
+// stops them, says what finished, and then dies of the same signal.
+volatile std::sig_atomic_t interrupted = 0;
+extern "C" void note_interruption(int signal) { interrupted = signal; }
+
+// While alive, the handlers for SIGINT and SIGTERM (without SA_RESTART: waiting is interrupted).
+class InterruptionWatch {
+ public:
+  InterruptionWatch() {
+    interrupted = 0;
+    struct sigaction a {};
+    a.sa_handler = note_interruption;
+    sigemptyset(&a.sa_mask);
+    ::sigaction(SIGINT, &a, &m_int);
+    ::sigaction(SIGTERM, &a, &m_term);
+  }
+  ~InterruptionWatch() {
+    ::sigaction(SIGINT, &m_int, nullptr);
+    ::sigaction(SIGTERM, &m_term, nullptr);
+  }
+  InterruptionWatch(const InterruptionWatch&) = delete;
+  InterruptionWatch& operator=(const InterruptionWatch&) = delete;
+
+ private:
+  struct sigaction m_int {}, m_term {};
+};
+
 [[noreturn]] void rethrow(char kind, const std::string& text) {
   if (kind == 'I') throw InputError(text);
   if (kind == 'F') throw FormatError(text);
@@ -102,10 +132,17 @@ void run_realizations(const Scene& scene, const std::vector<RealizationRun>& run
   std::size_t next = 0;
   char failure_kind = 0;
   std::string failure;
+  std::vector<std::size_t> done;  // realizations finished
   auto stop_all = [&] {
     for (const auto& [pid, r] : running) ::kill(pid, SIGTERM);
   };
+  const InterruptionWatch watch;
+  const pid_t parent = ::getpid();
   while (next < runs.size() || !running.empty()) {
+    if (interrupted != 0 && failure_kind == 0) {
+      failure_kind = 'X';
+      stop_all();
+    }
     while (failure_kind == 0 && next < runs.size() && running.size() < jobs) {
       int fds[2];
       if (::pipe(fds) != 0) throw StateError(std::string("cannot create a pipe: ") + std::strerror(errno));
@@ -118,6 +155,10 @@ void run_realizations(const Scene& scene, const std::vector<RealizationRun>& run
                          std::to_string(runs[next].realization) + ": " + std::strerror(errno));
       }
       if (pid == 0) {
+        // A child ends with its parent, however the parent ends (SIGKILL included).
+        ::signal(SIGINT, SIG_DFL), ::signal(SIGTERM, SIG_DFL);  // not the parent's handlers
+        ::prctl(PR_SET_PDEATHSIG, SIGTERM);
+        if (::getppid() != parent) _exit(1);
         ::close(fds[0]);
         for (const auto& [other, r] : running) ::close(r.fd);
         child(scene, runs[next], describe, fds[1]);
@@ -131,7 +172,7 @@ void run_realizations(const Scene& scene, const std::vector<RealizationRun>& run
     rusage usage{};
     const pid_t pid = ::wait4(-1, &status, 0, &usage);
     if (pid < 0) {
-      if (errno == EINTR) continue;
+      if (errno == EINTR) continue;  // a signal: the loop's head stops the others
       throw StateError(std::string("waiting for the runs: ") + std::strerror(errno));
     }
     const auto it = running.find(pid);
@@ -144,6 +185,7 @@ void run_realizations(const Scene& scene, const std::vector<RealizationRun>& run
     const RealizationRun& run = runs[r.index];
     if (failure_kind != 0) continue;  // stopping: the others' reports do not matter
     if (WIFEXITED(status) && WEXITSTATUS(status) == 0 && !report.empty() && report[0] == 'O') {
+      done.push_back(run.realization);
       finished({run.realization, run.output, report.substr(1), seconds(usage.ru_utime) + seconds(usage.ru_stime)});
       continue;
     }
@@ -156,6 +198,25 @@ void run_realizations(const Scene& scene, const std::vector<RealizationRun>& run
                                      : "exited with status " + std::to_string(WEXITSTATUS(status)));
     }
     stop_all();
+  }
+  if (failure_kind == 'X') {
+    // Every child is gone: say what finished, then die of the signal, as the shell expects.
+    std::string finished_list, stopped_list;
+    for (std::size_t k = 0; k < next; ++k) {
+      const bool ok = std::find(done.begin(), done.end(), runs[k].realization) != done.end();
+      (ok ? finished_list : stopped_list) += (ok ? finished_list : stopped_list).empty() ? "" : ", ";
+      (ok ? finished_list : stopped_list) += std::to_string(runs[k].realization);
+    }
+    const int signal = interrupted;
+    std::fprintf(stderr,
+                 "granfd: interrupted by signal %d: realizations finished: %s; stopped (their files kept, marked "
+                 "incomplete): %s; not started: %zu\n",
+                 signal, finished_list.empty() ? "none" : finished_list.c_str(),
+                 stopped_list.empty() ? "none" : stopped_list.c_str(), runs.size() - next);
+    std::fflush(stderr);
+    ::signal(signal, SIG_DFL);
+    ::raise(signal);
+    _exit(128 + signal);
   }
   if (failure_kind != 0) rethrow(failure_kind, failure);
 }

@@ -277,3 +277,72 @@ TEST(CliHostile, MessagesNameTheValueLineAndImportRefusesAnOpenBox) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+namespace {
+
+// The processes whose command line holds `text` (from /proc: no ps or pgrep needed).
+std::size_t processes_with(const std::string& text) {
+  std::size_t n = 0;
+  for (const auto& entry : std::filesystem::directory_iterator("/proc")) {
+    const std::string name = entry.path().filename().string();
+    if (name.empty() || !std::all_of(name.begin(), name.end(), [](char c) { return c >= '0' && c <= '9'; })) continue;
+    std::string cmdline = test::slurp(entry.path() / "cmdline");
+    std::replace(cmdline.begin(), cmdline.end(), '\0', ' ');
+    if (cmdline.find(text) != std::string::npos && cmdline.find("/bin/sh") == std::string::npos) ++n;
+  }
+  return n;
+}
+
+}  // namespace
+
+TEST(CliHostile, RealizationsInChildrenStopWithTheParentAndItSaysWhatFinished) {
+  // Two realizations at a time, each long; the parent signalled in the middle. SIGTERM: it stops
+  // the children, names what finished and what was stopped, and dies of the signal (143); SIGKILL
+  // leaves it no say, and the children end with it (their parent-death signal).
+  const auto scene_path = file_with("long.toml", R"(method = "dsmc-homogeneous"
+seed = 3
+realizations = 4
+measurements = ["temperature", "msd"]
+[box]
+number_density = 0.1
+[[species]]
+name = "A"
+count = 2000
+mass = 1.0
+[restitution]
+all = 0.8
+[thermostat]
+kind = "white-noise"
+xi0_squared = 0.1
+[time]
+dt = 0.05
+equilibration = 5
+production = 20000
+[output]
+interval = 50.0
+)");
+  for (const char* signal : {"TERM", "KILL"}) {
+    const auto out = test::temp_path(std::string("children_") + signal + ".h5");
+    // In a subshell, so that the harness's redirection takes the whole line's output.
+    const auto r = test::granfd("--version >/dev/null; (" + std::string(GRANFD_BINARY) +
+                                " simulate -q --overwrite --jobs 2 " + scene_path.string() + " -o " + out.string() +
+                                " & p=$!; sleep 1.5; kill -" + signal + " $p; wait $p; echo \"exit $?\"; sleep 0.5)");
+    const std::string stem = out.parent_path() / out.stem();
+    EXPECT_EQ(processes_with(stem), 0U) << signal << ": realizations still run after their parent ended";
+    if (std::string(signal) == "TERM") {
+      EXPECT_NE(r.out.find("exit 143"), std::string::npos) << r.out;
+      EXPECT_NE(r.err.find("interrupted by signal 15: realizations finished: none; stopped (their files kept, marked "
+                           "incomplete): 0, 1; not started: 2"),
+                std::string::npos)
+          << r.err;
+      const auto info = test::granfd("info " + stem + ".r0000.h5");
+      EXPECT_NE(info.out.find("status:      incomplete"), std::string::npos) << info.out;
+    } else {
+      EXPECT_NE(r.out.find("exit 137"), std::string::npos) << r.out;
+    }
+  }
+}
+
+}  // namespace granfd
