@@ -20,7 +20,7 @@ int main(int argc, char** argv) {
     std::cerr << "granfd"
               << (ranks ? " (rank " + std::to_string(cluster->rank()) + " of " + std::to_string(cluster->size()) + ")"
                         : std::string())
-              << ": " << message << '\n';
+              << ": " << granfd::one_line(message) << '\n';
     if (ranks) cluster->abort(static_cast<int>(code));
     return static_cast<int>(code);
   };

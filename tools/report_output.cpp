@@ -53,7 +53,7 @@ namespace {
 // in the notes and, since it changes what the numbers mean, on stderr too.
 void print_reader_warnings(const AnalysisReport& r) {
   for (const auto& n : r.notes)
-    if (n.rfind("warning: ", 0) == 0) std::cerr << n << '\n';
+    if (n.rfind("warning: ", 0) == 0) std::cerr << one_line(n) << '\n';
 }
 }  // namespace
 
@@ -169,7 +169,7 @@ void print_table(const AnalysisReport& r, std::ostream& out, bool wide) {
   for (const auto& n : r.notes) o << wrapped(n, width) << '\n';
   out << o.str();
   out.flush();
-  for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
+  for (const auto& w : flagged) std::cerr << "warning: " << one_line(w) << '\n';
   print_reader_warnings(r);
 }
 
@@ -195,7 +195,7 @@ void print_fd_checks(const AnalysisReport& r, std::ostream& out) {
   for (const auto& w : flagged) o << wrapped("* " + w, 100) << '\n';
   out << o.str();
   out.flush();
-  for (const auto& w : flagged) std::cerr << "warning: " << w << '\n';
+  for (const auto& w : flagged) std::cerr << "warning: " << one_line(w) << '\n';
   print_reader_warnings(r);
 }
 

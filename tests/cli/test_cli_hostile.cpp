@@ -346,3 +346,16 @@ interval = 50.0
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(CliHostile, ANameWithANewlineCannotSplitAMessage) {
+  // A file name (or a group or species name inside a file) with control characters: the message
+  // stays one line, the characters escaped.
+  const auto r = test::granfd("info \"$(printf 'bad\\nname.h5')\"");
+  EXPECT_EQ(r.exit_code, 3) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find("bad\\nname.h5"), std::string::npos) << r.err;
+}
+
+}  // namespace granfd

@@ -78,6 +78,31 @@ inline OptionSpelling& option_spelling() {
   return "option " + member;
 }
 
+/// A message as one line: control characters (a newline in a file, group or species name)
+/// written as escapes (\n, \t, \x1b), so that no name can split a message or forge a line.
+[[nodiscard]] inline std::string one_line(const std::string& text) {
+  std::string out;
+  out.reserve(text.size());
+  for (const char c : text) {
+    const auto u = static_cast<unsigned char>(c);
+    if (u >= 0x20 && u != 0x7f) {
+      out += c;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c == '\r') {
+      out += "\\r";
+    } else {
+      static constexpr char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[u >> 4U];
+      out += hex[u & 15U];
+    }
+  }
+  return out;
+}
+
 /// A number as a message shows it: shortest round-trip-ish form (%.10g), "nan", "inf".
 [[nodiscard]] inline std::string number_text(double x) {
   char buffer[32];
