@@ -3,6 +3,7 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <type_traits>
 
 #include "granfd/formats/error.hpp"
 #include "hdf5.hpp"
@@ -284,8 +285,12 @@ void H5mdReader::read_granfd_parameters(hid_t f) {
     m_info.scene_text = hdf5::read_string_attribute(params.id(), "scene", w);
   if (hdf5::has_attribute(params.id(), "method"))
     m_info.method = hdf5::read_string_attribute(params.id(), "method", w);
-  if (hdf5::is_dataset(params.id(), "complete"))
-    m_info.complete = hdf5::shape(hdf5::open_dataset(params.id(), "complete", w).id()).at(0) > 0;
+  if (hdf5::is_dataset(params.id(), "complete")) {
+    const auto shape = hdf5::shape(hdf5::open_dataset(params.id(), "complete", w).id());
+    if (shape.size() != 1) throw FormatError(w + "/complete is not a one-dimensional dataset (rank " +
+                                             std::to_string(shape.size()) + ")");
+    m_info.complete = shape[0] > 0;
+  }
   if (hdf5::is_dataset(params.id(), "planned_frames")) {
     const auto planned = hdf5::read_all<std::int64_t>(hdf5::open_dataset(params.id(), "planned_frames", w).id(),
                                                       w + "/planned_frames");
@@ -305,6 +310,8 @@ void H5mdReader::read_granfd_parameters(hid_t f) {
     const auto text = hdf5::read_string_attribute(params.id(), "realization", w);
     try {
       std::size_t used = 0;
+      // stoull takes "-1" as 2^64 − 1: digits only.
+      if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) throw std::invalid_argument(text);
       m_info.realization = std::stoull(text, &used);
       if (used != text.size()) throw std::invalid_argument(text);
     } catch (const std::exception&) {
@@ -314,6 +321,7 @@ void H5mdReader::read_granfd_parameters(hid_t f) {
   if (hdf5::has_attribute(params.id(), "seed")) {
     const auto text = hdf5::read_string_attribute(params.id(), "seed", w);
     try {
+      if (text.empty() || text.find_first_not_of("0123456789") != std::string::npos) throw std::invalid_argument(text);
       m_info.seed = std::stoull(text);
     } catch (const std::exception&) {
       throw FormatError(w + ": seed '" + text + "' is not an unsigned integer");
@@ -482,13 +490,20 @@ void H5mdReader::read_fixed_particle_data(hid_t file, const std::string& group) 
     const std::string path = group + "/" + name;
     const std::string where = m_where + ": " + path;
     std::vector<T> out;
+    // Ids and species are integers: HDF5 would truncate floats (0.8 → 0) without a word.
+    auto require_integers = [&](hid_t ds, const std::string& at) {
+      if (std::is_integral_v<T> && hdf5::type_class(ds) != H5T_INTEGER)
+        throw FormatError(at + " is not integer-valued (an id or species index must be an integer)");
+    };
     if (hdf5::is_dataset(file, path)) {
       auto ds = hdf5::open_dataset(file, path, m_where);
+      require_integers(ds.id(), where);
       out = hdf5::read_all<T>(ds.id(), where);
       if (out.size() != N)
         throw FormatError(where + " has " + std::to_string(out.size()) + " entries for N = " + std::to_string(N));
     } else if (hdf5::is_group(file, path)) {
       auto ds = hdf5::open_dataset(file, path + "/value", m_where);
+      require_integers(ds.id(), where + "/value");
       const auto shape = hdf5::shape(ds.id());
       if (shape.size() != 2 || shape[1] != N) throw FormatError(where + "/value is not [frames][N]");
       if (shape[0] == 0) throw FormatError(where + "/value has no frames");
@@ -533,7 +548,13 @@ void H5mdReader::read_fixed_particle_data(hid_t file, const std::string& group) 
   if (!our_names.empty()) {
     // Keep our own species order (index = stored value), even for a species with no particle.
     m_info.species_names = our_names;
-    for (std::size_t i = 0; i < N; ++i) m_info.species[i] = static_cast<std::int32_t>(species[i]);
+    for (std::size_t i = 0; i < N; ++i) {
+      if (species[i] < 0 || static_cast<std::uint64_t>(species[i]) >= our_names.size())
+        throw FormatError(m_where + ": " + group + "/species of particle " + std::to_string(i) + " is " +
+                          std::to_string(species[i]) + ", outside the " + std::to_string(our_names.size()) +
+                          " species /parameters/granfd names");
+      m_info.species[i] = static_cast<std::int32_t>(species[i]);
+    }
   }
 }
 

@@ -291,6 +291,11 @@ void LammpsDumpReader::scan() {
           throw FormatError(w + ": triclinic box (tilt " + std::string(words[2]) +
                             "); only orthorhombic boxes are supported");
         if (!(frame.hi[a] > frame.lo[a])) throw FormatError(w + ": box bounds " + bounds + " have hi ≤ lo");
+        // A box edge must be a usable length: finite bounds, and an edge neither infinite nor
+        // below the smallest normal double (5e-324 would divide to infinity).
+        const double edge = frame.hi[a] - frame.lo[a];
+        if (!std::isfinite(frame.lo[a]) || !std::isfinite(frame.hi[a]) || !std::isfinite(edge) || !std::isnormal(edge))
+          throw FormatError(w + ": box bounds " + bounds + " do not make a finite, positive edge");
         frame.periodic[a] = a < static_cast<int>(flags.size()) ? flags[static_cast<std::size_t>(a)] == "pp" : true;
       }
     } else if (line.rfind("ITEM: ATOMS", 0) == 0) {
@@ -386,8 +391,12 @@ void LammpsDumpReader::read_frames(std::size_t first, std::size_t count, FieldSe
           if (c.scaled) x = f.lo[a] + x * (f.hi[a] - f.lo[a]);
           out.position[at + a] = x;
         }
-        if (fields.contains(Field::image))
-          out.image[at + a] = static_cast<std::int32_t>(parse_int(words[static_cast<std::size_t>(c.image[a])], where));
+        if (fields.contains(Field::image)) {
+          const std::int64_t n = parse_int(words[static_cast<std::size_t>(c.image[a])], where);
+          if (n < INT32_MIN || n > INT32_MAX)
+            throw FormatError(where + ": image flag " + std::to_string(n) + " is outside the 32-bit range LAMMPS uses");
+          out.image[at + a] = static_cast<std::int32_t>(n);
+        }
         if (fields.contains(Field::velocity))
           out.velocity[at + a] = parse_double(words[static_cast<std::size_t>(c.velocity[a])], where);
       }

@@ -359,3 +359,29 @@ TEST(CliHostile, ANameWithANewlineCannotSplitAMessage) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(CliHostile, LammpsValuesOutOfTheirRangeAreRefusedNotReinterpreted) {
+  // An image flag past 32 bits was read modulo 2^32 (2^32 + 1 as 1); a box of -inf … inf, of
+  // ±1e308 (an infinite edge) or of 5e-324 was accepted.
+  auto dump = [](const std::string& bounds, const std::string& image) {
+    return "ITEM: TIMESTEP\n0\nITEM: NUMBER OF ATOMS\n1\nITEM: BOX BOUNDS pp pp pp\n" + bounds +
+           "0 10\n-0.5 0.5\nITEM: ATOMS id type x y z ix iy iz\n1 1 0.5 0.5 0 " + image + " 0 0\n";
+  };
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {dump("0 10\n", "4294967297"), "image flag 4294967297 is outside the 32-bit range"},
+      {dump("-inf inf\n", "0"), "do not make a finite, positive edge"},
+      {dump("-1e308 1e308\n", "0"), "do not make a finite, positive edge"},
+      {dump("0 5e-324\n", "0"), "do not make a finite, positive edge"},
+  };
+  for (std::size_t k = 0; k < cases.size(); ++k) {
+    const auto path = file_with("range" + std::to_string(k) + ".lammpstrj", cases[k].first);
+    const auto r = test::granfd("import " + path.string() + " -o " + test::temp_path("range.h5").string() +
+                                " --dt 0.1 --mass 1=1");
+    EXPECT_EQ(r.exit_code, 3) << k << ": " << r.err;
+    EXPECT_NE(r.err.find(cases[k].second), std::string::npos) << k << ": " << r.err;
+  }
+}
+
+}  // namespace granfd
