@@ -549,7 +549,9 @@ void H5mdReader::read_fixed_particle_data(hid_t file, const std::string& group) 
     // Keep our own species order (index = stored value), even for a species with no particle.
     m_info.species_names = our_names;
     for (std::size_t i = 0; i < N; ++i) {
-      if (species[i] < 0 || static_cast<std::uint64_t>(species[i]) >= our_names.size())
+      // A value past 32 bits would wrap in the cast (2^32 to species 0); the others are judged,
+      // with every other content problem, by check_content.
+      if (species[i] < INT32_MIN || species[i] > INT32_MAX)
         throw FormatError(m_where + ": " + group + "/species of particle " + std::to_string(i) + " is " +
                           std::to_string(species[i]) + ", outside the " + std::to_string(our_names.size()) +
                           " species /parameters/granfd names");
