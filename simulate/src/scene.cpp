@@ -27,6 +27,9 @@ void require_multiple_of_dt(const TomlTable& t, const std::string& key, double v
   const double steps = value / dt;
   if (std::abs(steps - std::round(steps)) > 1e-9 * std::max(1.0, steps))
     throw t.error(key, "= " + number_text(value) + " is not a multiple of dt = " + number_text(dt));
+  // A positive duration of no step (1e-300) would divide by zero steps in the run.
+  if (value > 0 && std::round(steps) < 1)
+    throw t.error(key, "= " + number_text(value) + " is shorter than one step (dt = " + number_text(dt) + ")");
 }
 
 }  // namespace
@@ -155,6 +158,10 @@ void parse_box(TomlTable& top, Scene& s, const std::string& name) {
     if (particle_volume == 0.0) throw box->error("packing_fraction", "needs species with non-zero diameter");
     s.box = std::pow(particle_volume / phi, 1.0 / s.dimension);
   }
+  // A density or φ that is positive but tiny (5e-324) makes a box the engines cannot grid.
+  if (!(s.box <= 1e9))
+    throw box->error(box->has("number_density") ? "number_density" : "packing_fraction",
+                     "makes a box side of " + number_text(s.box) + " (at most 1e9, as for side)");
   if (box->has("cell_size") && s.method != Method::dsmc_cells)
     throw box->error("cell_size", "is for dsmc-cells only (method " + std::string(s.method_name()) + " has no cells)");
   s.cell_size = box->number("cell_size", 0.0, 0.0, s.box);
