@@ -1,4 +1,4 @@
-// granfd export IN -o OUT --to lammps|extxyz|h5md3: a trajectory for OVITO, VMD, ASE and MDAnalysis.
+// granfd export IN -o OUT --to lammps|extxyz|h5md3: a trajectory for ASE, MDAnalysis and LAMMPS.
 #include <iostream>
 
 #include "commands.hpp"
@@ -26,7 +26,7 @@ struct ExportOptions {
 void add_export_command(CLI::App& app) {
   auto options = std::make_shared<ExportOptions>();
   auto* cmd = app.add_subcommand(
-      "export", "Write a trajectory as a LAMMPS dump, extended XYZ or 3-D H5MD (OVITO, VMD, ASE, MDAnalysis)");
+      "export", "Write a trajectory as a LAMMPS dump, extended XYZ or 3-D H5MD (ASE, MDAnalysis, LAMMPS)");
   cmd->add_option("input", options->input, "input trajectory")->required();
   cmd->add_option("-o,--output", options->output, "output text file")->required();
   cmd->add_option("--to", options->format,
@@ -92,7 +92,9 @@ void add_export_command(CLI::App& app) {
       notes.push_back("protocol " + options->write_protocol + ": the drag and kicks for granfd --protocol");
     }
     std::cout << options->output << ": " << frames << " frames of " << particles << " particles ("
-              << (h5md3 ? "H5MD, three axes" : format == ExportFormat::lammps_dump ? "LAMMPS dump" : "extended XYZ")
+              << (h5md3                                 ? "H5MD, three axes"
+                  : format == ExportFormat::lammps_dump ? "LAMMPS dump"
+                                                        : "extended XYZ")
               << ")\n";
     for (const auto& note : notes) std::cout << "  " << note << '\n';
   });

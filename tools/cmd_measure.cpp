@@ -111,8 +111,8 @@ struct Standing {
   std::string label;     // "einstein_ratio:A"
   std::string reached;   // "1.4 % (goal 1 %)", "6.2 sigma (goal 5)"
   bool met = false;
-  double value = NAN;    // what was reached: the relative error (0.014), or the sigmas (6.2)
-  double goal = NAN;     // and the goal, in the same unit
+  double value = NAN;     // what was reached: the relative error (0.014), or the sigmas (6.2)
+  double goal = NAN;      // and the goal, in the same unit
   const char* unit = "";  // "relative error" or "sigma"
   double shortfall = 1;  // (reached error / goal)², the factor of realizations still needed (≥ 1 when unmet)
   std::string why;       // not met although the number is there: a warning, or missing
@@ -301,14 +301,19 @@ void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>&
                  {"cpu_seconds", json_number(cpu)},
                  {"jobs", width},
                  {"mpi_ranks", ranks},
-                 {"kept", {{"trajectories", kept.trajectories},
-                           {"trajectory_bytes", kept.trajectory_bytes},
-                           {"partials", kept.partials},
-                           {"partial_bytes", kept.partial_bytes}}},
+                 {"kept",
+                  {{"trajectories", kept.trajectories},
+                   {"trajectory_bytes", kept.trajectory_bytes},
+                   {"partials", kept.partials},
+                   {"partial_bytes", kept.partial_bytes}}},
                  {"targets", Json::array()}};
   for (const auto& s : standing) {
-    Json target = {{"name", s.label}, {"reached", json_number(s.value)}, {"goal", json_number(s.goal)},
-                   {"unit", s.unit},   {"text", s.reached},                 {"met", s.met}};
+    Json target = {{"name", s.label},
+                   {"reached", json_number(s.value)},
+                   {"goal", json_number(s.goal)},
+                   {"unit", s.unit},
+                   {"text", s.reached},
+                   {"met", s.met}};
     if (!s.why.empty()) target["why"] = s.why;
     record["targets"].push_back(std::move(target));
   }
@@ -316,9 +321,9 @@ void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>&
   const std::string folder = dir.string() + "/" + stem;
   if (kept.trajectories)
     std::cout << "kept: the trajectories " << folder << ".r*.h5 (" << size_text(kept.trajectory_bytes)
-              << ") and their partials " << folder << ".r*.partial.h5 (" << size_text(kept.partial_bytes) << ")";
+              << ") and their partials " << folder << ".partial.r*.h5 (" << size_text(kept.partial_bytes) << ")";
   else
-    std::cout << "kept: the partials " << folder << ".r*.partial.h5 (" << size_text(kept.partial_bytes)
+    std::cout << "kept: the partials " << folder << ".partial.r*.h5 (" << size_text(kept.partial_bytes)
               << "; granfd merge reads them); the trajectories (" << size_text(kept.trajectory_bytes)
               << ") were deleted once analysed (--keep-trajectories keeps them)";
   std::cout << "; results: " << json_path.string() << '\n';
@@ -346,8 +351,8 @@ std::uintmax_t analyse_into_partials(const std::vector<RealizationRun>& runs, co
     std::error_code ec;
     bytes += std::filesystem::file_size(run.output, ec);
     if (!keep_trajectories && !std::filesystem::remove(run.output, ec))
-      throw WriteError("measure: " + run.output.string() + ": cannot delete the trajectory after its partial: " +
-                       ec.message());
+      throw WriteError("measure: " + run.output.string() +
+                       ": cannot delete the trajectory after its partial: " + ec.message());
   }
   return bytes;
 }
@@ -402,7 +407,7 @@ void run(const MeasureOptions& o) {
   };
   const std::function<std::filesystem::path(std::size_t)> partial_of = [&](std::size_t r) {
     char name[64];
-    std::snprintf(name, sizeof name, ".r%04zu.partial.h5", r);
+    std::snprintf(name, sizeof name, ".partial.r%04zu.h5", r);  // not matched by the trajectories' <scene>.r*.h5
     return dir / (stem + name);
   };
   const auto json_path = dir / "measure.json";
@@ -422,9 +427,9 @@ void run(const MeasureOptions& o) {
   const double cpu_at_start = cpu_seconds_of_this_process();
   double run_cpu = 0;  // the realizations' processes
   std::vector<std::filesystem::path> files, partials;  // files: what the partials were made from
-  std::vector<Archive> archives;                         // rank 0: the partials read so far
-  std::uintmax_t trajectory_bytes = 0;                   // this rank's trajectories, before deletion
-  std::size_t done = 0;                                  // realizations run
+  std::vector<Archive> archives;                       // rank 0: the partials read so far
+  std::uintmax_t trajectory_bytes = 0;                 // this rank's trajectories, before deletion
+  std::size_t done = 0;                                // realizations run
   std::optional<AnalysisReport> report;
   std::vector<ResultCurve> curves;
   std::vector<Standing> standing;

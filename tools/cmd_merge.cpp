@@ -61,7 +61,8 @@ void add_merge_command(CLI::App& app) {
   cmd->add_option("--plot", options->outputs.plot, "write PNG plots and their gnuplot scripts to this folder");
   cmd->add_flag("--fd-only", options->outputs.fd_only, "the FD checks alone (as granfd fdr prints them)");
   cmd->add_flag("--overwrite", options->overwrite, "replace existing output files (--json, -o)");
-  cmd->add_flag("--wide", options->outputs.wide, "the table in one block and the notes unwrapped (default: 100 columns)");
+  cmd->add_flag("--wide", options->outputs.wide,
+                "the table in one block and the notes unwrapped (default: 100 columns)");
   cmd->callback([options] { run(*options); });
 }
 

@@ -6,11 +6,11 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <algorithm>
 #include <map>
 #include <vector>
 
@@ -96,7 +96,8 @@ class InterruptionWatch {
   InterruptionWatch& operator=(const InterruptionWatch&) = delete;
 
  private:
-  struct sigaction m_int {}, m_term {};
+  struct sigaction m_int {
+  }, m_term{};
 };
 
 [[noreturn]] void rethrow(char kind, const std::string& text) {
@@ -204,8 +205,8 @@ void run_realizations(const Scene& scene, const std::vector<RealizationRun>& run
     std::string finished_list, stopped_list;
     for (std::size_t k = 0; k < next; ++k) {
       const bool ok = std::find(done.begin(), done.end(), runs[k].realization) != done.end();
-      (ok ? finished_list : stopped_list) += (ok ? finished_list : stopped_list).empty() ? "" : ", ";
-      (ok ? finished_list : stopped_list) += std::to_string(runs[k].realization);
+      std::string& list = ok ? finished_list : stopped_list;
+      list += (list.empty() ? "" : ", ") + std::to_string(runs[k].realization);
     }
     const int signal = interrupted;
     std::fprintf(stderr,

@@ -14,7 +14,8 @@ void add_reader_flags(CLI::App& command, ReaderFlags& flags) {
   command.add_option("--mass", flags.masses, "LABEL=M: mass of species LABEL (repeatable), for files without masses");
   command.add_option("--species-map", flags.species_map, "FROM=TO[,FROM=TO…]: rename (or merge) species labels");
   command.add_option("--group", flags.group, "H5MD particle group (default: the only one, or 'all')");
-  command.add_option("--dimension", flags.dimension, "the d axes to analyse (default: the stored ones but any flat axis)")
+  command
+      .add_option("--dimension", flags.dimension, "the d axes to analyse (default: the stored ones but any flat axis)")
       ->check(CLI::Range(1, 3));
   command.add_option("--protocol", flags.protocol,
                      "P.toml: the drag and kicks the run applied, which its file does not record (docs/protocol.md)");

@@ -106,7 +106,9 @@ std::string wrapped(const std::string& text, std::size_t width) {
 void print_table(const AnalysisReport& r, std::ostream& out, bool wide) {
   std::ostringstream o;
   char line[512];
-  auto mass_text = [](const SpeciesReport& sp) { return std::isnan(sp.mass) ? std::string("-") : number_text(sp.mass); };
+  auto mass_text = [](const SpeciesReport& sp) {
+    return std::isnan(sp.mass) ? std::string("-") : number_text(sp.mass);
+  };
   if (wide) {
     std::snprintf(line, sizeof line, "%-8s %6s %-7s %-21s %-21s %-21s %-21s %-19s %-21s %-19s %-9s\n", "species", "N",
                   "mass", "T", "D", "mu", "T_Einstein=D/mu", "T_Einstein/T", "T_RC", "T_RC/T", "T_Gauss");
@@ -180,9 +182,9 @@ void print_fd_checks(const AnalysisReport& r, std::ostream& out) {
                 "T_Einstein/T", "T_RC", "T_RC/T");
   o << line;
   for (const auto& sp : r.species) {
-    std::snprintf(line, sizeof line, "%-8s %-18s %-18s %-16s %-18s %-16s\n", sp.name.c_str(), cell(sp.temperature).c_str(),
-                  cell(sp.einstein_temperature).c_str(), cell(sp.einstein_ratio).c_str(), cell(sp.rc_temperature).c_str(),
-                  cell(sp.rc_ratio).c_str());
+    std::snprintf(line, sizeof line, "%-8s %-18s %-18s %-16s %-18s %-16s\n", sp.name.c_str(),
+                  cell(sp.temperature).c_str(), cell(sp.einstein_temperature).c_str(), cell(sp.einstein_ratio).c_str(),
+                  cell(sp.rc_temperature).c_str(), cell(sp.rc_ratio).c_str());
     o << line;
   }
   std::snprintf(line, sizeof line, "%-8s %-18s %-18s %-16s %-18s\n", "global", cell(r.global.temperature).c_str(),

@@ -104,7 +104,7 @@ Ensemble::Ensemble(const std::vector<std::filesystem::path>& files, AnalysisOpti
                                    info.time.begin());
     if (b <= a + 1)
       throw InputError(where + ": has fewer than 2 frames" +
-                       (m_options.window_begin || m_options.window_end ? " in the " + option_name("window") + "" : ""));
+                       (m_options.window_begin || m_options.window_end ? " in the " + option_name("window") : ""));
     m_frames.emplace_back(a, b);
   }
   compute_spacing();
@@ -154,8 +154,8 @@ void Ensemble::require(FieldSet fields, const std::string& what) const {
 void Ensemble::require_masses(const std::string& what) const {
   for (std::size_t s = 0; s < m_masses.size(); ++s)
     if (std::isnan(m_masses[s]))
-      throw InputError(info(0).path.string() + ": " + what + " needs the mass of species " + m_names[s] +
-                       "; give " + option_name("mass") + " " + m_names[s] + "=M");
+      throw InputError(info(0).path.string() + ": " + what + " needs the mass of species " + m_names[s] + "; give " +
+                       option_name("mass") + " " + m_names[s] + "=M");
 }
 
 void CurveSamples::add(const std::vector<double>& value, const std::vector<double>& weight) {

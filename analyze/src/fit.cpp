@@ -91,8 +91,9 @@ LinearFitWindow linear_fit_window(const CurveSamples& samples, double lag_step, 
     std::size_t points = 0;
     for (double x : t) points += (x >= w.begin && x <= w.end) ? 1 : 0;
     if (points < 3)
-      throw InputError(option_name("fit") + " " + short_number(*begin) + ":" + (end ? short_number(*end) : std::string()) + ": " +
-                       what + " has lags 0 … " + short_number(last) + ", " + std::to_string(points) +
+      throw InputError(option_name("fit") + " " + short_number(*begin) + ":" +
+                       (end ? short_number(*end) : std::string()) + ": " + what + " has lags 0 … " +
+                       short_number(last) + ", " + std::to_string(points) +
                        " of them in the fit window (at least 3 needed)");
     w.crossover = crossover(w.begin, w.end);
     // The crossover seen from the curve's own tail, to judge a window that starts earlier.

@@ -1,11 +1,10 @@
 #include "granfd/analyze/report.hpp"
 
 #include <algorithm>
-#include <map>
-
 #include <cmath>
 #include <cstdio>
 #include <initializer_list>
+#include <map>
 
 #include "granfd/analyze/kinetic_theory.hpp"
 #include "granfd/formats/error.hpp"
@@ -37,12 +36,14 @@ Estimate propagate(const std::vector<Estimate>& x, const std::function<double(co
   for (const auto& [set, count] : sets)
     if (count > most) joint = set, most = count;
   std::vector<bool> in_joint(x.size(), false);
-  for (std::size_t k = 0; k < x.size(); ++k) in_joint[k] = !joint.empty() && x[k].error > 0 && x[k].replicate_of == joint;
+  for (std::size_t k = 0; k < x.size(); ++k)
+    in_joint[k] = !joint.empty() && x[k].error > 0 && x[k].replicate_of == joint;
   double var = 0;
   Estimate out{f0, 0.0, samples, warning};
   if (!joint.empty()) {
-    const std::size_t n = x[static_cast<std::size_t>(std::find(in_joint.begin(), in_joint.end(), true) - in_joint.begin())]
-                              .replicates.size();
+    const std::size_t n =
+        x[static_cast<std::size_t>(std::find(in_joint.begin(), in_joint.end(), true) - in_joint.begin())]
+            .replicates.size();
     std::vector<double> leave(n);
     for (std::size_t r = 0; r < n; ++r) {
       auto u = v;

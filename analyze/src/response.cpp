@@ -290,9 +290,9 @@ ResponseResult compute_response(Ensemble& ens) {
   }
   r.method = "R over " + std::to_string(r.kicks) + " kicks (fresh signs each" +
              (control_variate ? "; control variate: the pre-kick part subtracted with its coefficient fitted per lag"
-                              : options.response_control_variate ? "; no control variate (needs a granfd file or a protocol, with "
-                                                                   "masses and at least 8 kicks)"
-                                                                 : "; plain, no control variate") +
+              : options.response_control_variate ? "; no control variate (needs a granfd file or a protocol, with "
+                                                   "masses and at least 8 kicks)"
+                                                 : "; plain, no control variate") +
              "; error bars over " +
              (ens.size() > 1 ? std::to_string(groups) + " files"
                              : std::to_string(groups) + " runs of consecutive kicks (kicks are not independent)") +

@@ -186,7 +186,8 @@ void plan_lags(Ensemble& ens, Plan& plan, CorrelationSamples& out) {
   if (options.max_lag) {
     L = lags_of(*options.max_lag);
     if (L > lags_of(shortest_span)) {
-      out.notes.push_back(option_name("max-lag") + " " + number_text(*options.max_lag) + " is beyond the window; the curves stop at " +
+      out.notes.push_back(option_name("max-lag") + " " + number_text(*options.max_lag) +
+                          " is beyond the window; the curves stop at " +
                           number_text(static_cast<double>(lags_of(shortest_span)) * bin));
       L = lags_of(shortest_span);
     }
@@ -196,11 +197,11 @@ void plan_lags(Ensemble& ens, Plan& plan, CorrelationSamples& out) {
                           "there are flagged");
   } else {
     L = one_file ? lags_of(K > 1 ? 0.5 * block_span : 0.5 * shortest_span) : lags_of(0.25 * shortest_span);
-    out.notes.push_back(
-        "curves to lag " + number_text(static_cast<double>(std::max<std::size_t>(L, 1)) * bin) +
-        (one_file ? (K > 1 ? " (half of one of the " + std::to_string(K) + " origin blocks; " + option_name("max-lag") + " for more)"
-                           : " (half the window)")
-                  : " (a quarter of the shortest window; " + option_name("max-lag") + " for more)"));
+    out.notes.push_back("curves to lag " + number_text(static_cast<double>(std::max<std::size_t>(L, 1)) * bin) +
+                        (one_file ? (K > 1 ? " (half of one of the " + std::to_string(K) + " origin blocks; " +
+                                                 option_name("max-lag") + " for more)"
+                                           : " (half the window)")
+                                  : " (a quarter of the shortest window; " + option_name("max-lag") + " for more)"));
   }
   plan.L = std::max<std::size_t>(L, 1);
 }
@@ -463,7 +464,8 @@ FileCorrelation get_file(const Ensemble& ens, std::size_t file, const Plan& plan
       throw InputError(where + ": its partial's curves stop at lag " +
                        number_text(static_cast<double>(b.weight.size() - 1) * plan.bin) + ", this ensemble's at " +
                        number_text(static_cast<double>(lags - 1) * plan.bin) +
-                       " (the shortest window of all the files sets it): make every partial with the same " + option_name("max-lag") + "");
+                       " (the shortest window of all the files sets it): make every partial with the same " +
+                       option_name("max-lag"));
     if (b.per_species.size() != plan.S || b.weight.empty())
       throw FormatError(where + ": " + key + " is not one curve per species and a weight per lag");
     for (const auto& curve : b.per_species)

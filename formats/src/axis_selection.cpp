@@ -141,8 +141,8 @@ class AxisSelection final : public TrajectoryReader {
             throw FormatError(m_info.path.string() + ": axis " + axis_name[a] +
                               ", taken as flat from the frames checked when the file was opened, " +
                               (moved ? "moves" : "has a velocity") + " at frame " + std::to_string(b.first_frame + t) +
-                              " (particle " + std::to_string(first_particle + i) +
-                              "); give " + option_name("dimension") + " " + std::to_string(D) + " to analyse every axis");
+                              " (particle " + std::to_string(first_particle + i) + "); give " +
+                              option_name("dimension") + " " + std::to_string(D) + " to analyse every axis");
         }
     }
   }
@@ -171,8 +171,8 @@ std::unique_ptr<TrajectoryReader> select_axes(std::unique_ptr<TrajectoryReader> 
       kept.push_back(a);
       names += std::string(names.empty() ? "" : ", ") + axis_name[a];
     }
-    const std::string note = info.path.string() + ": " + option_name("dimension") + " " + std::to_string(d) + ": axes " + names +
-                             " of the " + std::to_string(D) + " stored are analysed";
+    const std::string note = info.path.string() + ": " + option_name("dimension") + " " + std::to_string(d) +
+                             ": axes " + names + " of the " + std::to_string(D) + " stored are analysed";
     return std::make_unique<AxisSelection>(std::move(reader), kept, std::vector<int>{},
                                            std::vector<std::vector<double>>{}, note);
   }
@@ -216,8 +216,8 @@ std::unique_ptr<TrajectoryReader> select_axes(std::unique_ptr<TrajectoryReader> 
   const std::string warning =
       info.path.string() + ": axis " + names + " is flat (" +
       (info.fields.contains(Field::velocity) ? "positions constant, velocities zero" : "positions constant") +
-      " in the frames checked): analysed as d = " + std::to_string(kept.size()) +
-      " (every frame read is checked; " + option_name("dimension") + " " + std::to_string(D) + " keeps every axis)";
+      " in the frames checked): analysed as d = " + std::to_string(kept.size()) + " (every frame read is checked; " +
+      option_name("dimension") + " " + std::to_string(D) + " keeps every axis)";
   return std::make_unique<AxisSelection>(std::move(reader), kept, flat, flat_position, warning);
 }
 

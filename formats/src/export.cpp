@@ -3,11 +3,11 @@
 #include <algorithm>
 #include <cerrno>
 #include <charconv>
-#include <optional>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <optional>
 
 #include "granfd/formats/error.hpp"
 #include "granfd/formats/unwrap.hpp"
@@ -84,9 +84,11 @@ ExportSummary export_trajectory(const std::filesystem::path& input, const std::f
   std::vector<std::string> symbol(info.n_species());
   for (const auto& [name, element] : elements) {
     if (std::find(info.species_names.begin(), info.species_names.end(), name) == info.species_names.end())
-      throw InputError(option_name("element") + " " + name + "=" + element + ": " + where + " has no species '" + name + "'");
+      throw InputError(option_name("element") + " " + name + "=" + element + ": " + where + " has no species '" + name +
+                       "'");
     if (!is_element_symbol(element))
-      throw InputError(option_name("element") + " " + name + "=" + element + ": '" + element + "' is not a chemical symbol");
+      throw InputError(option_name("element") + " " + name + "=" + element + ": '" + element +
+                       "' is not a chemical symbol");
   }
   if (format == ExportFormat::extxyz) {
     std::string unmapped;
@@ -99,20 +101,24 @@ ExportSummary export_trajectory(const std::filesystem::path& input, const std::f
     if (!unmapped.empty())
       summary.notes.push_back("species " + unmapped +
                               " are not chemical symbols: written as X (ASE's dummy atom), the names in the type "
-                              "column; " + option_name("element") + " NAME=SYMBOL chooses a symbol");
+                              "column; " +
+                              option_name("element") + " NAME=SYMBOL chooses a symbol");
   }
   const std::optional<double> dt = format == ExportFormat::lammps_dump ? exact_dt(info) : std::nullopt;
   const bool time_items = format == ExportFormat::lammps_dump && info.has_time() && !dt;
   if (dt)
-    summary.notes.push_back("time = step * dt with dt = " + [&] {
-      char b[32];  // the shortest text that reads back as the same double
-      const auto end = std::to_chars(b, b + sizeof b, *dt).ptr;
-      return std::string(b, end);
-    }() + " (no ITEM: TIME): give " + option_name("dt") + " with it to read the time back");
+    summary.notes.push_back("time = step * dt with dt = " +
+                            [&] {
+                              char b[32];  // the shortest text that reads back as the same double
+                              const auto end = std::to_chars(b, b + sizeof b, *dt).ptr;
+                              return std::string(b, end);
+                            }() +
+                            " (no ITEM: TIME): give " + option_name("dt") + " with it to read the time back");
   if (time_items)
     summary.notes.push_back(
         "time is not step * dt: written as ITEM: TIME before each TIMESTEP (LAMMPS' order), which MDAnalysis' "
-        "LAMMPSDUMP reader does not parse (" + option_name("to") + " h5md3 for MDAnalysis)");
+        "LAMMPSDUMP reader does not parse (" +
+        option_name("to") + " h5md3 for MDAnalysis)");
   const bool velocities = info.fields.contains(Field::velocity);
   const bool stored_images = info.fields.contains(Field::image);
   // Wrapped positions with images as stored, or, without stored images, folded from the

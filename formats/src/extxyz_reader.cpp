@@ -232,9 +232,7 @@ ExtxyzReader::ExtxyzReader(const std::filesystem::path& path, const ReaderOption
   m_info.dimension = d;
   if (d == 2 && !options.dimension) {
     m_flat_z = z;
-    m_info.warnings.push_back(m_where + ": z is flat (" + number_text(z.front()) +
-                              " in the first frame): analysed as d = 2 (every frame read is checked; " + option_name("dimension") + " 3 "
-                              "keeps it)");
+    m_info.warnings.push_back(flat_z_warning(m_where, z.front()));
   }
   m_info.n_particles = f0.n_atoms;
   m_info.n_frames = m_frames.size();
@@ -269,7 +267,8 @@ ExtxyzReader::ExtxyzReader(const std::filesystem::path& path, const ReaderOption
       m_info.fields |= Field::velocity;
       m_from_momenta = true;
     } else {
-      m_info.warnings.push_back(m_where + ": momenta are not converted to velocities without masses (give " + option_name("mass") + ")");
+      m_info.warnings.push_back(m_where + ": momenta are not converted to velocities without masses (give " +
+                                option_name("mass") + ")");
     }
   }
 }
@@ -294,13 +293,9 @@ void ExtxyzReader::read_frames(std::size_t first, std::size_t count, FieldSet fi
       read_line(m_in, line);
       const std::string where = m_where + ":" + std::to_string(f.atoms_line + i);
       split_words(line, words);
-      if (!m_flat_z.empty() && fields.contains(Field::position)) {
-        const double z = parse_double(words[static_cast<std::size_t>(m_layout.position) + 2], where);
-        if (z != m_flat_z[i])
-          throw FormatError(where + ": z of particle " + std::to_string(i) + " is " + number_text(z) + " in frame " +
-                            std::to_string(first + t) + ", " + number_text(m_flat_z[i]) +
-                            " in the first: z is not flat; give " + option_name("dimension") + " 3");
-      }
+      if (!m_flat_z.empty() && fields.contains(Field::position))
+        require_flat_z(parse_double(words[static_cast<std::size_t>(m_layout.position) + 2], where), m_flat_z[i], where,
+                       "particle " + std::to_string(i), first + t);
       for (std::size_t a = 0; a < d; ++a) {
         if (fields.contains(Field::position))
           out.position[t * stride + i * d + a] =

@@ -191,7 +191,8 @@ std::string H5mdReader::choose_particle_group(hid_t f, const ReaderOptions& opti
              m_info.particle_groups.end()) {
     group = "all";
   } else {
-    throw InputError(m_where + ": several particle groups and none named 'all'; choose one with " + option_name("group") + "");
+    throw InputError(m_where + ": several particle groups and none named 'all'; choose one with " +
+                     option_name("group"));
   }
   m_info.particle_group = "/particles/" + group;
   return m_info.particle_group;
@@ -287,8 +288,8 @@ void H5mdReader::read_granfd_parameters(hid_t f) {
     m_info.method = hdf5::read_string_attribute(params.id(), "method", w);
   if (hdf5::is_dataset(params.id(), "complete")) {
     const auto shape = hdf5::shape(hdf5::open_dataset(params.id(), "complete", w).id());
-    if (shape.size() != 1) throw FormatError(w + "/complete is not a one-dimensional dataset (rank " +
-                                             std::to_string(shape.size()) + ")");
+    if (shape.size() != 1)
+      throw FormatError(w + "/complete is not a one-dimensional dataset (rank " + std::to_string(shape.size()) + ")");
     m_info.complete = shape[0] > 0;
   }
   if (hdf5::is_dataset(params.id(), "planned_frames")) {
@@ -575,7 +576,8 @@ void H5mdReader::detect_unwrapped_positions() {
       for (std::size_t a = 0; a < d; ++a) {
         if (!m_info.box.periodic[a]) continue;
         double lo = INFINITY, hi = -INFINITY;
-        for (std::size_t i = 0; i < m_info.n_particles; ++i) lo = std::min(lo, x[i * d + a]), hi = std::max(hi, x[i * d + a]);
+        for (std::size_t i = 0; i < m_info.n_particles; ++i)
+          lo = std::min(lo, x[i * d + a]), hi = std::max(hi, x[i * d + a]);
         if (hi - lo > edges[a] * (1 + 1e-9) + 1e-12) {
           m_info.positions = PositionConvention::unwrapped;
           m_info.warnings.push_back(m_where + ": positions span " + number_text(lo) + " to " + number_text(hi) +

@@ -233,7 +233,8 @@ void write_provenance(H5mdWriter::Impl& w, hid_t f) {
   hdf5::write_string_attribute(params.id(), "host", host_name(), w.where);
   hdf5::write_strings_attribute(params.id(), "species_names", c.species_names, w.where);
   if (!c.imported_from.empty()) hdf5::write_string_attribute(params.id(), "imported_from", c.imported_from, w.where);
-  if (c.system_dimension > 0) hdf5::write_int_attribute(params.id(), "system_dimension", {c.system_dimension}, true, w.where);
+  if (c.system_dimension > 0)
+    hdf5::write_int_attribute(params.id(), "system_dimension", {c.system_dimension}, true, w.where);
   if (c.planned_frames) {
     const auto planned = static_cast<std::int64_t>(*c.planned_frames);
     hdf5::write_fixed(f, "/parameters/granfd/planned_frames", H5T_NATIVE_INT64, H5T_STD_I64LE, {1}, &planned, w.where);

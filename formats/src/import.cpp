@@ -83,8 +83,8 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
   }
   std::vector<double> wrapped(stride), padded(D > d ? padded_stride : 0), padded_velocity(padded.size());
   std::vector<std::int32_t> image(stride), padded_image(D > d ? padded_stride : 0);
-  // Rows of d values spread into rows of D, the rest left 0.
-  auto pad = [&](std::span<const double> from, std::vector<double>& to) -> std::span<const double> {
+  // Rows of d values spread into rows of D, the rest left 0 (as they are when D = d).
+  auto pad = [&](auto from, auto& to) -> decltype(from) {
     if (D == d || from.empty()) return from;
     for (std::size_t i = 0; i < info.n_particles; ++i)
       for (std::size_t a = 0; a < d; ++a) to[i * D + a] = from[i * d + a];
@@ -121,18 +121,8 @@ ImportSummary import_trajectory(const std::filesystem::path& input, const std::f
         }
       }
       if (fields.contains(Field::velocity)) velocity = b.velocity_of(t);
-      if (D > d) {
-        position = pad(position, padded);
-        velocity = pad(velocity, padded_velocity);
-        if (!images.empty()) {
-          for (std::size_t i = 0; i < info.n_particles; ++i)
-            for (std::size_t a = 0; a < d; ++a) padded_image[i * D + a] = images[i * d + a];
-          images = padded_image;
-        }
-        writer.append_frame(b.step[t], b.time[t], position, images, velocity);
-        continue;
-      }
-      writer.append_frame(b.step[t], b.time[t], position, images, velocity);
+      writer.append_frame(b.step[t], b.time[t], pad(position, padded), pad(images, padded_image),
+                          pad(velocity, padded_velocity));
     }
   }
   for (const auto& seg : info.markers.drag.segments) {

@@ -173,9 +173,7 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
   if (d == 2 && !options.dimension && c0.position[2] >= 0) {
     m_flat_z.resize(order.size());
     for (std::size_t r = 0; r < order.size(); ++r) m_flat_z[r] = z[order[r]];
-    m_info.warnings.push_back(m_where + ": the z column is flat (" + number_text(z.front()) +
-                              " in the first frame): analysed as d = 2 (every frame read is checked; " + option_name("dimension") + " 3 "
-                              "keeps it)");
+    m_info.warnings.push_back(flat_z_warning(m_where, z.front()));
   }
   m_info.n_particles = f0.n_atoms;
   m_info.n_frames = m_frames.size();
@@ -194,10 +192,12 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
   if (all_time) {
     for (const auto& f : m_frames) m_info.time.push_back(*f.time);
   } else {
-    const auto timed = std::count_if(m_frames.begin(), m_frames.end(), [](const DumpFrame& f) { return f.time.has_value(); });
+    const auto timed =
+        std::count_if(m_frames.begin(), m_frames.end(), [](const DumpFrame& f) { return f.time.has_value(); });
     if (timed > 0)
       m_info.warnings.push_back(m_where + ": ITEM: TIME in " + std::to_string(timed) + " of " +
-                                std::to_string(m_frames.size()) + " frames: the time is not read (give " + option_name("dt") + ")");
+                                std::to_string(m_frames.size()) + " frames: the time is not read (give " +
+                                option_name("dt") + ")");
   }
 
   // Fields present in every frame.
@@ -378,13 +378,9 @@ void LammpsDumpReader::read_frames(std::size_t first, std::size_t count, FieldSe
                             number_text(m_first_mass[row]) + " in the first");
       }
       const std::size_t at = t * stride + row * d;
-      if (!m_flat_z.empty() && fields.contains(Field::position)) {
-        const double z = parse_double(words[static_cast<std::size_t>(c.position[2])], where);
-        if (z != m_flat_z[row])
-          throw FormatError(where + ": z of atom id " + std::to_string(m_sorted_ids[row]) + " is " + number_text(z) +
-                            " in frame " + std::to_string(first + t) + ", " + number_text(m_flat_z[row]) +
-                            " in the first: z is not flat; give " + option_name("dimension") + " 3");
-      }
+      if (!m_flat_z.empty() && fields.contains(Field::position))
+        require_flat_z(parse_double(words[static_cast<std::size_t>(c.position[2])], where), m_flat_z[row], where,
+                       "atom id " + std::to_string(m_sorted_ids[row]), first + t);
       for (std::size_t a = 0; a < d; ++a) {
         if (fields.contains(Field::position)) {
           double x = parse_double(words[static_cast<std::size_t>(c.position[a])], where);
@@ -405,6 +401,18 @@ void LammpsDumpReader::read_frames(std::size_t first, std::size_t count, FieldSe
 }
 
 }  // namespace
+
+std::string flat_z_warning(const std::string& where, double z0) {
+  return where + ": the z column is flat (" + number_text(z0) +
+         " in the first frame): analysed as d = 2 (every frame read is checked; " + option_name("dimension") +
+         " 3 keeps it)";
+}
+
+void require_flat_z(double z, double first, const std::string& where, const std::string& who, std::size_t frame) {
+  if (z != first)
+    throw FormatError(where + ": z of " + who + " is " + number_text(z) + " in frame " + std::to_string(frame) + ", " +
+                      number_text(first) + " in the first: z is not flat; give " + option_name("dimension") + " 3");
+}
 
 bool third_axis_is_flat(const std::vector<double>& z) {
   if (z.empty()) return true;

@@ -19,9 +19,13 @@ constexpr const char* axis_names[] = {"x", "y", "z"};
 // The trajectory as a protocol names it: particles by id, steps with their times.
 class Run {
  public:
-  Run(const TrajectoryInfo& info, std::string file) : m_info(info), m_file(std::move(file)) {
-    for (std::size_t r = 0; r < info.n_particles; ++r)
-      m_row[info.id.empty() ? static_cast<std::int64_t>(r + 1) : info.id[r]] = r;
+  explicit Run(const TrajectoryInfo& info) : m_info(info) {
+    for (std::size_t r = 0; r < info.n_particles; ++r) {
+      const std::int64_t id = info.id.empty() ? static_cast<std::int64_t>(r + 1) : info.id[r];
+      if (!m_row.emplace(id, r).second)
+        throw FormatError(info.path.string() + ": particle id " + std::to_string(id) +
+                          " appears twice: a protocol cannot name its particles");
+    }
   }
   [[nodiscard]] std::size_t row(const TomlTable& t, const std::string& key, std::int64_t id) const {
     const auto it = m_row.find(id);
@@ -56,7 +60,6 @@ class Run {
 
  private:
   const TrajectoryInfo& m_info;
-  std::string m_file;
   std::map<std::int64_t, std::size_t> m_row;
 };
 
@@ -89,9 +92,10 @@ int axis(TomlTable& t, const std::string& key, int fallback, int d) {
   return static_cast<int>(std::find(allowed.begin(), allowed.end(), name) - allowed.begin());
 }
 
-double nonzero(TomlTable& t, const std::string& key, std::optional<double> fallback) {
+// An amplitude, which the mobility or the response (`divides`) divides by.
+double nonzero(TomlTable& t, const std::string& key, std::optional<double> fallback, const char* divides) {
   const double x = t.number(key, fallback, -1e300, 1e300);
-  if (x == 0) throw t.error(key, "= 0: the response divides by it");
+  if (x == 0) throw t.error(key, std::string("= 0: the ") + divides + " divides by it");
   return x;
 }
 
@@ -111,25 +115,28 @@ void read_drag(TomlTable& drag, const Run& run, PerturbationMarkers& m) {
   if (drag.has("force")) {
     const auto& v = drag.get("force");
     if (!v.is_array() || v.as_array().size() != d)
-      throw drag.error("force", "= " + toml::format(v) + " is not " + std::to_string(d) + " numbers (d = " +
-                                    std::to_string(d) + ")");
+      throw drag.error("force", "= " + toml::format(v) + " is not " + std::to_string(d) +
+                                    " numbers (d = " + std::to_string(d) + ")");
     for (const auto& x : v.as_array()) {
       if (!x.is_floating() && !x.is_integer()) throw drag.error("force", "holds " + toml::format(x) + ", not a number");
       m.drag.force.push_back(x.is_floating() ? x.as_floating() : static_cast<double>(x.as_integer()));
     }
-    if (drag.has("amplitude") || drag.has("axis")) throw drag.error("force", "is given with amplitude or axis: one of them");
+    if (drag.has("amplitude") || drag.has("axis"))
+      throw drag.error("force", "is given with amplitude or axis: one of them");
   } else {
-    const double amplitude = nonzero(drag, "amplitude", std::nullopt);
+    const double amplitude = nonzero(drag, "amplitude", std::nullopt, "mobility");
     m.drag.force.assign(d, 0.0);
     m.drag.force[static_cast<std::size_t>(axis(drag, "axis", 0, static_cast<int>(d)))] = amplitude;
   }
   double norm = 0;
   for (double f : m.drag.force) norm += f * f;
-  if (!(norm > 0) || !std::isfinite(norm)) throw drag.error("force", "is zero or not finite: the mobility divides by it");
+  if (!(norm > 0) || !std::isfinite(norm))
+    throw drag.error("force", "is zero or not finite: the mobility divides by it");
   // The tagged particles in increasing row order, with their default signs.
   std::vector<std::pair<std::size_t, std::int8_t>> tagged;
   if (drag.has("particles")) {
-    if (drag.has("plus") || drag.has("minus")) throw drag.error("particles", "is given with plus or minus: one of them");
+    if (drag.has("plus") || drag.has("minus"))
+      throw drag.error("particles", "is given with plus or minus: one of them");
     const auto ids = integers(drag, "particles");
     const auto g = drag.has("signs") ? signs(drag, "signs", ids.size(), "particles") : std::vector<std::int8_t>();
     for (std::size_t k = 0; k < ids.size(); ++k)
@@ -193,11 +200,13 @@ void read_kicks(TomlTable& kicks, const Run& run, PerturbationMarkers& m) {
   m.has_kicks = true;
   m.kick.kick_axis = axis(kicks, "axis", 1, d);
   m.kick.wave_axis = axis(kicks, "wave_axis", 0, d);
-  if (m.kick.kick_axis == m.kick.wave_axis) throw kicks.error("axis", "is the wave vector's axis: a transverse kick needs two");
-  if (info.box.edges.size() != static_cast<std::size_t>(d) || !info.box.periodic[static_cast<std::size_t>(m.kick.wave_axis)])
+  if (m.kick.kick_axis == m.kick.wave_axis)
+    throw kicks.error("axis", "is the wave vector's axis: a transverse kick needs two");
+  if (info.box.edges.size() != static_cast<std::size_t>(d) ||
+      !info.box.periodic[static_cast<std::size_t>(m.kick.wave_axis)])
     throw kicks.error("wave_axis", "is not a periodic axis of " + info.path.string() + ": cos(k x) needs k = 2π n/L");
   std::optional<double> amplitude;
-  if (kicks.has("amplitude")) amplitude = nonzero(kicks, "amplitude", std::nullopt);
+  if (kicks.has("amplitude")) amplitude = nonzero(kicks, "amplitude", std::nullopt, "response");
   const std::int64_t mode = kicks.integer("mode", 1, 1, 1000000);
   if (!kicks.has("kick")) throw kicks.error("kick", "is missing: [[kicks.kick]] with a step and signs");
   const auto& list = kicks.get("kick");
@@ -213,7 +222,7 @@ void read_kicks(TomlTable& kicks, const Run& run, PerturbationMarkers& m) {
     if (!m.kick.kicks.empty() && kick.step <= m.kick.kicks.back().step)
       throw t.error("step", "= " + std::to_string(kick.step) + " is not after the previous kick's");
     kick.time = run.time_at(kick.step);
-    kick.amplitude = nonzero(t, "amplitude", amplitude);
+    kick.amplitude = nonzero(t, "amplitude", amplitude, "response");
     kick.mode = static_cast<std::int32_t>(t.integer("mode", mode, 1, 1000000));
     kick.sign.assign(info.n_particles, 0);
     if (t.has("signs")) {
@@ -240,14 +249,16 @@ PerturbationMarkers read_protocol(const std::filesystem::path& path, const Traje
   if (info.markers.has_drag || info.markers.has_kicks)
     throw InputError(option_name("protocol") + " " + file + ": " + info.path.string() +
                      " records its own perturbation markers; a protocol would replace them");
-  if (!info.has_time()) throw InputError(option_name("protocol") + " " + file + ": " + info.path.string() + " has no time; give " + option_name("dt") + "");
+  if (!info.has_time())
+    throw InputError(option_name("protocol") + " " + file + ": " + info.path.string() + " has no time; give " +
+                     option_name("dt"));
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(file + ": cannot open the protocol file");
   std::stringstream buffer;
   buffer << in.rdbuf();
   const toml::value root = parse_toml_text(buffer.str(), file);
   TomlTable top(root, file, "");
-  const Run run(info, file);
+  const Run run(info);
   PerturbationMarkers m;
   m.location = "protocol " + file;
   m.from_protocol = true;

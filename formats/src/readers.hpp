@@ -2,6 +2,7 @@
 // The concrete readers behind open_trajectory(), private to formats/.
 #include <filesystem>
 #include <memory>
+#include <string>
 
 #include "granfd/formats/trajectory.hpp"
 
@@ -31,5 +32,9 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options);
 
 /// d = 2 when a 3-column file holds a flat third coordinate (LAMMPS and ASE write z for 2-D).
 [[nodiscard]] bool third_axis_is_flat(const std::vector<double>& z);
+/// A text reader that drops a z column flat in the first frame says so (z0: its value there) …
+[[nodiscard]] std::string flat_z_warning(const std::string& where, double z0);
+/// … and holds every later frame to it: FormatError when `who`'s z in `frame` is not `first`.
+void require_flat_z(double z, double first, const std::string& where, const std::string& who, std::size_t frame);
 
 }  // namespace granfd::detail

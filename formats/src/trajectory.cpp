@@ -322,7 +322,8 @@ void apply_options(TrajectoryInfo& info, const ReaderOptions& options) {
     detail::assign_species(info, labels);
   }
   if (!options.masses.empty()) {
-    if (info.has_mass()) info.warnings.push_back(where + ": the file has masses; " + option_name("mass") + " overrides them");
+    if (info.has_mass())
+      info.warnings.push_back(where + ": the file has masses; " + option_name("mass") + " overrides them");
     for (const auto& [label, m] : options.masses) {
       if (std::find(info.species_names.begin(), info.species_names.end(), label) == info.species_names.end())
         throw InputError(option_name("mass") + ": " + where + " has no species '" + label + "'");

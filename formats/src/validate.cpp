@@ -43,7 +43,8 @@ std::vector<std::string> validate_trajectory(const std::filesystem::path& path) 
 
 Validation validate_file(const std::filesystem::path& path) {
   Validation result;
-  std::vector<std::string>& problems = result.differences;
+  // Departures from the contract (problems only for granfd files: validate_trajectory).
+  std::vector<std::string>& differences = result.differences;
   const std::string w = path.string();
   std::unique_ptr<TrajectoryReader> reader;
   try {
@@ -57,36 +58,36 @@ Validation validate_file(const std::filesystem::path& path) {
   const TrajectoryInfo& info = reader->info();
   result.foreign = info.creator != "granfd";
   if (info.format != "H5MD") {
-    problems.push_back(w + ": is a " + info.format + " file, not H5MD (granfd import converts it)");
+    differences.push_back(w + ": is a " + info.format + " file, not H5MD (granfd import converts it)");
     read_every_frame(*reader, result.problems);
     return result;
   }
-  for (const auto& warning : info.warnings) problems.push_back(warning);
+  for (const auto& warning : info.warnings) differences.push_back(warning);
 
   hdf5::Handle file = hdf5::open_file(path);
   const hid_t f = file.id();
   if (info.format_version != "1.1")
-    problems.push_back(w + ": H5MD version " + info.format_version + ", the contract is 1.1");
-  if (info.creator.empty()) problems.push_back(w + ": /h5md/creator name is missing");
-  if (!hdf5::is_group(f, "/h5md/modules/units")) problems.push_back(w + ": /h5md/modules/units is missing");
+    differences.push_back(w + ": H5MD version " + info.format_version + ", the contract is 1.1");
+  if (info.creator.empty()) differences.push_back(w + ": /h5md/creator name is missing");
+  if (!hdf5::is_group(f, "/h5md/modules/units")) differences.push_back(w + ": /h5md/modules/units is missing");
   if (info.particle_group != "/particles/all")
-    problems.push_back(w + ": the particle group is " + info.particle_group + ", not /particles/all");
+    differences.push_back(w + ": the particle group is " + info.particle_group + ", not /particles/all");
   const std::string g = info.particle_group;
   if (info.n_frames == 0)
-    problems.push_back(w + ": holds no frame" +
+    differences.push_back(w + ": holds no frame" +
                        (incompleteness(info).empty() ? "" : " (" + incompleteness(info) + ")"));
   else if (!info.has_time())
-    problems.push_back(w + ": " + g + " has no time");
-  if (!info.box.any_periodic()) problems.push_back(w + ": " + g + "/box is not periodic");
-  if (!info.has_mass()) problems.push_back(w + ": " + g + "/mass is missing");
+    differences.push_back(w + ": " + g + " has no time");
+  if (!info.box.any_periodic()) differences.push_back(w + ": " + g + "/box is not periodic");
+  if (!info.has_mass()) differences.push_back(w + ": " + g + "/mass is missing");
   if (!hdf5::is_dataset(f, g + "/species"))
-    problems.push_back(w + ": " + g + "/species is missing or not fixed in time");
+    differences.push_back(w + ": " + g + "/species is missing or not fixed in time");
   if (!info.fields.contains(Field::position) && !info.fields.contains(Field::velocity))
-    problems.push_back(w + ": " + g + " has neither position nor velocity");
+    differences.push_back(w + ": " + g + " has neither position nor velocity");
   if (info.fields.contains(Field::position) && info.box.any_periodic() && !info.fields.contains(Field::image))
-    problems.push_back(w + ": " + g + "/image is missing (positions are wrapped)");
+    differences.push_back(w + ": " + g + "/image is missing (positions are wrapped)");
   if (info.positions == PositionConvention::unwrapped)
-    problems.push_back(w + ": positions are stored unwrapped; the contract stores them wrapped");
+    differences.push_back(w + ": positions are stored unwrapped; the contract stores them wrapped");
   for (const char* field : {"position", "image", "velocity"}) {
     const std::string value = g + "/" + field + "/value";
     if (!hdf5::is_dataset(f, value)) continue;
@@ -94,31 +95,31 @@ Validation validate_file(const std::filesystem::path& path) {
     hdf5::Handle type(H5Dget_type(ds.id()));
     const bool is_image = std::string(field) == "image";
     if (!is_image && (H5Tget_class(type.id()) != H5T_FLOAT || H5Tget_size(type.id()) != 8))
-      problems.push_back(w + ": " + value + " is not float64");
+      differences.push_back(w + ": " + value + " is not float64");
     hdf5::Handle dcpl(H5Dget_create_plist(ds.id()));
-    if (H5Pget_layout(dcpl.id()) != H5D_CHUNKED) problems.push_back(w + ": " + value + " is not chunked");
+    if (H5Pget_layout(dcpl.id()) != H5D_CHUNKED) differences.push_back(w + ": " + value + " is not chunked");
     for (const char* link : {"step", "time"}) {
       const std::string own = g + "/" + field + "/" + link;
       const std::string lead = g + "/" + (info.fields.contains(Field::position) ? "position" : "velocity") + "/" + link;
       if (hdf5::is_dataset(f, own) && hdf5::is_dataset(f, lead) && address_of(f, own) != address_of(f, lead))
-        problems.push_back(w + ": " + own + " is not hard-linked to " + lead);
+        differences.push_back(w + ": " + own + " is not hard-linked to " + lead);
     }
   }
   if (!hdf5::is_group(f, "/parameters/granfd")) {
-    problems.push_back(w + ": /parameters/granfd is missing (scene, seed, code version)");
+    differences.push_back(w + ": /parameters/granfd is missing (scene, seed, code version)");
   } else {
     auto params = hdf5::open_group(f, "/parameters/granfd", w);
     for (const char* attr : {"scene", "seed", "code_version"})
-      if (!hdf5::has_attribute(params.id(), attr)) problems.push_back(w + ": /parameters/granfd has no " + attr);
+      if (!hdf5::has_attribute(params.id(), attr)) differences.push_back(w + ": /parameters/granfd has no " + attr);
   }
   if ((info.markers.has_drag || info.markers.has_kicks) && !hdf5::is_group(f, "/h5md/modules/granfd_perturbation"))
-    problems.push_back(w + ": perturbation markers without /h5md/modules/granfd_perturbation");
+    differences.push_back(w + ": perturbation markers without /h5md/modules/granfd_perturbation");
   if ((info.markers.has_drag || info.markers.has_kicks) && info.markers.location != "/parameters/granfd/perturbation")
-    problems.push_back(w + ": perturbation markers under " + info.markers.location +
+    differences.push_back(w + ": perturbation markers under " + info.markers.location +
                        ", not /parameters/granfd/perturbation (an older layout; granfd import rewrites it)");
   // Time-dependent box edges (a fixed edges dataset is H5MD too, but MDAnalysis cannot read it).
   if (info.box.any_periodic() && !hdf5::is_dataset(f, g + "/box/edges/value"))
-    problems.push_back(w + ": " + g + "/box/edges is not a time-dependent element");
+    differences.push_back(w + ": " + g + "/box/edges is not a time-dependent element");
   read_every_frame(*reader, result.problems);
   return result;
 }

@@ -38,11 +38,17 @@ RunParameters run_parameters(const Scene& scene) {
   return physics;
 }
 
+// The frames a production run writes: one at its start and one every output interval.
+std::size_t planned_frames(const Scene& scene) {
+  return static_cast<std::size_t>(steps_of(scene.production, scene.dt) / steps_of(scene.output_interval, scene.dt)) +
+         1;
+}
+
 // What the writer writes: the particles (all, or the [output] particles' species, which are
 // contiguous), the fields the measurements need, the observables, the provenance, the drag's
 // tagged particles and whether kicks come.
 H5mdWriterConfig writer_config(const Scene& scene, const ParticleState& state, std::size_t realization,
-                               const DragProtocol& drag, const KickProtocol& kicks, std::int64_t production) {
+                               const DragProtocol& drag, const KickProtocol& kicks) {
   const std::size_t S = scene.species.size(), P = S * (S + 1) / 2;
   const auto d = static_cast<std::size_t>(scene.dimension);
   H5mdWriterConfig config;
@@ -90,7 +96,7 @@ H5mdWriterConfig writer_config(const Scene& scene, const ParticleState& state, s
                                          config.selection.begin())));
   }
   config.kicks = kicks.enabled();
-  config.planned_frames = static_cast<std::size_t>(production / steps_of(scene.output_interval, scene.dt)) + 1;
+  config.planned_frames = planned_frames(scene);
   return config;
 }
 
@@ -210,9 +216,7 @@ std::uintmax_t planned_trajectory_bytes(const Scene& scene) {
   for (Field f : {Field::position, Field::velocity, Field::malliavin_weight})
     if (fields.contains(f)) per_value += sizeof(double);
   if (fields.contains(Field::image)) per_value += sizeof(std::int32_t);
-  const auto frames = static_cast<std::uintmax_t>(steps_of(scene.production, scene.dt) /
-                                                  steps_of(scene.output_interval, scene.dt)) + 1;
-  return frames * particles * static_cast<std::uintmax_t>(scene.dimension) * per_value;
+  return static_cast<std::uintmax_t>(planned_frames(scene)) * particles * static_cast<std::uintmax_t>(scene.dimension) * per_value;
 }
 
 RunSummary run_realization(const Scene& scene, std::size_t realization, const std::filesystem::path& output,
@@ -229,7 +233,7 @@ RunSummary run_realization(const Scene& scene, std::size_t realization, const st
   // Drag: the tagged particles are fixed for the run, chosen at random in each species.
   DragProtocol drag(scene, state, realization, production);
   KickProtocol kicks(scene, realization, production);
-  const H5mdWriterConfig config = writer_config(scene, state, realization, drag, kicks, production);
+  const H5mdWriterConfig config = writer_config(scene, state, realization, drag, kicks);
   H5mdWriter writer(output, config);  // before equilibrating: a bad output path fails at once
 
   const std::int64_t chunk = std::max<std::int64_t>(1, (equilibration + production) / 200);

@@ -13,7 +13,7 @@ namespace granfd::test {
 // Every number of `a` within `tolerance` of `b` (relative, at least 1 in size); other values
 // equal, the same keys; keys in `skip` not compared. Returns how many numbers were compared.
 inline std::size_t expect_same_numbers(const nlohmann::json& a, const nlohmann::json& b, const std::string& path,
-                                double tolerance = 1e-12, const std::vector<std::string>& skip = {}) {
+                                       double tolerance = 1e-12, const std::vector<std::string>& skip = {}) {
   std::size_t compared = 0;
   if (a.is_object()) {
     for (auto it = b.begin(); it != b.end(); ++it)

@@ -1,10 +1,9 @@
 // simulate --jobs and granfd measure end to end from the command line.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "../formats/synthetic.hpp"
 #include "json_compare.hpp"
@@ -92,9 +91,9 @@ TEST(CliMeasure, StopsWhenTheTargetsAreMetAndSaysSo) {
   EXPECT_NE(r.out.find("measure: every target met with 8 realizations"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("temperature_ratio:B"), std::string::npos) << r.out;
   // Each realization analysed into its partial, its trajectory deleted (--keep-trajectories keeps it).
-  EXPECT_TRUE(std::filesystem::exists(dir / (s.stem().string() + ".r0007.partial.h5")));
+  EXPECT_TRUE(std::filesystem::exists(dir / (s.stem().string() + ".partial.r0007.h5")));
   EXPECT_FALSE(std::filesystem::exists(dir / (s.stem().string() + ".r0007.h5")));
-  EXPECT_FALSE(std::filesystem::exists(dir / (s.stem().string() + ".r0008.partial.h5")));
+  EXPECT_FALSE(std::filesystem::exists(dir / (s.stem().string() + ".partial.r0008.h5")));
   EXPECT_NE(r.out.find("were deleted once analysed"), std::string::npos) << r.out;
   const auto record = nlohmann::json::parse(test::slurp(dir / "measure.json")).at("measure");
   EXPECT_EQ(record.at("met"), true) << record;
@@ -156,23 +155,19 @@ TEST(CliMeasure, ItsPartialsGiveTheAnalysisOfItsKeptTrajectories) {
   // themselves gives the same numbers (to 1e-12), and granfd merge of the partials the same table.
   const auto s = scene_file("measure_kept.toml");
   const auto dir = fresh_folder("measure_kept");
-  const auto r = test::granfd("measure " + s.string() + " --target temperature_ratio=0.5 --keep-trajectories -o " +
-                              dir.string());
+  const auto r =
+      test::granfd("measure " + s.string() + " --target temperature_ratio=0.5 --keep-trajectories -o " + dir.string());
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("kept: the trajectories"), std::string::npos) << r.out;
-  std::string trajectories, partials;
-  const std::string stem = (dir / s.stem()).string() + ".r000";
-  for (const char* k : {"0", "1", "2", "3", "4", "5", "6", "7"}) {
-    trajectories.append(" ").append(stem).append(k).append(".h5");
-    partials.append(" ").append(stem).append(k).append(".partial.h5");
-  }
-  const auto a = test::granfd("analyze" + trajectories + " --json " + (dir / "analyze.json").string());
+  // The trajectories' glob does not take the partials, nor the reverse.
+  const std::string stem = (dir / s.stem()).string();
+  const auto a = test::granfd("analyze '" + stem + ".r*.h5' --json " + (dir / "analyze.json").string());
   ASSERT_EQ(a.exit_code, 0) << a.err;
   const auto measured = nlohmann::json::parse(test::slurp(dir / "measure.json"));
   const auto analysed = nlohmann::json::parse(test::slurp(dir / "analyze.json"));
   for (const auto* part : {"species", "global"})
     EXPECT_GT(test::expect_same_numbers(measured.at(part), analysed.at(part), part), 0U) << part;
-  const auto m = test::granfd("merge" + partials);
+  const auto m = test::granfd("merge " + stem + ".partial.r*.h5");
   ASSERT_EQ(m.exit_code, 0) << m.err;
   EXPECT_EQ(m.out, a.out);
 }

@@ -3,12 +3,11 @@
 // partials that are not one ensemble are refused by name.
 #include <gtest/gtest.h>
 
-#include <nlohmann/json.hpp>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <nlohmann/json.hpp>
 
 #include "../formats/synthetic.hpp"
 #include "granfd/analyze/ensemble.hpp"

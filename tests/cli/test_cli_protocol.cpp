@@ -63,8 +63,8 @@ Exported simulate_and_export(const std::string& name) {
   e.run = e.dir / "run.h5", e.dump = e.dir / "run.lammpstrj", e.protocol = e.dir / "protocol.toml";
   const auto s = test::granfd("simulate -q --overwrite " + (e.dir / "scene.toml").string() + " -o " + e.run.string());
   EXPECT_EQ(s.exit_code, 0) << s.err;
-  const auto x = test::granfd("export " + e.run.string() + " --to lammps -o " + e.dump.string() +
-                              " --write-protocol " + e.protocol.string() + " --overwrite");
+  const auto x = test::granfd("export " + e.run.string() + " --to lammps -o " + e.dump.string() + " --write-protocol " +
+                              e.protocol.string() + " --overwrite");
   EXPECT_EQ(x.exit_code, 0) << x.err;
   const auto at = x.out.find("dt = ");
   EXPECT_NE(at, std::string::npos) << x.out;
@@ -96,8 +96,9 @@ TEST(CliProtocol, AnExportedRunImportedWithItsProtocolGetsTheSameFullAnalysis) {
     EXPECT_TRUE(sp.at("rc_ratio").is_object()) << sp.dump();
   }
   // analyze takes the protocol directly, without an import.
-  const auto direct = test::granfd("analyze " + e.dump.string() + " --dt " + e.dt + " --species-map 1=A,2=B --protocol " +
-                                   e.protocol.string() + " --json " + (e.dir / "direct.json").string());
+  const auto direct =
+      test::granfd("analyze " + e.dump.string() + " --dt " + e.dt + " --species-map 1=A,2=B --protocol " +
+                   e.protocol.string() + " --json " + (e.dir / "direct.json").string());
   ASSERT_EQ(direct.exit_code, 0) << direct.err;
   const auto from_dump = nlohmann::json::parse(test::slurp(e.dir / "direct.json"));
   test::expect_same_numbers(original.at("species"), from_dump.at("species"), "species", 1e-10, skip);
@@ -117,8 +118,10 @@ TEST(CliProtocol, AProtocolThatDoesNotFitItsTrajectoryIsOneLineNamingTheKey) {
   const std::string drag = "[drag]\nforce = [0.01, 0.0]\nplus = [1, 2]\nminus = [3, 4]\n";
   refusal("unknown_id", "[drag]\nforce = [0.01, 0.0]\nplus = [1, 999]\n[[drag.segment]]\non = 0\n",
           "[drag] plus holds id 999, which");
-  refusal("before_the_run", drag + "[[drag.segment]]\non = -5\n", "[drag.segment.1] on = -5 is outside the trajectory's steps 0");
-  refusal("off_before_on", drag + "[[drag.segment]]\non = 100\noff = 50\n", "[drag.segment.1] off = 50 is not after on = 100");
+  refusal("before_the_run", drag + "[[drag.segment]]\non = -5\n",
+          "[drag.segment.1] on = -5 is outside the trajectory's steps 0");
+  refusal("off_before_on", drag + "[[drag.segment]]\non = 100\noff = 50\n",
+          "[drag.segment.1] off = 50 is not after on = 100");
   refusal("overlapping", drag + "[[drag.segment]]\non = 0\noff = 100\n[[drag.segment]]\non = 50\n",
           "[drag.segment.2] on = 50 is before the previous segment is switched off");
   refusal("force_of_3", "[drag]\nforce = [0.01, 0.0, 0.0]\nplus = [1]\n[[drag.segment]]\non = 0\n",

@@ -136,8 +136,10 @@ std::string with_times(const std::string& dump, const std::vector<double>& times
     const std::size_t value_end = dump.find('\n', at + 15);
     const std::string time = "ITEM: TIME\n" + g17(times.at(frame)) + "\n";
     const std::size_t next = dump.find("ITEM: TIMESTEP\n", value_end);
-    const std::string rest = dump.substr(value_end + 1, (next == std::string::npos ? dump.size() : next) - value_end - 1);
-    text += before ? time + dump.substr(at, value_end + 1 - at) + rest : dump.substr(at, value_end + 1 - at) + time + rest;
+    const std::string rest =
+        dump.substr(value_end + 1, (next == std::string::npos ? dump.size() : next) - value_end - 1);
+    text +=
+        before ? time + dump.substr(at, value_end + 1 - at) + rest : dump.substr(at, value_end + 1 - at) + time + rest;
     ++frame, at = value_end;
   }
   return text;

@@ -180,8 +180,9 @@ namespace granfd {
 TEST(Scene, ValuesThatWouldCrashTheRunAreRefusedByCheck) {
   // A drag segment of no step (1e-300) divided by zero steps in the run (SIGFPE); a tiny
   // packing fraction gave EDMD a box it could not grid (SIGSEGV). Both are refused at parse time.
-  const std::string drag = replace(base, "production = 1.0", "production = 1.0\n[perturbation.drag]\namplitude = 0.1\n"
-                                                              "tagged = 2\nsegment = 1e-300");
+  const std::string drag = replace(base, "production = 1.0",
+                                   "production = 1.0\n[perturbation.drag]\namplitude = 0.1\n"
+                                   "tagged = 2\nsegment = 1e-300");
   EXPECT_NE(error_of(drag).find("segment = 1e-300 is shorter than one step"), std::string::npos) << error_of(drag);
   const std::string tiny = replace(base, "number_density = 0.1", "number_density = 1e-300");
   EXPECT_NE(error_of(tiny).find("[box] number_density makes a box side of"), std::string::npos) << error_of(tiny);

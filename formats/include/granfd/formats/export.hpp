@@ -1,6 +1,6 @@
 #pragma once
-// `granfd export`: a trajectory as text the common viewers and toolkits read (OVITO, VMD, ASE,
-// MDAnalysis, LAMMPS' read_dump):
+// `granfd export`: a trajectory as text the common toolkits read (ASE, MDAnalysis, LAMMPS'
+// read_dump: tests/python/exports_open_in_their_tools.py; OVITO and VMD read the same layouts):
 //   LAMMPS dump: ITEM: TIMESTEP, NUMBER OF ATOMS, BOX BOUNDS, then
 //                ATOMS id type element mass x y z ix iy iz vx vy vz (positions wrapped with their
 //                image flags; type = species index + 1, element = the species name). No ITEM: TIME

@@ -47,7 +47,6 @@ inline void require_utf8_text(const std::string& text, const std::string& name) 
   }
 }
 
-
 /// The text parsed as TOML; a syntax error is an InputError of one line naming `name`.
 inline toml::value parse_toml_text(const std::string& text, const std::string& name) {
   require_utf8_text(text, name);
