@@ -12,6 +12,7 @@
 #include <cstdio>
 #include <functional>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -19,6 +20,7 @@
 #include "cluster.hpp"
 #include "commands.hpp"
 #include "granfd/analyze/report.hpp"
+#include "granfd/analyze/stopping_rule.hpp"
 #include "granfd/formats/error.hpp"
 #include "output_files.hpp"
 #include "parallel_runs.hpp"
@@ -240,17 +242,14 @@ struct NextBatch {
   std::string why;                   ///< why not
 };
 
-// The next batch: the realizations the worst target still needs (errors fall as 1/√n), at
-// least `width` (one per core and rank), at most as many as there are, and no more than the
-// `left` seconds allow at `seconds_per_realization`.
+// The next batch: next_batch_size() for the worst target, and no more than the `left` seconds
+// allow at `seconds_per_realization`.
 NextBatch next_batch(const MeasureOptions& o, const std::vector<Standing>& standing, std::size_t done,
                      std::size_t width, double left, double seconds_per_realization) {
   double factor = 1;
   for (const auto& s : standing)
     if (!s.met) factor = std::max(factor, s.shortfall);
-  auto needed = static_cast<std::size_t>(std::ceil(static_cast<double>(done) * (std::min(factor, 2.0) - 1)));
-  needed = std::max(needed, width);
-  needed = (needed + width - 1) / width * width;
+  const std::size_t needed = next_batch_size(done, factor, width);
   const double affordable = left > 0 ? std::floor(left / std::max(seconds_per_realization, 1e-9)) : 0.0;
   const std::size_t affordable_batch =
       static_cast<std::size_t>(std::min(affordable, static_cast<double>(o.max_realizations))) / width * width;
@@ -372,6 +371,31 @@ void analyse_partials(const std::vector<std::filesystem::path>& partials, std::v
   for (std::size_t k = 0; k < ensemble.size(); ++k) files.push_back(ensemble.info(k).path);
 }
 
+// The stopping rule's second look (stopping_rule.hpp): a target met now stays unmet when its
+// previous look predicts an error above the goal for this many realizations. A check's sigmas
+// grow as its error falls: it is judged by the inverse.
+void judge_by_two_looks(std::vector<Standing>& standing, std::size_t realizations, std::map<std::string, Look>& looks) {
+  for (auto& s : standing) {
+    if (!std::isfinite(s.value) || s.value <= 0) continue;
+    const bool sigmas = std::string(s.unit) == "sigma";
+    const double error = sigmas ? 1 / s.value : s.value;  // in units of the goal's
+    const auto previous = looks.find(s.label);
+    const double judged =
+        judged_error(error, realizations, previous == looks.end() ? std::nullopt : std::optional<Look>(previous->second));
+    looks[s.label] = Look{error, realizations};
+    if (judged <= error) continue;
+    const double as_reached = sigmas ? 1 / judged : judged;
+    const bool met = sigmas ? as_reached >= s.goal : as_reached <= s.goal;
+    if (s.met && !met) {
+      s.met = false;
+      s.reached += sigmas ? "; the previous look predicts " + short_number(as_reached) + " sigma"
+                          : "; the previous look predicts " + percent(as_reached);
+    }
+    if (!s.met) s.shortfall = std::max(s.shortfall, sigmas ? (s.goal / as_reached) * (s.goal / as_reached)
+                                                           : (as_reached / s.goal) * (as_reached / s.goal));
+  }
+}
+
 // Each target's standing. A number the scene's files cannot give (no drag, no kicks, …) will not
 // come with more of them: after the first round that is an error, not a run to the time limit.
 std::vector<Standing> standing_of(const std::vector<Target>& targets, const AnalysisReport& report, bool first_round) {
@@ -438,6 +462,7 @@ void run(const MeasureOptions& o) {
   std::size_t batch = std::max(o.min_realizations, width);
   batch = (batch + width - 1) / width * width;
   double seconds_per_realization = 0;  // wall, with `jobs` at a time
+  std::map<std::string, Look> looks;  // each target's error at the previous look
   for (std::size_t round = 1;; ++round) {
     batch = std::min(batch, o.max_realizations - done);
     std::vector<RealizationRun> runs;
@@ -465,6 +490,7 @@ void run(const MeasureOptions& o) {
     }
     analyse_partials(partials, archives, report, curves, files);
     standing = standing_of(targets, *report, round == 1);
+    judge_by_two_looks(standing, files.size(), looks);
     met = std::all_of(standing.begin(), standing.end(), [](const Standing& s) { return s.met; });
     if (!o.quiet) {
       std::ostringstream line;

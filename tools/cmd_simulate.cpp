@@ -80,7 +80,7 @@ std::string describe_run(const Scene& scene, const RunSummary& s) {
   o << "), " << rate << " M collisions/s\n";
   o << "  energy:     injected " << number_text(s.energy_injected) << ", dissipated "
     << number_text(s.energy_dissipated) << " (production)\n";
-  o << "  species     count  mass        T_s (time average, blocking error)\n";
+  o << "  species     count  mass        T_s (time average, error from tau_int)\n";
   for (const auto& sp : s.species) {
     char line[160];
     std::snprintf(line, sizeof line, "  %-10s %6zu  %-10s  %s\n", sp.name.c_str(), sp.count,

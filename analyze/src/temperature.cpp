@@ -1,4 +1,5 @@
 #include <cmath>
+#include <cstdio>
 
 #include "granfd/analyze/observables.hpp"
 #include "granfd/formats/error.hpp"
@@ -50,7 +51,7 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   const auto d = static_cast<std::size_t>(ens.dimension());
   std::vector<std::vector<double>> file_means(S + 1);
   TemperatureResult result;
-  std::vector<BlockingResult> last(S + 1);
+  std::vector<TimeAverage> last(S + 1);
   std::vector<std::size_t> counts;
   std::vector<double> masses;
   for (std::size_t s = 0; s < S; ++s) counts.push_back(ens.count(s)), masses.push_back(ens.mass(s));
@@ -126,7 +127,7 @@ TemperatureResult compute_temperature(Ensemble& ens) {
     }
     std::vector<double> means(S + 1);
     for (std::size_t s = 0; s <= S; ++s) {
-      last[s] = blocking_mean(series[s]);
+      last[s] = time_average(series[s]);
       file_means[s].push_back(means[s] = last[s].mean.value);
     }
     if (detail::recording(ens)) ens.products().numbers[key] = means, detail::mark_done(ens, k, "temperature");
@@ -143,7 +144,7 @@ TemperatureResult compute_temperature(Ensemble& ens) {
     const double r = a / b, mean_den = b / static_cast<double>(den.size());
     std::vector<double> z(num.size());
     for (std::size_t t = 0; t < num.size(); ++t) z[t] = (num[t] - r * den[t]) / mean_den;
-    Estimate e = ens.size() > 1 ? sample_mean(z) : blocking_mean(z).mean;
+    Estimate e = ens.size() > 1 ? sample_mean(z) : time_average(z).mean;
     e.value = r;
     if (s == 0) e.error = 0, e.warning.clear();
     result.ratio.push_back(e);
@@ -155,10 +156,16 @@ TemperatureResult compute_temperature(Ensemble& ens) {
     else
       result.global = e;
   }
+  const auto three_digits = [](double x) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.3g", x);
+    return std::string(text);
+  };
   result.method = ens.size() > 1
                       ? "mean over " + std::to_string(ens.size()) + " realizations (files)"
-                      : "time average, blocking error (block of " + std::to_string(last[0].block_size) + " samples" +
-                            (last[0].plateau ? ")" : "; no plateau reached, the error is a lower bound)");
+                      : "time average, error from the integrated autocorrelation time (tau_int = " +
+                            three_digits(last[0].tau_int) + " frames, window " + std::to_string(last[0].window) +
+                            (last[0].resolved ? ")" : "; unresolved: " + last[0].mean.warning + ")");
   if (from_observables)
     result.method += "; from /observables/temperature, the simulator's T_s of the whole system";
   return result;

@@ -8,6 +8,7 @@
 #include <boost/math/distributions/students_t.hpp>
 #include <cmath>
 #include <cstdio>
+#include <numeric>
 #include <vector>
 
 namespace granfd {
@@ -79,8 +80,30 @@ void add_warning(Estimate& e, const std::string& why) {
   e.warning += (e.warning.empty() ? "" : "; ") + why;
 }
 
-BlockingResult blocking_mean(std::span<const double> samples) {
-  BlockingResult r;
+namespace {
+
+// The standard error of the mean at each blocking level k (blocks of 2^k samples), and the
+// number of blocks there. Two passes over each level, not MeanVariance: the sums vectorise,
+// Welford's update (a division per sample) does not, and these series are long.
+void blocking_levels(std::span<const double> samples, std::vector<double>& se, std::vector<std::size_t>& counts) {
+  std::vector<double> level(samples.begin(), samples.end());
+  while (level.size() >= 2) {
+    double m = 0.0, m2 = 0.0;
+    for (double x : level) m += x;
+    m /= static_cast<double>(level.size());
+    for (double x : level) m2 += (x - m) * (x - m);
+    se.push_back(std::sqrt(m2 / static_cast<double>(level.size() - 1) / static_cast<double>(level.size())));
+    counts.push_back(level.size());
+    std::vector<double> next(level.size() / 2);
+    for (std::size_t k = 0; k < next.size(); ++k) next[k] = 0.5 * (level[2 * k] + level[2 * k + 1]);
+    level.swap(next);
+  }
+}
+
+}  // namespace
+
+TimeAverage time_average(std::span<const double> samples) {
+  TimeAverage r;
   const std::size_t n = samples.size();
   if (n == 0) {
     r.mean = {std::nan(""), std::nan(""), 0, "no sample"};
@@ -95,41 +118,80 @@ BlockingResult blocking_mean(std::span<const double> samples) {
     r.mean.warning = "one sample: no error bar";
     return r;
   }
-  std::vector<double> level(samples.begin(), samples.end());
-  std::vector<double> se;  // standard error of the mean at each blocking level
-  std::vector<std::size_t> counts;
-  // Two passes over each level, not MeanVariance: the sums vectorise, Welford's update (a
-  // division per sample) does not, and these series are long (measured: docs/performance.md).
-  while (level.size() >= 2) {
-    double m = 0.0, m2 = 0.0;
-    for (double x : level) m += x;
-    m /= static_cast<double>(level.size());
-    for (double x : level) m2 += (x - m) * (x - m);
-    se.push_back(std::sqrt(m2 / static_cast<double>(level.size() - 1) / static_cast<double>(level.size())));
-    counts.push_back(level.size());
-    std::vector<double> next(level.size() / 2);
+  // Madras & Sokal's c = 6: the window's truncation bias e^{−6} for an exponential decay, against
+  // a noise in τ_int growing as √(W/n).
+  constexpr double c = 6.0;
+  constexpr std::size_t max_lag = 64;
+  std::vector<double> level(samples.begin(), samples.end()), y;
+  double variance = 0.0, tau = 0.5;
+  std::size_t window = 0;
+  bool closed = false;
+  for (;;) {
+    const std::size_t m = level.size();
+    const double mean = std::accumulate(level.begin(), level.end(), 0.0) / static_cast<double>(m);
+    y.resize(m);
+    for (std::size_t i = 0; i < m; ++i) y[i] = level[i] - mean;
+    variance = std::inner_product(y.begin(), y.end(), y.begin(), 0.0) / static_cast<double>(m);
+    tau = 0.5;
+    window = 0;
+    const std::size_t lags = std::min(max_lag, m - 1);
+    for (std::size_t t = 1; t <= lags && variance > 0.0; ++t) {
+      tau += std::inner_product(y.begin(), y.end() - static_cast<std::ptrdiff_t>(t), y.begin() + static_cast<std::ptrdiff_t>(t), 0.0) /
+             (static_cast<double>(m) * variance);
+      window = t;
+      if (static_cast<double>(t) >= c * tau) {
+        closed = true;
+        break;
+      }
+    }
+    if (variance <= 0.0) closed = true, window = 0, tau = 0.5;
+    if (closed || m < 32) break;
+    std::vector<double> next(m / 2);
     for (std::size_t k = 0; k < next.size(); ++k) next[k] = 0.5 * (level[2 * k] + level[2 * k + 1]);
     level.swap(next);
+    r.block_size *= 2;
   }
-  if (se.empty()) return r;  // not reached: n ≥ 2 gives one level
-  const double se0 = se.front();
-  std::size_t chosen = se.size() - 1;
-  r.plateau = false;
-  for (std::size_t k = 0; k < se.size(); ++k) {
-    const double B = std::ldexp(1.0, static_cast<int>(k));
-    const double ratio = se0 > 0.0 ? se[k] / se0 : 1.0;
-    if (B * B * B > 2.0 * static_cast<double>(n) * ratio * ratio * ratio * ratio) {
-      chosen = k;
-      r.plateau = counts[k] >= 4;
+  const auto m = static_cast<double>(level.size());
+  tau = std::max(tau, 0.5);  // a negative sum: anticorrelated or pure noise; never below white noise
+  const double se = std::sqrt(variance * 2.0 * tau / m);
+  r.tau_int = tau * static_cast<double>(r.block_size);
+  r.window = window * r.block_size;
+  r.degrees_of_freedom = std::max(1.0, m / (2.0 * static_cast<double>(window) + 1.0));
+  r.mean.samples = static_cast<std::size_t>(r.degrees_of_freedom) + 1;
+  const double p = 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0));
+  r.mean.error = se * boost::math::quantile(boost::math::students_t(r.degrees_of_freedom), p);
+  r.resolved = closed;
+  if (!closed)
+    add_warning(r.mean, "the autocorrelation window did not close in " + std::to_string(n) +
+                            " samples (shorter than about 12 correlation times): the error is a lower bound");
+  // A short series underestimates its own τ_int (the mean it subtracts absorbs the slow part):
+  // measured on AR(1) series, the error covers 65 % at n = 20 τ_int, 60 % at 10, 41 % at 2.5.
+  constexpr double min_span = 15.0;
+  const double span = static_cast<double>(n) / r.tau_int;
+  if (closed && span < min_span) {
+    r.resolved = false;
+    char text[256];
+    std::snprintf(text, sizeof text,
+                  "the series spans only %.3g integrated autocorrelation times (tau_int = %.3g of %zu samples; "
+                  "fewer than %g): too short to know its own error, which may be too small",
+                  span, r.tau_int, n, min_span);
+    add_warning(r.mean, text);
+  }
+  std::vector<double> block_se;
+  std::vector<std::size_t> counts;
+  blocking_levels(samples, block_se, counts);
+  for (std::size_t k = 0; r.resolved && k < block_se.size(); ++k) {
+    const std::size_t B = std::size_t{1} << k;
+    if (B < 2 * std::max<std::size_t>(r.window, 1) || counts[k] < 16) continue;
+    if (block_se[k] > se * (1.0 + 3.0 / std::sqrt(2.0 * static_cast<double>(counts[k] - 1)))) {
+      r.resolved = false;
+      char text[96];
+      std::snprintf(text, sizeof text, "%.3g against %.3g", block_se[k], se);
+      add_warning(r.mean, "blocks of " + std::to_string(B) + " samples give a larger error (" + text +
+                              "): correlations slower than the window, the error is too small");
       break;
     }
   }
-  r.block_size = std::size_t{1} << chosen;
-  r.blocks = counts[chosen];
-  r.mean.error = se[chosen] * student_t_factor(r.blocks);
-  r.mean.samples = r.blocks;
-  if (!r.plateau)
-    r.mean.warning = "blocking reached no plateau (" + std::to_string(n) + " samples): the error is a lower bound";
   return r;
 }
 

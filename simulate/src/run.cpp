@@ -197,7 +197,7 @@ RunSummary summarize(const Scene& scene, const Integrator& engine, const EngineC
     sp.name = scene.species[s].name;
     sp.count = scene.species[s].count;
     sp.mass = scene.species[s].mass;
-    sp.temperature = blocking_mean(recorder.temperatures(s)).mean;
+    sp.temperature = time_average(recorder.temperatures(s)).mean;
     summary.species.push_back(sp);
   }
   return summary;

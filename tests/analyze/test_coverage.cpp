@@ -5,9 +5,11 @@
 
 #include <cmath>
 #include <functional>
+#include <optional>
 #include <random>
 
 #include "granfd/analyze/report.hpp"
+#include "granfd/analyze/stopping_rule.hpp"
 #include "granfd/formats/estimate.hpp"
 
 namespace granfd {
@@ -89,6 +91,183 @@ TEST(Coverage, AnInputOfOtherSamplesEntersAsIndependent) {
   const Estimate p = propagate({A, A2}, [](const std::vector<double>& v) { return v[0] / v[1]; });
   EXPECT_EQ(p.replicate_of, "files:4");
   EXPECT_EQ(p.replicates.size(), 4U);
+}
+
+}  // namespace granfd
+
+namespace granfd {
+
+namespace {
+
+struct SeriesCoverage {
+  double all = 0, unflagged = 0, width = 0;  // coverage, coverage of the unwarned, mean error / exact
+  std::size_t flagged = 0;
+};
+
+// Over 2000 repeats, the time average of n samples of a stationary Gaussian series, the sum of
+// AR(1) processes of integrated autocorrelation times taus[j] and variances weights[j] (mean 0):
+// how often time_average's interval holds 0, and its mean error against the exact standard error
+// of the mean, √(Σ_t (1 − |t|/n) C(t) / n).
+SeriesCoverage series_coverage(std::size_t n, const std::vector<double>& taus, const std::vector<double>& weights) {
+  const std::size_t repeats = 2000;
+  std::mt19937_64 rng(20261224);
+  std::normal_distribution<double> normal;
+  std::vector<double> phi;
+  for (double tau : taus) phi.push_back((2 * tau - 1) / (2 * tau + 1));
+  double exact2 = 0;
+  for (std::size_t j = 0; j < taus.size(); ++j) {
+    double s = 1, p = 1;
+    for (std::size_t t = 1; t < n; ++t)
+      p *= phi[j], s += 2 * (1 - static_cast<double>(t) / static_cast<double>(n)) * p;
+    exact2 += weights[j] * s / static_cast<double>(n);
+  }
+  const double exact = std::sqrt(exact2);
+  SeriesCoverage c;
+  std::size_t covered = 0, covered_unflagged = 0;
+  std::vector<double> x(n);
+  for (std::size_t k = 0; k < repeats; ++k) {
+    std::fill(x.begin(), x.end(), 0.0);
+    for (std::size_t j = 0; j < taus.size(); ++j) {
+      double y = normal(rng);  // stationary start
+      const double kick = std::sqrt(1 - phi[j] * phi[j]), scale = std::sqrt(weights[j]);
+      for (std::size_t t = 0; t < n; ++t) {
+        if (t > 0) y = phi[j] * y + kick * normal(rng);
+        x[t] += scale * y;
+      }
+    }
+    const TimeAverage r = time_average(x);
+    const bool in = std::abs(r.mean.value) <= r.mean.error;
+    covered += in ? 1 : 0;
+    if (r.mean.warning.empty())
+      covered_unflagged += in ? 1 : 0;
+    else
+      ++c.flagged;
+    c.width += r.mean.error / exact;
+  }
+  c.all = static_cast<double>(covered) / repeats;
+  c.unflagged = static_cast<double>(covered_unflagged) / static_cast<double>(repeats - c.flagged);
+  c.width /= repeats;
+  return c;
+}
+
+}  // namespace
+
+// md-mixture's T_s series: 4000 frames, τ_int ≈ 56 frames. Lee et al.'s blocking criterion
+// declared a plateau in 69 % of such runs, and those covered 59 % with 0.87 of the true error
+// (the plateau is declared when the error happens to be low); the other runs, flagged, covered 88 %.
+TEST(Coverage, TheTimeAverageOfAStronglyCorrelatedSeriesCoversAtTheNominalRate) {
+  const SeriesCoverage c = series_coverage(4000, {56}, {1});
+  EXPECT_NEAR(c.all, nominal, tolerance);
+  EXPECT_NEAR(c.unflagged, nominal, tolerance);
+  EXPECT_GE(c.width, 0.95);  // widened by the t quantile of ν ≈ 7 degrees of freedom (1.08)
+  EXPECT_LE(c.width, 1.15);
+  EXPECT_LT(c.flagged, 100u);
+}
+
+// Two time scales, a fast one (τ = 5) and a slow one (τ = 150) of equal weight, τ_int = 77.5.
+TEST(Coverage, TheTimeAverageOfATwoTimeScaleSeriesCoversAtTheNominalRate) {
+  const SeriesCoverage c = series_coverage(4000, {5, 150}, {0.5, 0.5});
+  EXPECT_NEAR(c.unflagged, nominal, tolerance);
+  EXPECT_GE(c.width, 0.9);
+  EXPECT_LE(c.width, 1.15);
+}
+
+// Weakly correlated (τ_int = 2): no block of pairs, many windows, the plain error.
+TEST(Coverage, TheTimeAverageOfAWeaklyCorrelatedSeriesCoversAtTheNominalRate) {
+  const SeriesCoverage c = series_coverage(4000, {2}, {1});
+  EXPECT_NEAR(c.all, nominal, tolerance);
+  EXPECT_NEAR(c.width, 1.0, 0.05);
+}
+
+// A series far shorter than its correlation time (τ_int = 400 in 1000 samples: the error covers
+// 41 % with 0.55 of the exact width) underestimates its τ_int, the more so the shorter it looks;
+// no test on one run can tell which runs are wrong, but the regime is flagged in most of them.
+// Longer series (md-mixture's T_B: τ_int ≈ 86 of 4000 samples) almost never.
+TEST(Coverage, ASeriesShorterThanItsCorrelationTimeSaysSoInMostRuns) {
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  const auto flagged_share = [&](double tau, std::size_t n) {
+    const double phi = (2 * tau - 1) / (2 * tau + 1);
+    std::size_t flagged = 0;
+    for (int k = 0; k < 400; ++k) {
+      std::vector<double> x(n);
+      double y = normal(rng);
+      for (double& v : x) v = y = phi * y + std::sqrt(1 - phi * phi) * normal(rng);
+      const TimeAverage r = time_average(x);
+      EXPECT_EQ(r.resolved, r.mean.warning.empty()) << r.mean.warning;
+      flagged += r.resolved ? 0 : 1;
+    }
+    return static_cast<double>(flagged) / 400;
+  };
+  EXPECT_GT(flagged_share(400, 1000), 0.3);
+  EXPECT_LT(flagged_share(86, 4000), 0.02);
+}
+
+}  // namespace granfd
+
+namespace granfd {
+
+namespace {
+
+// Over 2000 repeats of measure's rule on standard Gaussian samples (one per realization): start
+// with `first` realizations, analyse (mean ± Student-t widened error), stop when the error is at
+// most `goal`, else add next_batch_size() more. The share of repeats whose final interval holds
+// 0, and the mean printed error over the final means' spread.
+void stopping_rule_coverage(double goal, std::size_t width, double* coverage, double* printed_over_spread,
+                            double* mean_count) {
+  const std::size_t repeats = 2000, first = 8;
+  std::mt19937_64 rng(20261224 + width);
+  std::normal_distribution<double> normal;
+  std::size_t covered = 0;
+  double sum_error = 0, sum = 0, sum2 = 0, count = 0;
+  for (std::size_t k = 0; k < repeats; ++k) {
+    std::vector<double> x;
+    std::size_t batch = (first + width - 1) / width * width;
+    Estimate e;
+    std::optional<Look> previous;
+    for (;;) {
+      for (std::size_t i = 0; i < batch; ++i) x.push_back(normal(rng));
+      e = sample_mean(x);
+      const double judged = judged_error(e.error, x.size(), previous);
+      if (judged <= goal) break;
+      previous = Look{e.error, x.size()};
+      batch = next_batch_size(x.size(), (judged / goal) * (judged / goal), width);
+    }
+    covered += std::abs(e.value) <= e.error ? 1 : 0;
+    sum_error += e.error, sum += e.value, sum2 += e.value * e.value;
+    count += static_cast<double>(x.size());
+  }
+  const double mean = sum / repeats;
+  *coverage = static_cast<double>(covered) / repeats;
+  *printed_over_spread = sum_error / repeats / std::sqrt((sum2 - repeats * mean * mean) / (repeats - 1));
+  *mean_count = count / repeats;
+}
+
+}  // namespace
+
+// Stopping on its own error estimate is optional stopping: a look whose error happens to be low
+// stops the run. Judged by one look, the final interval covered 63 % at n ≈ 26 (goal 0.2, width
+// 1); judged by two looks (stopping_rule.hpp) it covers at the nominal rate whatever the width
+// (--jobs × ranks). The mean printed error stays 0.89 of the final means' spread at n ≈ 30 (their
+// distribution, a mixture over stopping times, has wider tails than one Gaussian); 0.95–1.0 at
+// n ≥ 100.
+TEST(Coverage, TheStoppingRuleKeepsTheCoverageOfItsFinalInterval) {
+  for (const double goal : {0.2, 0.1, 0.05})
+    for (const std::size_t width : {1u, 2u, 8u}) {
+      double coverage = 0, width_ratio = 0, n = 0;
+      stopping_rule_coverage(goal, width, &coverage, &width_ratio, &n);
+      EXPECT_NEAR(coverage, nominal, tolerance) << "goal " << goal << ", width " << width << ", n " << n;
+      EXPECT_GE(width_ratio, 0.85) << "goal " << goal << ", width " << width << ", n " << n;
+      EXPECT_LE(width_ratio, 1.15) << "goal " << goal << ", width " << width << ", n " << n;
+    }
+}
+
+TEST(StoppingRule, TheNextBatchAtMostDoublesAndFillsTheCores) {
+  EXPECT_EQ(next_batch_size(8, 4.0, 1), 8u);    // needs ×4: doubles
+  EXPECT_EQ(next_batch_size(8, 1.3, 1), 3u);    // ⌈8 · 0.3⌉
+  EXPECT_EQ(next_batch_size(8, 1.3, 2), 4u);    // in whole pairs
+  EXPECT_EQ(next_batch_size(8, 1.01, 4), 4u);   // at least one per core
+  EXPECT_EQ(next_batch_size(100, 1.0, 1), 1u);  // met but asked again: one more
 }
 
 }  // namespace granfd

@@ -27,7 +27,7 @@ Estimate rate_of(const std::filesystem::path& file, std::optional<std::size_t> p
       if (!pair || *pair == p) c += counts[k * dims[1] + p] - counts[(k - 1) * dims[1] + p];
     rate.push_back(weight * c / (time[k] - time[k - 1]));
   }
-  return blocking_mean(rate).mean;
+  return time_average(rate).mean;
 }
 }  // namespace
 

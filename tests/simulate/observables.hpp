@@ -7,7 +7,7 @@
 namespace granfd::test {
 
 /// Collisions per particle per unit time (2 particles per collision) from /observables/collisions,
-/// interval by interval, with its blocking error.
+/// interval by interval, with the error of its time average.
 Estimate collision_frequency(const std::filesystem::path& file, std::size_t n_particles);
 /// Collisions of one species pair (column `pair` of /observables/collisions) per particle of a
 /// species of `n_particles` that takes part in each once (a pair of two species), per unit time.

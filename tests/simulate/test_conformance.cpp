@@ -124,7 +124,7 @@ TEST_P(Conformance, ASeedAndARealizationFixTheTrajectory) {
 }
 
 TEST_P(Conformance, AnElasticMixtureUnderAHeatBathIsInEquipartition) {
-  // m_B = 4 m_A, both at T_b = 2: each T_s within 4 of its blocking errors.
+  // m_B = 4 m_A, both at T_b = 2: each T_s within 4 of its errors.
   const Scene s = parse_scene(scene(300, 300, 4.0, "all = 1.0", "kind = \"heat-bath\"\ntemperature = 2.0\ngamma = 0.5",
                                     "dt = 0.05\nequilibration = 10\nproduction = 200",
                                     0.1, "measurements = [\"temperature\"]\n") +

@@ -1,9 +1,10 @@
 #pragma once
-// A measured number and its standard error, and the blocking estimator of the error of a mean of
-// correlated samples (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989)), with the automatic
-// choice of block size of Lee, Needs, Foulkes & Drummond, Phys. Rev. B 83, 245116 (2011):
-// the smallest block size B = 2^k with B³ > 2 n (SE_k / SE_0)⁴. Both the simulator (its run
-// summary) and the analysis use it, so it lives in the base layer.
+// A measured number and its standard error, and the error of the time average of a correlated
+// series from its integrated autocorrelation time with Sokal's automatic window (Madras & Sokal,
+// J. Stat. Phys. 50, 109 (1988); Wolff, Comput. Phys. Commun. 156, 143 (2004)):
+//   SE² = C(0) · 2τ_int / n,   τ_int = ½ + Σ_{t=1}^{W} ρ(t),   W the first lag with W ≥ 6 τ_int(W),
+// widened by the Student-t quantile of ν = n/(2W + 1) degrees of freedom. Both the simulator (its
+// run summary) and the analysis use it, so it lives in the base layer.
 #include <cstddef>
 #include <span>
 #include <string>
@@ -50,16 +51,25 @@ struct Estimate {
 /// Joins a warning onto an estimate's own ("; " between reasons).
 void add_warning(Estimate& e, const std::string& why);
 
-struct BlockingResult {
-  Estimate mean;               ///< error widened by student_t_factor(blocks); samples = blocks
-  std::size_t block_size = 1;  ///< samples per block at the chosen level
-  std::size_t blocks = 0;      ///< number of blocks at that level
-  bool plateau = false;        ///< false: too few samples to reach the criterion; the error is a lower bound
+struct TimeAverage {
+  Estimate mean;               ///< error widened by the t quantile of ν; samples = ⌊ν⌋ + 1
+  double tau_int = 0.5;        ///< integrated autocorrelation time, in samples
+  std::size_t window = 0;      ///< Sokal's window W, in samples
+  std::size_t block_size = 1;  ///< samples averaged in pairs before the sum (a long τ_int: see below)
+  double degrees_of_freedom = 0;  ///< ν = n/(2W + 1), the independent windows the error rests on
+  bool resolved = false;       ///< the window closed within the series and blocking agrees with it
 };
 
-/// Mean of a time series with its blocking standard error. Needs ≥ 2 samples (else error = NaN).
-/// Without a plateau the estimate carries a warning (its error is a lower bound).
-[[nodiscard]] BlockingResult blocking_mean(std::span<const double> samples);
+/// Mean of a time series with its standard error from τ_int. Needs ≥ 2 samples (else NaN).
+/// The sum runs over at most 64 lags: a series whose window does not close by then is averaged
+/// in pairs (its τ_int halves in the new samples, the variance of its mean is unchanged) and
+/// summed again, so the cost stays O(n) and the block stays far below τ_int. Three checks, each a
+/// warning: a window that never closes (the series is shorter than ≈ 12 τ_int: the error is a
+/// lower bound), a series of fewer than 30 τ_int (its τ_int is underestimated: the error may be
+/// too small), and the blocking error (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989))
+/// at blocks ≥ 2W with ≥ 16 blocks above it by more than three of its own standard deviations
+/// (correlations slower than the window: the error is too small).
+[[nodiscard]] TimeAverage time_average(std::span<const double> samples);
 
 /// "1.2345 ± 0.0012" with the error to 2 significant digits and the value to the same decimal.
 [[nodiscard]] std::string format_estimate(const Estimate& e);
