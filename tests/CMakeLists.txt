@@ -67,6 +67,11 @@ if(GRANFD_SYSTEM_PYTHON)
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/exports_open_in_their_tools.py
                    $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-exports)
   set_tests_properties(exports_open_in_mdanalysis_ase_and_lammps PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  # External links, virtual datasets, external raw storage and hard-link cycles refused (h5py makes them).
+  add_test(NAME files_that_point_elsewhere_are_refused
+           COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/files_that_point_elsewhere.py
+                   $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-elsewhere)
+  set_tests_properties(files_that_point_elsewhere_are_refused PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
   # A real LAMMPS run with fix addforce, analysed through its protocol (examples/lammps-drag).
   add_test(NAME lammps_run_with_a_protocol
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/lammps_run_with_a_protocol.py

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <cstring>
+#include <set>
 
 #include "granfd/formats/error.hpp"
 #include "hdf5.hpp"
@@ -67,12 +68,18 @@ struct ByteReader {
   }
 };
 
-void read_group(hid_t group, const std::string& prefix, Archive& out, const std::string& where) {
+// Each group is read once: a second hard link to a group already read (a cycle, or a group linked
+// twice) is refused, as the walk would otherwise repeat it without end or read it twice.
+void read_group(hid_t group, const std::string& prefix, Archive& out, const std::string& where,
+                std::set<haddr_t>& seen) {
   for (const auto& name : hdf5::members(group)) {
     const std::string key = prefix.empty() ? name : prefix + "/" + name;
     if (hdf5::is_group(group, name)) {
       auto child = hdf5::open_group(group, name, where);
-      read_group(child.id(), key, out, where);
+      H5O_info_t info{};
+      if (H5Oget_info(child.id(), &info) < 0 || !seen.insert(info.addr).second)
+        throw FormatError(where + ": group " + key + " is a second link to a group already read (a cycle?)");
+      read_group(child.id(), key, out, where, seen);
       continue;
     }
     auto ds = hdf5::open_dataset(group, name, where);
@@ -145,7 +152,10 @@ Archive read_archive(const std::filesystem::path& path, const std::string& root,
       hdf5::read_string_attribute(group.id(), "kind", where + ": " + root) != kind)
     throw FormatError(where + ": " + root + " is not a " + kind);
   Archive a;
-  read_group(group.id(), "", a, where);
+  std::set<haddr_t> seen;
+  H5O_info_t info{};
+  if (H5Oget_info(group.id(), &info) >= 0) seen.insert(info.addr);
+  read_group(group.id(), "", a, where, seen);
   return a;
 }
 

@@ -104,6 +104,40 @@ Handle create_file(const std::filesystem::path& path, H5F_libver_t oldest_format
   return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()), path.string(), "cannot create the file");
 }
 
+namespace {
+
+std::string file_name_of(hid_t loc) {
+  const ssize_t size = H5Fget_name(loc, nullptr, 0);
+  if (size <= 0) return "HDF5 file";
+  std::string name(static_cast<std::size_t>(size), '\0');
+  H5Fget_name(loc, name.data(), name.size() + 1);
+  return name;
+}
+
+// A link that leaves the file (external) or whose meaning a plug-in defines (user-defined):
+// refused before H5Lexists' successor calls follow it.
+void refuse_foreign_link(hid_t loc, const std::string& path) {
+  H5L_info_t info{};
+  if (H5Lget_info(loc, path.c_str(), &info, H5P_DEFAULT) < 0 || info.type == H5L_TYPE_HARD ||
+      info.type == H5L_TYPE_SOFT)
+    return;
+  std::string target;
+  if (info.type == H5L_TYPE_EXTERNAL && info.u.val_size > 0 && info.u.val_size < 65536) {
+    std::vector<char> value(info.u.val_size);
+    const char* file = nullptr;
+    const char* object = nullptr;
+    if (H5Lget_val(loc, path.c_str(), value.data(), value.size(), H5P_DEFAULT) >= 0 &&
+        H5Lunpack_elink_val(value.data(), value.size(), nullptr, &file, &object) >= 0 && file && object)
+      target = std::string(" to ") + file + ":" + object;
+  }
+  throw FormatError(file_name_of(loc) + ": " + path +
+                    (info.type == H5L_TYPE_EXTERNAL ? " is an external link" + target
+                                                    : " is a user-defined link (type " + std::to_string(info.type) + ")") +
+                    ": refused, a file is read as itself");
+}
+
+}  // namespace
+
 bool exists(hid_t loc, const std::string& path) {
   std::string prefix = path.starts_with('/') ? "/" : "";
   std::size_t begin = prefix.size();
@@ -113,6 +147,7 @@ bool exists(hid_t loc, const std::string& path) {
     if (end > begin) {
       prefix += path.substr(begin, end - begin);
       if (H5Lexists(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+      refuse_foreign_link(loc, prefix);
       if (H5Oexists_by_name(loc, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
       prefix += '/';
     }
@@ -463,6 +498,17 @@ hid_t native_type<std::int8_t>() {
 }
 
 void require_stored(hid_t dataset, const std::string& where) {
+  {
+    Handle dcpl(H5Dget_create_plist(dataset));
+    if (dcpl.valid()) {
+      if (H5Pget_layout(dcpl.id()) == H5D_VIRTUAL)
+        throw FormatError(where + ": a virtual dataset (its data are in other files, which may be missing): refused, "
+                                  "a file is read as itself");
+      if (H5Pget_external_count(dcpl.id()) > 0)
+        throw FormatError(where + ": stored in " + std::to_string(H5Pget_external_count(dcpl.id())) +
+                          " external raw file(s): refused, a file is read as itself");
+    }
+  }
   const auto dims = shape(dataset);
   double claimed = 1;
   for (auto d : dims) claimed *= static_cast<double>(d);

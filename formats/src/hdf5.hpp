@@ -59,7 +59,9 @@ void written(Call call, const std::string& where, const std::string& what) {
 Handle open_file(const std::filesystem::path& path);  ///< read-only
 [[nodiscard]] Handle create_file(const std::filesystem::path& path, H5F_libver_t oldest_format = H5F_LIBVER_V18);
 
-/// True when every component of the relative or absolute `path` below `loc` exists.
+/// True when every component of the relative or absolute `path` below `loc` exists. A file is read
+/// as itself: a component that is an external (or user-defined) link is a FormatError naming the
+/// file, the link and its target, before anything follows it (a link to a FIFO would block).
 [[nodiscard]] bool exists(hid_t loc, const std::string& path);
 [[nodiscard]] bool is_group(hid_t loc, const std::string& path);
 [[nodiscard]] bool is_dataset(hid_t loc, const std::string& path);
@@ -96,7 +98,9 @@ void read_slab(hid_t dataset, const std::vector<hsize_t>& start, const std::vect
                void* buffer, const std::string& where);
 /// FormatError when a dataset claims far more data than the file stores (over 64 MiB claimed and
 /// under a quarter of it stored without compression, or nothing stored at all): memory follows
-/// what is read, never what a header claims.
+/// what is read, never what a header claims. Also refuses a dataset whose data live elsewhere — a
+/// virtual dataset (its sources may be missing: read as fill values) or external raw storage
+/// (bytes of any other file) — naming its layout.
 void require_stored(hid_t dataset, const std::string& where);
 /// Reads a whole dataset converted to T (double, int64, int32 or int8).
 template <class T>
