@@ -435,6 +435,9 @@ void run(const MeasureOptions& o) {
     return dir / (stem + name);
   };
   const auto json_path = dir / "measure.json";
+  // One measure per folder: its realizations' files and measure.json are this run's alone.
+  std::optional<OutputLock> lock;
+  if (!Cluster::world().distributed()) lock.emplace("-o", json_path);
   refuse_existing("-o", json_path, o.overwrite);
   // Under MPI, every rank runs its share of each round's realizations (realization r on rank
   // r mod K, --jobs at a time, one by default) and analyses them into their partials; rank 0

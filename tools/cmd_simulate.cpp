@@ -177,9 +177,11 @@ void add_simulate_command(CLI::App& app) {
     if (options->output.empty()) throw InputError("simulate: -o OUT.h5 is required (or --check)");
     std::vector<std::filesystem::path> inputs{options->scene};
     if (!scene.initial_state.empty()) inputs.push_back(scene.initial_state);
+    std::vector<OutputLock> locks;  // held until every realization is written
     for (std::size_t r = first; r < last; ++r) {
       const auto out = output_for(options->output, r, several);
       refuse_input_as_output("-o", out, inputs);
+      if (!world.distributed()) locks.emplace_back("-o", out);
       refuse_existing("-o", out, options->overwrite);
     }
     if (world.distributed()) {

@@ -385,3 +385,54 @@ TEST(CliHostile, LammpsValuesOutOfTheirRangeAreRefusedNotReinterpreted) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(CliHostile, ASecondWriterOfTheSameOutputIsRefusedWithOrWithoutOverwrite) {
+  // One simulate writes f.h5 for a few seconds; a second one aimed at the same path, with
+  // --overwrite or without, is refused in one line naming the first's pid, and the first's file
+  // is whole (validate passes). Before: both exited 0 and validate refused the file.
+  const auto scene_path = file_with("writer.toml", R"(method = "dsmc-homogeneous"
+seed = 3
+measurements = ["temperature"]
+[box]
+number_density = 0.1
+[[species]]
+name = "A"
+count = 2000
+mass = 1.0
+[restitution]
+all = 0.8
+[thermostat]
+kind = "white-noise"
+xi0_squared = 0.1
+[time]
+dt = 0.05
+equilibration = 1
+production = 12000
+[output]
+interval = 1.0
+)");
+  const auto out = test::temp_path("two_writers.h5");
+  std::filesystem::remove(out);
+  const auto r = test::granfd("--version >/dev/null; (" + std::string(GRANFD_BINARY) + " simulate -q " +
+                              scene_path.string() + " -o " + out.string() + " > /dev/null & p=$!; sleep 0.7; " +
+                              GRANFD_BINARY + " simulate -q --overwrite " + scene_path.string() + " -o " +
+                              out.string() + "; echo \"second $?\"; " + GRANFD_BINARY + " simulate -q " +
+                              scene_path.string() + " -o " + out.string() + "; echo \"third $?\"; wait $p; " +
+                              "echo \"first $?\")");
+  EXPECT_NE(r.out.find("second 2"), std::string::npos) << r.out << r.err;
+  EXPECT_NE(r.out.find("third 2"), std::string::npos) << r.out << r.err;
+  EXPECT_NE(r.out.find("first 0"), std::string::npos) << r.out << r.err;
+  EXPECT_NE(r.err.find("another granfd process (pid "), std::string::npos) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 2) << r.err;  // one line per refusal
+  EXPECT_EQ(test::granfd("validate " + out.string()).exit_code, 0);
+  EXPECT_FALSE(std::filesystem::exists(out.string() + ".lock"));  // removed by its holder
+  // Once the first has finished, --overwrite replaces the file as before.
+  EXPECT_EQ(test::granfd("simulate -q --overwrite " + scene_path.string() + " --set time.production=10 -o " +
+                         out.string())
+                .exit_code,
+            0);
+}
+
+}  // namespace granfd
