@@ -186,8 +186,28 @@ TEST(Scene, ValuesThatWouldCrashTheRunAreRefusedByCheck) {
   EXPECT_NE(error_of(drag).find("segment = 1e-300 is shorter than one step"), std::string::npos) << error_of(drag);
   const std::string tiny = replace(base, "number_density = 0.1", "number_density = 1e-300");
   EXPECT_NE(error_of(tiny).find("[box] number_density makes a box side of"), std::string::npos) << error_of(tiny);
-  const std::string phi = replace(base, "number_density = 0.1", "packing_fraction = 5e-324");
+  const std::string phi = replace(base, "number_density = 0.1", "packing_fraction = 1e-300");
   EXPECT_NE(error_of(phi).find("[box] packing_fraction makes a box side of"), std::string::npos) << error_of(phi);
+}
+
+TEST(Scene, SubnormalValuesAreRefusedByCheck) {
+  // A subnormal mass, ζ or ξ0² passed --check and then turned positions into NaN mid-run (exit 4
+  // "position -nan … outside the box"); a subnormal density or drag amplitude was refused only by
+  // the run or by analyze. Each is refused at parse time, naming the key and the value.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"mass = 2.0", "mass = 5e-324"},
+      {"xi0_squared = 1.0", "xi0_squared = 1e-310"},
+      {"xi0_squared = 1.0", "xi0_squared = 1.0\nzeta = 4e-320"},
+      {"number_density = 0.1", "number_density = 5e-324"},
+      {"number_density = 0.1", "packing_fraction = 5e-324"},
+      {"production = 1.0", "production = 1.0\n[perturbation.drag]\namplitude = 1e-315\ntagged = 2"},
+  };
+  for (const auto& [from, to] : cases) {
+    const std::string e = error_of(replace(base, from, to));
+    EXPECT_NE(e.find("is subnormal"), std::string::npos) << to << ": " << e;
+    EXPECT_EQ(e.find('\n'), std::string::npos) << e;
+  }
+  EXPECT_EQ(error_of(replace(base, "xi0_squared = 1.0", "xi0_squared = 1.0\nzeta = 0")), "");  // zero is fine
 }
 
 }  // namespace granfd

@@ -3,6 +3,7 @@
 // and the value: a table that knows its dotted path and refuses keys nobody read, the UTF-8
 // check toml11 needs, and a parse whose syntax error is one line. Header-only over toml11.
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -93,6 +94,11 @@ class TomlTable {
       x = static_cast<double>(v.as_integer());
     else
       throw error(key, "= " + toml::format(v) + " is not a number");
+    // A subnormal value (5e-324) has lost its precision and its inverse overflows: a mass, ζ or γ
+    // of it turns positions into NaN mid-run. No physical scale of a scene is one.
+    if (x != 0.0 && std::isfinite(x) && !std::isnormal(x))
+      throw error(key, "= " + number_text(x) + " is subnormal (nonzero below " + number_text(DBL_MIN) +
+                           "): no scale of a scene is; give 0 or a normal number");
     const bool below = open_lo ? !(x > lo) : !(x >= lo);
     if (below || !(x <= hi) || !std::isfinite(x))
       throw error(key, "= " + number_text(x) + " is outside " + (open_lo ? "(" : "[") + number_text(lo) + ", " +
