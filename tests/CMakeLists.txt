@@ -72,6 +72,11 @@ if(GRANFD_SYSTEM_PYTHON)
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/files_that_point_elsewhere.py
                    $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-elsewhere)
   set_tests_properties(files_that_point_elsewhere_are_refused PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  # Damaged partials (lying counts, NaN times or curves, out-of-range options) refused by merge.
+  add_test(NAME damaged_partials_are_refused
+           COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/damaged_partials.py
+                   $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-partials)
+  set_tests_properties(damaged_partials_are_refused PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
   # A real LAMMPS run with fix addforce, analysed through its protocol (examples/lammps-drag).
   add_test(NAME lammps_run_with_a_protocol
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/lammps_run_with_a_protocol.py

@@ -4,6 +4,7 @@
 #include <array>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <sstream>
 
 #include "granfd/analyze/ensemble.hpp"
@@ -150,6 +151,56 @@ Archive Ensemble::partial_archive() const {
   return a;
 }
 
+namespace {
+
+// A partial is checked like a trajectory before anything in it is used: every number finite (a
+// mass may be NaN: unknown), each count a whole number in its range, "files" equal to the files
+// it holds, times increasing, box edges positive. Refusals name the partial and the key (exit 3).
+void validate_partial(const Archive& a, const std::string& w) {
+  for (const auto& [key, values] : a.numbers) {
+    const bool mass = key.ends_with("masses") || key.ends_with("/mass");
+    for (double x : values)
+      if (!std::isfinite(x) && !(mass && std::isnan(x)))
+        throw FormatError(w + ": " + key + " holds " + number_text(x) + " (a partial's numbers are finite)");
+  }
+  const auto whole = [&](const std::string& key, double lo, double hi) {
+    for (double x : a.number_array(key, w))
+      if (x != std::floor(x) || x < lo || x > hi)
+        throw FormatError(w + ": " + key + " = " + number_text(x) + " is not a whole number in [" + number_text(lo) +
+                          ", " + number_text(hi) + "]");
+  };
+  whole("files", 1, 1e6);
+  whole("ensemble/dimension", 1, 3);
+  whole("ensemble/counts", 0, 1e12);
+  whole("ensemble/system_counts", 0, 1e12);
+  whole("options/mobility", 0, static_cast<double>(MobilityMethod::zero_field));
+  const auto n = static_cast<std::size_t>(a.number("files", w));
+  std::set<std::string> held;  // the files' prefixes "file/000003/"
+  const auto hold = [&](const std::string& key) {
+    if (key.starts_with("file/")) held.insert(key.substr(0, key.find('/', 5) + 1));
+  };
+  for (const auto& entry : a.numbers) hold(entry.first);
+  for (const auto& entry : a.texts) hold(entry.first);
+  if (held.size() != n)
+    throw FormatError(w + ": files = " + std::to_string(n) + ", but it holds " + std::to_string(held.size()) +
+                      " files' products");
+  for (std::size_t k = 0; k < n; ++k) {
+    const std::string file = Ensemble::product_key(k, "");
+    if (!held.count(file)) throw FormatError(w + ": files = " + std::to_string(n) + ", but it holds no " + file);
+    whole(file + "info/n_particles", 1, 1e12);
+    const auto& time = a.number_array(file + "info/time", w);
+    for (std::size_t t = 1; t < time.size(); ++t)
+      if (!(time[t] > time[t - 1]))
+        throw FormatError(w + ": " + file + "info/time is not increasing at frame " + std::to_string(t) + " (" +
+                          number_text(time[t - 1]) + ", then " + number_text(time[t]) + ")");
+    for (double edge : a.number_array(file + "info/box/edges", w))
+      if (!(edge > 0))
+        throw FormatError(w + ": " + file + "info/box/edges holds " + number_text(edge) + " (must be positive)");
+  }
+}
+
+}  // namespace
+
 Ensemble::Ensemble(const std::vector<Archive>& partials, const std::vector<std::string>& where)
     : m_mode(ProductMode::replay) {
   if (partials.empty()) throw InputError("merge: no partial");
@@ -172,6 +223,7 @@ Ensemble::Ensemble(const std::vector<Archive>& partials, const std::vector<std::
   for (std::size_t p = 0; p < partials.size(); ++p) {
     const Archive& a = partials[p];
     const std::string& w = where[p];
+    validate_partial(a, w);
     if (a.number("schema_version", w) != schema_version)
       throw FormatError(w + ": a partial of schema " + number_text(a.number("schema_version", w)) + ", this granfd reads " +
                         number_text(schema_version));
