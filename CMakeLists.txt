@@ -33,6 +33,7 @@ if(GRANFD_MPI AND NOT MPI_CXX_FOUND)
 endif()
 message(STATUS "granfd: MPI ${GRANFD_MPI}")
 
+add_subdirectory(core)
 add_subdirectory(formats)
 add_subdirectory(simulate)
 add_subdirectory(analyze)

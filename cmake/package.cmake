@@ -1,10 +1,10 @@
-# The installed CMake package: `find_package(granfd)` gives granfd::formats, granfd::simulate and
+# The installed CMake package: `find_package(granfd)` gives granfd::core, granfd::formats, granfd::simulate and
 # granfd::analyze (static libraries and their public headers), with the dependencies their
 # private code links (HDF5, toml11, FFTW3, Threads, Boost headers) found again by the consumer.
 include(CMakePackageConfigHelpers)
-install(TARGETS granfd_formats granfd_simulate granfd_analyze EXPORT granfdTargets
+install(TARGETS granfd_core granfd_formats granfd_simulate granfd_analyze EXPORT granfdTargets
         ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR} LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
-foreach(lib formats simulate analyze)
+foreach(lib core formats simulate analyze)
   install(DIRECTORY ${CMAKE_SOURCE_DIR}/${lib}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endforeach()
 set(GRANFD_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/granfd)

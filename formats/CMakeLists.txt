@@ -12,16 +12,13 @@ add_library(granfd_formats
   src/export.cpp
   src/protocol_file.cpp
   src/validate.cpp
-  src/estimate.cpp
   src/results_writer.cpp
-  src/archive.cpp
-  src/peculiar_temperature.cpp)
+  src/archive.cpp)
 add_library(granfd::formats ALIAS granfd_formats)
 target_include_directories(granfd_formats PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)
 target_include_directories(granfd_formats SYSTEM PRIVATE ${HDF5_INCLUDE_DIRS})
 target_compile_definitions(granfd_formats PRIVATE ${HDF5_DEFINITIONS})
-target_link_libraries(granfd_formats PRIVATE ${HDF5_C_LIBRARIES} toml11::toml11 $<BUILD_INTERFACE:granfd_version> Boost::headers
-                      Eigen3::Eigen
-                      PUBLIC $<BUILD_INTERFACE:granfd_warnings>)
+target_link_libraries(granfd_formats PRIVATE ${HDF5_C_LIBRARIES} toml11::toml11 $<BUILD_INTERFACE:granfd_version>
+                      PUBLIC granfd::core $<BUILD_INTERFACE:granfd_warnings>)
 set_target_properties(granfd_formats PROPERTIES EXPORT_NAME formats)

@@ -2,7 +2,7 @@
 #include <cstdint>
 #include <string>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/simulate/scene.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -23,7 +23,7 @@ granfd_test(test_formats unit
   formats/test_samples.cpp
   formats/test_bad_input.cpp
   formats/test_text_importers.cpp
-  formats/test_peculiar_temperature.cpp)
+  core/test_peculiar_temperature.cpp)
 
 granfd_test(test_cli cli
   cli/run.cpp

@@ -1,5 +1,6 @@
 #!/usr/bin/env bash
-# analyze/ never includes simulate/ headers and simulate/ never analyze/'s; formats/ includes neither.
+# analyze/ never includes simulate/ headers and simulate/ never analyze/'s; formats/ includes neither;
+# core/ includes nothing of granfd's but its own.
 set -u
 root="${1:?source dir}"
 status=0
@@ -13,4 +14,5 @@ check() {  # dir, forbidden include prefix
 check analyze simulate
 check simulate analyze
 check formats "simulate|analyze"
+check core "formats|simulate|analyze"
 exit $status

@@ -11,7 +11,7 @@ cxx="${2:?compiler}"
 declare -A reaches  # component -> " dep dep … "
 for file in "$root"/simulate/src/*.cpp "$root"/simulate/src/*.hpp "$root"/simulate/include/granfd/simulate/*.hpp; do
   name=$(basename "${file%.*}")
-  deps=$("$cxx" -std=c++20 -MM -x c++ -I"$root/simulate/include" -I"$root/formats/include" -I"$root/simulate/src" \
+  deps=$("$cxx" -std=c++20 -MM -x c++ -I"$root/simulate/include" -I"$root/formats/include" -I"$root/core/include" -I"$root/simulate/src" \
     "$file" 2>/dev/null) || { echo "include_graph: $cxx -MM failed on $file" >&2; exit 1; }
   for dep in $(echo "$deps" | tr -d '\\' | cut -d: -f2-); do
     case "$dep" in

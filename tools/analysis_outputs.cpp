@@ -2,7 +2,7 @@
 
 #include <iostream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/results_writer.hpp"
 #include "output_files.hpp"
 #include "plots.hpp"

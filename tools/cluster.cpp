@@ -2,7 +2,7 @@
 
 #include <cstdlib>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 #ifdef GRANFD_HAVE_MPI
 #include <mpi.h>

@@ -15,7 +15,7 @@
 #include "commands.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/formats/archive.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/results_writer.hpp"
 #include "granfd/version.hpp"
 #include "output_files.hpp"

@@ -2,7 +2,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/export.hpp"
 #include "granfd/formats/import.hpp"
 #include "granfd/formats/protocol_file.hpp"

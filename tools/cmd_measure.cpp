@@ -21,7 +21,7 @@
 #include "commands.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/analyze/stopping_rule.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "output_files.hpp"
 #include "parallel_runs.hpp"
 #include "plots.hpp"

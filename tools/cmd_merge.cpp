@@ -5,7 +5,7 @@
 #include "analysis_outputs.hpp"
 #include "commands.hpp"
 #include "granfd/analyze/report.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "output_files.hpp"
 
 namespace granfd::cli {

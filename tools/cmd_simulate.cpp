@@ -11,7 +11,7 @@
 
 #include "cluster.hpp"
 #include "commands.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/simulate/integrator.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"

@@ -3,7 +3,7 @@
 #include <iostream>
 
 #include "commands.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/validate.hpp"
 

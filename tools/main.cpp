@@ -8,7 +8,7 @@
 #include "cluster.hpp"
 #include "commands.hpp"
 #include "suggestions.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/version.hpp"
 
 int main(int argc, char** argv) {

@@ -9,7 +9,7 @@
 #include <cstdio>
 #include <cstring>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd::cli {
 

@@ -14,7 +14,7 @@
 #include <map>
 #include <vector>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd::cli {
 

@@ -10,7 +10,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "output_files.hpp"
 
 extern char** environ;

@@ -3,7 +3,7 @@
 #include <charconv>
 #include <cmath>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd::cli {
 

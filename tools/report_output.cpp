@@ -6,7 +6,7 @@
 #include <iostream>
 #include <sstream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/version.hpp"
 
 namespace granfd::cli {

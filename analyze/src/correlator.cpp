@@ -6,7 +6,7 @@
 #include <mutex>
 #include <utility>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd {
 

@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
-#include "granfd/formats/digest.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/digest.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd {
 

@@ -8,7 +8,7 @@
 #include <sstream>
 
 #include "granfd/analyze/ensemble.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/version.hpp"
 #include "products.hpp"
 

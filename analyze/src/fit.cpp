@@ -1,7 +1,7 @@
 #include <cmath>
 
 #include "granfd/analyze/observables.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd {
 

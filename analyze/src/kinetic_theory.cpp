@@ -4,8 +4,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "granfd/formats/contact_value.hpp"
-#include "granfd/formats/vocabulary.hpp"
+#include "granfd/core/contact_value.hpp"
+#include "granfd/core/vocabulary.hpp"
 
 namespace granfd {
 

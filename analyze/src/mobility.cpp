@@ -2,7 +2,7 @@
 #include <cmath>
 
 #include "granfd/analyze/observables.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "products.hpp"
 
 namespace granfd {

@@ -2,7 +2,7 @@
 
 #include <sstream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd::detail {
 

@@ -7,8 +7,8 @@
 #include <map>
 
 #include "granfd/analyze/kinetic_theory.hpp"
-#include "granfd/formats/error.hpp"
-#include "granfd/formats/vocabulary.hpp"
+#include "granfd/core/error.hpp"
+#include "granfd/core/vocabulary.hpp"
 #include "products.hpp"
 
 namespace granfd {

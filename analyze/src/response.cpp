@@ -3,7 +3,7 @@
 #include <numbers>
 
 #include "granfd/analyze/observables.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "products.hpp"
 #include "series_correlation.hpp"
 

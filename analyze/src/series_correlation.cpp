@@ -7,7 +7,7 @@
 
 #include "granfd/analyze/correlator.hpp"
 #include "granfd/analyze/observables.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "huge_page_allocator.hpp"
 #include "products.hpp"
 

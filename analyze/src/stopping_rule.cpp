@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "granfd/formats/estimate.hpp"
+#include "granfd/core/estimate.hpp"
 
 namespace granfd {
 

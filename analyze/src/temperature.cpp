@@ -2,8 +2,8 @@
 #include <cstdio>
 
 #include "granfd/analyze/observables.hpp"
-#include "granfd/formats/error.hpp"
-#include "granfd/formats/peculiar_temperature.hpp"
+#include "granfd/core/error.hpp"
+#include "granfd/core/peculiar_temperature.hpp"
 #include "products.hpp"
 
 namespace granfd {

@@ -4,7 +4,7 @@
 #include <cstring>
 #include <set>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "hdf5.hpp"
 
 namespace granfd {

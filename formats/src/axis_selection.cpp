@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "readers.hpp"
 
 namespace granfd::detail {

@@ -9,7 +9,7 @@
 #include <memory>
 #include <optional>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/unwrap.hpp"
 
 namespace granfd {

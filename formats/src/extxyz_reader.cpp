@@ -7,7 +7,7 @@
 #include <map>
 #include <optional>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "readers.hpp"
 #include "text_parsing.hpp"
 

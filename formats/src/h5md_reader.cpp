@@ -5,7 +5,7 @@
 #include <set>
 #include <type_traits>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "hdf5.hpp"
 #include "readers.hpp"
 

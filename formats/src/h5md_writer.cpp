@@ -6,8 +6,8 @@
 #include <cmath>
 #include <cstring>
 
-#include "granfd/formats/digest.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/digest.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/units.hpp"
 #include "granfd/version.hpp"
 #include "hdf5.hpp"

@@ -11,7 +11,7 @@
 #include <cstring>
 #include <fstream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd::hdf5 {
 

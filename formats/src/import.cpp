@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/unwrap.hpp"
 

@@ -10,7 +10,7 @@
 #include <optional>
 #include <tuple>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "readers.hpp"
 #include "text_parsing.hpp"
 

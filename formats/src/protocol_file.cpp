@@ -6,7 +6,7 @@
 #include <map>
 #include <sstream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/input_file.hpp"
 #include "granfd/formats/toml_table.hpp"
 

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd::detail {
 

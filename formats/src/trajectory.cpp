@@ -9,7 +9,7 @@
 #include <set>
 #include <sstream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/input_file.hpp"
 #include "granfd/formats/protocol_file.hpp"
 #include "hdf5.hpp"

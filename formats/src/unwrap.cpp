@@ -2,7 +2,7 @@
 
 #include <cmath>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd {
 

@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "hdf5.hpp"
 

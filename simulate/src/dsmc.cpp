@@ -5,7 +5,7 @@
 #include <numbers>
 #include <sstream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/simulate/collision.hpp"
 #include "granfd/simulate/driving.hpp"
 

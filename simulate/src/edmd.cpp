@@ -7,8 +7,8 @@
 #include <numbers>
 #include <sstream>
 
-#include "granfd/formats/contact_value.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/contact_value.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/simulate/collision.hpp"
 #include "cpu_features.hpp"
 #include "granfd/simulate/driving.hpp"

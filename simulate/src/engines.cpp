@@ -2,7 +2,7 @@
 
 #include "dsmc.hpp"
 #include "edmd.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd {
 

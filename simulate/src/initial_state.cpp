@@ -2,7 +2,7 @@
 #include <cmath>
 #include <vector>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"
 #include "granfd/simulate/engines.hpp"

@@ -4,10 +4,10 @@
 #include <chrono>
 #include <cmath>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/units.hpp"
-#include "granfd/formats/peculiar_temperature.hpp"
+#include "granfd/core/peculiar_temperature.hpp"
 #include "granfd/simulate/driving.hpp"
 #include "granfd/simulate/engines.hpp"
 #include "granfd/simulate/protocol.hpp"

@@ -10,7 +10,7 @@
 #include <sstream>
 #include <toml.hpp>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/input_file.hpp"
 #include "granfd/formats/toml_table.hpp"
 

@@ -10,7 +10,7 @@
 
 #include "granfd/analyze/report.hpp"
 #include "granfd/analyze/stopping_rule.hpp"
-#include "granfd/formats/estimate.hpp"
+#include "granfd/core/estimate.hpp"
 
 namespace granfd {
 

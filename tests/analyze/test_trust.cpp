@@ -11,7 +11,7 @@
 #include "../sigma.hpp"
 #include "granfd/analyze/correlator.hpp"
 #include "granfd/analyze/report.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"

@@ -15,7 +15,7 @@
 #include "../sigma.hpp"
 #include "curve_checks.hpp"
 #include "granfd/analyze/report.hpp"
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
 

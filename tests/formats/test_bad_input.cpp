@@ -9,7 +9,7 @@
 #include <functional>
 #include <limits>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/validate.hpp"
 #include "synthetic.hpp"

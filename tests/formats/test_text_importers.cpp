@@ -7,7 +7,7 @@
 #include <fstream>
 #include <sstream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/import.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"

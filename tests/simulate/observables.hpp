@@ -2,7 +2,7 @@
 // Reading a run's /observables back in tests.
 #include <filesystem>
 
-#include "granfd/formats/estimate.hpp"
+#include "granfd/core/estimate.hpp"
 
 namespace granfd::test {
 

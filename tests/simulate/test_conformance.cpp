@@ -10,8 +10,8 @@
 
 #include "../formats/synthetic.hpp"
 #include "../sigma.hpp"
-#include "granfd/formats/contact_value.hpp"
-#include "granfd/formats/estimate.hpp"
+#include "granfd/core/contact_value.hpp"
+#include "granfd/core/estimate.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/simulate/engines.hpp"
 #include "granfd/simulate/run.hpp"

@@ -4,7 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/simulate/run.hpp"
 #include "granfd/simulate/scene.hpp"
 

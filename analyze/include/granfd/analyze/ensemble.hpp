@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "granfd/formats/archive.hpp"
-#include "granfd/formats/estimate.hpp"
+#include "granfd/core/estimate.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"
 

@@ -16,7 +16,7 @@
 #include <vector>
 
 #include "granfd/analyze/ensemble.hpp"
-#include "granfd/formats/estimate.hpp"
+#include "granfd/core/estimate.hpp"
 
 namespace granfd {
 

@@ -13,7 +13,7 @@
 #include <toml.hpp>
 #include <vector>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd {
 

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "granfd/formats/estimate.hpp"
+#include "granfd/core/estimate.hpp"
 #include "granfd/formats/fields.hpp"
 #include "granfd/simulate/scene.hpp"
 

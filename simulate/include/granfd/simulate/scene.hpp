@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "granfd/formats/fields.hpp"
-#include "granfd/formats/vocabulary.hpp"
+#include "granfd/core/vocabulary.hpp"
 
 namespace granfd {
 
-// Method and ThermostatKind, with their names: granfd/formats/vocabulary.hpp.
+// Method and ThermostatKind, with their names: granfd/core/vocabulary.hpp.
 
 struct SpeciesSpec {
   std::string name;

@@ -1,9 +1,9 @@
-#include "granfd/formats/peculiar_temperature.hpp"
+#include "granfd/core/peculiar_temperature.hpp"
 
 #include <Eigen/LU>
 #include <cmath>
 
-#include "granfd/formats/error.hpp"
+#include "granfd/core/error.hpp"
 
 namespace granfd {
 

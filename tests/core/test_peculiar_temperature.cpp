@@ -1,8 +1,8 @@
 // The correction of temperatures measured relative to the centre of mass.
 #include <gtest/gtest.h>
 
-#include "granfd/formats/error.hpp"
-#include "granfd/formats/peculiar_temperature.hpp"
+#include "granfd/core/error.hpp"
+#include "granfd/core/peculiar_temperature.hpp"
 
 namespace granfd {
 

@@ -1,4 +1,4 @@
-#include "granfd/formats/estimate.hpp"
+#include "granfd/core/estimate.hpp"
 
 #include <boost/accumulators/accumulators.hpp>
 #include <boost/accumulators/statistics/count.hpp>
