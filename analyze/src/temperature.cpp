@@ -1,9 +1,11 @@
 #include <cmath>
 #include <cstdio>
+#include <optional>
 
 #include "granfd/analyze/observables.hpp"
 #include "granfd/core/error.hpp"
 #include "granfd/core/peculiar_temperature.hpp"
+#include "granfd/core/species_temperature.hpp"
 #include "products.hpp"
 
 namespace granfd {
@@ -57,10 +59,8 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   for (std::size_t s = 0; s < S; ++s) counts.push_back(ens.count(s)), masses.push_back(ens.mass(s));
   const auto& physics = ens.info(0).physics;
   const std::vector<int> test = physics ? physics->test_particles : std::vector<int>{};
-  auto is_test = [&](std::size_t s) { return physics && physics->are_test_particles(s); };
   const std::vector<double> unbias =
       from_observables ? std::vector<double>{} : peculiar_temperature_correction(counts, masses, test);
-  std::vector<double> raw(S);
   std::vector<std::vector<double>> all_series(S);  // one file: the frames' T_s, for the ratios
   for (std::size_t k = 0; k < ens.size(); ++k) {
     const std::string key = Ensemble::product_key(k, "temperature/means");  // [S + 1]: T_s, then T
@@ -77,50 +77,22 @@ TemperatureResult compute_temperature(Ensemble& ens) {
     FrameBlock block;
     const std::size_t chunk = reader.preferred_block_frames();
     if (from_observables) system_temperature_series(ens, k, series);
-    // A species part of which is dragged: the temperature of the rest (as the simulator's).
-    std::vector<char> left_out(from_observables ? 0 : info.n_particles, 0);
-    std::vector<std::size_t> kept(S, 0);
+    std::optional<SpeciesTemperature> temperature_of;
     if (!from_observables) {
-      std::vector<std::size_t> dragged(S, 0);
+      std::vector<std::size_t> dragged;
       if (info.markers.has_drag)
-        for (auto i : info.markers.drag.tagged) left_out[static_cast<std::size_t>(i)] = 1;
-      for (std::size_t i = 0; i < info.n_particles; ++i) dragged[static_cast<std::size_t>(info.species[i])] += left_out[i];
-      for (std::size_t i = 0; i < info.n_particles; ++i) {
-        const auto s = static_cast<std::size_t>(info.species[i]);
-        if (dragged[s] == ens.count(s)) left_out[i] = 0;  // all dragged: all kept
-        kept[s] += left_out[i] ? 0 : 1;
-      }
+        for (auto i : info.markers.drag.tagged) dragged.push_back(static_cast<std::size_t>(i));
+      temperature_of.emplace(info.species, info.mass, S, d, test, dragged, true, unbias);
     }
+    std::vector<double> T(S);
     for (std::size_t first = a; !from_observables && first < b; first += chunk) {
       block = reader.read(first, std::min(chunk, b - first), Field::velocity, std::move(block));
       for (std::size_t t = 0; t < block.n_frames; ++t) {
-        const double* v = block.velocity.data() + t * block.frame_stride();
-        // The centre of mass of the particles that act (test particles are outside it).
-        double momentum[3] = {0, 0, 0}, total_mass = 0;
-        for (std::size_t i = 0; i < info.n_particles; ++i) {
-          if (is_test(static_cast<std::size_t>(info.species[i]))) continue;
-          total_mass += info.mass[i];
-          for (std::size_t ax = 0; ax < d; ++ax) momentum[ax] += info.mass[i] * v[i * d + ax];
-        }
-        std::vector<double> sum(S, 0.0);
-        for (std::size_t i = 0; i < info.n_particles; ++i) {
-          if (left_out[i]) continue;
-          const auto s = static_cast<std::size_t>(info.species[i]);
-          const double shift = is_test(s) ? 0.0 : 1.0 / total_mass;
-          double v2 = 0;
-          for (std::size_t ax = 0; ax < d; ++ax) {
-            const double u = v[i * d + ax] - shift * momentum[ax];
-            v2 += u * u;
-          }
-          sum[s] += info.mass[i] * v2;
-        }
+        (*temperature_of)({block.velocity.data() + t * block.frame_stride(), info.n_particles * d}, T);
         double global = 0;
-        for (std::size_t s = 0; s < S; ++s) raw[s] = sum[s] / (static_cast<double>(d) * static_cast<double>(kept[s]));
         for (std::size_t s = 0; s < S; ++s) {
-          double T = 0;
-          for (std::size_t r = 0; r < S; ++r) T += unbias[s * S + r] * raw[r];
-          series[s].push_back(T);
-          global += ens.fraction(s) * T;
+          series[s].push_back(T[s]);
+          global += ens.fraction(s) * T[s];
         }
         series[S].push_back(global);
       }

@@ -8,6 +8,7 @@
 #include "granfd/formats/h5md_writer.hpp"
 #include "granfd/formats/units.hpp"
 #include "granfd/core/peculiar_temperature.hpp"
+#include "granfd/core/species_temperature.hpp"
 #include "granfd/simulate/driving.hpp"
 #include "granfd/simulate/engines.hpp"
 #include "granfd/simulate/protocol.hpp"
@@ -109,50 +110,17 @@ class ObservableRecorder {
  public:
   ObservableRecorder(const Scene& scene, const ParticleState& state, const EngineCounters& at_start,
                      const std::vector<std::size_t>& dragged)
-      : m_species(scene.species.size()), m_at_start(at_start), m_undragged(m_species), m_temperatures(m_species),
-        m_kinetic(m_species), m_temperature(m_species), m_raw(m_species),
-        m_counts(m_species * (m_species + 1) / 2), m_balance(2) {
-    if (scene.thermostat.remove_com_velocity && state.n > 1) {
-      std::vector<std::size_t> counts;
-      std::vector<double> masses;
-      std::vector<int> test;
-      for (const auto& sp : scene.species)
-        counts.push_back(sp.count), masses.push_back(sp.mass), test.push_back(sp.test_particles ? 1 : 0);
-      m_unbias = peculiar_temperature_correction(counts, masses, test);
-    }
-    for (std::size_t s = 0; s < m_species; ++s) {
-      std::vector<std::size_t> rest;
-      for (std::size_t i = state.species_begin[s]; i < state.species_begin[s + 1]; ++i)
-        if (!std::binary_search(dragged.begin(), dragged.end(), i)) rest.push_back(i);
-      if (!rest.empty() && rest.size() < state.species_begin[s + 1] - state.species_begin[s])
-        m_undragged[s] = std::move(rest);
-    }
-  }
+      : m_species(scene.species.size()), m_at_start(at_start),
+        m_temperature_of(species_of(state), state.mass, m_species, static_cast<std::size_t>(state.dimension),
+                         test_species(scene), dragged, false, unbias(scene, state)),
+        m_temperatures(m_species), m_kinetic(m_species), m_temperature(m_species),
+        m_counts(m_species * (m_species + 1) / 2), m_balance(2) {}
 
   void record(H5mdWriter& writer, std::int64_t c, double t, const ParticleState& state, const EngineCounters& now) {
     const std::size_t S = m_species;
-    const auto d = static_cast<std::size_t>(state.dimension);
-    for (std::size_t s = 0; s < S; ++s) {
-      m_kinetic[s] = state.kinetic_energy(s);
-      const auto& rest = m_undragged[s];
-      if (rest.empty()) {
-        m_raw[s] = state.temperature(s);
-        continue;
-      }
-      double twice_kinetic = 0;
-      for (const std::size_t i : rest)
-        for (std::size_t a = 0; a < d; ++a)
-          twice_kinetic += state.mass[i] * state.velocity[i * d + a] * state.velocity[i * d + a];
-      m_raw[s] = twice_kinetic / static_cast<double>(rest.size() * d);
-    }
-    for (std::size_t s = 0; s < S; ++s) {
-      m_temperature[s] = m_raw[s];
-      if (!m_unbias.empty()) {
-        m_temperature[s] = 0;
-        for (std::size_t r = 0; r < S; ++r) m_temperature[s] += m_unbias[s * S + r] * m_raw[r];
-      }
-      m_temperatures[s].push_back(m_temperature[s]);
-    }
+    for (std::size_t s = 0; s < S; ++s) m_kinetic[s] = state.kinetic_energy(s);
+    m_temperature_of(state.velocity, m_temperature);
+    for (std::size_t s = 0; s < S; ++s) m_temperatures[s].push_back(m_temperature[s]);
     for (std::size_t p = 0; p < m_counts.size(); ++p)
       m_counts[p] = static_cast<double>(now.collisions[p] - m_at_start.collisions[p]);
     m_balance[0] = now.energy_injected - m_at_start.energy_injected;
@@ -167,12 +135,32 @@ class ObservableRecorder {
   [[nodiscard]] const std::vector<double>& temperatures(std::size_t s) const { return m_temperatures[s]; }
 
  private:
+  static std::vector<std::int32_t> species_of(const ParticleState& state) {
+    std::vector<std::int32_t> species(state.n);
+    for (std::size_t s = 0; s + 1 < state.species_begin.size(); ++s)
+      for (std::size_t i = state.species_begin[s]; i < state.species_begin[s + 1]; ++i)
+        species[i] = static_cast<std::int32_t>(s);
+    return species;
+  }
+  static std::vector<int> test_species(const Scene& scene) {
+    std::vector<int> test;
+    for (const auto& sp : scene.species) test.push_back(sp.test_particles ? 1 : 0);
+    return test;
+  }
+  // The velocities already have V = 0 when the run removes it; then the 1/N correction applies.
+  static std::vector<double> unbias(const Scene& scene, const ParticleState& state) {
+    if (!scene.thermostat.remove_com_velocity || state.n <= 1) return {};
+    std::vector<std::size_t> counts;
+    std::vector<double> masses;
+    for (const auto& sp : scene.species) counts.push_back(sp.count), masses.push_back(sp.mass);
+    return peculiar_temperature_correction(counts, masses, test_species(scene));
+  }
+
   std::size_t m_species;
   EngineCounters m_at_start;
-  std::vector<double> m_unbias;
-  std::vector<std::vector<std::size_t>> m_undragged;  // per species partly dragged: the others (else empty)
+  SpeciesTemperature m_temperature_of;
   std::vector<std::vector<double>> m_temperatures;
-  std::vector<double> m_kinetic, m_temperature, m_raw, m_counts, m_balance;  // scratch of one record
+  std::vector<double> m_kinetic, m_temperature, m_counts, m_balance;  // scratch of one record
 };
 
 // The summary of a run from its counters at the start and end of production.
