@@ -133,7 +133,7 @@ spread/√runs), or the exact value where there is one (R_s(0) = 1/(2m_s)) — w
 standard error; nominal 68.3 %. Printed error / spread is the mean printed error over the runs'
 standard deviation: 1 when the error bars are right, above 1 too wide (CPU wasted on a target),
 below 1 too narrow (a wrong claim). "(independent)" rows are the same ratios with their inputs'
-errors propagated as if independent, as before the joint jackknife (README "Error bars").
+errors propagated as if independent, as before the joint jackknife (docs/observables.md "Error bars").
 "flagged" counts the runs whose number carries a warning.
 
 """

@@ -110,6 +110,10 @@ if(GRANFD_MPI)
   endif()
 endif()
 
+# Every link and repository path named in README.md, docs/ and the examples' READMEs resolves.
+find_program(GRANFD_PYTHON3 python3 REQUIRED)
+add_test(NAME docs_links_resolve COMMAND ${GRANFD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/docs_links.py ${CMAKE_SOURCE_DIR})
+set_tests_properties(docs_links_resolve PROPERTIES LABELS unit)
 add_test(NAME dependency_rule COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/dependency_rule.sh ${CMAKE_SOURCE_DIR})
 set_tests_properties(dependency_rule PROPERTIES LABELS unit)
 add_test(NAME include_graph COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/include_graph.sh ${CMAKE_SOURCE_DIR}

@@ -1,6 +1,6 @@
 #pragma once
 // The paper's observables, each from an Ensemble, each with its error bar. Species s, x_s = N_s/N,
-// d dimensions; conventions (README "Analysis"):
+// d dimensions; conventions (docs/observables.md):
 //   T_s = ⟨m_s |v − V|²⟩ / d with V the centre-of-mass velocity of the frame (peculiar velocities),
 //         corrected for the d degrees of freedom V removes (unbiased for any N)
 //   B_s(τ) = (1/(d N_s)) Σ_{i∈s} ⟨|r_i(t+τ) − r_i(t)|²⟩ over all origins t (FFT: S1 − 2 S2)

@@ -1,5 +1,5 @@
 #pragma once
-// A scene: everything that fixes a run, read from one TOML file (README "Scenes"). Every key is
+// A scene: everything that fixes a run, read from one TOML file (docs/scenes.md). Every key is
 // validated; unknown keys are errors naming the file, key, value and allowed range.
 // Reduced units: σ = 1 (the diameter of species 1 by convention), m_1 = 1, k_B = 1.
 #include <cstdint>
