@@ -153,15 +153,18 @@ Archive Ensemble::partial_archive() const {
 
 namespace {
 
-// A partial is checked like a trajectory before anything in it is used: every number finite (a
-// mass may be NaN: unknown), each count a whole number in its range, "files" equal to the files
-// it holds, times increasing, box edges positive. Refusals name the partial and the key (exit 3).
+// A partial is checked like a trajectory before anything in it is used: no infinity anywhere;
+// its description of the files (counts, options, times, boxes) finite — a mass may be NaN
+// (unknown) — while a product may hold NaN for "no value" (a block of origins with no pair: a
+// single tracer's MSD); each count a whole number in its range, "files" equal to the files it
+// holds, times increasing, box edges positive. Refusals name the partial and the key (exit 3).
 void validate_partial(const Archive& a, const std::string& w) {
   for (const auto& [key, values] : a.numbers) {
     const bool mass = key.ends_with("masses") || key.ends_with("/mass");
+    const bool product = key.starts_with("file/") && key.find("/info/") == std::string::npos;
     for (double x : values)
-      if (!std::isfinite(x) && !(mass && std::isnan(x)))
-        throw FormatError(w + ": " + key + " holds " + number_text(x) + " (a partial's numbers are finite)");
+      if (std::isinf(x) || (std::isnan(x) && !mass && !product))
+        throw FormatError(w + ": " + key + " holds " + number_text(x) + " (must be finite)");
   }
   const auto whole = [&](const std::string& key, double lo, double hi) {
     for (double x : a.number_array(key, w))
