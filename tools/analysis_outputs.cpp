@@ -70,15 +70,13 @@ Archive partial_analysis(const std::vector<std::filesystem::path>& files, const 
 }
 
 void add_analysis_choice(Archive& archive, const ObservableSet& wanted, bool strict) {
-  archive.numbers["analysis/wanted"] = {wanted.temperature ? 1.0 : 0.0, wanted.msd ? 1.0 : 0.0,
-                                        wanted.mobility ? 1.0 : 0.0, wanted.response ? 1.0 : 0.0};
+  archive.numbers["analysis/wanted"] = wanted.flags();
   archive.numbers["analysis/strict"] = {strict ? 1.0 : 0.0};
 }
 
 std::pair<ObservableSet, bool> analysis_choice(const Archive& archive, const std::string& where) {
-  const auto& w = archive.number_array("analysis/wanted", where);
-  if (w.size() != 4) throw FormatError(where + ": analysis/wanted is not four flags");
-  return {ObservableSet{w[0] != 0, w[1] != 0, w[2] != 0, w[3] != 0}, archive.number("analysis/strict", where) != 0};
+  return {ObservableSet::from_flags(archive.number_array("analysis/wanted", where), where),
+          archive.number("analysis/strict", where) != 0};
 }
 
 }  // namespace granfd::cli

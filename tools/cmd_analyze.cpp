@@ -2,6 +2,7 @@
 // options to an Ensemble, one call to analyze(), then the table, JSON and results file.
 #include <glob.h>
 
+#include <cctype>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -121,22 +122,8 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
   a.threads = o.threads;
   a.blocks = o.blocks;
   if (!o.observables.empty()) {
-    wanted = {};
+    wanted = ObservableSet::parse(o.observables, "--observables");
     strict = true;
-    std::stringstream list(o.observables);
-    std::string item;
-    while (std::getline(list, item, ',')) {
-      if (item == "temperature")
-        wanted.temperature = true;
-      else if (item == "msd")
-        wanted.msd = true;
-      else if (item == "mobility")
-        wanted.mobility = true;
-      else if (item == "response")
-        wanted.response = true;
-      else
-        throw InputError("--observables: '" + item + "' is not one of temperature, msd, mobility, response");
-    }
   }
   const auto files = expand(o.files);
   // No output replaces an input, nor any existing file (another run's trajectory, a partial, an
@@ -189,7 +176,7 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
       ->required();
   if (name == "analyze")
     cmd->add_option("--observables", options->observables,
-                    "comma list of temperature, msd, mobility, response (default: what the input allows)");
+                    "comma list of " + analysis_names() + " (default: what the input allows)");
   cmd->add_option("--json", options->json,
                   "write the results as JSON (README: JSON schema); '-': to stdout, the table to stderr");
   cmd->add_option("-o,--output", options->results, "write the curves and numbers as H5MD observables/analysis/<name>");
@@ -225,17 +212,17 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
 void add_analyze_commands(CLI::App& app) {
   add_one(app, "analyze",
           "Everything the input allows: T_s, MSD and D_s, mobility, R and C, FD ratios, global quantities",
-          {true, true, true, true}, false);
-  add_one(app, "temperature", "Partial temperatures T_s and the global T", {true, false, false, false}, true);
-  add_one(app, "msd", "Mean-square displacement B_s(t) and D_s", {false, true, false, false}, true);
-  add_one(app, "mobility", "Mobility chi_s(t) and mu_s from the drag markers or the Malliavin weights (zero field)",
-          {false, false, true, false}, true);
-  add_one(app, "response", "Staggered response R_s(t) and correlation C_s(t) from the kick markers",
-          {false, false, false, true}, true);
+          ObservableSet::all(), false);
+  // One subcommand per analysis of the registry: that analysis alone.
+  for (const Analysis& a : analyses()) {
+    std::string help = a.summary;
+    help[0] = static_cast<char>(std::toupper(static_cast<unsigned char>(help[0])));
+    add_one(app, a.name, help, ObservableSet::of({a.name}), true);
+  }
   add_one(app, "fdr",
           "The FD checks alone: T_Einstein = D/mu and T_RC against T_s per species, the global D/mu against T and "
           "Eq. (global), in a short table and in words (the JSON as analyze's)",
-          {true, true, true, true}, false);
+          ObservableSet::all(), false);
 }
 
 }  // namespace granfd::cli

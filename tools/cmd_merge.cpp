@@ -34,8 +34,7 @@ void run(const MergeOptions& o) {
   const auto [wanted, strict] = analysis_choice(partials.front(), names.front());
   for (std::size_t k = 1; k < partials.size(); ++k) {
     const auto [w, s] = analysis_choice(partials[k], names[k]);
-    if (w.temperature != wanted.temperature || w.msd != wanted.msd || w.mobility != wanted.mobility ||
-        w.response != wanted.response || s != strict)
+    if (w != wanted || s != strict)
       throw InputError(names[k] + ": it analysed other observables than " + names.front() +
                        " (give every partial the same --observables)");
   }

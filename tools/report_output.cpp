@@ -29,21 +29,9 @@ Json json_estimate(const std::optional<Estimate>& e) {
 
 }  // namespace
 
-std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble& ens) {
+std::vector<ResultCurve> curves_of(const AnalysisReport& r, const Ensemble&) {
   std::vector<ResultCurve> out;
-  auto add = [&](const std::string& name, const Curve& c) {
-    out.push_back({name, c.lag_time, c.value, c.error, c.count});
-  };
-  for (std::size_t s = 0; s < ens.n_species(); ++s) {
-    const std::string n = ens.species_name(s);
-    if (r.msd) add("msd_" + n, r.msd->msd[s]);
-    if (r.mobility) add("chi_" + n, r.mobility->chi[s]);
-    if (r.response) add("response_" + n, r.response->response[s]), add("correlation_" + n, r.response->correlation[s]);
-  }
-  if (r.msd) add("msd_global", r.msd->global_msd);
-  if (r.mobility && !r.mobility->global_chi.value.empty()) add("chi_global", r.mobility->global_chi);
-  if (r.response)
-    add("response_global", r.response->global_response), add("correlation_global", r.response->global_correlation);
+  for (const auto& [name, species, c] : r.curves) out.push_back({name, c.lag_time, c.value, c.error, c.count});
   return out;
 }
 
@@ -254,18 +242,14 @@ Json report_json(const AnalysisReport& r, const std::vector<ResultCurve>& curves
     if (!w.warning.empty()) out["warning"] = w.warning;
     return out;
   };
-  auto fits = [&](const std::vector<LinearFitWindow>& per_species, const LinearFitWindow& global, bool with_global) {
-    Json out = Json::object();
-    for (std::size_t s = 0; s < per_species.size() && s < r.species.size(); ++s)
-      out[r.species[s].name] = window(per_species[s]);
-    if (with_global) out["global"] = window(global);
-    return out;
-  };
   o["fits"] = Json::object();
-  if (r.msd) o["fits"]["diffusion"] = fits(r.msd->fits, r.msd->global_fit, true);
-  if (r.mobility)
-    o["fits"]["mobility"] =
-        fits(r.mobility->fits, r.mobility->global_fit, std::isfinite(r.mobility->global_mobility.value));
+  for (const auto& [quantity, windows] : r.fits) {
+    Json out = Json::object();
+    for (std::size_t s = 0; s < windows.species.size() && s < r.species.size(); ++s)
+      out[r.species[s].name] = window(windows.species[s]);
+    if (windows.with_global) out["global"] = window(windows.global);
+    o["fits"][quantity] = std::move(out);
+  }
   o["checks"] = Json::array();
   for (const auto& c : r.checks) {
     Json check = {{"subject", c.subject},

@@ -162,86 +162,37 @@ AnalysisReport species_rows(const Ensemble& ens) {
   return r;
 }
 
-// Each observable wanted, or a note on why it is skipped (an error when strict).
-void compute_observables(Ensemble& ens, ObservableSet wanted, bool strict, AnalysisReport& r) {
-  // An observable a partial skipped because one of its files could not give it is skipped by the
-  // merge too, with that file's reason (the error a serial analysis meets first); one whose
-  // per-file products are all there is reduced again, whatever the partial's reduction said.
-  auto attempt = [&](bool want, const char* name, auto compute, auto& into,
-                     std::initializer_list<const char*> products) {
-    if (!want) return;
-    const std::string skipped = std::string("skipped/") + name;
+// Each analysis wanted, in registry order, or a note on why it is skipped (an error when strict).
+// An analysis a partial skipped because one of its files could not give it is skipped by the
+// merge too, with that file's reason (the error a serial analysis meets first); one whose
+// per-file products are all there is reduced again, whatever the partial's reduction said.
+// The notes list what was skipped first, then each analysis' method, in registry order.
+void run_analyses(Ensemble& ens, const ObservableSet& wanted, bool strict, AnalysisReport& r) {
+  std::vector<std::string> methods;
+  for (const Analysis& analysis : analyses()) {
+    if (!wanted.contains(analysis.name)) continue;
+    const std::string skipped = "skipped/" + analysis.name;
     try {
       if (detail::replaying(ens) && ens.products().texts.count(skipped))
         throw InputError(ens.products().texts.at(skipped));
-      into = compute(ens);
+      const std::size_t before = r.notes.size();
+      analysis.run(ens, r);
+      methods.insert(methods.end(), r.notes.begin() + static_cast<std::ptrdiff_t>(before), r.notes.end());
+      r.notes.resize(before);
     } catch (const InputError& e) {
       if (detail::recording(ens)) {
         bool complete = true;
-        for (const char* p : products) complete = complete && detail::all_done(ens, p);
+        for (const auto& p : analysis.products(ens)) complete = complete && detail::all_done(ens, p);
         if (!complete) ens.products().texts[skipped] = e.what();
       }
       if (strict) throw;
-      r.notes.push_back(std::string("skipped ") + name + ": " + e.what());
+      r.notes.push_back("skipped " + analysis.name + ": " + e.what());
     }
-  };
-  attempt(wanted.temperature, "temperature", compute_temperature, r.temperature, {"temperature"});
-  attempt(wanted.msd, "msd", compute_msd, r.msd, {"msd"});
-  bool weights = true;
-  for (std::size_t k = 0; k < ens.size(); ++k) weights = weights && ens.info(k).fields.contains(Field::malliavin_weight);
-  const MobilityMethod m = ens.options().mobility;
-  const bool zero_field = m == MobilityMethod::zero_field || (m == MobilityMethod::automatic && weights);
-  auto mobility = [zero_field](Ensemble& e) { return zero_field ? compute_zero_field_mobility(e) : compute_mobility(e); };
-  attempt(wanted.mobility, "mobility", mobility, r.mobility, {zero_field ? "zero_field" : "drag"});
-  attempt(wanted.response, "response", compute_response, r.response, {"response", "transverse"});
-}
-
-// The observables' numbers into the species rows and the global row, with their methods as notes.
-void take_results(const Ensemble& ens, AnalysisReport& r) {
-  const std::size_t S = ens.n_species();
-  if (r.temperature) {
-    r.notes.push_back("temperature: " + r.temperature->method);
-    for (std::size_t s = 0; s < S; ++s) r.species[s].temperature = r.temperature->species[s];
-    if (S > 1)
-      for (std::size_t s = 1; s < S; ++s) r.species[s].temperature_ratio = r.temperature->ratio[s];
-    r.global.temperature = r.temperature->global;
   }
-  auto windows = [&](const std::vector<LinearFitWindow>& fits, const LinearFitWindow& global, bool with_global) {
-    std::string text;
-    for (std::size_t s = 0; s < S && s < fits.size(); ++s)
-      if (ens.count(s) > 0)
-        text += (text.empty() ? "" : ", ") + ens.species_name(s) + " [" + short_number(fits[s].begin) + ", " +
-                short_number(fits[s].end) + "] (τ_c " + short_number(fits[s].crossover) + ")";
-    if (with_global && !ens.holds_part_of_the_system())
-      text += ", global [" + short_number(global.begin) + ", " + short_number(global.end) + "]";
-    return text;
-  };
-  if (r.msd) {
-    r.notes.push_back("msd: " + r.msd->method +
-                      "; D from B(τ) ≈ 2D(τ − τ_c) (standard convention ⟨|Δr|²⟩ = 2dDτ; the paper's D is half), "
-                      "fitted over τ in " +
-                      windows(r.msd->fits, r.msd->global_fit, true));
-    for (const auto& n : r.msd->notes) r.notes.push_back("msd: " + n);
-    for (std::size_t s = 0; s < S; ++s)
-      if (ens.count(s) > 0) r.species[s].diffusion = r.msd->diffusion[s];
-    if (!ens.holds_part_of_the_system()) r.global.diffusion = r.msd->global_diffusion;
-  }
-  if (r.mobility) {
-    r.notes.push_back(
-        "mobility: " + r.mobility->method + ", μ from χ(τ) ≈ μ(τ − τ_c) over τ in " +
-        windows(r.mobility->fits, r.mobility->global_fit, std::isfinite(r.mobility->global_mobility.value)));
-    for (std::size_t s = 0; s < S; ++s)
-      if (ens.count(s) > 0 && std::isfinite(r.mobility->mobility[s].value))
-        r.species[s].mobility = r.mobility->mobility[s];
-    if (!ens.holds_part_of_the_system() && std::isfinite(r.mobility->global_mobility.value))
-      r.global.mobility = r.mobility->global_mobility;
-  }
-  if (r.response) {
-    r.notes.push_back("response: " + r.response->method);
-    for (std::size_t s = 0; s < S; ++s) r.species[s].rc_temperature = r.response->rc_temperature[s];
-    r.global.rc_temperature = r.response->global_rc_temperature;
-    r.global.rc_curvature = r.response->global_rc_curvature;
-  }
+  r.notes.insert(r.notes.end(), methods.begin(), methods.end());
+  // The outputs list the curves per species, in species order, then the global ones.
+  std::stable_sort(r.curves.begin(), r.curves.end(),
+                   [](const NamedCurve& a, const NamedCurve& b) { return a.species < b.species; });
 }
 
 // The Gaussian kinetic theory's T_s, for simulated runs (their parameters in the file).
@@ -358,8 +309,7 @@ void decide_checks(AnalysisReport& r) {
 
 AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   AnalysisReport r = species_rows(ens);
-  compute_observables(ens, wanted, strict, r);
-  take_results(ens, r);
+  run_analyses(ens, wanted, strict, r);
   add_theory(ens, r);
   derive_fd_quantities(r);
   drop_nonfinite(r);

@@ -55,7 +55,7 @@ TEST(AnalysisValidation, OrnsteinUhlenbeckMsdAndTemperature) {
                         "ou_msd");
   AnalysisOptions o;
   Ensemble e({path}, o);
-  const auto report = analyze(e, {true, true, false, false}, true);
+  const auto report = analyze(e, ObservableSet::of({"temperature", "msd"}), true);
   EXPECT_WITHIN_SIGMA(report.temperature->species[0], T, 4);
   expect_curve(report.msd->msd[0], exact_msd, "B(τ)");
   // D: B ≈ 2(T/m)/a (τ − 1/a) at long τ, so D = T/(m a) = T/γ.
@@ -254,7 +254,7 @@ TEST(AnalysisValidation, BadInputIsOneLine) {
     EXPECT_NE(std::string(err.what()).find("needs drag markers"), std::string::npos) << err.what();
   }
   // analyze without --observables skips what it cannot do, and says why.
-  const auto report = analyze(e, {true, true, true, true}, false);
+  const auto report = analyze(e, ObservableSet::all(), false);
   EXPECT_TRUE(report.msd.has_value());
   EXPECT_FALSE(report.temperature.has_value());
   EXPECT_GE(report.notes.size(), 3U);

@@ -332,7 +332,7 @@ TEST(Trust, OneParticleSkipsTheTemperatureAndKeepsTheRest) {
   s.write(path);
   AnalysisOptions o;
   Ensemble e({path}, o);
-  const auto r = analyze(e, {true, true, false, false}, false);
+  const auto r = analyze(e, ObservableSet::of({"temperature", "msd"}), false);
   EXPECT_FALSE(r.temperature.has_value());
   EXPECT_TRUE(r.msd.has_value());
   bool noted = false;

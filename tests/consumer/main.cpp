@@ -16,7 +16,7 @@ int main(int argc, char** argv) {
       "consumer.toml");
   (void)granfd::run_realization(scene, 0, file);
   granfd::Ensemble ensemble({file}, granfd::AnalysisOptions{});
-  const auto report = granfd::analyze(ensemble, {true, false, false, false}, true);
+  const auto report = granfd::analyze(ensemble, granfd::ObservableSet::of({"temperature"}), true);
   std::printf("consumer ok: T_A = %s\n", granfd::format_estimate(*report.species[0].temperature).c_str());
   return 0;
 }

@@ -7,16 +7,29 @@
 //   prediction D/μ = Σ x_s D_s / Σ x_s D_s/T_s (= (x1D1 + x2D2)T1T2 / (x1D1T2 + x2D2T1) for two
 //   species), the global R–C temperature and the curvature of the global R(C).
 #include <functional>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "granfd/analyze/observables.hpp"
+#include "granfd/analyze/registry.hpp"
 
 namespace granfd {
 
-struct ObservableSet {
-  bool temperature = false, msd = false, mobility = false, response = false;
+/// A curve of the report, as the outputs name it ("msd_A", "chi_global"): the JSON's series, the
+/// results file's /observables/analysis/<name>.
+struct NamedCurve {
+  std::string name;
+  std::size_t species = 0;  ///< its species' index, or the number of species for a global curve
+  Curve curve;
+};
+
+/// The fit windows of a fitted quantity, per species and of the global curve (when it has one).
+struct FitWindows {
+  std::vector<LinearFitWindow> species;
+  LinearFitWindow global;
+  bool with_global = false;
 };
 
 struct SpeciesReport {
@@ -52,6 +65,9 @@ struct AnalysisReport {
   std::optional<DiffusionResult> msd;
   std::optional<MobilityResult> mobility;
   std::optional<ResponseResult> response;
+  /// Every curve the analyses give, per species in species order, then the global ones.
+  std::vector<NamedCurve> curves;
+  std::map<std::string, FitWindows> fits;  ///< "diffusion", "mobility": the windows of D_s and μ_s
   std::vector<Check> checks;       ///< per species, then global
   std::vector<std::string> notes;  ///< methods, and what was skipped and why
   /// Every flagged number, one line each ("D_A: <why>"), for stderr.
