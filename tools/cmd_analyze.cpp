@@ -212,7 +212,7 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
 void add_analyze_commands(CLI::App& app) {
   add_one(app, "analyze",
           "Everything the input allows: T_s, MSD and D_s, mobility, R and C, FD ratios, global quantities",
-          ObservableSet::all(), false);
+          ObservableSet::defaults(), false);
   // One subcommand per analysis of the registry: that analysis alone.
   for (const Analysis& a : analyses()) {
     std::string help = a.summary;
@@ -222,7 +222,7 @@ void add_analyze_commands(CLI::App& app) {
   add_one(app, "fdr",
           "The FD checks alone: T_Einstein = D/mu and T_RC against T_s per species, the global D/mu against T and "
           "Eq. (global), in a short table and in words (the JSON as analyze's)",
-          ObservableSet::all(), false);
+          ObservableSet::defaults(), false);
 }
 
 }  // namespace granfd::cli

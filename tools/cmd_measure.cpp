@@ -329,7 +329,7 @@ void write_outcome(const AnalysisReport& report, const std::vector<ResultCurve>&
 }
 
 // Every observable, computed where the runs allow it (a target names what it needs).
-const ObservableSet everything = ObservableSet::all();
+const ObservableSet everything = ObservableSet::defaults();
 
 // Each realization of `runs` (this rank's) analysed into its partial, written beside it; the
 // trajectory then deleted unless it is kept. Returns the bytes the trajectories held.

@@ -95,6 +95,8 @@ using Products = std::vector<std::string>;
 
 }  // namespace
 
+void report_velocity_autocorrelation(Ensemble& ens, AnalysisReport& r);  // velocity_autocorrelation.cpp
+
 const std::vector<Analysis>& analyses() {
   static const std::vector<Analysis> table = {
       {"temperature", "partial temperatures T_s and the global T", [](const Ensemble&) { return Products{"temperature"}; },
@@ -104,6 +106,8 @@ const std::vector<Analysis>& analyses() {
        [](const Ensemble& e) { return Products{zero_field(e) ? "zero_field" : "drag"}; }, report_mobility},
       {"response", "staggered response R_s(t) and correlation C_s(t) from the kick markers",
        [](const Ensemble&) { return Products{"response", "transverse"}; }, report_response},
+      {"vacf", "velocity autocorrelation Z_s(t) and the running Green-Kubo D_s(t) (asked for by name)",
+       [](const Ensemble&) { return Products{"vacf"}; }, report_velocity_autocorrelation, false},
   };
   return table;
 }
@@ -116,9 +120,9 @@ std::string analysis_names() {
 
 ObservableSet::ObservableSet() : m_on(analyses().size(), 0) {}
 
-ObservableSet ObservableSet::all() {
+ObservableSet ObservableSet::defaults() {
   ObservableSet s;
-  std::fill(s.m_on.begin(), s.m_on.end(), 1);
+  for (std::size_t k = 0; k < analyses().size(); ++k) s.m_on[k] = analyses()[k].by_default ? 1 : 0;
   return s;
 }
 

@@ -18,7 +18,13 @@ namespace {
 // The per-particle series of a kind: d displacements, re and im of v_y e^{ikx}, or d of u + Q and
 // d of u − Q.
 std::size_t components_of(SeriesKind kind, std::size_t d) {
-  return kind == SeriesKind::displacement ? d : kind == SeriesKind::transverse ? 2 : 2 * d;
+  switch (kind) {
+    case SeriesKind::displacement: return d;
+    case SeriesKind::transverse: return 2;
+    case SeriesKind::displacement_weight: return 2 * d;
+    case SeriesKind::velocity: return 2 * ((d + 1) / 2);
+  }
+  return d;
 }
 
 struct Sample {
@@ -42,10 +48,11 @@ void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind
                  Unwrapper& unwrapper, bool from_start, std::size_t p0, std::size_t np, SeriesBuffer& series) {
   const auto d = static_cast<std::size_t>(reader.info().dimension);
   const std::size_t T = sample.last - sample.first;
-  const bool displacement = kind != SeriesKind::transverse;
+  const bool displacement = kind == SeriesKind::displacement || kind == SeriesKind::displacement_weight;
   const std::size_t components = components_of(kind, d);
   const FieldSet read_fields = kind == SeriesKind::displacement ? unwrapper.required_fields()
                                : kind == SeriesKind::transverse ? (Field::position | Field::velocity)
+                               : kind == SeriesKind::velocity   ? FieldSet(Field::velocity)
                                                                 : unwrapper.required_fields() | Field::malliavin_weight;
   // [particle][component][t]; every element is written below, so the buffer of the previous
   // batch is reused as it is (zeroing it cost as much as the FFTs: bench_msd, perf).
@@ -55,7 +62,9 @@ void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind
   for (std::size_t first = from_start ? 0 : sample.first; first < sample.last; first += chunk) {
     const std::size_t count = std::min(chunk, sample.last - first);
     block = reader.read_particles(first, count, read_fields, p0, np, std::move(block));
-    std::span<const double> x = displacement ? unwrapper.unwrap(block) : std::span<const double>(block.position);
+    std::span<const double> x = displacement                   ? unwrapper.unwrap(block)
+                                : kind == SeriesKind::velocity ? std::span<const double>(block.velocity)
+                                                               : std::span<const double>(block.position);
     const std::size_t skip = sample.first > first ? sample.first - first : 0;  // frames before the sample
     if (skip >= count) continue;
     const std::size_t t0 = first + skip - sample.first;
@@ -79,6 +88,12 @@ void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind
             plus[t] = x[k] + q[k];
             minus[t] = x[k] - q[k];
           }
+        }
+    } else if (kind == SeriesKind::velocity) {
+      for (std::size_t i = 0; i < np; ++i)
+        for (std::size_t a = 0; a < components; ++a) {
+          double* out_series = series.data() + (i * components + a) * T + t0;
+          for (std::size_t t = 0; t + skip < count; ++t) out_series[t] = a < d ? x[(t + skip) * stride + i * d + a] : 0.0;
         }
     } else {
       for (std::size_t i = 0; i < np; ++i) {
@@ -223,7 +238,7 @@ std::vector<std::size_t> leave_out_dragged(const Ensemble& ens, const Trajectory
   left_out.assign(info.n_particles, 0);
   std::vector<std::size_t> included(S);
   for (std::size_t s = 0; s < S; ++s) included[s] = ens.count(s);
-  if (!plan.displacement || !info.markers.has_drag) return included;
+  if ((!plan.displacement && plan.kind != SeriesKind::velocity) || !info.markers.has_drag) return included;
   const auto tagged = info.markers.drag.tagged_per_species(info.species, S);
   for (const auto i : info.markers.drag.tagged) {
     const auto s = static_cast<std::size_t>(info.species[static_cast<std::size_t>(i)]);
@@ -302,12 +317,14 @@ void accumulate_particle(const Plan& plan, const FileWindow& w, const double* ba
       }
     }
   } else {
-    const double* re = base;
-    const double* im = base + T;
-    if (plan.fft)
-      p.correlators[s].add({re, T}, {im, T});
-    else
-      direct(s, [re, im](std::size_t t1, std::size_t t2) { return re[t1] * re[t2] + im[t1] * im[t2]; });
+    for (std::size_t c = 0; c + 1 < plan.components; c += 2) {  // complex pairs: one, or two for v in d = 3
+      const double* re = base + c * T;
+      const double* im = base + (c + 1) * T;
+      if (plan.fft)
+        p.correlators[s].add({re, T}, {im, T});
+      else
+        direct(s, [re, im](std::size_t t1, std::size_t t2) { return re[t1] * re[t2] + im[t1] * im[t2]; });
+    }
   }
 }
 
@@ -414,7 +431,8 @@ FileCorrelation correlate_file(Ensemble& ens, std::size_t file, const Plan& plan
   }
   for (std::size_t slot = 0; slot < plan.slots; ++slot) {
     const std::size_t s = slot % S;
-    const double norm = static_cast<double>(included[s]) * (plan.displacement ? static_cast<double>(plan.d) : 1.0);
+    const bool per_axis = plan.displacement || plan.kind == SeriesKind::velocity;
+    const double norm = static_cast<double>(included[s]) * (per_axis ? static_cast<double>(plan.d) : 1.0);
     const auto total = reduce_slot(plan, w, partials, slot);
     // The weight kind: slot s adds MSD(u + Q)/4, slot S + s subtracts MSD(u − Q)/4.
     const double sign = plan.kind != SeriesKind::displacement_weight ? 1.0 : slot < S ? 0.25 : -0.25;
@@ -428,7 +446,13 @@ FileCorrelation correlate_file(Ensemble& ens, std::size_t file, const Plan& plan
 }
 
 const char* product_name(SeriesKind kind) {
-  return kind == SeriesKind::displacement ? "msd" : kind == SeriesKind::transverse ? "transverse" : "zero_field";
+  switch (kind) {
+    case SeriesKind::displacement: return "msd";
+    case SeriesKind::transverse: return "transverse";
+    case SeriesKind::displacement_weight: return "zero_field";
+    case SeriesKind::velocity: return "vacf";
+  }
+  return "msd";
 }
 
 // A file's share as products (Ensemble's record mode) and back (replay), where the curves must
@@ -506,7 +530,9 @@ std::string describe_method(const Ensemble& ens, const Plan& plan, bool minimum_
   if (!left.empty()) method += "; the dragged particles left out (" + left + ")";
   if (!kept.empty())
     method += "; every particle of " + kept +
-              " is dragged, so its MSD includes the drift (second order in the drag; measure D without one)";
+              (plan.kind == SeriesKind::velocity ? " is dragged, so its velocity autocorrelation includes the drift"
+                                                 : " is dragged, so its MSD includes the drift") +
+              " (second order in the drag; measure D without one)";
   return method;
 }
 
@@ -521,7 +547,7 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
   plan.d = static_cast<std::size_t>(ens.dimension());
   plan.components = components_of(kind, plan.d);
   plan.slots = kind == SeriesKind::displacement_weight ? 2 * plan.S : plan.S;
-  plan.displacement = kind != SeriesKind::transverse;
+  plan.displacement = kind == SeriesKind::displacement || kind == SeriesKind::displacement_weight;
   plan.spacing = ens.frame_spacing();
   plan.fft = !options.direct && plan.spacing.has_value();
   plan.threads = std::max<std::size_t>(1, options.threads);

@@ -5,7 +5,8 @@
 // and summed. The sums are kept per sample: a file of an ensemble, or, for a single file, each
 // of `blocks` blocks of origins (pairs whose earlier frame lies in the block), so that the
 // weighted mean of the samples is exactly the all-origins estimator and their spread the error
-// bar. The MSD leaves out the particles a drag pulls where their species has others.
+// bar. The MSD and the velocity autocorrelation leave out the particles a drag pulls where their
+// species has others.
 #include <vector>
 
 #include "granfd/analyze/ensemble.hpp"
@@ -19,6 +20,9 @@ enum class SeriesKind {
   /// u_a(t) as above and the Malliavin weight Q_a(t) − Q_a(t0): Σ ⟨(u(t+m) − u(t))(Q(t+m) − Q(t))⟩,
   /// as [MSD of u + Q − MSD of u − Q] / 4 (the displacement engine on the series u ± Q)
   displacement_weight,
+  /// the velocities as complex pairs z = v_x + i v_y (and v_z + i·0 in d = 3):
+  /// Σ Re ⟨z*(t) z(t+m)⟩ = Σ_a ⟨v_a(t) v_a(t+m)⟩, per axis (normalised by d)
+  velocity,
 };
 
 struct SampleCorrelation {

@@ -254,7 +254,7 @@ TEST(AnalysisValidation, BadInputIsOneLine) {
     EXPECT_NE(std::string(err.what()).find("needs drag markers"), std::string::npos) << err.what();
   }
   // analyze without --observables skips what it cannot do, and says why.
-  const auto report = analyze(e, ObservableSet::all(), false);
+  const auto report = analyze(e, ObservableSet::defaults(), false);
   EXPECT_TRUE(report.msd.has_value());
   EXPECT_FALSE(report.temperature.has_value());
   EXPECT_GE(report.notes.size(), 3U);

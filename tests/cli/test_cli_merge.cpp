@@ -28,20 +28,20 @@ std::string mixture(const std::string& method, const std::string& measurements, 
 }
 
 // Four realizations of `scene`; analyze of all of them against merge of partials of 1 and 3.
-void expect_merge_equals_serial(const std::string& name, const std::string& scene) {
+void expect_merge_equals_serial(const std::string& name, const std::string& scene, const std::string& options = "") {
   const auto dir = test::temp_path(name);
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "scene.toml") << scene;
   const std::string d = dir.string();
   ASSERT_EQ(test::granfd("simulate -q " + d + "/scene.toml -o " + d + "/run.h5").exit_code, 0);
   const std::string all = d + "/run.r0000.h5 " + d + "/run.r0001.h5 " + d + "/run.r0002.h5 " + d + "/run.r0003.h5";
-  const auto serial = test::granfd("analyze " + all + " --json " + d + "/serial.json");
+  const auto serial = test::granfd("analyze " + all + options + " --json " + d + "/serial.json");
   ASSERT_EQ(serial.exit_code, 0) << serial.err;
-  const auto one = test::granfd("analyze " + d + "/run.r0000.h5 --partial " + d + "/part1.h5");
+  const auto one = test::granfd("analyze " + d + "/run.r0000.h5" + options + " --partial " + d + "/part1.h5");
   ASSERT_EQ(one.exit_code, 0) << one.err;
   EXPECT_NE(one.out.find("partial analysis of 1 file"), std::string::npos) << one.out;
   const auto three = test::granfd("analyze " + d + "/run.r0001.h5 " + d + "/run.r0002.h5 " + d +
-                                  "/run.r0003.h5 --partial " + d + "/part2.h5");
+                                  "/run.r0003.h5" + options + " --partial " + d + "/part2.h5");
   ASSERT_EQ(three.exit_code, 0) << three.err;
   const auto merged = test::granfd("merge " + d + "/part1.h5 " + d + "/part2.h5 --json " + d + "/merged.json");
   ASSERT_EQ(merged.exit_code, 0) << merged.err;
@@ -68,6 +68,13 @@ TEST(CliMerge, PartialsOfAKickedMixtureMergeIntoItsEnsembleAnalysis) {
 TEST(CliMerge, PartialsOfZeroFieldWeightsMergeIntoTheirEnsembleAnalysis) {
   expect_merge_equals_serial("merge_weights",
                              mixture("dsmc-homogeneous", "\"temperature\", \"msd\", \"zero-field-mobility\"", ""));
+}
+
+TEST(CliMerge, PartialsOfTheVelocityAutocorrelationMergeIntoTheirEnsembleAnalysis) {
+  // An analysis added through the registry alone (vacf) merges like the others: its curves
+  // reach the JSON through the report.
+  expect_merge_equals_serial("merge_vacf", mixture("dsmc-homogeneous", "\"temperature\", \"msd\"", ""),
+                             " --observables vacf,msd");
 }
 
 TEST(CliMerge, PartialsThatAreNotOneEnsembleAreRefusedByName) {

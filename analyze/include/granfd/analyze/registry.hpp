@@ -27,6 +27,8 @@ struct Analysis {
   std::function<std::vector<std::string>(const Ensemble&)> products;
   /// Computes the analysis and puts its result into the report (InputError: the input cannot give it).
   std::function<void(Ensemble&, AnalysisReport&)> run;
+  /// Run by `granfd analyze` without --observables (else only when asked for by name).
+  bool by_default = true;
 };
 
 /// Every analysis, in the order they run and are reported.
@@ -39,7 +41,8 @@ struct Analysis {
 class ObservableSet {
  public:
   ObservableSet();  ///< none
-  [[nodiscard]] static ObservableSet all();
+  /// The analyses `granfd analyze` runs without --observables (by_default).
+  [[nodiscard]] static ObservableSet defaults();
   /// The named analyses; InputError naming `option` and the unknown name.
   [[nodiscard]] static ObservableSet of(const std::vector<std::string>& names, const std::string& option = "analysis");
   /// A comma list ("temperature,msd") as given to `option`.
