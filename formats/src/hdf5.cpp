@@ -5,6 +5,7 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <cerrno>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -101,7 +102,11 @@ Handle create_file(const std::filesystem::path& path, H5F_libver_t oldest_format
   // The root group without modification times, as every object granfd creates (create_group).
   Handle fcpl = checked(H5Pcreate(H5P_FILE_CREATE), path.string(), "cannot create file creation list");
   checked(H5Pset_obj_track_times(fcpl.id(), 0), path.string(), "cannot switch off object times");
-  return checked(H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id()), path.string(), "cannot create the file");
+  errno = 0;
+  const hid_t id = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, fcpl.id(), fapl.id());
+  // HDF5's own message does not say why; the system's reason of its open(2) does.
+  const int why = errno;
+  return checked(id, path.string(), std::string("cannot create the file") + (why != 0 ? std::string(": ") + std::strerror(why) : ""));
 }
 
 namespace {

@@ -162,7 +162,7 @@ void read_drag(TomlTable& drag, const Run& run, PerturbationMarkers& m) {
   const auto& list = drag.get("segment");
   if (!list.is_array()) throw drag.error("segment", "is not a list of tables ([[drag.segment]])");
   for (std::size_t k = 0; k < list.as_array().size(); ++k) {
-    TomlTable seg(list.as_array()[k], drag.file(), "drag.segment." + std::to_string(k + 1));
+    TomlTable seg(list.as_array()[k], drag.file(), "drag.segment." + std::to_string(k));
     DragSegment s;
     s.step_on = step_inside(seg, "on", run, false);
     s.time_on = run.time_at(s.step_on);
@@ -213,7 +213,7 @@ void read_kicks(TomlTable& kicks, const Run& run, PerturbationMarkers& m) {
   if (!list.is_array()) throw kicks.error("kick", "is not a list of tables ([[kicks.kick]])");
   const auto by_id = run.rows_by_id();
   for (std::size_t k = 0; k < list.as_array().size(); ++k) {
-    TomlTable t(list.as_array()[k], kicks.file(), "kicks.kick." + std::to_string(k + 1));
+    TomlTable t(list.as_array()[k], kicks.file(), "kicks.kick." + std::to_string(k));
     Kick kick;
     kick.step = step_inside(t, "step", run, false);
     if (!run.is_frame(kick.step))

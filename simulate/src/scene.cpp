@@ -80,7 +80,7 @@ void parse_species(TomlTable& top, Scene& s, const std::string& name) {
     throw InputError(name + ": species must be an array of tables [[species]]");
   std::set<std::string> names;
   for (std::size_t k = 0; k < list.as_array().size(); ++k) {
-    TomlTable t(list.as_array()[k], name, "species." + std::to_string(k + 1));
+    TomlTable t(list.as_array()[k], name, "species." + std::to_string(k));  // from 0, as --set counts
     SpeciesSpec sp;
     sp.name = t.string("name", std::nullopt);
     if (sp.name.empty() || sp.name.find_first_of(" -=,") != std::string::npos)

@@ -79,6 +79,7 @@ TEST(CliMeasure, AFailingRealizationStopsTheOthersAndIsOneLine) {
   const auto r = test::granfd("simulate -q " + s.string() + " --set realizations=4 --jobs 2 -o /nonexistent/x.h5");
   EXPECT_EQ(r.exit_code, 3) << r.err;
   EXPECT_NE(r.err.find("/nonexistent/x.r000"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("cannot create the file: No such file or directory"), std::string::npos) << r.err;  // why
 }
 
 TEST(CliMeasure, StopsWhenTheTargetsAreMetAndSaysSo) {

@@ -119,25 +119,25 @@ TEST(CliProtocol, AProtocolThatDoesNotFitItsTrajectoryIsOneLineNamingTheKey) {
   refusal("unknown_id", "[drag]\nforce = [0.01, 0.0]\nplus = [1, 999]\n[[drag.segment]]\non = 0\n",
           "[drag] plus holds id 999, which");
   refusal("before_the_run", drag + "[[drag.segment]]\non = -5\n",
-          "[drag.segment.1] on = -5 is outside the trajectory's steps 0");
+          "[drag.segment.0] on = -5 is outside the trajectory's steps 0");
   refusal("off_before_on", drag + "[[drag.segment]]\non = 100\noff = 50\n",
-          "[drag.segment.1] off = 50 is not after on = 100");
+          "[drag.segment.0] off = 50 is not after on = 100");
   refusal("overlapping", drag + "[[drag.segment]]\non = 0\noff = 100\n[[drag.segment]]\non = 50\n",
-          "[drag.segment.2] on = 50 is before the previous segment is switched off");
+          "[drag.segment.1] on = 50 is before the previous segment is switched off");
   refusal("force_of_3", "[drag]\nforce = [0.01, 0.0, 0.0]\nplus = [1]\n[[drag.segment]]\non = 0\n",
           "is not 2 numbers (d = 2)");
   refusal("zero_force", "[drag]\namplitude = 0.0\nplus = [1]\n[[drag.segment]]\non = 0\n", "[drag] amplitude = 0");
   refusal("twice", "[drag]\nforce = [0.01, 0.0]\nplus = [1]\nminus = [1]\n[[drag.segment]]\non = 0\n", "twice");
-  refusal("bad_sign", drag + "[[drag.segment]]\non = 0\nsigns = [1, 1, 2, -1]\n", "[drag.segment.1] signs holds 2");
+  refusal("bad_sign", drag + "[[drag.segment]]\non = 0\nsigns = [1, 1, 2, -1]\n", "[drag.segment.0] signs holds 2");
   refusal("few_signs", drag + "[[drag.segment]]\non = 0\nsigns = [1, -1]\n",
-          "[drag.segment.1] signs holds 2 signs for 4 tagged particles");
+          "[drag.segment.0] signs holds 2 signs for 4 tagged particles");
   refusal("between_frames", "[kicks]\namplitude = 0.05\n[[kicks.kick]]\nstep = 5\nsign = 1\n",
-          "[kicks.kick.1] step = 5 is no frame's step");
+          "[kicks.kick.0] step = 5 is no frame's step");
   refusal("kick_signs", "[kicks]\namplitude = 0.05\n[[kicks.kick]]\nstep = 10\nsigns = [1, -1]\n",
-          "[kicks.kick.1] signs holds 2 signs for 200 particles");
+          "[kicks.kick.0] signs holds 2 signs for 200 particles");
   refusal("axis", "[kicks]\namplitude = 0.05\naxis = \"z\"\n[[kicks.kick]]\nstep = 10\nsign = 1\n",
           "[kicks] axis = \"z\" is not one of x, y");
-  refusal("unknown_key", drag + "[[drag.segment]]\non = 0\nstart = 3\n", "[drag.segment.1] start is not a known key");
+  refusal("unknown_key", drag + "[[drag.segment]]\non = 0\nstart = 3\n", "[drag.segment.0] start is not a known key");
   refusal("nothing", "# empty\n", "declares neither [drag] nor [kicks]");
   refusal("syntax", "[drag\n", "TOML syntax error");
   // A file that records its own markers keeps them.

@@ -168,7 +168,11 @@ TEST(Cli, SingleAnalyzersAndTheirErrors) {
       << "method = \"dsmc-homogeneous\"\nseed = 1\n[box]\nside = 1\n[[species]]\nname = \"A\"\ncount = 1\nmass = -1\n";
   const auto bad = test::granfd("simulate " + bad_scene.string() + " -o /tmp/x.h5");
   EXPECT_EQ(bad.exit_code, 2);
-  EXPECT_NE(bad.err.find("[species.1] mass = -1 is outside"), std::string::npos) << bad.err;
+  EXPECT_NE(bad.err.find("[species.0] mass = -1 is outside"), std::string::npos) << bad.err;  // from 0, as --set
+  // The species a message names is the one --set names: counted from 0 in both.
+  const auto set = test::granfd("simulate --check " + bad_scene.string() + " --set 'species.0.mass={a=1}'");
+  EXPECT_EQ(set.exit_code, 2);
+  EXPECT_NE(set.err.find("[species.0] mass = "), std::string::npos) << set.err;
   // A foreign file: the MSD of the LAMMPS run, straight from its text dump.
   const auto msd =
       test::granfd("msd " + std::string(GRANFD_SAMPLES) + "/lammps/dump.unwrapped.lammpstrj --dt 0.001 --blocks 2");

@@ -81,8 +81,8 @@ TEST(Scene, TestParticlesAreLeftOutOfTheDensityAndNeedDsmcAndAGas) {
 TEST(Scene, RefusesBadValuesNamingFileKeyAndValue) {
   EXPECT_EQ(error_of(replace(base, "AB = 0.8", "AB = 1.3")), "s.toml: [restitution] AB = 1.3 is outside [0, 1]");
   EXPECT_EQ(error_of(replace(base, "mass = 2.0", "mass = -2.0")),
-            "s.toml: [species.2] mass = -2 is outside (0, 1e+12]");
-  EXPECT_EQ(error_of(replace(base, "mass = 2.0", "mass = 0")), "s.toml: [species.2] mass = 0 is outside (0, 1e+12]");
+            "s.toml: [species.1] mass = -2 is outside (0, 1e+12]");
+  EXPECT_EQ(error_of(replace(base, "mass = 2.0", "mass = 0")), "s.toml: [species.1] mass = 0 is outside (0, 1e+12]");
   EXPECT_EQ(error_of(replace(base, "dt = 0.01", "dt = 0.01\nfoo = 1")), "s.toml: [time] foo is not a known key");
   EXPECT_EQ(error_of(replace(base, "seed = 3", "seed = 3\nsed = 4")), "s.toml: sed is not a known key");
   EXPECT_EQ(error_of(replace(base, "BB = 0.7\n", "")), "s.toml: [restitution] B-B is missing (or give all = α)");
