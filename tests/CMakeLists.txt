@@ -144,6 +144,7 @@ target_link_libraries(test_analyze PRIVATE granfd::analyze)
 granfd_test(test_analyze_validation validation
   analyze/test_analysis_validation.cpp
   analyze/test_velocity_autocorrelation.cpp
+  analyze/test_current_spectra.cpp
   analyze/test_zero_field_mobility.cpp)
 target_link_libraries(test_analyze_validation PRIVATE granfd::analyze granfd::simulate)
 

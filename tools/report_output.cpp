@@ -258,6 +258,7 @@ Json report_json(const AnalysisReport& r, const std::vector<ResultCurve>& curves
                   {"verdict", c.verdict},
                   {"text", c.text}};
     if (!c.warning.empty()) check["warning"] = c.warning;
+    if (!c.cause.empty()) check["cause"] = c.cause;
     o["checks"].push_back(std::move(check));
   }
   o["notes"] = r.notes;

@@ -96,6 +96,7 @@ using Products = std::vector<std::string>;
 }  // namespace
 
 void report_velocity_autocorrelation(Ensemble& ens, AnalysisReport& r);  // velocity_autocorrelation.cpp
+void report_current_spectra(Ensemble& ens, AnalysisReport& r);           // current_spectra.cpp
 
 const std::vector<Analysis>& analyses() {
   static const std::vector<Analysis> table = {
@@ -108,6 +109,9 @@ const std::vector<Analysis>& analyses() {
        [](const Ensemble&) { return Products{"response", "transverse"}; }, report_response},
       {"vacf", "velocity autocorrelation Z_s(t) and the running Green-Kubo D_s(t) (asked for by name)",
        [](const Ensemble&) { return Products{"vacf"}; }, report_velocity_autocorrelation, false},
+      {"currents", "momentum current spectra S_perp(k), S_par(k) and the viscosity of the longest wavelengths (asked "
+                   "for by name)",
+       [](const Ensemble&) { return Products{"currents"}; }, report_current_spectra, false},
   };
   return table;
 }

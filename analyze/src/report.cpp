@@ -259,6 +259,22 @@ void drop_nonfinite(AnalysisReport& r) {
   drop_nonfinite(r.global.rc_curvature, "the R(C) curvature");
 }
 
+// An Einstein check that differs, where the longest transverse modes carry more momentum than
+// equipartition gives them (S_⊥(k_min) above 1 by 3σ), says so: the modes advect the particles, D
+// sees them and μ hardly does, and their share grows with the box (docs/observables.md).
+void explain_by_collective_modes(AnalysisReport& r) {
+  if (!r.collective_modes || r.collective_modes->transverse.empty()) return;
+  const Estimate& S = r.collective_modes->transverse.front();
+  if (!(std::isfinite(S.error) && S.value - 1 > 3 * S.error)) return;
+  for (auto& c : r.checks)
+    if (c.relation.starts_with("D/mu =") && c.verdict != "holds") {
+      c.cause = "collective modes";
+      c.text += "; collective modes: S_⊥(k_min) = " + format_estimate(S) +
+                " (the longest transverse momentum modes above equipartition): D, hence D/mu, depends on the "
+                "box size and the fit window";
+    }
+}
+
 // What the numbers decide: the FD checks per species, and the global ones.
 void decide_checks(AnalysisReport& r) {
   std::vector<double> x;
@@ -303,6 +319,7 @@ void decide_checks(AnalysisReport& r) {
   if (usable(r.global.rc_curvature))
     r.checks.push_back(make_check("global", "R(C) curvature", "0", *r.global.rc_curvature,
                                   "b/a C(0) = " + format_estimate(*r.global.rc_curvature)));
+  explain_by_collective_modes(r);
 }
 
 }  // namespace

@@ -56,6 +56,15 @@ struct Check {
   std::string verdict;   ///< "holds" (< 2σ), "tension" (2–3σ), "violated" (≥ 3σ)
   std::string text;      ///< e.g. "A: D/mu = T within 0.2 sigma (T_Einstein/T = 0.979 ± 0.087)"
   std::string warning;   ///< an input is flagged: the verdict cannot be trusted either
+  std::string cause;     ///< what a measurement says causes a violation ("collective modes"), or empty
+};
+
+/// The momentum currents of the box's longest wavelengths (current_spectra.cpp), per mode n = 1…4.
+struct CollectiveModes {
+  std::vector<double> k;                   ///< 2πn/L (the mean over axes)
+  std::vector<Estimate> transverse;        ///< S_⊥(k): 1 without collective modes
+  std::vector<Estimate> longitudinal;      ///< S_∥(k)
+  std::vector<Estimate> viscosity;         ///< ν = 1/(k² τ_k) from the transverse currents' decay
 };
 
 struct AnalysisReport {
@@ -68,6 +77,7 @@ struct AnalysisReport {
   /// Every curve the analyses give, per species in species order, then the global ones.
   std::vector<NamedCurve> curves;
   std::map<std::string, FitWindows> fits;  ///< "diffusion", "mobility": the windows of D_s and μ_s
+  std::optional<CollectiveModes> collective_modes;  ///< with --observables currents
   std::vector<Check> checks;       ///< per species, then global
   std::vector<std::string> notes;  ///< methods, and what was skipped and why
   /// Every flagged number, one line each ("D_A: <why>"), for stderr.

@@ -1,0 +1,70 @@
+// The momentum current spectra, the collective modes behind an Einstein ratio above 1:
+//  - homogeneous DSMC has no local momentum conservation: S_⊥(k) = S_∥(k) = 1 within errors;
+//  - DSMC with cells at ζ = 0 conserves momentum locally and drives the longest shear modes with
+//    its noise: S_⊥(k_min) well above 1 (docs/observables.md), and the Einstein checks that fail say
+//    so; with friction (ζ = 0.1, the centre of mass removed) the modes are damped: S_⊥ stays small.
+#include <gtest/gtest.h>
+
+#include "../formats/synthetic.hpp"
+#include "granfd/analyze/report.hpp"
+#include "granfd/simulate/run.hpp"
+#include "granfd/simulate/scene.hpp"
+
+namespace granfd {
+
+namespace {
+
+// The Fig. 2(a) mixture (N = 1000, n = 0.1: L = 100) for 2000 time units.
+std::filesystem::path mixture_run(const std::string& method, const std::string& friction, const std::string& name) {
+  const std::string text = "method = \"" + method +
+                           "\"\ndimension = 2\nseed = 201\nmeasurements = [\"temperature\", \"msd\", "
+                           "\"zero-field-mobility\"]\n[box]\nnumber_density = 0.1\n[[species]]\nname = \"A\"\ncount = "
+                           "500\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = 500\nmass = 3.0\n[restitution]\nAA = "
+                           "0.3\nAB = 0.5\nBB = 0.7\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.01\n" +
+                           friction + "\n[time]\ndt = 0.05\nequilibration = 200.0\nproduction = 2000.0\n[output]\n"
+                           "interval = 1.0\n";
+  const auto path = test::temp_path(name + ".h5");
+  (void)run_realization(parse_scene(text, name), 0, path);
+  return path;
+}
+
+AnalysisReport analysed(const std::filesystem::path& path) {
+  Ensemble e({path}, AnalysisOptions{});
+  return analyze(e, ObservableSet::parse("temperature,msd,mobility,currents", "test"), true);
+}
+
+}  // namespace
+
+TEST(CurrentSpectra, HomogeneousDsmcHasNoCollectiveModes) {
+  const auto r = analysed(mixture_run("dsmc-homogeneous", "zeta = 0.0", "currents_homogeneous"));
+  ASSERT_TRUE(r.collective_modes);
+  for (const auto* spectrum : {&r.collective_modes->transverse, &r.collective_modes->longitudinal})
+    for (std::size_t n = 0; n < spectrum->size(); ++n)
+      EXPECT_NEAR((*spectrum)[n].value, 1.0, 4 * (*spectrum)[n].error) << "mode " << n + 1;
+  for (const auto& c : r.checks) EXPECT_TRUE(c.cause.empty()) << c.text;
+}
+
+TEST(CurrentSpectra, CellsWithoutFrictionDriveHotShearModesAndTheEinsteinCheckSaysSo) {
+  const auto r = analysed(mixture_run("dsmc-cells", "zeta = 0.0", "currents_cells"));
+  ASSERT_TRUE(r.collective_modes);
+  const Estimate& S = r.collective_modes->transverse.front();
+  EXPECT_GT(S.value - 4 * S.error, 2.0) << S.value << " ± " << S.error;  // measured 5.2 ± 0.4
+  bool explained = false;
+  for (const auto& c : r.checks)
+    if (c.subject == "A" && c.relation == "D/mu = T") {
+      EXPECT_EQ(c.verdict, "violated") << c.text;
+      EXPECT_EQ(c.cause, "collective modes") << c.text;
+      EXPECT_NE(c.text.find("S_⊥(k_min) = "), std::string::npos) << c.text;
+      explained = true;
+    }
+  EXPECT_TRUE(explained);
+}
+
+TEST(CurrentSpectra, FrictionDampsTheShearModes) {
+  const auto r = analysed(mixture_run("dsmc-cells", "zeta = 0.1\nremove_com_velocity = true", "currents_friction"));
+  ASSERT_TRUE(r.collective_modes);
+  const Estimate& S = r.collective_modes->transverse.front();
+  EXPECT_LT(S.value, 2.0) << S.value << " ± " << S.error;
+}
+
+}  // namespace granfd
