@@ -12,6 +12,17 @@ set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 option(GRANFD_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(GRANFD_BUILD_BENCH "Build the Google Benchmark programs in bench/" ON)
 option(GRANFD_FUZZ "Build the libFuzzer targets in fuzz/ (clang; scripts/fuzz)" OFF)
+# The Python module (python/): on when pybind11 is found, off in sanitized builds (an ASan module
+# cannot load into Debian's python3).
+if(GRANFD_SANITIZE)
+  set(GRANFD_PYTHON_DEFAULT OFF)
+else()
+  set(GRANFD_PYTHON_DEFAULT ON)
+endif()
+option(GRANFD_PYTHON "Build the Python module (pybind11, Debian's /usr/bin/python3)" ${GRANFD_PYTHON_DEFAULT})
+if(GRANFD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries link into the module
+endif()
 option(GRANFD_REPRODUCE_TEST "Register the optional test reproduce_quick (scripts/reproduce --quick, minutes)" OFF)
 
 include(GNUInstallDirs)
@@ -38,6 +49,10 @@ add_subdirectory(formats)
 add_subdirectory(simulate)
 add_subdirectory(analyze)
 add_subdirectory(tools)
+if(GRANFD_PYTHON)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Debian's python3, where python3-numpy lives")
+  add_subdirectory(python)
+endif()
 include(cmake/package.cmake)
 
 enable_testing()

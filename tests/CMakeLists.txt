@@ -77,6 +77,14 @@ if(GRANFD_SYSTEM_PYTHON)
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/damaged_partials.py
                    $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-partials)
   set_tests_properties(damaged_partials_are_refused PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  # The Python module against the command line (pytest; built with GRANFD_PYTHON).
+  if(TARGET _granfd)
+    add_test(NAME python_api_equals_the_command_line
+             COMMAND ${GRANFD_SYSTEM_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python/test_python_api.py
+                     ${CMAKE_SOURCE_DIR}/examples/python/quickstart.py)
+    set_tests_properties(python_api_equals_the_command_line PROPERTIES LABELS cli
+                         ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANFD_BINARY=$<TARGET_FILE:granfd>;GRANFD_SAMPLES=${GRANFD_SAMPLES};MPLBACKEND=Agg")
+  endif()
   # A real LAMMPS run with fix addforce, analysed through its protocol (examples/lammps-drag).
   add_test(NAME lammps_run_with_a_protocol
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/lammps_run_with_a_protocol.py

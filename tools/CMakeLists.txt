@@ -1,5 +1,7 @@
-add_executable(granfd
-  main.cpp
+# The commands as a library (the executable's main and the Python module call the same
+# run_command), and the executable.
+add_library(granfd_cli STATIC
+  run_command.cpp
   reader_options.cpp
   output_files.cpp
   cmd_info.cpp
@@ -17,12 +19,16 @@ add_executable(granfd
   plots.cpp
   suggestions.cpp
   cluster.cpp)
-target_link_libraries(granfd PRIVATE granfd::formats granfd::simulate granfd::analyze granfd_version CLI11::CLI11
-                                     nlohmann_json::nlohmann_json granfd_warnings)
+target_link_libraries(granfd_cli PUBLIC granfd::formats granfd::simulate granfd::analyze granfd_version CLI11::CLI11
+                                        nlohmann_json::nlohmann_json PRIVATE granfd_warnings)
+target_include_directories(granfd_cli PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+set_target_properties(granfd_cli PROPERTIES POSITION_INDEPENDENT_CODE ON)
 if(GRANFD_MPI)
-  target_link_libraries(granfd PRIVATE MPI::MPI_CXX)
-  target_compile_definitions(granfd PRIVATE GRANFD_HAVE_MPI)
+  target_link_libraries(granfd_cli PUBLIC MPI::MPI_CXX)
+  target_compile_definitions(granfd_cli PRIVATE GRANFD_HAVE_MPI)
 endif()
+add_executable(granfd main.cpp)
+target_link_libraries(granfd PRIVATE granfd_cli granfd_warnings)
 
 # `cmake --install build --prefix ~/.local` puts granfd on ~/.local/bin (the libraries are
 # static), with the README, the docs and the examples under share/doc/granfd.
