@@ -11,6 +11,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
 from missing_tool import missing  # noqa: E402
+from small_scene import small_scene  # noqa: E402
 
 try:
     import h5py
@@ -23,29 +24,7 @@ shutil.rmtree(work, ignore_errors=True)
 os.makedirs(work)
 scene = os.path.join(work, "scene.toml")
 with open(scene, "w") as f:
-    f.write("""method = "dsmc-homogeneous"
-dimension = 2
-seed = 3
-realizations = 2
-measurements = ["temperature", "msd", "zero-field-mobility"]
-[box]
-packing_fraction = 0.05
-[[species]]
-name = "A"
-count = 40
-mass = 1.0
-[restitution]
-AA = 0.9
-[thermostat]
-kind = "white-noise"
-xi0_squared = 0.01
-[time]
-dt = 0.1
-equilibration = 1.0
-production = 20.0
-[output]
-interval = 0.5
-""")
+    f.write(small_scene(2, '"temperature", "msd", "zero-field-mobility"'))
 run = os.path.join(work, "run.h5")
 subprocess.run([granfd, "simulate", scene, "-o", run, "-q"], check=True, capture_output=True)
 partial = os.path.join(work, "good.partial.h5")

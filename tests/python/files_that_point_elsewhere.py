@@ -10,6 +10,7 @@ import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
 from missing_tool import missing  # noqa: E402
+from small_scene import small_scene  # noqa: E402
 
 try:
     import h5py
@@ -24,28 +25,7 @@ failures = []
 
 scene = os.path.join(work, "scene.toml")
 with open(scene, "w") as f:
-    f.write("""method = "dsmc-homogeneous"
-dimension = 2
-seed = 3
-measurements = ["temperature", "msd"]
-[box]
-packing_fraction = 0.05
-[[species]]
-name = "A"
-count = 40
-mass = 1.0
-[restitution]
-AA = 0.9
-[thermostat]
-kind = "white-noise"
-xi0_squared = 0.01
-[time]
-dt = 0.1
-equilibration = 1.0
-production = 20.0
-[output]
-interval = 0.5
-""")
+    f.write(small_scene())
 good = os.path.join(work, "good.h5")
 subprocess.run([granfd, "simulate", scene, "-o", good], check=True, capture_output=True)
 with h5py.File(good, "r") as f:
