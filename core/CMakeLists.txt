@@ -5,7 +5,8 @@
 add_library(granfd_core
   src/estimate.cpp
   src/peculiar_temperature.cpp
-  src/species_temperature.cpp)
+  src/species_temperature.cpp
+  src/memory_budget.cpp)
 add_library(granfd::core ALIAS granfd_core)
 target_include_directories(granfd_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)

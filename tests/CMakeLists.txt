@@ -85,6 +85,11 @@ if(GRANFD_SYSTEM_PYTHON)
     set_tests_properties(python_api_equals_the_command_line PROPERTIES LABELS cli
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANFD_BINARY=$<TARGET_FILE:granfd>;GRANFD_SAMPLES=${GRANFD_SAMPLES};MPLBACKEND=Agg")
   endif()
+  # Sizes that lie (deflated extents, atom counts, scenes, --max-memory) refused before allocating.
+  add_test(NAME sizes_that_lie_are_refused
+           COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/sizes_that_lie.py
+                   $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-sizes)
+  set_tests_properties(sizes_that_lie_are_refused PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
   # A real LAMMPS run with fix addforce, analysed through its protocol (examples/lammps-drag).
   add_test(NAME lammps_run_with_a_protocol
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/lammps_run_with_a_protocol.py

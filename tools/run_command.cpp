@@ -4,6 +4,7 @@
 #include <new>
 
 #include "commands.hpp"
+#include "granfd/core/memory_budget.hpp"
 #include "granfd/version.hpp"
 #include "suggestions.hpp"
 
@@ -13,6 +14,10 @@ CommandResult run_command(const std::vector<std::string>& args) {
   CLI::App app{"granfd: driven granular mixtures, their trajectories and their temperatures"};
   app.set_version_flag("--version", std::string("granfd ") + code_version);
   app.require_subcommand(1);
+  std::string max_memory;
+  app.add_option("--max-memory", max_memory,
+                 "the memory a file's or a scene's claims may take (4G, 512M; default half the physical memory)")
+      ->each([](const std::string& text) { set_memory_budget(text, "--max-memory"); });
   add_info_command(app);
   add_validate_command(app);
   add_import_command(app);

@@ -13,6 +13,7 @@
 #include <fstream>
 
 #include "granfd/core/error.hpp"
+#include "granfd/core/memory_budget.hpp"
 
 namespace granfd::hdf5 {
 
@@ -539,7 +540,16 @@ std::vector<T> read_all(hid_t dataset, const std::string& where) {
   require_stored(dataset, where);
   const auto dims = shape(dataset);
   std::size_t n = 1;
-  for (auto d : dims) n *= d;
+  double claimed = sizeof(T);
+  for (auto d : dims) n *= d, claimed *= static_cast<double>(d);
+  // A compressed dataset can claim any shape in a few bytes: what it claims must fit the budget.
+  if (claimed > static_cast<double>(memory_budget())) {
+    std::string shape_text;
+    for (auto d : dims) shape_text += (shape_text.empty() ? "" : " x ") + std::to_string(d);
+    throw FormatError(where + ": its shape [" + shape_text + "] needs " + byte_text(claimed) +
+                      ", over the memory budget of " + byte_text(static_cast<double>(memory_budget())) +
+                      " (--max-memory)");
+  }
   std::vector<T> out(n);
   if (n == 0) return out;
   const H5T_class_t cls = type_class(dataset);

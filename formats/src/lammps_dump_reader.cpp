@@ -112,10 +112,11 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
   m_in.seekg(f0.atoms_offset);
   std::string line;
   std::vector<std::string_view> words;
-  std::vector<std::int64_t> ids(f0.n_atoms);
-  std::vector<std::string> labels(f0.n_atoms, "all");
-  std::vector<double> masses(c0.mass >= 0 ? f0.n_atoms : 0);
-  std::vector<double> z(f0.n_atoms, 0.0);
+  // Grown line by line, not sized by the header: memory follows the lines that parse (a header
+  // claiming 10⁷ atoms over blank lines allocated 483 MB for a 9.8 MB file before refusing).
+  std::vector<std::int64_t> ids;
+  std::vector<std::string> labels;
+  std::vector<double> masses, z;
   for (std::size_t k = 0; k < f0.n_atoms; ++k) {
     read_line(m_in, line);
     const std::string where = m_where + ":" + std::to_string(f0.atoms_line + k);
@@ -123,14 +124,14 @@ LammpsDumpReader::LammpsDumpReader(const std::filesystem::path& path, const Read
     if (words.size() != c0.count)
       throw FormatError(where + ": " + std::to_string(words.size()) + " columns, the ATOMS header names " +
                         std::to_string(c0.count));
-    ids[k] = c0.id >= 0 ? parse_int(words[static_cast<std::size_t>(c0.id)], where) : static_cast<std::int64_t>(k + 1);
-    if (c0.type >= 0)
-      labels[k] = std::string(words[static_cast<std::size_t>(c0.type)]);
-    else if (c0.element >= 0)
-      labels[k] = std::string(words[static_cast<std::size_t>(c0.element)]);
-    if (c0.mass >= 0) masses[k] = parse_double(words[static_cast<std::size_t>(c0.mass)], where);
+    ids.push_back(c0.id >= 0 ? parse_int(words[static_cast<std::size_t>(c0.id)], where)
+                             : static_cast<std::int64_t>(k + 1));
+    labels.emplace_back(c0.type >= 0      ? std::string(words[static_cast<std::size_t>(c0.type)])
+                        : c0.element >= 0 ? std::string(words[static_cast<std::size_t>(c0.element)])
+                                          : std::string("all"));
+    if (c0.mass >= 0) masses.push_back(parse_double(words[static_cast<std::size_t>(c0.mass)], where));
     const int zc = c0.position[2] >= 0 ? c0.position[2] : -1;
-    if (zc >= 0) z[k] = parse_double(words[static_cast<std::size_t>(zc)], where);
+    z.push_back(zc >= 0 ? parse_double(words[static_cast<std::size_t>(zc)], where) : 0.0);
   }
   if (c0.id < 0) m_info.warnings.push_back(m_where + ": no id column; rows are taken in the same order in every frame");
   std::vector<std::size_t> order(ids.size());

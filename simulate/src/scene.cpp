@@ -11,6 +11,7 @@
 #include <toml.hpp>
 
 #include "granfd/core/error.hpp"
+#include "granfd/core/memory_budget.hpp"
 #include "granfd/formats/input_file.hpp"
 #include "granfd/formats/toml_table.hpp"
 
@@ -140,6 +141,15 @@ void parse_box(TomlTable& top, Scene& s, const std::string& name) {
   const int given = static_cast<int>(box->has("side")) + static_cast<int>(box->has("packing_fraction")) +
                     static_cast<int>(box->has("number_density"));
   if (given != 1) throw InputError(name + ": [box] needs exactly one of side, packing_fraction, number_density");
+  // The state of every particle must fit the memory budget: checked here, not met by "out of
+  // memory" mid-run (20 species of 10⁸ passed --check). About 256 bytes a particle: its state, the
+  // engine's record and cells, and a frame of output buffers.
+  double all = 0.0;
+  for (const auto& sp : s.species) all += static_cast<double>(sp.count);
+  if (constexpr double per_particle = 256.0; all * per_particle > static_cast<double>(memory_budget()))
+    throw InputError(name + ": [[species]] counts add up to " + short_number(all) + " particles, about " +
+                     byte_text(all * per_particle) + " of state, over the memory budget of " +
+                     byte_text(static_cast<double>(memory_budget())) + " (--max-memory)");
   // The density and φ are those of the particles that act: test particles are at infinite dilution.
   double N = 0.0, particle_volume = 0.0;
   for (const auto& sp : s.species)
