@@ -505,6 +505,7 @@ void H5mdReader::read_fixed_particle_data(hid_t file, const std::string& group) 
     } else if (hdf5::is_group(file, path)) {
       auto ds = hdf5::open_dataset(file, path + "/value", m_where);
       require_integers(ds.id(), where + "/value");
+      hdf5::require_stored(ds.id(), where + "/value");  // every frame is read below
       const auto shape = hdf5::shape(ds.id());
       if (shape.size() != 2 || shape[1] != N) throw FormatError(where + "/value is not [frames][N]");
       if (shape[0] == 0) throw FormatError(where + "/value has no frames");
@@ -546,6 +547,9 @@ void H5mdReader::read_fixed_particle_data(hid_t file, const std::string& group) 
     }
   }
   assign_species(m_info, labels);
+  if (!our_names.empty() && species.empty())  // a dangling link or a missing dataset: not one species
+    throw FormatError(m_where + ": " + group + "/species is missing or unreadable, and /parameters/granfd names " +
+                      std::to_string(our_names.size()) + " species");
   if (!our_names.empty()) {
     // Keep our own species order (index = stored value), even for a species with no particle.
     m_info.species_names = our_names;

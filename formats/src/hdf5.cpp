@@ -1,15 +1,18 @@
 #include "hdf5.hpp"
 
 #include <poll.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
 #include <fstream>
 
 #include "granfd/core/error.hpp"
@@ -516,6 +519,36 @@ void require_stored(hid_t dataset, const std::string& where) {
     }
   }
   const auto dims = shape(dataset);
+  // A chunked dataset's index is walked by the calls below, chunk by chunk: a shape of 10¹² over
+  // chunks of 64 took minutes. Every chunk a writer wrote costs the file at least a byte, so more
+  // chunks than the file has bytes were never written.
+  {
+    Handle dcpl(H5Dget_create_plist(dataset));
+    if (dcpl.valid() && H5Pget_layout(dcpl.id()) == H5D_CHUNKED && !dims.empty()) {
+      std::vector<hsize_t> chunk(dims.size(), 1);
+      H5Pget_chunk(dcpl.id(), static_cast<int>(chunk.size()), chunk.data());
+      double chunks = 1;
+      for (std::size_t a = 0; a < dims.size(); ++a)
+        chunks *= std::ceil(static_cast<double>(dims[a]) / static_cast<double>(std::max<hsize_t>(chunk[a], 1)));
+      // The bytes stored on disk: not H5Fget_filesize (the end of the address space, which a lying
+      // index moves as far as it likes), nor the apparent size (such a file is sparse).
+      std::uintmax_t file_bytes = 0;
+      if (const ssize_t n = H5Fget_name(dataset, nullptr, 0); n > 0) {
+        std::string name(static_cast<std::size_t>(n), '\0');
+        H5Fget_name(dataset, name.data(), name.size() + 1);
+        struct stat st {};
+        if (::stat(name.c_str(), &st) == 0)
+          file_bytes = std::min<std::uintmax_t>(static_cast<std::uintmax_t>(st.st_size),
+                                                static_cast<std::uintmax_t>(st.st_blocks) * 512);
+      }
+      if (file_bytes > 0 && chunks > static_cast<double>(file_bytes)) {
+        std::string shape_text;
+        for (auto d : dims) shape_text += (shape_text.empty() ? "" : " x ") + std::to_string(d);
+        throw FormatError(where + ": its shape [" + shape_text + "] claims " + short_number(chunks) +
+                          " chunks in a file of " + byte_text(static_cast<double>(file_bytes)) + " (never written)");
+      }
+    }
+  }
   double claimed = 1;
   for (auto d : dims) claimed *= static_cast<double>(d);
   Handle type(H5Dget_type(dataset));
@@ -537,7 +570,6 @@ void require_stored(hid_t dataset, const std::string& where) {
 
 template <class T>
 std::vector<T> read_all(hid_t dataset, const std::string& where) {
-  require_stored(dataset, where);
   const auto dims = shape(dataset);
   std::size_t n = 1;
   double claimed = sizeof(T);
@@ -550,6 +582,7 @@ std::vector<T> read_all(hid_t dataset, const std::string& where) {
                       ", over the memory budget of " + byte_text(static_cast<double>(memory_budget())) +
                       " (--max-memory)");
   }
+  require_stored(dataset, where);
   std::vector<T> out(n);
   if (n == 0) return out;
   const H5T_class_t cls = type_class(dataset);

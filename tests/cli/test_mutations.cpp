@@ -7,8 +7,11 @@
 // below, not mutated: a mutant of a hang is mostly a hang). The same run is part of
 // `scripts/test --sanitize`. The coverage-guided fuzzers (scripts/fuzz) go further.
 #include <gtest/gtest.h>
+#include <hdf5.h>
+#include <sys/stat.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
 #include <fstream>
 #include <random>
@@ -152,5 +155,113 @@ TEST(Mutations, EveryFindingIsRefusedInTime) {
 }
 
 TEST(Mutations, ScenesNeverCrashHangOrFail) { mutation_run("scene", ".toml", true, 75, {"simulate --check FILE"}); }
+
+}  // namespace granfd
+
+namespace granfd {
+
+namespace {
+
+// Every dataset of an HDF5 file, by path.
+std::vector<std::string> datasets_of(hid_t file) {
+  std::vector<std::string> out;
+  H5Ovisit(
+      file, H5_INDEX_NAME, H5_ITER_INC,
+      [](hid_t, const char* name, const H5O_info_t* info, void* data) -> herr_t {
+        if (info->type == H5O_TYPE_DATASET) static_cast<std::vector<std::string>*>(data)->push_back(name);
+        return 0;
+      },
+      &out);
+  return out;
+}
+
+// Replaces dataset `path` of `file` by one of the structures that point elsewhere or lie about
+// their size: 0 an external link to a FIFO, 1 a dangling soft link, 2 a virtual dataset whose
+// source is missing, 3 external raw storage in a neighbouring file, 4 a deflated extent of 10¹²
+// along the first axis with one chunk written.
+void replace_dataset(hid_t file, const std::string& path, int kind, const std::filesystem::path& dir) {
+  const hid_t old = H5Dopen2(file, path.c_str(), H5P_DEFAULT);
+  const hid_t space = H5Dget_space(old);
+  const hid_t type = H5Dget_type(old);
+  const int rank = std::max(1, H5Sget_simple_extent_ndims(space));
+  std::vector<hsize_t> dims(static_cast<std::size_t>(rank), 1);
+  if (H5Sget_simple_extent_ndims(space) > 0) H5Sget_simple_extent_dims(space, dims.data(), nullptr);
+  H5Dclose(old);
+  H5Ldelete(file, path.c_str(), H5P_DEFAULT);
+  const hid_t dcpl = H5Pcreate(H5P_DATASET_CREATE);
+  const hid_t native = H5Tget_native_type(type, H5T_DIR_DEFAULT);
+  if (kind == 0) {
+    H5Lcreate_external((dir / "fifo.h5").c_str(), "/data", file, path.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  } else if (kind == 1) {
+    H5Lcreate_soft("/nowhere/at/all", file, path.c_str(), H5P_DEFAULT, H5P_DEFAULT);
+  } else if (kind == 2 || kind == 3) {
+    const hid_t vspace = H5Screate_simple(rank, dims.data(), nullptr);
+    if (kind == 2) {
+      H5Pset_virtual(dcpl, vspace, (dir / "missing.h5").c_str(), "/data", vspace);
+    } else {
+      hsize_t bytes = H5Tget_size(native);
+      for (auto d : dims) bytes *= d;
+      H5Pset_external(dcpl, (dir / "neighbour.bin").c_str(), 0, bytes);
+    }
+    const hid_t d = H5Dcreate2(file, path.c_str(), native, vspace, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    H5Dclose(d), H5Sclose(vspace);
+  } else {
+    std::vector<hsize_t> huge = dims, chunk = dims;
+    huge[0] = hsize_t{1000000000000};
+    chunk[0] = 64;
+    const hid_t hspace = H5Screate_simple(rank, huge.data(), nullptr);
+    H5Pset_chunk(dcpl, rank, chunk.data());
+    H5Pset_deflate(dcpl, 1);
+    const hid_t d = H5Dcreate2(file, path.c_str(), native, hspace, H5P_DEFAULT, dcpl, H5P_DEFAULT);
+    std::vector<hsize_t> start(static_cast<std::size_t>(rank), 0);
+    hsize_t n = 1;
+    for (auto c : chunk) n *= c;
+    std::vector<unsigned char> zeros(n * H5Tget_size(native), 0);
+    const hid_t mem = H5Screate_simple(rank, chunk.data(), nullptr);
+    H5Sselect_hyperslab(hspace, H5S_SELECT_SET, start.data(), nullptr, chunk.data(), nullptr);
+    H5Dwrite(d, native, mem, hspace, H5P_DEFAULT, zeros.data());
+    H5Sclose(mem), H5Dclose(d), H5Sclose(hspace);
+  }
+  H5Tclose(native), H5Tclose(type), H5Pclose(dcpl), H5Sclose(space);
+}
+
+}  // namespace
+
+// The structural mutants of round two: every dataset of every H5MD seed replaced, in turn, by an
+// external link (to a FIFO: following it blocks), a dangling soft link, a virtual dataset whose
+// source is missing, external raw storage and a deflated extent of 10¹²; each through info and
+// analyze with a time limit. Refused (2, 3) or read (0); a hang, a signal or exit 4 fails.
+TEST(Mutations, H5mdStructuresThatPointElsewhereOrLieNeverHangOrFail) {
+  const auto dir = test::temp_path("structures");
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  ASSERT_EQ(::mkfifo((dir / "fifo.h5").c_str(), 0644), 0);
+  std::ofstream(dir / "neighbour.bin", std::ios::binary) << std::string(1 << 20, '\x7f');
+  std::size_t runs = 0, refused = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(corpus / "h5md")) {
+    const hid_t seed = H5Fopen(entry.path().c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+    ASSERT_GE(seed, 0) << entry.path();
+    const auto paths = datasets_of(seed);
+    H5Fclose(seed);
+    for (std::size_t p = 0; p < paths.size(); ++p)
+      for (int kind = 0; kind < 5; ++kind) {
+        const auto mutant = dir / (entry.path().stem().string() + "." + std::to_string(p) + "." + std::to_string(kind) + ".h5");
+        std::filesystem::copy_file(entry.path(), mutant, std::filesystem::copy_options::overwrite_existing);
+        const hid_t f = H5Fopen(mutant.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
+        ASSERT_GE(f, 0);
+        replace_dataset(f, paths[p], kind, dir);
+        H5Fclose(f);
+        for (const char* command : {"info", "analyze"}) {
+          const Outcome o = run(std::string(command) + " " + mutant.string(), 20);
+          ++runs;
+          refused += o.exit_code != 0 ? 1 : 0;
+          EXPECT_TRUE(o.exit_code == 0 || o.exit_code == 2 || o.exit_code == 3)
+              << "granfd " << command << " " << mutant << " (" << paths[p] << ", kind " << kind << ") exited "
+              << o.exit_code << (o.exit_code == 124 ? " (timed out)" : "") << ": " << o.err.substr(0, 500);
+        }
+      }
+  }
+  std::cout << "structures: " << runs << " runs, " << refused << " refused\n";
+}
 
 }  // namespace granfd
