@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "../formats/synthetic.hpp"
+#include "granfd/core/error.hpp"
 #include "granfd/formats/h5md_writer.hpp"
 #include "run.hpp"
 
@@ -295,34 +296,23 @@ std::size_t processes_with(const std::string& text) {
   return n;
 }
 
+// 2000 disks of a dilute gas for `production` time units (seconds of CPU): runs to interrupt or
+// to race.
+std::string long_run_scene(int realizations, const std::string& measurements, double production, double interval) {
+  return "method = \"dsmc-homogeneous\"\nseed = 3\nrealizations = " + std::to_string(realizations) +
+         "\nmeasurements = [" + measurements +
+         "]\n[box]\nnumber_density = 0.1\n[[species]]\nname = \"A\"\ncount = 2000\nmass = 1.0\n[restitution]\n"
+         "all = 0.8\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.1\n[time]\ndt = 0.05\nequilibration = 1\n"
+         "production = " + number_text(production) + "\n[output]\ninterval = " + number_text(interval) + "\n";
+}
+
 }  // namespace
 
 TEST(CliHostile, RealizationsInChildrenStopWithTheParentAndItSaysWhatFinished) {
   // Two realizations at a time, each long; the parent signalled in the middle. SIGTERM: it stops
   // the children, names what finished and what was stopped, and dies of the signal (143); SIGKILL
   // leaves it no say, and the children end with it (their parent-death signal).
-  const auto scene_path = file_with("long.toml", R"(method = "dsmc-homogeneous"
-seed = 3
-realizations = 4
-measurements = ["temperature", "msd"]
-[box]
-number_density = 0.1
-[[species]]
-name = "A"
-count = 2000
-mass = 1.0
-[restitution]
-all = 0.8
-[thermostat]
-kind = "white-noise"
-xi0_squared = 0.1
-[time]
-dt = 0.05
-equilibration = 5
-production = 20000
-[output]
-interval = 50.0
-)");
+  const auto scene_path = file_with("long.toml", long_run_scene(4, "\"temperature\", \"msd\"", 20000, 50.0));
   for (const char* signal : {"TERM", "KILL"}) {
     const auto out = test::temp_path(std::string("children_") + signal + ".h5");
     // In a subshell, so that the harness's redirection takes the whole line's output.
@@ -392,27 +382,7 @@ TEST(CliHostile, ASecondWriterOfTheSameOutputIsRefusedWithOrWithoutOverwrite) {
   // One simulate writes f.h5 for a few seconds; a second one aimed at the same path, with
   // --overwrite or without, is refused in one line naming the first's pid, and the first's file
   // is whole (validate passes). Before: both exited 0 and validate refused the file.
-  const auto scene_path = file_with("writer.toml", R"(method = "dsmc-homogeneous"
-seed = 3
-measurements = ["temperature"]
-[box]
-number_density = 0.1
-[[species]]
-name = "A"
-count = 2000
-mass = 1.0
-[restitution]
-all = 0.8
-[thermostat]
-kind = "white-noise"
-xi0_squared = 0.1
-[time]
-dt = 0.05
-equilibration = 1
-production = 12000
-[output]
-interval = 1.0
-)");
+  const auto scene_path = file_with("writer.toml", long_run_scene(1, "\"temperature\"", 12000, 1.0));
   const auto out = test::temp_path("two_writers.h5");
   std::filesystem::remove(out);
   const auto r = test::granfd("--version >/dev/null; (" + std::string(GRANFD_BINARY) + " simulate -q " +
