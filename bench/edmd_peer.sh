@@ -26,7 +26,8 @@ cpu() { awk '{print $1 + $2}' "$work/time"; }
 echo "pair  peer_Mcoll_per_cpu_s  granfd_Mcoll_per_cpu_s  ratio"
 for k in $(seq 1 "$pairs"); do
   # shellcheck disable=SC2086  # $ends is two words
-  /usr/bin/time -f "%U %S" -o "$work/time" taskset -c 0 "$work/md2d" "$work/init.sph" $ends > "$work/peer.out"
+  # In the work folder: the peer writes its snapshots and pressure logs where it runs.
+  (cd "$work" && /usr/bin/time -f "%U %S" -o "$work/time" taskset -c 0 "$work/md2d" "$work/init.sph" $ends > "$work/peer.out")
   peer_rate=$(awk -v cpu="$(cpu)" '{for (i = 1; i <= NF; ++i) if ($i ~ /^coll_prod=/) {split($i, a, "="); printf "%.4f", a[2] / cpu / 1e6}}' "$work/peer.out")
   /usr/bin/time -f "%U %S" -o "$work/time" taskset -c 0 "$granfd" simulate -q --overwrite "$peer/scene_$n.toml" -o "$work/g.h5" > "$work/g.out"
   granfd_rate=$(awk -v cpu="$(cpu)" '/collisions:/ {printf "%.4f", $2 / cpu / 1e6}' "$work/g.out")
