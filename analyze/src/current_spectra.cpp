@@ -195,6 +195,9 @@ void report_current_spectra(Ensemble& ens, AnalysisReport& r) {
                     std::to_string(modes) + " (series *_current_spectrum, lag_time = k), and ν = 1/(k² τ_k) from the " +
                     "transverse currents' integrated autocorrelation times (transverse_viscosity); S_⊥(k_min) = " +
                     format_estimate(modes_report.transverse.front()));
+  // A curve carries no flag of its own: a flagged ν says so here.
+  if (!modes_report.viscosity.front().warning.empty())
+    r.notes.push_back("currents: ν(k) " + modes_report.viscosity.front().warning);
   r.collective_modes = std::move(modes_report);
 }
 

@@ -33,6 +33,17 @@ struct MeanVariance {
 
 }  // namespace
 
+namespace {
+
+// t_ν(0.8413): the half-width of a 68.27 % interval in standard errors, for ν (possibly
+// fractional) degrees of freedom.
+double one_sigma_t(double degrees_of_freedom) {
+  const boost::math::students_t t(degrees_of_freedom);
+  return boost::math::quantile(t, 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0)));
+}
+
+}  // namespace
+
 double student_t_quantile(std::size_t samples, double p) {
   if (samples < 2) return std::nan("");
   const boost::math::students_t t(static_cast<double>(samples - 1));
@@ -40,7 +51,7 @@ double student_t_quantile(std::size_t samples, double p) {
 }
 
 double student_t_factor(std::size_t samples) {
-  return student_t_quantile(samples, 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0)));
+  return samples < 2 ? std::nan("") : one_sigma_t(static_cast<double>(samples - 1));
 }
 
 Estimate sample_mean(std::span<const double> samples, const std::string& over) {
@@ -158,8 +169,7 @@ TimeAverage time_average(std::span<const double> samples) {
   r.window = window * r.block_size;
   r.degrees_of_freedom = std::max(1.0, m / (2.0 * static_cast<double>(window) + 1.0));
   r.mean.samples = static_cast<std::size_t>(r.degrees_of_freedom) + 1;
-  const double p = 0.5 + 0.5 * std::erf(1.0 / std::sqrt(2.0));
-  r.mean.error = se * boost::math::quantile(boost::math::students_t(r.degrees_of_freedom), p);
+  r.mean.error = se * one_sigma_t(r.degrees_of_freedom);
   r.resolved = closed;
   if (!closed)
     add_warning(r.mean, "the autocorrelation window did not close in " + std::to_string(n) +

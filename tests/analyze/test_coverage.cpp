@@ -181,7 +181,8 @@ TEST(Coverage, TheTimeAverageOfAWeaklyCorrelatedSeriesCoversAtTheNominalRate) {
 
 // A series far shorter than its correlation time (τ_int = 400 in 1000 samples: the error covers
 // 41 % with 0.55 of the exact width) underestimates its τ_int, the more so the shorter it looks;
-// no test on one run can tell which runs are wrong, but the regime is flagged in most of them.
+// no test on one run can tell which runs are wrong; the regime is flagged in over 30 % of them
+// (42 % measured: the runs whose τ_int looks long enough escape the flag).
 // Longer series (md-mixture's T_B: τ_int ≈ 86 of 4000 samples) almost never.
 TEST(Coverage, ASeriesShorterThanItsCorrelationTimeSaysSoInMostRuns) {
   std::mt19937_64 rng(7);

@@ -65,7 +65,7 @@ struct TimeAverage {
 /// in pairs (its τ_int halves in the new samples, the variance of its mean is unchanged) and
 /// summed again, so the cost stays O(n) and the block stays far below τ_int. Three checks, each a
 /// warning: a window that never closes (the series is shorter than ≈ 12 τ_int: the error is a
-/// lower bound), a series of fewer than 30 τ_int (its τ_int is underestimated: the error may be
+/// lower bound), a series of fewer than 15 τ_int (its τ_int is underestimated: the error may be
 /// too small), and the blocking error (Flyvbjerg & Petersen, J. Chem. Phys. 91, 461 (1989))
 /// at blocks ≥ 2W with ≥ 16 blocks above it by more than three of its own standard deviations
 /// (correlations slower than the window: the error is too small).
