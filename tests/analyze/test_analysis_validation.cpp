@@ -217,6 +217,36 @@ TEST(AnalysisValidation, DiffusionErrorBarsFromOriginBlocksCoverTheExactAnswer) 
   std::cout << "D within 2σ in " << covered << " of 40 runs\n";
 }
 
+TEST(AnalysisValidation, TheLagZeroResponseCoversItsExactValueAtTheNominalRate) {
+  // R_s(0) = 1/(2m) exactly. With the control variate, what remains of a kick's R(0) is
+  // (1/N) Σ cos²(k x_i)/m, a function of positions that kicks half a time unit apart share: kicks
+  // are not independent samples of it. 200 runs of 50 OU particles, 600 kicks each: within 1σ in
+  // 68.3 % of runs, binomial spread 6.6, so at least 136.6 − 3·6.6 ≈ 117 must cover it (400 runs:
+  // 65.5 ± 2.4 %). Kicks taken as independent samples (blocks = kicks, as granfd did before
+  // 2026-12-20) cover it in 29 % of runs (400 runs): at most half may.
+  int covered = 0, covered_per_kick = 0;
+  for (int seed = 500; seed < 700; ++seed) {
+    const auto path = run(ou_scene(static_cast<std::uint64_t>(seed), 50,
+                                   "measurements = [\"response\"]\n[output]\ninterval = 0.25\n[perturbation.kick]\n"
+                                   "amplitude = 0.02\nmode = 2\ninterval = 0.5",
+                                   "dt = 0.05\nequilibration = 10\nproduction = 300"),
+                          "r0_coverage");
+    for (const std::size_t blocks : {std::size_t{8}, std::size_t{1000000}}) {
+      AnalysisOptions o;
+      o.max_lag = 0.25;
+      o.blocks = blocks;
+      Ensemble e({path}, o);
+      const auto r = compute_response(e);
+      const bool within = std::abs(r.response[0].value[0] - 1.0 / (2 * m)) <= r.response[0].error[0];
+      (blocks == 8 ? covered : covered_per_kick) += within ? 1 : 0;
+    }
+  }
+  std::cout << "R(0) within 1σ in " << covered << " of 200 runs (kicks as independent samples: " << covered_per_kick
+            << ")\n";
+  EXPECT_GE(covered, 117);
+  EXPECT_LE(covered_per_kick, 100);
+}
+
 TEST(AnalysisValidation, LammpsTextDumpAndH5mdGiveTheSameMsd) {
   const std::filesystem::path samples = GRANFD_SAMPLES;
   AnalysisOptions text_options;
