@@ -4,7 +4,7 @@
 #include <cmath>
 #include <numbers>
 
-#include "granfd/core/contact_value.hpp"
+#include "granfd/core/method_traits.hpp"
 #include "granfd/core/vocabulary.hpp"
 
 namespace granfd {
@@ -51,7 +51,7 @@ std::optional<std::vector<double>> gaussian_temperatures(const KineticTheoryInpu
   for (auto c : p.coupled) driven = driven || c != 0;
   if (!driven) return std::nullopt;
   const double phi = p.packing_fraction;
-  const double chi = *method == Method::edmd ? henderson_contact_value(phi) : 1.0;
+  const double chi = contact_value(*method, phi);
   // Start from the driving's own scale and iterate Newton with a numerical Jacobian.
   std::vector<double> T(S, *driving == ThermostatKind::heat_bath ? p.bath_temperature : 1.0);
   for (int iteration = 0; iteration < 200; ++iteration) {

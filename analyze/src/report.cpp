@@ -8,7 +8,7 @@
 
 #include "granfd/analyze/kinetic_theory.hpp"
 #include "granfd/core/error.hpp"
-#include "granfd/core/vocabulary.hpp"
+#include "granfd/core/method_traits.hpp"
 #include "products.hpp"
 
 namespace granfd {
@@ -206,9 +206,11 @@ void add_theory(const Ensemble& ens, AnalysisReport& r) {
       in.number_density.push_back(static_cast<double>(ens.system_count(s)) / ens.info(0).box.volume());
     }
     if (const auto T = gaussian_temperatures(in)) {
+      const auto method = kind_named(physics->method, method_names);
+      const bool enskog = method && traits_of(*method).enskog_contact_value;
       for (std::size_t s = 0; s < S; ++s) r.species[s].theory_temperature = (*T)[s];
       r.notes.push_back(std::string("theory: Gaussian Enskog–Boltzmann stationary T_s (Barrat & Trizac 2002), χ = ") +
-                        (kind_named(physics->method, method_names) == Method::edmd ? "Henderson" : "1"));
+                        (enskog ? "Henderson" : "1"));
     }
   }
 }

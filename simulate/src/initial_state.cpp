@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "granfd/core/error.hpp"
+#include "granfd/core/method_traits.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/formats/unwrap.hpp"
 #include "granfd/simulate/engines.hpp"
@@ -95,7 +96,7 @@ ParticleState initial_state(const Scene& scene, std::uint64_t realization) {
   }
   RandomStream rng(scene.seed, StreamPurpose::initial_state, realization);
   for (double& x : st.position) x = rng.uniform() * scene.box;
-  if (scene.method == Method::edmd && scene.initial_state.empty()) {
+  if (traits_of(scene.method).hard_core && scene.initial_state.empty()) {
     // Hard disks may not overlap: placed afresh, from their own stream.
     std::vector<double> diameter;
     for (const auto& sp : scene.species) diameter.push_back(sp.diameter);

@@ -11,6 +11,7 @@
 #include <toml.hpp>
 
 #include "granfd/core/error.hpp"
+#include "granfd/core/method_traits.hpp"
 #include "granfd/core/memory_budget.hpp"
 #include "granfd/formats/input_file.hpp"
 #include "granfd/formats/toml_table.hpp"
@@ -163,7 +164,7 @@ void parse_box(TomlTable& top, Scene& s, const std::string& name) {
     const double n = box->number("number_density", std::nullopt, 0.0, 1e6, true);
     s.box = std::pow(N / n, 1.0 / s.dimension);
   } else {
-    const double phi_max = s.method == Method::edmd ? 0.5 : 0.9;
+    const double phi_max = traits_of(s.method).max_packing_fraction;
     const double phi = box->number("packing_fraction", std::nullopt, 0.0, phi_max, true);  // given: exact limit
     if (particle_volume == 0.0) throw box->error("packing_fraction", "needs species with non-zero diameter");
     s.box = std::pow(particle_volume / phi, 1.0 / s.dimension);
@@ -172,7 +173,7 @@ void parse_box(TomlTable& top, Scene& s, const std::string& name) {
   if (!(s.box <= 1e9))
     throw box->error(box->has("number_density") ? "number_density" : "packing_fraction",
                      "makes a box side of " + number_text(s.box) + " (at most 1e9, as for side)");
-  if (box->has("cell_size") && s.method != Method::dsmc_cells)
+  if (box->has("cell_size") && !traits_of(s.method).has_cells)
     throw box->error("cell_size", "is for dsmc-cells only (method " + std::string(s.method_name()) + " has no cells)");
   s.cell_size = box->number("cell_size", 0.0, 0.0, s.box);
   if (s.cell_size > 0) {
@@ -182,17 +183,18 @@ void parse_box(TomlTable& top, Scene& s, const std::string& name) {
       throw box->error("cell_size", "= " + number_text(s.cell_size) + " makes " + short_number(cells) + " cells for " +
                                         std::to_string(s.n_particles()) + " particles (at most 8 cells per particle)");
   }
-  if (box->has("avoid_repeat_collisions") && s.method != Method::dsmc_cells)
+  if (box->has("avoid_repeat_collisions") && !traits_of(s.method).has_cells)
     throw box->error("avoid_repeat_collisions", "is for dsmc-cells only (method " + std::string(s.method_name()) +
                                                     " has no cells)");
   s.avoid_repeat_collisions = box->boolean("avoid_repeat_collisions", false);
   box->refuse_unknown();
   // The limits with a relative tolerance of 1e-12: φ = 0.5 given is 0.5 after L = (V/φ)^{1/d}.
-  const double phi_limit = s.method == Method::edmd ? 0.5 : 0.9;
+  const MethodTraits& traits = traits_of(s.method);
+  const double phi_limit = traits.max_packing_fraction;
   if (s.packing_fraction() > phi_limit * (1 + 1e-12))
     throw InputError(name + ": [box] packing fraction " + number_text(s.packing_fraction()) + " is above " +
                      number_text(phi_limit) + " for " + std::string(s.method_name()) +
-                     (s.method == Method::edmd ? "" : " (a dilute-gas method; hard disks jam near 0.9)"));
+                     std::string(traits.packing_reason));
 }
 
 // [thermostat]: white noise, heat bath or none.
@@ -351,13 +353,14 @@ void parse_edmd(TomlTable& top, Scene& s, const std::string& name) {
 
 // What the sections imply together: a measurement needs its perturbation, and so on.
 void check_consistency(const Scene& s, const std::string& name) {
-  if (s.method == Method::edmd)
+  if (!traits_of(s.method).point_particles)
     for (const auto& sp : s.species) {
       if (!(sp.diameter > 0.0))
-        throw InputError(name + ": species " + sp.name + " has diameter 0, which edmd cannot simulate");
+        throw InputError(name + ": species " + sp.name + " has diameter 0, which " + s.method_name() + " cannot simulate");
       if (sp.test_particles)
         throw InputError(name + ": species " + sp.name +
-                         " has test_particles = true, which edmd cannot simulate (its contacts are geometric: use "
+                         " has test_particles = true, which " + s.method_name() +
+                         " cannot simulate (its contacts are geometric: use "
                          "dsmc-homogeneous or dsmc-cells)");
     }
   if (s.measurements.mobility && !s.drag.enabled)
@@ -396,7 +399,7 @@ Scene parse_scene(const std::string& text, const std::string& name) {
   std::vector<std::string> method_choices;
   for (const auto& [kind, label] : method_names) method_choices.emplace_back(label);
   s.method = *kind_named(top.string("method", std::nullopt, method_choices), method_names);
-  s.dimension = static_cast<int>(top.integer("dimension", 2, 2, s.method == Method::edmd ? 2 : 3));
+  s.dimension = static_cast<int>(top.integer("dimension", 2, 2, traits_of(s.method).max_dimension));
   s.seed = static_cast<std::uint64_t>(top.integer("seed", std::nullopt, 0, INT64_MAX));
   s.realizations = static_cast<std::size_t>(top.integer("realizations", 1, 1, 1000000));
   s.initial_temperature = top.number("initial_temperature", 1.0, 0.0, 1e12, true);

@@ -1,4 +1,4 @@
-// What every engine must do, the same test for each (dsmc-homogeneous, dsmc-cells, edmd): the
+// What every engine must do, the same test for each (every row of core/method_traits.hpp): the
 // conservation laws and the energy bookkeeping of its collisions, the exact answers of
 // equilibrium (equipartition under a heat bath, the Boltzmann/Enskog collision rate),
 // determinism by seed, and the perturbation markers written as scheduled.
@@ -10,7 +10,7 @@
 
 #include "../formats/synthetic.hpp"
 #include "../sigma.hpp"
-#include "granfd/core/contact_value.hpp"
+#include "granfd/core/method_traits.hpp"
 #include "granfd/core/estimate.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/simulate/engines.hpp"
@@ -22,20 +22,21 @@ namespace granfd {
 
 namespace {
 
-class Conformance : public ::testing::TestWithParam<const char*> {
+class Conformance : public ::testing::TestWithParam<Method> {
  protected:
   // A two-species scene for the engine under test: disks of σ = 1 at packing fraction φ.
   [[nodiscard]] std::string scene(std::size_t n_a, std::size_t n_b, double m_b, const std::string& alpha,
                                   const std::string& thermostat, const std::string& time, double phi = 0.05,
                                   const std::string& extra = "") const {
-    return std::string("method = \"") + GetParam() + "\"\nseed = 29\n" + extra +
+    return std::string("method = \"") + method_name() + "\"\nseed = 29\n" + extra +
            "\n[box]\npacking_fraction = " + std::to_string(phi) + "\n[[species]]\nname = \"A\"\ncount = " +
            std::to_string(n_a) + "\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = " + std::to_string(n_b) +
            "\nmass = " + std::to_string(m_b) + "\n[restitution]\n" + alpha + "\n[thermostat]\n" + thermostat +
            "\n[time]\n" + time + "\n";
   }
+  [[nodiscard]] static std::string method_name() { return std::string(name_of(GetParam())); }
   [[nodiscard]] std::string name(const std::string& what) const {
-    std::string n = std::string(GetParam()) + "_" + what;
+    std::string n = method_name() + "_" + what;
     for (char& c : n)
       if (c == '-') c = '_';
     return n;
@@ -144,7 +145,7 @@ TEST_P(Conformance, TheElasticCollisionRateIsBoltzmannsOrEnskogs) {
           "[output]\ninterval = 1.0\n",
       name("rate"));
   const auto summary = run_realization(s, 0, test::temp_path(name("rate") + ".h5"));
-  const double chi = std::string(GetParam()) == "edmd" ? henderson_contact_value(phi) : 1.0;
+  const double chi = contact_value(GetParam(), phi);
   const double exact = 2 * s.number_density() * chi * std::sqrt(std::numbers::pi);
   const Estimate nu = test::collision_frequency(summary.output, 1000);
   EXPECT_WITHIN_SIGMA(nu, exact, 4);
@@ -178,9 +179,18 @@ TEST_P(Conformance, TheMarkersAreWrittenAsScheduled) {
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Engines, Conformance, ::testing::Values("dsmc-homogeneous", "dsmc-cells", "edmd"),
-                         [](const ::testing::TestParamInfo<const char*>& test_info) {
-                           std::string n = test_info.param;
+void PrintTo(Method m, std::ostream* os) { *os << name_of(m); }
+
+// Every engine of the method table, none listed by hand.
+std::vector<Method> every_method() {
+  std::vector<Method> out;
+  for (const auto& t : method_traits) out.push_back(t.method);
+  return out;
+}
+
+INSTANTIATE_TEST_SUITE_P(Engines, Conformance, ::testing::ValuesIn(every_method()),
+                         [](const ::testing::TestParamInfo<Method>& test_info) {
+                           std::string n(name_of(test_info.param));
                            for (char& c : n)
                              if (c == '-') c = '_';
                            return n;
