@@ -6,6 +6,7 @@ add_library(granfd_formats
   src/h5md_reader.cpp
   src/h5md_writer.cpp
   src/lammps_dump_reader.cpp
+  src/array_reader.cpp
   src/extxyz_reader.cpp
   src/unwrap.cpp
   src/import.cpp

@@ -12,10 +12,15 @@ pybind11_add_module(_granfd module.cpp)
 target_link_libraries(_granfd PRIVATE granfd_cli granfd_warnings)
 set(GRANFD_PYTHON_DIR ${CMAKE_BINARY_DIR}/python/granfd)
 set_target_properties(_granfd PROPERTIES LIBRARY_OUTPUT_DIRECTORY ${GRANFD_PYTHON_DIR})
-add_custom_command(OUTPUT ${GRANFD_PYTHON_DIR}/__init__.py
-                   COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/granfd/__init__.py ${GRANFD_PYTHON_DIR}/__init__.py
-                   DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/granfd/__init__.py)
-add_custom_target(granfd_python_package ALL DEPENDS ${GRANFD_PYTHON_DIR}/__init__.py _granfd)
+set(GRANFD_PYTHON_SOURCES __init__.py plot.py)
+set(GRANFD_PYTHON_COPIES "")
+foreach(source ${GRANFD_PYTHON_SOURCES})
+  add_custom_command(OUTPUT ${GRANFD_PYTHON_DIR}/${source}
+                     COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/granfd/${source} ${GRANFD_PYTHON_DIR}/${source}
+                     DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/granfd/${source})
+  list(APPEND GRANFD_PYTHON_COPIES ${GRANFD_PYTHON_DIR}/${source})
+endforeach()
+add_custom_target(granfd_python_package ALL DEPENDS ${GRANFD_PYTHON_COPIES} _granfd)
 install(TARGETS _granfd LIBRARY DESTINATION lib/python3/dist-packages/granfd)
-install(FILES granfd/__init__.py DESTINATION lib/python3/dist-packages/granfd)
+install(FILES granfd/__init__.py granfd/plot.py DESTINATION lib/python3/dist-packages/granfd)
 set(GRANFD_PYTHON_PATH ${CMAKE_BINARY_DIR}/python PARENT_SCOPE)

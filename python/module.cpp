@@ -10,6 +10,7 @@
 
 #include "cluster.hpp"
 #include "granfd/analyze/registry.hpp"
+#include "granfd/formats/arrays.hpp"
 #include "granfd/formats/trajectory.hpp"
 #include "granfd/version.hpp"
 #include "run_command.hpp"
@@ -80,8 +81,10 @@ py::dict info(const std::string& path, std::optional<double> dt, std::optional<i
   d["time"] = array(std::vector<double>(i.time), {static_cast<py::ssize_t>(i.time.size())});
   d["step"] = array(std::vector<std::int64_t>(i.step), {static_cast<py::ssize_t>(i.step.size())});
   std::vector<std::string> fields;
-  for (auto [f, name] : {std::pair{granfd::Field::position, "position"}, {granfd::Field::image, "image"},
-                         {granfd::Field::velocity, "velocity"}, {granfd::Field::malliavin_weight, "malliavin_weight"}})
+  for (auto [f, name] : {std::pair{granfd::Field::position, "position"},
+                         {granfd::Field::image, "image"},
+                         {granfd::Field::velocity, "velocity"},
+                         {granfd::Field::malliavin_weight, "malliavin_weight"}})
     if (i.fields.contains(f)) fields.push_back(name);
   d["fields"] = fields;
   d["warnings"] = i.warnings;
@@ -89,19 +92,25 @@ py::dict info(const std::string& path, std::optional<double> dt, std::optional<i
 }
 
 py::dict read_frames(const std::string& path, std::size_t first, std::optional<std::size_t> count,
-              const std::vector<std::string>& names, std::optional<double> dt, std::optional<int> dimension) {
+                     const std::vector<std::string>& names, std::optional<double> dt, std::optional<int> dimension) {
   auto reader = granfd::open_trajectory(path, reader_options(dt, dimension));
   const auto& i = reader->info();
-  if (first > i.n_frames) throw granfd::InputError(path + ": first = " + std::to_string(first) + " is past its " +
-                                                   std::to_string(i.n_frames) + " frames");
+  if (first > i.n_frames)
+    throw granfd::InputError(path + ": first = " + std::to_string(first) + " is past its " +
+                             std::to_string(i.n_frames) + " frames");
   const std::size_t n = std::min(count.value_or(i.n_frames - first), i.n_frames - first);
   granfd::FieldSet fields;
   for (const auto& name : names) {
-    if (name == "position") fields |= granfd::Field::position;
-    else if (name == "image") fields |= granfd::Field::image;
-    else if (name == "velocity") fields |= granfd::Field::velocity;
-    else if (name == "malliavin_weight") fields |= granfd::Field::malliavin_weight;
-    else throw granfd::InputError("fields: '" + name + "' is not one of position, image, velocity, malliavin_weight");
+    if (name == "position")
+      fields |= granfd::Field::position;
+    else if (name == "image")
+      fields |= granfd::Field::image;
+    else if (name == "velocity")
+      fields |= granfd::Field::velocity;
+    else if (name == "malliavin_weight")
+      fields |= granfd::Field::malliavin_weight;
+    else
+      throw granfd::InputError("fields: '" + name + "' is not one of position, image, velocity, malliavin_weight");
   }
   granfd::FrameBlock block;
   {
@@ -119,6 +128,45 @@ py::dict read_frames(const std::string& path, std::size_t first, std::optional<s
   if (fields.contains(granfd::Field::malliavin_weight))
     d["malliavin_weight"] = array(std::move(block.malliavin_weight), shape);
   return d;
+}
+
+// numpy → the vectors of TrajectoryArrays (a copy: the arrays may change or go after the call).
+template <class T>
+std::vector<T> values(const py::array_t<T, py::array::c_style | py::array::forcecast>& a) {
+  return std::vector<T>(a.data(), a.data() + a.size());
+}
+
+std::string register_arrays(const py::array_t<double, py::array::c_style | py::array::forcecast>& position,
+                            std::optional<py::array_t<double, py::array::c_style | py::array::forcecast>> velocity,
+                            std::optional<std::vector<std::string>> species, std::optional<std::vector<double>> mass,
+                            std::optional<std::vector<double>> box, std::optional<std::vector<double>> time,
+                            std::optional<std::vector<std::int64_t>> step, std::optional<bool> unwrapped,
+                            const std::string& origin, const std::string& label) {
+  if (position.ndim() != 3)
+    throw granfd::InputError("positions: an array of " + std::to_string(position.ndim()) +
+                             " dimensions (expected T × N × d)");
+  granfd::TrajectoryArrays a;
+  a.n_frames = static_cast<std::size_t>(position.shape(0));
+  a.n_particles = static_cast<std::size_t>(position.shape(1));
+  a.dimension = static_cast<int>(position.shape(2));
+  a.position = values(position);
+  if (velocity) {
+    if (velocity->ndim() != 3 || velocity->shape(0) != position.shape(0) || velocity->shape(1) != position.shape(1) ||
+        velocity->shape(2) != position.shape(2))
+      throw granfd::InputError(
+          "velocities: not of the positions' shape T × N × d = " + std::to_string(position.shape(0)) + " × " +
+          std::to_string(position.shape(1)) + " × " + std::to_string(position.shape(2)));
+    a.velocity = values(*velocity);
+  }
+  if (species) a.species = std::move(*species);
+  if (mass) a.mass = std::move(*mass);
+  if (box) a.box = std::move(*box);
+  if (time) a.time = std::move(*time);
+  if (step) a.step = std::move(*step);
+  a.unwrapped = unwrapped;
+  a.origin = origin;
+  py::gil_scoped_release release;
+  return granfd::register_arrays(std::move(a), label).string();
 }
 
 }  // namespace
@@ -145,6 +193,13 @@ PYBIND11_MODULE(_granfd, m) {
       PyErr_SetObject(error.ptr(), py::make_tuple(granfd::one_line(e.what()), code).ptr());
     }
   });
+  m.def("register_arrays", &register_arrays, py::arg("position"), py::arg("velocity") = py::none(),
+        py::arg("species") = py::none(), py::arg("mass") = py::none(), py::arg("box") = py::none(),
+        py::arg("time") = py::none(), py::arg("step") = py::none(), py::arg("unwrapped") = py::none(),
+        py::arg("origin") = "arrays", py::arg("label") = "arrays",
+        "Checks and registers a trajectory held in memory; returns the name that stands for it.");
+  m.def(
+      "release_arrays", [](const std::string& name) { granfd::release_arrays(name); }, py::arg("name"));
   m.def("info", &info, py::arg("path"), py::arg("dt") = py::none(), py::arg("dimension") = py::none());
   m.def("read", &read_frames, py::arg("path"), py::arg("first") = 0, py::arg("count") = py::none(),
         py::arg("fields") = std::vector<std::string>{"position", "velocity"}, py::arg("dt") = py::none(),

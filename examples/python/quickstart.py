@@ -1,6 +1,7 @@
 """The quickstart in Python, as a notebook would run it (run by ctest through pytest): simulate the
-paper's Fig. 1(a) mixture, analyse it, print the verdicts, and draw χ_s against B_s with the
-slopes 1/(2T_s) that the Einstein relation predicts. Usage: python3 quickstart.py [OUT_DIR]."""
+paper's Fig. 1(a) mixture, analyse it, print the verdicts, and draw with granfd.plot χ_s against
+B_s with the slopes 1/(2T_s) that the Einstein relation predicts, the FD ratio against the lag
+and the MSD with its fit. Usage: python3 quickstart.py [OUT_DIR]."""
 import os
 import sys
 import tempfile
@@ -23,14 +24,12 @@ def run(out_dir):
         import matplotlib.pyplot as plt
     except ImportError:
         return result
-    fig, ax = plt.subplots(figsize=(5, 4))
-    for name, colour in zip(result.species, ("tab:blue", "tab:red")):
-        B, chi = result.series[f"msd_{name}"], result.series[f"chi_{name}"]
-        n = min(len(B["value"]), len(chi["value"]))
-        ax.errorbar(B["value"][:n], chi["value"][:n], yerr=chi["error"][:n], fmt=".", color=colour, label=name)
-        T = result.species[name]["temperature"]["value"]
-        ax.plot(B["value"][:n], B["value"][:n] / (2 * T), color=colour, lw=1)  # χ = B/(2T_s)
-    ax.set_xlabel("B_s(t)"), ax.set_ylabel("χ_s(t)"), ax.legend(title="species, slope 1/(2T_s)")
+    from granfd import plot
+    fig, axes = plt.subplots(1, 3, figsize=(14, 4))
+    plot.einstein(result, ax=axes[0])  # χ_s against B_s, slopes 1/(2T_s)
+    plot.fd_ratio(result, ax=axes[1])  # 2T_s χ_s/B_s against the lag: 1 where D/μ = T
+    plot.msd(result, ax=axes[2])       # B_s(τ) with the D fit's window and line
+    fig.tight_layout()
     fig.savefig(os.path.join(out_dir, "einstein.png"), dpi=100)
     return result
 

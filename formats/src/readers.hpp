@@ -4,6 +4,7 @@
 #include <memory>
 #include <string>
 
+#include "granfd/formats/arrays.hpp"
 #include "granfd/formats/trajectory.hpp"
 
 namespace granfd::detail {
@@ -15,6 +16,9 @@ struct ReaderAccess {
 std::unique_ptr<TrajectoryReader> open_h5md(const std::filesystem::path& path, const ReaderOptions& options);
 std::unique_ptr<TrajectoryReader> open_lammps_dump(const std::filesystem::path& path, const ReaderOptions& options);
 std::unique_ptr<TrajectoryReader> open_extxyz(const std::filesystem::path& path, const ReaderOptions& options);
+std::unique_ptr<TrajectoryReader> open_arrays(const std::filesystem::path& name,
+                                              std::shared_ptr<const TrajectoryArrays> arrays,
+                                              const ReaderOptions& options);
 
 /// Labels → species indices in order of first appearance of the sorted distinct labels.
 void assign_species(TrajectoryInfo& info, const std::vector<std::string>& labels_per_particle);

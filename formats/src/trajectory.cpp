@@ -165,7 +165,8 @@ FrameBlock TrajectoryReader::read_particles(std::size_t first, std::size_t count
   }
   if (fields.contains(Field::position)) require_finite(b.position, b, m_info, "position");
   if (fields.contains(Field::velocity)) require_finite(b.velocity, b, m_info, "velocity");
-  if (fields.contains(Field::malliavin_weight)) require_finite(b.malliavin_weight, b, m_info, "granfd_malliavin_weight");
+  if (fields.contains(Field::malliavin_weight))
+    require_finite(b.malliavin_weight, b, m_info, "granfd_malliavin_weight");
   return b;
 }
 
@@ -408,22 +409,26 @@ FileFormat detect_format(const std::filesystem::path& path) {
 }
 
 std::unique_ptr<TrajectoryReader> open_trajectory(const std::filesystem::path& path, const ReaderOptions& options) {
-  if (const auto why = not_a_regular_file(path); !why.empty()) throw FormatError(why);
-  const FileFormat format = options.format == FileFormat::automatic ? detect_format(path) : options.format;
   std::unique_ptr<TrajectoryReader> reader;
-  switch (format) {
-    case FileFormat::h5md:
-      if (!hdf5::is_hdf5(path)) throw FormatError(path.string() + ": not an HDF5 file");
-      reader = detail::open_h5md(path, options);
-      break;
-    case FileFormat::lammps_dump:
-      reader = detail::open_lammps_dump(path, options);
-      break;
-    case FileFormat::extxyz:
-      reader = detail::open_extxyz(path, options);
-      break;
-    case FileFormat::automatic:
-      break;
+  if (auto arrays = registered_arrays(path)) {
+    reader = detail::open_arrays(path, std::move(arrays), options);
+  } else {
+    if (const auto why = not_a_regular_file(path); !why.empty()) throw FormatError(why);
+    const FileFormat format = options.format == FileFormat::automatic ? detect_format(path) : options.format;
+    switch (format) {
+      case FileFormat::h5md:
+        if (!hdf5::is_hdf5(path)) throw FormatError(path.string() + ": not an HDF5 file");
+        reader = detail::open_h5md(path, options);
+        break;
+      case FileFormat::lammps_dump:
+        reader = detail::open_lammps_dump(path, options);
+        break;
+      case FileFormat::extxyz:
+        reader = detail::open_extxyz(path, options);
+        break;
+      case FileFormat::automatic:
+        break;
+    }
   }
   reader = detail::select_axes(std::move(reader), options);
   if (!options.protocol.empty()) {

@@ -24,7 +24,8 @@ import numpy as np
 from . import _granfd
 
 __version__ = _granfd.version
-__all__ = ["Error", "InputError", "FormatError", "RunError", "Result", "Trajectory", "open", "info", "analyze",
+__all__ = ["Error", "InputError", "FormatError", "RunError", "Result", "Trajectory", "open", "from_arrays",
+           "from_universe", "info", "analyze",
            "fdr", "merge", "simulate", "measure", "analyses"]
 
 
@@ -192,12 +193,83 @@ def info(path, dt=None, dimension=None):
 
 
 class Trajectory:
-    """A trajectory of any format granfd reads, read lazily: info, and frames as numpy arrays."""
+    """A trajectory of any format granfd reads, read lazily: info, and frames as numpy arrays.
+    A Trajectory is a path to every analysis: granfd.analyze(t), granfd.msd(t), … (os.fspath(t))."""
 
     def __init__(self, path, dt=None, dimension=None):
         self.path = os.fspath(path)
         self._dt, self._dimension = dt, dimension
+        self._registered = False
         self.info = info(self.path, dt, dimension)
+
+    @classmethod
+    def _of_arrays(cls, name, dimension):
+        t = cls.__new__(cls)
+        t.path, t._dt, t._dimension, t._registered = name, None, dimension, True
+        t.info = info(name, None, dimension)
+        return t
+
+    @classmethod
+    def from_arrays(cls, positions, *, box=None, time=None, dt=None, step=None, species=None, masses=None,
+                    velocities=None, unwrapped=None, dimension=None):
+        """A trajectory from numpy arrays, checked as a file is (InputError naming the argument):
+        positions T × N × d (or N × d for one frame); box: the d edges of a periodic box (one
+        number: a square or cube), None: open; time [T], or dt (time = step · dt), or neither
+        (frames numbered, no time: the analyses then ask for one); step [T] (default 0, 1, …);
+        species: a label or integer per particle (default: one species); masses: one per
+        particle, a {label: mass} dict, or one number; velocities: the shape of positions;
+        unwrapped: True, False, or None (judged from the box: positions spanning more than it
+        are unwrapped, with a warning). Nothing is written to disk: the arrays are copied."""
+        x = np.asarray(positions, dtype=np.float64)
+        if x.ndim == 2:
+            x = x[np.newaxis]
+        if x.ndim != 3:
+            raise InputError(f"positions: an array of {x.ndim} dimensions (expected T × N × d)")
+        T, N, d = x.shape
+        v = None if velocities is None else np.asarray(velocities, dtype=np.float64)
+        if v is not None and v.ndim == 2:
+            v = v[np.newaxis]
+        labels = None
+        if species is not None:
+            sp = np.asarray(species)
+            if sp.ndim != 1:
+                raise InputError(f"species: an array of shape {sp.shape} (expected one label per particle)")
+            labels = [str(s) for s in sp.tolist()]
+        m = None
+        if masses is not None:
+            if isinstance(masses, dict):
+                names = labels if labels is not None else ["0"] * N
+                unknown = sorted(set(map(str, masses)) - set(names))
+                if unknown:
+                    raise InputError(f"masses: no particle has species {unknown[0]!r}")
+                missing = sorted(set(names) - set(map(str, masses)))
+                if missing:
+                    raise InputError(f"masses: no mass for species {missing[0]!r}")
+                by_label = {str(k): float(val) for k, val in masses.items()}
+                m = [by_label[n] for n in names]
+            elif np.ndim(masses) == 0:
+                m = [float(masses)] * N
+            else:
+                m = np.asarray(masses, dtype=np.float64).ravel().tolist()
+        edges = None
+        if box is not None:
+            edges = [float(box)] * d if np.ndim(box) == 0 else np.asarray(box, dtype=np.float64).ravel().tolist()
+        steps = None if step is None else np.asarray(step, dtype=np.int64).ravel().tolist()
+        if time is None and dt is not None:
+            if not (float(dt) > 0 and np.isfinite(dt)):
+                raise InputError(f"dt: {dt} is not positive")
+            base = np.arange(T) if steps is None else np.asarray(steps)
+            time = base * float(dt)
+        times = None if time is None else np.asarray(time, dtype=np.float64).ravel().tolist()
+        name = _call(_granfd.register_arrays, x, v, labels, m, edges, times, steps, unwrapped, "arrays", "arrays")
+        return cls._of_arrays(name, dimension)
+
+    def __fspath__(self):
+        return self.path
+
+    def __del__(self):
+        if getattr(self, "_registered", False) and _granfd is not None:
+            _granfd.release_arrays(self.path)
 
     def __len__(self):
         return self.info["n_frames"]
@@ -217,6 +289,49 @@ class Trajectory:
     def __repr__(self):
         i = self.info
         return f"granfd.Trajectory({self.path!r}: {i['n_frames']} frames of {i['n_particles']} particles, d = {i['dimension']})"
+
+
+def from_arrays(positions, **kwargs):
+    """Trajectory.from_arrays: a trajectory from numpy arrays (see there)."""
+    return Trajectory.from_arrays(positions, **kwargs)
+
+
+def from_universe(universe, select="all", start=None, stop=None, step=None, masses=None, unwrapped=None,
+                  dimension=None):
+    """A trajectory from an MDAnalysis Universe (any format MDAnalysis reads, 2-D runs stored in
+    3-D included: a flat axis is dropped as for a file), without writing a file: the atoms of
+    `select`, frames [start:stop:step]; positions, velocities when the universe has them, time,
+    the box (orthorhombic only), species from the atom types. Masses: the universe's when every
+    one is positive (MDAnalysis guesses masses from types for formats without them: pass
+    `masses` — a {type: mass} dict, one per atom, or one number — to override). Positions are
+    MDAnalysis' (float32, in its length unit); time in its time unit (ps)."""
+    atoms = universe.select_atoms(select) if isinstance(select, str) else select
+    frames = universe.trajectory[slice(start, stop, step)]
+    positions, velocities, times, steps, box = [], [], [], [], None
+    has_velocities = True
+    for ts in frames:
+        positions.append(np.asarray(atoms.positions, dtype=np.float64))
+        has_velocities = has_velocities and ts.has_velocities
+        if has_velocities:
+            velocities.append(np.asarray(atoms.velocities, dtype=np.float64))
+        times.append(float(ts.time))
+        if "step" in ts.data:
+            steps.append(int(ts.data["step"]))
+        dims = ts.dimensions
+        if dims is not None and box is None:
+            if not np.allclose(dims[3:], 90.0):
+                raise InputError(f"universe: a triclinic box (angles {list(dims[3:])}); granfd's boxes are orthorhombic")
+            box = [float(x) for x in dims[:3]]
+    if not positions:
+        raise InputError("universe: no frame in the range given")
+    if masses is None and hasattr(atoms, "masses") and np.all(np.asarray(atoms.masses) > 0):
+        masses = np.asarray(atoms.masses, dtype=np.float64)
+    t = np.asarray(times)
+    return Trajectory.from_arrays(np.stack(positions), box=box, time=t if np.all(np.diff(t) > 0) else None,
+                                  step=steps if len(steps) == len(positions) else None,
+                                  species=np.asarray(atoms.types), masses=masses,
+                                  velocities=np.stack(velocities) if has_velocities and velocities else None,
+                                  unwrapped=unwrapped, dimension=dimension)
 
 
 def open(path, dt=None, dimension=None):  # noqa: A001 - the module's open, like h5py.File
