@@ -1,6 +1,7 @@
 // granfd's Python extension (_granfd): the command line in-process (the same run_command as the
 // executable, the GIL released while it runs), the registry of analyses, and trajectories read
 // into numpy arrays. The Python API on top of it is python/granfd/__init__.py.
+#include <pybind11/iostream.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
@@ -30,11 +31,15 @@ granfd::cli::Cluster& cluster() {
   return serial;
 }
 
-// (exit code, what the command printed on stdout, the one-line error)
-py::tuple run(const std::vector<std::string>& args) {
+// (exit code, what the command printed on stdout, the one-line error). What it prints on
+// std::cerr (warnings, measure's rounds, with `progress` simulate's bar) goes to sys.stderr as it
+// comes, which a notebook shows.
+py::tuple run(const std::vector<std::string>& args, bool progress) {
   (void)cluster();
   std::ostringstream out;
   granfd::cli::CommandResult result;
+  py::scoped_estream_redirect to_python_stderr;
+  granfd::cli::progress_without_a_terminal() = progress;
   {
     py::gil_scoped_release release;
     std::streambuf* saved = std::cout.rdbuf(out.rdbuf());
@@ -174,7 +179,8 @@ std::string register_arrays(const py::array_t<double, py::array::c_style | py::a
 PYBIND11_MODULE(_granfd, m) {
   m.doc() = "granfd's extension: the command line in-process, the analyses' registry, trajectories as arrays";
   m.attr("version") = granfd::code_version;
-  m.def("run", &run, py::arg("args"), "Runs `granfd ARGS…`: (exit code, stdout, one-line error).");
+  m.def("run", &run, py::arg("args"), py::arg("progress") = false,
+        "Runs `granfd ARGS…`: (exit code, stdout, one-line error); stderr goes to sys.stderr.");
   m.def(
       "analyses",
       [] {

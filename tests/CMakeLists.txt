@@ -84,6 +84,10 @@ if(GRANFD_SYSTEM_PYTHON)
                      ${CMAKE_SOURCE_DIR}/examples/python/quickstart.py)
     set_tests_properties(python_api_equals_the_command_line PROPERTIES LABELS cli
                          ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANFD_BINARY=$<TARGET_FILE:granfd>;GRANFD_SAMPLES=${GRANFD_SAMPLES};MPLBACKEND=Agg")
+    # `import granfd` from an installed prefix's site-packages, the plots included.
+    add_test(NAME python_module_imports_from_its_prefix
+             COMMAND bash -c "set -e; prefix=$(mktemp -d); trap 'rm -rf $prefix' EXIT; ${CMAKE_COMMAND} --install ${CMAKE_BINARY_DIR} --prefix $prefix >/dev/null; cd $prefix; PYTHONPATH=$prefix/lib/python3/dist-packages MPLBACKEND=Agg ${GRANFD_SYSTEM_PYTHON} -c 'import granfd, granfd.plot; assert granfd.__file__.startswith(\"'$prefix'\"); print(len(granfd.analyses()))'")
+    set_tests_properties(python_module_imports_from_its_prefix PROPERTIES LABELS cli)
   endif()
   # Sizes that lie (deflated extents, atom counts, scenes, --max-memory) refused before allocating.
   add_test(NAME sizes_that_lie_are_refused

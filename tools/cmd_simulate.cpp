@@ -17,6 +17,7 @@
 #include "granfd/simulate/scene.hpp"
 #include "output_files.hpp"
 #include "parallel_runs.hpp"
+#include "run_command.hpp"
 
 namespace granfd::cli {
 
@@ -195,7 +196,7 @@ void add_simulate_command(CLI::App& app) {
       std::cerr << "simulate: about " << short_number(static_cast<double>(bytes) / 1e9) << " GB to write ("
                 << short_number(static_cast<double>(planned_trajectory_bytes(scene)) / 1e9)
                 << " GB a realization; fewer fields, frames or particles, or [output] deflate, make it less)\n";
-    const bool bar = !options->quiet && isatty(STDERR_FILENO) != 0;
+    const bool bar = !options->quiet && (isatty(STDERR_FILENO) != 0 || progress_without_a_terminal());
     std::vector<RealizationRun> runs;
     for (std::size_t r = first; r < last; ++r) runs.push_back({r, output_for(options->output, r, several)});
     const std::size_t jobs = std::min(options->jobs > 0 ? options->jobs : available_cores(), last - first);
@@ -214,9 +215,10 @@ void add_simulate_command(CLI::App& app) {
           const int width = 40, filled = static_cast<int>(f * width);
           char eta[32] = "";
           if (f > 0.01) std::snprintf(eta, sizeof eta, ", %.0f s left", elapsed * (1 - f) / f);
-          std::fprintf(stderr, "\r  realization %zu [%.*s%*s] %3d%%%-16s", r, filled,
-                       "########################################", width - filled, "", percent, eta);
-          std::fflush(stderr);
+          char line[128];
+          std::snprintf(line, sizeof line, "\r  realization %zu [%.*s%*s] %3d%%%-16s", r, filled,
+                        "########################################", width - filled, "", percent, eta);
+          std::cerr << line << std::flush;
         };
       }
       return progress;
@@ -224,22 +226,23 @@ void add_simulate_command(CLI::App& app) {
     std::size_t done = 0;
     const auto started = std::chrono::steady_clock::now();
     if (jobs > 1 && bar)
-      std::fprintf(stderr, "  %zu realizations, %zu at a time\r", runs.size(), jobs), std::fflush(stderr);
+      std::cerr << "  " << runs.size() << " realizations, " << jobs << " at a time\r" << std::flush;
     run_realizations(
         scene, runs, jobs, [&scene](const RunSummary& s) { return describe_run(scene, s); },
         [&](const FinishedRun& f) {
           ++done;
-          if (bar) std::fprintf(stderr, "\r%*s\r", 76, "");
+          if (bar) std::cerr << '\r' << std::string(76, ' ') << '\r' << std::flush;
           std::cout << f.summary << std::flush;
           if (jobs > 1 && bar) {
             const double elapsed = std::chrono::duration<double>(std::chrono::steady_clock::now() - started).count();
-            std::fprintf(stderr, "  %zu of %zu realizations done, %.0f s left\r", done, runs.size(),
-                         elapsed * static_cast<double>(runs.size() - done) / static_cast<double>(done));
-            std::fflush(stderr);
+            char line[96];
+            std::snprintf(line, sizeof line, "  %zu of %zu realizations done, %.0f s left\r", done, runs.size(),
+                          elapsed * static_cast<double>(runs.size() - done) / static_cast<double>(done));
+            std::cerr << line << std::flush;
           }
         },
         progress_of);
-    if (jobs > 1 && bar) std::fprintf(stderr, "\r%*s\r", 76, "");
+    if (jobs > 1 && bar) std::cerr << '\r' << std::string(76, ' ') << '\r' << std::flush;
   });
 }
 

@@ -10,6 +10,11 @@
 
 namespace granfd::cli {
 
+bool& progress_without_a_terminal() {
+  static bool draw = false;
+  return draw;
+}
+
 CommandResult run_command(const std::vector<std::string>& args) {
   CLI::App app{"granfd: driven granular mixtures, their trajectories and their temperatures"};
   app.set_version_flag("--version", std::string("granfd ") + code_version);

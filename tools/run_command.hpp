@@ -18,4 +18,8 @@ struct CommandResult {
 /// Runs `granfd args…` (args[0] is the program name). The cluster (cluster.hpp) must be set up.
 [[nodiscard]] CommandResult run_command(const std::vector<std::string>& args);
 
+/// Whether `simulate` draws its progress bar when stderr is not a terminal: the Python module
+/// sets it while std::cerr goes to sys.stderr, so that a notebook shows the bar. Off by default.
+[[nodiscard]] bool& progress_without_a_terminal();
+
 }  // namespace granfd::cli

@@ -64,8 +64,8 @@ def _call(fn, *args, **kwargs):
         _raise(code, message)
 
 
-def _run(args):
-    code, out, message = _granfd.run([str(a) for a in args])
+def _run(args, progress=False):
+    code, out, message = _granfd.run([str(a) for a in args], progress)
     if code != 0:
         _raise(code, message)
     return out
@@ -375,12 +375,13 @@ def _scene_path(scene, tmp):
     return os.fspath(scene)
 
 
-def simulate(scene, output, jobs=None, overwrite=False, realizations=None, **set_values):
+def simulate(scene, output, jobs=None, overwrite=False, realizations=None, progress=True, **set_values):
     """Runs a scene (a path, TOML text or a dict) into `output` (`granfd simulate`); keyword
     arguments override scene values (time__production=100 for time.production). Returns the
-    run summary the command prints."""
+    run summary the command prints. With `progress`, the command line's progress bar goes to
+    sys.stderr (a notebook shows it; warnings always do)."""
     with tempfile.TemporaryDirectory(prefix="granfd-") as tmp:
-        args = ["simulate", _scene_path(scene, tmp), "-o", os.fspath(output), "-q"]
+        args = ["simulate", _scene_path(scene, tmp), "-o", os.fspath(output)] + ([] if progress else ["-q"])
         if jobs:
             args += ["--jobs", str(jobs)]
         if overwrite:
@@ -390,15 +391,16 @@ def simulate(scene, output, jobs=None, overwrite=False, realizations=None, **set
         for key, v in set_values.items():
             args += ["--set", key.replace("__", ".") + "=" + (json.dumps(v) if isinstance(v, str) else str(v).lower()
                                                                if isinstance(v, bool) else str(v))]
-        return _run(args)
+        return _run(args, progress)
 
 
-def measure(scene, targets, output, jobs=None, max_time=None, overwrite=False, **options):
+def measure(scene, targets, output, jobs=None, max_time=None, overwrite=False, progress=True, **options):
     """Realizations of a scene until every target is met (`granfd measure`): targets as
     {"einstein_ratio": 0.01, "global_einstein": "5sigma"}; returns the Result of measure.json
-    (its "measure" member: met, stopped, realizations)."""
+    (its "measure" member: met, stopped, realizations). With `progress`, a line per round on
+    sys.stderr."""
     with tempfile.TemporaryDirectory(prefix="granfd-") as tmp:
-        args = ["measure", _scene_path(scene, tmp), "-o", os.fspath(output), "-q"]
+        args = ["measure", _scene_path(scene, tmp), "-o", os.fspath(output)] + ([] if progress else ["-q"])
         for name, goal in targets.items():
             args += ["--target", f"{name}={goal}"]
         if jobs:
@@ -408,7 +410,7 @@ def measure(scene, targets, output, jobs=None, max_time=None, overwrite=False, *
         if overwrite:
             args.append("--overwrite")
         args += _options(options)
-        _run(args)
+        _run(args, progress)
     with builtins.open(os.path.join(os.fspath(output), "measure.json")) as f:
         document = json.load(f)
     result = Result(document)

@@ -233,3 +233,15 @@ def test_the_figures_draw_what_the_result_holds(run, tmp_path):
     ax = granfd.plot.response_correlation(rc)
     assert len(ax.collections) > 0
     granfd.plot.fd_ratio(rc, relation="response")
+
+
+def test_progress_and_warnings_reach_python_stderr(tmp_path, capsys):
+    # A notebook shows sys.stderr: simulate's bar and the analyses' warnings go there as they come.
+    granfd.simulate(dict(SCENE, time={"dt": 0.05, "equilibration": 1.0, "production": 20.0}), tmp_path / "p.h5")
+    err = capsys.readouterr().err
+    assert "realization 0 [" in err  # redrawn at most five times a second: a short run shows its start
+    granfd.simulate(dict(SCENE, time={"dt": 0.05, "equilibration": 1.0, "production": 20.0}), tmp_path / "q.h5",
+                    progress=False)
+    assert "realization" not in capsys.readouterr().err
+    granfd.analyze(tmp_path / "p.h5", observables=["msd"])  # 20 time units: D has no linear regime
+    assert "warning: D_A: no linear regime" in capsys.readouterr().err
