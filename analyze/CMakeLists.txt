@@ -19,7 +19,8 @@ add_library(granfd_analyze
   src/stopping_rule.cpp
   src/registry.cpp
   src/velocity_autocorrelation.cpp
-  src/current_spectra.cpp)
+  src/current_spectra.cpp
+  src/mode_sum.cpp)
 add_library(granfd::analyze ALIAS granfd_analyze)
 target_include_directories(granfd_analyze PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                                  $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}> PRIVATE src)

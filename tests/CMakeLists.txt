@@ -155,7 +155,8 @@ granfd_test(test_analyze unit
   analyze/test_correlator.cpp
   analyze/test_kinetic_theory.cpp
   analyze/test_trust.cpp
-  analyze/test_coverage.cpp)
+  analyze/test_coverage.cpp
+  analyze/test_mode_sum.cpp)
 target_link_libraries(test_analyze PRIVATE granfd::analyze)
 
 granfd_test(test_analyze_validation validation

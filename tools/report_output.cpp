@@ -259,6 +259,7 @@ Json report_json(const AnalysisReport& r, const std::vector<ResultCurve>& curves
                   {"text", c.text}};
     if (!c.warning.empty()) check["warning"] = c.warning;
     if (!c.cause.empty()) check["cause"] = c.cause;
+    if (c.predicted_excess) check["predicted_excess"] = json_estimate(*c.predicted_excess);
     o["checks"].push_back(std::move(check));
   }
   o["notes"] = r.notes;

@@ -6,11 +6,11 @@
 // 1 when the particles' momenta are uncorrelated (equipartition over the particles, homogeneous
 // DSMC), above 1 when long-wavelength shear modes driven by the noise and damped only by
 // viscosity are "hotter" than the particles. Averaged over the d axes and their polarisations.
-// A transverse mode decays as e^{−ν k² τ}: its integrated autocorrelation time τ_k (time_average's,
-// of Re and Im j_⊥) gives the kinematic viscosity ν = 1/(k² τ_k).
+// A transverse mode decays as e^{−ν k² τ}: the 1/e time τ_k of its autocorrelation (about zero,
+// the current's mean by symmetry; Re and Im j_⊥ of one wave axis pooled) gives the kinematic
+// viscosity ν = 1/(k² τ_k); NaN where the correlation does not fall to 1/e within half the run.
 // Errors: S from the linearised series (|j|² − S·self)/⟨self⟩ of one file (its τ_int), or over
-// files; ν over the 2d(d − 1) real series of one file (flagged: few, and not independent), or
-// over files.
+// files; ν over the d wave axes of one file (flagged: few, and not independent), or over files.
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -28,11 +28,35 @@ constexpr std::size_t modes = 4;  // n = 1 … 4: the box's longest wavelengths
 
 struct FileSpectra {
   // [polarisation: 0 transverse, 1 longitudinal][n]: S of the file, its error, and for the
-  // transverse the viscosity of each real series
+  // transverse the viscosity of each wave axis
   std::vector<double> S[2], S_error[2];
   std::vector<std::vector<double>> viscosity;  // [n][series]
   std::vector<double> k;                       // [n], the mean over axes of 2πn/L_a
 };
+
+// The 1/e time (in frames) of the autocorrelation of a mode's real series, pooled over them: a
+// current at k ≠ 0 has mean zero by symmetry, so the correlation is taken about zero (a sample
+// mean subtracted would bias a correlation time of a tenth of the run low by tens of per cent).
+// NaN when it does not fall to 1/e within half the run.
+double decay_time(const std::vector<const std::vector<double>*>& series) {
+  const std::size_t n = series.front()->size();
+  auto correlation = [&](std::size_t lag) {
+    double sum = 0;
+    for (const auto* s : series)
+      for (std::size_t t = 0; t + lag < n; ++t) sum += (*s)[t] * (*s)[t + lag];
+    return sum / static_cast<double>(n - lag);
+  };
+  const double c0 = correlation(0);
+  if (!(c0 > 0)) return std::nan("");
+  double previous = 1.0;
+  for (std::size_t lag = 1; lag <= n / 2; ++lag) {
+    const double rho = correlation(lag) / c0;
+    if (rho < 1 / std::numbers::e)
+      return static_cast<double>(lag - 1) + (previous - 1 / std::numbers::e) / (previous - rho);
+    previous = rho;
+  }
+  return std::nan("");
+}
 
 FileSpectra file_spectra(Ensemble& ens, std::size_t file) {
   auto& reader = ens.reader(file);
@@ -95,12 +119,14 @@ FileSpectra file_spectra(Ensemble& ens, std::size_t file) {
           const std::size_t p = a * d + b;
           for (std::size_t t = 0; t < T; ++t) A[t] += power[p * modes + n][t], B[t] += self[p][t];
           count += 1;
-          if (pol == 0)
-            for (const auto* series : {&re[p * modes + n], &im[p * modes + n]}) {
-              const double k_a = 2 * std::numbers::pi * static_cast<double>(n + 1) / info.box.edges[a];
-              const TimeAverage avg = time_average(*series);
-              out.viscosity[n].push_back(1.0 / (k_a * k_a * avg.tau_int * spacing));
-            }
+        }
+      if (pol == 0)
+        for (std::size_t a = 0; a < d; ++a) {
+          std::vector<const std::vector<double>*> series;
+          for (std::size_t b = 0; b < d; ++b)
+            if (b != a) series.push_back(&re[(a * d + b) * modes + n]), series.push_back(&im[(a * d + b) * modes + n]);
+          const double k_a = 2 * std::numbers::pi * static_cast<double>(n + 1) / info.box.edges[a];
+          out.viscosity[n].push_back(1.0 / (k_a * k_a * decay_time(series) * spacing));
         }
       double sum_a = 0, sum_b = 0;
       for (std::size_t t = 0; t < T; ++t) sum_a += A[t] / count, sum_b += B[t] / count;
@@ -162,6 +188,8 @@ void report_current_spectra(Ensemble& ens, AnalysisReport& r) {
   }
   CollectiveModes modes_report;
   modes_report.k = files.front().k;
+  modes_report.dimension = ens.dimension();
+  for (double L : ens.info(0).box.edges) modes_report.box += L / static_cast<double>(ens.info(0).box.edges.size());
   for (std::size_t n = 0; n < modes; ++n) {
     for (int pol = 0; pol < 2; ++pol) {
       Estimate S;
@@ -183,8 +211,7 @@ void report_current_spectra(Ensemble& ens, AnalysisReport& r) {
     Estimate viscosity = files.size() > 1 ? sample_mean(nu) : sample_mean(files[0].viscosity[n]);
     if (files.size() == 1)
       add_warning(viscosity, "from the " + std::to_string(files[0].viscosity[n].size()) +
-                                 " real series of one file (Re and Im of each axis' current): few, and not "
-                                 "independent; give several realizations");
+                                 " wave axes of one file: few, and not independent; give several realizations");
     modes_report.viscosity.push_back(viscosity);
   }
   r.curves.push_back({"transverse_current_spectrum", ens.n_species(), curve_of(modes_report.k, modes_report.transverse)});
@@ -193,7 +220,7 @@ void report_current_spectra(Ensemble& ens, AnalysisReport& r) {
   r.curves.push_back({"transverse_viscosity", ens.n_species(), curve_of(modes_report.k, modes_report.viscosity)});
   r.notes.push_back("currents: S_⊥(k), S_∥(k) = ⟨|j(k)|²⟩/⟨Σ m²v²⟩ of the momentum current at k = 2πn/L, n = 1…" +
                     std::to_string(modes) + " (series *_current_spectrum, lag_time = k), and ν = 1/(k² τ_k) from the " +
-                    "transverse currents' integrated autocorrelation times (transverse_viscosity); S_⊥(k_min) = " +
+                    "transverse currents' 1/e decay times (transverse_viscosity); S_⊥(k_min) = " +
                     format_estimate(modes_report.transverse.front()));
   // A curve carries no flag of its own: a flagged ν says so here.
   if (!modes_report.viscosity.front().warning.empty())

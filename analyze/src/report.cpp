@@ -7,6 +7,7 @@
 #include <map>
 
 #include "granfd/analyze/kinetic_theory.hpp"
+#include "granfd/analyze/mode_sum.hpp"
 #include "granfd/core/error.hpp"
 #include "granfd/core/method_traits.hpp"
 #include "products.hpp"
@@ -266,14 +267,35 @@ void drop_nonfinite(AnalysisReport& r) {
 // sees them and μ hardly does, and their share grows with the box (docs/observables.md).
 void explain_by_collective_modes(AnalysisReport& r) {
   if (!r.collective_modes || r.collective_modes->transverse.empty()) return;
-  const Estimate& S = r.collective_modes->transverse.front();
+  const CollectiveModes& modes = *r.collective_modes;
+  const Estimate& S = modes.transverse.front();
   if (!(std::isfinite(S.error) && S.value - 1 > 3 * S.error)) return;
+  ModeSumInput in;
+  in.dimension = modes.dimension, in.box = modes.box, in.transverse = modes.transverse, in.viscosity = modes.viscosity;
+  bool temperatures = true;
+  for (const auto& sp : r.species) {
+    temperatures = temperatures && sp.temperature && std::isfinite(sp.mass);
+    if (!temperatures) break;
+    in.momentum_variance += static_cast<double>(sp.count) * sp.mass * sp.temperature->value;
+    in.total_mass += static_cast<double>(sp.count) * sp.mass;
+  }
   for (auto& c : r.checks)
     if (c.relation.starts_with("D/mu =") && c.verdict != "holds") {
       c.cause = "collective modes";
       c.text += "; collective modes: S_⊥(k_min) = " + format_estimate(S) +
-                " (the longest transverse momentum modes above equipartition): D, hence D/mu, depends on the "
-                "box size and the fit window";
+                " (the longest transverse momentum modes above equipartition)";
+      const auto sp = std::find_if(r.species.begin(), r.species.end(), [&](const auto& s) { return s.name == c.subject; });
+      if (temperatures && sp != r.species.end() && c.relation == "D/mu = T" && sp->diffusion && sp->mobility &&
+          sp->einstein_ratio) {
+        Estimate predicted = mode_sum_excess(in, *sp->diffusion, *sp->temperature, *sp->mobility);
+        if (std::isfinite(predicted.value)) {
+          c.text += ", whose mode sum predicts T_Einstein/T − 1 = " + format_estimate(predicted) +
+                    (predicted.warning.empty() ? "" : " (flagged: " + predicted.warning + ")") + " against the measured " +
+                    format_estimate(minus_one(*sp->einstein_ratio));
+          c.predicted_excess = std::move(predicted);
+        }
+      }
+      c.text += ": D, hence D/mu, depends on the box size and the fit window";
     }
 }
 

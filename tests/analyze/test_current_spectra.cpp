@@ -5,6 +5,8 @@
 //    so; with friction (ζ = 0.1, the centre of mass removed) the modes are damped: S_⊥ stays small.
 #include <gtest/gtest.h>
 
+#include <cmath>
+
 #include "../formats/synthetic.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/simulate/run.hpp"
@@ -58,6 +60,19 @@ TEST(CurrentSpectra, CellsWithoutFrictionDriveHotShearModesAndTheEinsteinCheckSa
       explained = true;
     }
   EXPECT_TRUE(explained);
+  // The modes' sum (mode_sum.hpp) accounts for the measured excess T_E/T − 1 of each species with
+  // no free parameter, within three standard errors of the difference (measured 0.118 ± 0.015
+  // against 0.119 ± 0.034 for A, 0.074 ± 0.015 against 0.081 ± 0.021 for B); one file: flagged.
+  for (const auto& c : r.checks)
+    if (c.relation == "D/mu = T" && c.subject != "global") {
+      ASSERT_TRUE(c.predicted_excess) << c.text;
+      const auto& sp = c.subject == "A" ? r.species[0] : r.species[1];
+      const double measured = sp.einstein_ratio->value - 1, sigma = std::hypot(sp.einstein_ratio->error,
+                                                                                c.predicted_excess->error);
+      EXPECT_GT(c.predicted_excess->value, 3 * c.predicted_excess->error) << c.text;
+      EXPECT_LE(std::abs(c.predicted_excess->value - measured), 3 * sigma) << c.text;
+      EXPECT_NE(c.predicted_excess->warning.find("one file"), std::string::npos) << c.text;
+    }
 }
 
 TEST(CurrentSpectra, FrictionDampsTheShearModes) {

@@ -57,6 +57,8 @@ struct Check {
   std::string text;      ///< e.g. "A: D/mu = T within 0.2 sigma (T_Einstein/T = 0.979 ± 0.087)"
   std::string warning;   ///< an input is flagged: the verdict cannot be trusted either
   std::string cause;     ///< what a measurement says causes a violation ("collective modes"), or empty
+  /// With cause "collective modes": T_Einstein/T − 1 their mode sum predicts (mode_sum.hpp).
+  std::optional<Estimate> predicted_excess;
 };
 
 /// The momentum currents of the box's longest wavelengths (current_spectra.cpp), per mode n = 1…4.
@@ -65,6 +67,8 @@ struct CollectiveModes {
   std::vector<Estimate> transverse;        ///< S_⊥(k): 1 without collective modes
   std::vector<Estimate> longitudinal;      ///< S_∥(k)
   std::vector<Estimate> viscosity;         ///< ν = 1/(k² τ_k) from the transverse currents' decay
+  int dimension = 0;                       ///< d
+  double box = 0;                          ///< the mean box edge L
 };
 
 struct AnalysisReport {
