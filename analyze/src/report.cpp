@@ -265,8 +265,18 @@ void drop_nonfinite(AnalysisReport& r) {
 // An Einstein check that differs, where the longest transverse modes carry more momentum than
 // equipartition gives them (S_⊥(k_min) above 1 by 3σ), says so: the modes advect the particles, D
 // sees them and μ hardly does, and their share grows with the box (docs/observables.md).
-void explain_by_collective_modes(AnalysisReport& r) {
-  if (!r.collective_modes || r.collective_modes->transverse.empty()) return;
+void explain_by_collective_modes(AnalysisReport& r, const Ensemble& ens) {
+  if (!r.collective_modes || r.collective_modes->transverse.empty()) {
+    // Not measured: where the run's collisions conserve momentum locally, say how to look.
+    const auto method = kind_named(ens.info(0).method, method_names);
+    if (!method || !traits_of(*method).local_momentum_conservation) return;
+    for (auto& c : r.checks)
+      if (c.relation == "D/mu = T" && c.verdict != "holds")
+        c.text += "; " + ens.info(0).method +
+                  " conserves momentum locally: collective modes may cause it (add currents to --observables "
+                  "to measure them and their share of D)";
+    return;
+  }
   const CollectiveModes& modes = *r.collective_modes;
   const Estimate& S = modes.transverse.front();
   if (!(std::isfinite(S.error) && S.value - 1 > 3 * S.error)) return;
@@ -300,7 +310,7 @@ void explain_by_collective_modes(AnalysisReport& r) {
 }
 
 // What the numbers decide: the FD checks per species, and the global ones.
-void decide_checks(AnalysisReport& r) {
+void decide_checks(AnalysisReport& r, const Ensemble& ens) {
   std::vector<double> x;
   for (const auto& sp : r.species) x.push_back(sp.fraction);
   for (const auto& sp : r.species) {
@@ -343,7 +353,7 @@ void decide_checks(AnalysisReport& r) {
   if (usable(r.global.rc_curvature))
     r.checks.push_back(make_check("global", "R(C) curvature", "0", *r.global.rc_curvature,
                                   "b/a C(0) = " + format_estimate(*r.global.rc_curvature)));
-  explain_by_collective_modes(r);
+  explain_by_collective_modes(r, ens);
 }
 
 }  // namespace
@@ -354,7 +364,7 @@ AnalysisReport analyze(Ensemble& ens, ObservableSet wanted, bool strict) {
   add_theory(ens, r);
   derive_fd_quantities(r);
   drop_nonfinite(r);
-  decide_checks(r);
+  decide_checks(r, ens);
   return r;
 }
 

@@ -20,13 +20,17 @@ struct MethodTraits {
   bool point_particles;         ///< diameter 0 and test particles are allowed (contacts are drawn, not geometric)
   bool hard_core;               ///< disks are placed without overlap and never overlap after
   bool enskog_contact_value;    ///< the collision frequency carries χ(φ) (Henderson), not χ = 1
+  /// Collisions conserve momentum where they happen (partners are neighbours): long-wavelength
+  /// shear modes exist, and can make D/μ differ from T (analyze's currents, mode_sum.hpp).
+  bool local_momentum_conservation;
 };
 
 inline constexpr std::array<MethodTraits, 3> method_traits{{
-    {Method::dsmc_homogeneous, 3, 0.9, " (a dilute-gas method; hard disks jam near 0.9)", false, true, false, false},
-    {Method::dsmc_cells, 3, 0.9, " (a dilute-gas method; hard disks jam near 0.9)", true, true, false, false},
+    {Method::dsmc_homogeneous, 3, 0.9, " (a dilute-gas method; hard disks jam near 0.9)", false, true, false, false,
+     false},
+    {Method::dsmc_cells, 3, 0.9, " (a dilute-gas method; hard disks jam near 0.9)", true, true, false, false, true},
     // φ ≤ 0.5: beyond, inelastic collapse and the crystal are what an EDMD run would show.
-    {Method::edmd, 2, 0.5, "", false, false, true, true},
+    {Method::edmd, 2, 0.5, "", false, false, true, true, true},
 }};
 
 [[nodiscard]] constexpr const MethodTraits& traits_of(Method m) {
