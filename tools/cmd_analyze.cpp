@@ -43,6 +43,7 @@ struct AnalyzeOptions {
   bool plain_response = false;
   std::size_t threads = 1;
   std::size_t blocks = 8;
+  std::size_t modes = 4;
   bool fd_only = false;  // `fdr`: the FD checks alone
   bool wide = false;
   bool overwrite = false;
@@ -121,6 +122,7 @@ void run(const AnalyzeOptions& o, ObservableSet wanted, bool strict) {
     throw InputError("--mobility '" + o.mobility + "' is not one of auto, drag, zero-field");
   a.threads = o.threads;
   a.blocks = o.blocks;
+  a.current_modes = o.modes;
   if (!o.observables.empty()) {
     wanted = ObservableSet::parse(o.observables, "--observables");
     strict = true;
@@ -202,6 +204,9 @@ void add_one(CLI::App& app, const std::string& name, const std::string& help, Ob
   cmd->add_option("--blocks", options->blocks,
                   "origin blocks for the error bars of B and C from a single file (the values use every origin)")
       ->check(CLI::Range(1, 1000000));
+  cmd->add_option("--modes", options->modes,
+                  "wave vectors k = 2πn/L, n = 1 … this, of the current spectra (--observables currents)")
+      ->check(CLI::Range(1, 64));
   add_reader_flags(*cmd, options->reader);
   options->fd_only = name == "fdr";
   cmd->callback([options, wanted, strict] { run(*options, wanted, strict); });

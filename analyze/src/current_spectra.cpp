@@ -24,7 +24,6 @@ namespace granfd {
 
 namespace {
 
-constexpr std::size_t modes = 4;  // n = 1 … 4: the box's longest wavelengths
 
 struct FileSpectra {
   // [polarisation: 0 transverse, 1 longitudinal][n]: S of the file, its error, and for the
@@ -59,6 +58,7 @@ double decay_time(const std::vector<const std::vector<double>*>& series) {
 }
 
 FileSpectra file_spectra(Ensemble& ens, std::size_t file) {
+  const std::size_t modes = ens.options().current_modes;  // n = 1 … modes: the box's longest wavelengths
   auto& reader = ens.reader(file);
   const auto& info = reader.info();
   const auto d = static_cast<std::size_t>(info.dimension);
@@ -152,7 +152,9 @@ void put(Archive& a, std::size_t file, const FileSpectra& f) {
 FileSpectra get(const Archive& a, std::size_t file, const std::string& where) {
   const std::string key = Ensemble::product_key(file, "currents/");
   const auto& v = a.number_array(key + "spectra", where);
-  if (v.size() != 5 * modes) throw FormatError(where + ": " + key + "spectra is not 5 × " + std::to_string(modes));
+  const std::size_t modes = v.size() / 5;
+  if (v.size() != 5 * modes || modes == 0)
+    throw FormatError(where + ": " + key + "spectra is not 5 lists of one value per mode");
   FileSpectra f;
   for (int pol = 0; pol < 2; ++pol) {
     f.S[pol].assign(v.begin() + (2 * pol) * modes, v.begin() + (2 * pol + 1) * modes);
@@ -186,6 +188,11 @@ void report_current_spectra(Ensemble& ens, AnalysisReport& r) {
     files.push_back(detail::replaying(ens) ? get(ens.products(), k, ens.product_source(k)) : file_spectra(ens, k));
     if (detail::recording(ens)) put(ens.products(), k, files.back()), detail::mark_done(ens, k, "currents");
   }
+  const std::size_t modes = files.front().k.size();
+  for (std::size_t k = 1; k < files.size(); ++k)
+    if (files[k].k.size() != modes)
+      throw FormatError(ens.info(k).path.string() + ": its current spectra have " + std::to_string(files[k].k.size()) +
+                        " modes, " + ens.info(0).path.string() + "'s " + std::to_string(modes));
   CollectiveModes modes_report;
   modes_report.k = files.front().k;
   modes_report.dimension = ens.dimension();

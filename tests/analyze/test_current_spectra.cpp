@@ -30,8 +30,10 @@ std::filesystem::path mixture_run(const std::string& method, const std::string& 
   return path;
 }
 
-AnalysisReport analysed(const std::filesystem::path& path) {
-  Ensemble e({path}, AnalysisOptions{});
+AnalysisReport analysed(const std::filesystem::path& path, std::size_t modes = 4) {
+  AnalysisOptions o;
+  o.current_modes = modes;
+  Ensemble e({path}, o);
   return analyze(e, ObservableSet::parse("temperature,msd,mobility,currents", "test"), true);
 }
 
@@ -73,6 +75,18 @@ TEST(CurrentSpectra, CellsWithoutFrictionDriveHotShearModesAndTheEinsteinCheckSa
       EXPECT_LE(std::abs(c.predicted_excess->value - measured), 3 * sigma) << c.text;
       EXPECT_NE(c.predicted_excess->warning.find("one file"), std::string::npos) << c.text;
     }
+}
+
+TEST(CurrentSpectra, MoreModesExtendTheSpectrumAndKeepTheFirstOnes) {
+  const auto path = mixture_run("dsmc-cells", "zeta = 0.0", "currents_modes");
+  const auto four = analysed(path), twelve = analysed(path, 12);
+  ASSERT_EQ(twelve.collective_modes->transverse.size(), 12U);
+  for (std::size_t n = 0; n < 4; ++n) {
+    EXPECT_EQ(twelve.collective_modes->transverse[n].value, four.collective_modes->transverse[n].value);
+    EXPECT_EQ(twelve.collective_modes->viscosity[n].value, four.collective_modes->viscosity[n].value);
+  }
+  // The shear modes' excess falls with k (S_⊥ − 1 ∝ 1/k² where they are driven by the noise).
+  EXPECT_LT(twelve.collective_modes->transverse[11].value, twelve.collective_modes->transverse[1].value);
 }
 
 TEST(CurrentSpectra, FrictionDampsTheShearModes) {

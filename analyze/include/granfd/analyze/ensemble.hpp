@@ -34,6 +34,7 @@ struct AnalysisOptions {
   bool response_control_variate = true;
   std::size_t threads = 1;
   std::size_t blocks = 8;                               ///< time blocks, for error bars from a single file
+  std::size_t current_modes = 4;                        ///< n = 1 … this for the current spectra
   std::size_t memory_budget = std::size_t{192} << 20U;  ///< bytes of per-particle time series held at once
 };
 

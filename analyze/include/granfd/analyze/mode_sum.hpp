@@ -7,10 +7,11 @@
 // the sum over the box's wave vectors k = 2πn/L (±, every direction; one transverse polarisation
 // per dimension beyond the first is what S_⊥ averages). μ_s, a linear response, does not see the
 // modes' excess, so the Einstein ratio is predicted above 1 by ΔD_s/(T_s μ_s).
-// S_⊥ and ν are measured at n = 1…4 along the axes (current_spectra.cpp); between, (S_⊥ − 1) n²
-// and ν are interpolated linearly in |n| (for S_⊥ − 1 ∝ 1/k², the noise-driven shear modes, the
-// first is constant); vectors with |n| > 4 are left out (for S_⊥ − 1 ∝ 1/k² in d = 2, 3 % of the
-// sum). Longitudinal (sound) modes are not included.
+// S_⊥ and ν are measured at n = 1…n_max along the axes (current_spectra.cpp, `--modes`; 4 by
+// default); between, (S_⊥ − 1) n² and ν are interpolated linearly in |n| (for S_⊥ − 1 ∝ 1/k², the
+// noise-driven shear modes, the first is constant); vectors with |n| > n_max are left out (for
+// S_⊥ − 1 ∝ 1/k² in d = 2 and n_max = 4, 3 % of the sum). Longitudinal (sound) modes are not
+// included.
 #include <vector>
 
 #include "granfd/core/estimate.hpp"
