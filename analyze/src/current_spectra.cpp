@@ -24,7 +24,6 @@ namespace granfd {
 
 namespace {
 
-
 struct FileSpectra {
   // [polarisation: 0 transverse, 1 longitudinal][n]: S of the file, its error, and for the
   // transverse the viscosity of each wave axis
@@ -185,8 +184,10 @@ void report_current_spectra(Ensemble& ens, AnalysisReport& r) {
     throw InputError(ens.info(0).path.string() + ": the current spectra need every particle ([output] particles)");
   std::vector<FileSpectra> files;
   for (std::size_t k = 0; k < ens.size(); ++k) {
-    files.push_back(detail::replaying(ens) ? get(ens.products(), k, ens.product_source(k)) : file_spectra(ens, k));
-    if (detail::recording(ens)) put(ens.products(), k, files.back()), detail::mark_done(ens, k, "currents");
+    files.push_back(detail::per_file(
+        ens, k, "currents", [&] { return file_spectra(ens, k); },
+        [&](const FileSpectra& f) { put(ens.products(), k, f); },
+        [&] { return get(ens.products(), k, ens.product_source(k)); }));
   }
   const std::size_t modes = files.front().k.size();
   for (std::size_t k = 1; k < files.size(); ++k)
@@ -221,7 +222,8 @@ void report_current_spectra(Ensemble& ens, AnalysisReport& r) {
                                  " wave axes of one file: few, and not independent; give several realizations");
     modes_report.viscosity.push_back(viscosity);
   }
-  r.curves.push_back({"transverse_current_spectrum", ens.n_species(), curve_of(modes_report.k, modes_report.transverse)});
+  r.curves.push_back(
+      {"transverse_current_spectrum", ens.n_species(), curve_of(modes_report.k, modes_report.transverse)});
   r.curves.push_back(
       {"longitudinal_current_spectrum", ens.n_species(), curve_of(modes_report.k, modes_report.longitudinal)});
   r.curves.push_back({"transverse_viscosity", ens.n_species(), curve_of(modes_report.k, modes_report.viscosity)});

@@ -45,13 +45,12 @@ FileDrag drag_segments_of(Ensemble& ens, std::size_t k) {
   };
   std::vector<Active> segments;
   for (const auto& seg : drag.segments) {
-    const auto origin = static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), seg.step_on) -
-                                                 info.step.begin());
+    const auto origin =
+        static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), seg.step_on) - info.step.begin());
     std::size_t end = b;
     if (seg.step_off >= 0)
-      end =
-          std::min(end, static_cast<std::size_t>(std::upper_bound(info.step.begin(), info.step.end(), seg.step_off) -
-                                                 info.step.begin()));
+      end = std::min(end, static_cast<std::size_t>(std::upper_bound(info.step.begin(), info.step.end(), seg.step_off) -
+                                                   info.step.begin()));
     if (origin < a || origin + 1 >= end) continue;
     std::size_t lags = end - origin;
     if (options.max_lag)
@@ -110,7 +109,6 @@ void put_drag(Ensemble& ens, std::size_t k, const FileDrag& f) {
   detail::put_curve_sets(a, key + "/segments", f.chi);
   a.numbers[key + "/tagged_per_species"] = {f.tagged_per_species.begin(), f.tagged_per_species.end()};
   detail::put_lines(a, key + "/warnings", f.warnings);
-  detail::mark_done(ens, k, "drag");
 }
 
 FileDrag get_drag(const Ensemble& ens, std::size_t k) {
@@ -118,13 +116,15 @@ FileDrag get_drag(const Ensemble& ens, std::size_t k) {
   const std::string where = ens.product_source(k), key = Ensemble::product_key(k, "drag");
   FileDrag f;
   f.chi = detail::get_curve_sets(a, key + "/segments", where);
-  for (double x : a.number_array(key + "/tagged_per_species", where)) f.tagged_per_species.push_back(static_cast<std::size_t>(x));
+  for (double x : a.number_array(key + "/tagged_per_species", where))
+    f.tagged_per_species.push_back(static_cast<std::size_t>(x));
   f.warnings = detail::get_lines(a, key + "/warnings", where);
   if (f.tagged_per_species.size() != ens.n_species()) throw FormatError(where + ": " + key + " is for other species");
   for (const auto& segment : f.chi) {
     bool fits = segment.size() == ens.n_species() && !segment[0].empty();
     for (const auto& curve : segment) fits = fits && curve.size() == segment[0].size();
-    if (!fits) throw FormatError(where + ": " + key + " has a segment that is not one curve per species, of one length");
+    if (!fits)
+      throw FormatError(where + ": " + key + " has a segment that is not one curve per species, of one length");
   }
   return f;
 }
@@ -143,8 +143,9 @@ MobilityResult compute_mobility(Ensemble& ens) {
   MobilityResult r;
   std::vector<std::string> unwrap_warnings;
   for (std::size_t k = 0; k < ens.size(); ++k) {
-    const FileDrag f = detail::replaying(ens) ? get_drag(ens, k) : drag_segments_of(ens, k);
-    if (detail::recording(ens)) put_drag(ens, k, f);
+    const FileDrag f = detail::per_file(
+        ens, k, "drag", [&] { return drag_segments_of(ens, k); }, [&](const FileDrag& d) { put_drag(ens, k, d); },
+        [&] { return get_drag(ens, k); });
     for (const auto& w : f.warnings) unwrap_warnings.push_back(w);
     for (const auto& chi : f.chi) {
       std::vector<double> g(chi[0].size(), 0.0), w(chi[0].size(), 1.0);

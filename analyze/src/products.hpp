@@ -27,4 +27,16 @@ void mark_done(Ensemble& e, std::size_t k, const std::string& name);
 /// Whether every file's products of `name` are there.
 [[nodiscard]] bool all_done(const Ensemble& e, const std::string& name);
 
+/// File k's products of analysis `name`, the one place record and replay happen: taken back from
+/// a partial (`get()`) when the ensemble replays one, else computed (`compute()`) and, when it
+/// records one, kept (`put(products)`) and marked done. An analysis gives its per-file step and
+/// how its products are kept and read back; what it does with them after is the same either way.
+template <class Compute, class Put, class Get>
+auto per_file(Ensemble& ens, std::size_t k, const std::string& name, Compute compute, Put put, Get get) {
+  if (replaying(ens)) return get();
+  auto products = compute();
+  if (recording(ens)) put(products), mark_done(ens, k, name);
+  return products;
+}
+
 }  // namespace granfd::detail

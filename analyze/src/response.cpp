@@ -101,9 +101,9 @@ FileKicks kicks_of(Ensemble& ens, std::size_t k) {
     if (origin >= b || origin < a || info.step[origin] != kick.step) continue;  // no frame at the kick
     std::size_t end = b;
     if (j + 1 < kicks.size())
-      end = std::min(
-          end, static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kicks[j + 1].step) -
-                                        info.step.begin()));
+      end = std::min(end,
+                     static_cast<std::size_t>(std::lower_bound(info.step.begin(), info.step.end(), kicks[j + 1].step) -
+                                              info.step.begin()));
     if (options.max_lag)
       end = std::min(end, origin + static_cast<std::size_t>(std::floor(*options.max_lag / *spacing + 1e-9)) + 1);
     const double k_x =
@@ -145,10 +145,9 @@ void put_kicks(Ensemble& ens, std::size_t k, const FileKicks& f) {
   Archive& a = ens.products();
   const std::string key = Ensemble::product_key(k, "response");
   detail::put_curve_sets(a, key + "/R", f.R);  // [kick][s or global][m]
-  detail::put_curves(a, key + "/Y", f.Y);       // [kick][s or global]
+  detail::put_curves(a, key + "/Y", f.Y);      // [kick][s or global]
   a.numbers[key + "/control_variate"] = {f.control_variate ? 1.0 : 0.0};
   a.numbers[key + "/mode"] = {static_cast<double>(f.mode)};
-  detail::mark_done(ens, k, "response");
 }
 
 FileKicks get_kicks(const Ensemble& ens, std::size_t k) {
@@ -187,15 +186,17 @@ ResponseResult compute_response(Ensemble& ens) {
   const double L = ens.info(0).box.edges.empty() ? 0.0 : ens.info(0).box.edges[0];
   int mode = 0;
   for (std::size_t k = 0; k < ens.size(); ++k) {
-    FileKicks f = detail::replaying(ens) ? get_kicks(ens, k) : kicks_of(ens, k);
-    if (detail::recording(ens)) put_kicks(ens, k, f);
+    FileKicks f = detail::per_file(
+        ens, k, "response", [&] { return kicks_of(ens, k); }, [&](const FileKicks& p) { put_kicks(ens, k, p); },
+        [&] { return get_kicks(ens, k); });
     control_variate = control_variate && f.control_variate;
     if (mode == 0) mode = f.mode;
     if (f.mode != mode)
       throw FormatError(ens.info(k).path.string() + ": kicks with different modes n_k (" + std::to_string(mode) + ", " +
                         std::to_string(f.mode) + ")");
     for (std::size_t j = 0; j < f.R.size(); ++j) {
-      for (std::size_t s = 0; s <= S; ++s) R_samples[s].push_back(std::move(f.R[j][s])), Y_samples[s].push_back(f.Y[j][s]);
+      for (std::size_t s = 0; s <= S; ++s)
+        R_samples[s].push_back(std::move(f.R[j][s])), Y_samples[s].push_back(f.Y[j][s]);
       kick_file.push_back(k);
       ++r.kicks;
     }

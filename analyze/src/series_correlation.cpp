@@ -19,10 +19,14 @@ namespace {
 // d of u − Q.
 std::size_t components_of(SeriesKind kind, std::size_t d) {
   switch (kind) {
-    case SeriesKind::displacement: return d;
-    case SeriesKind::transverse: return 2;
-    case SeriesKind::displacement_weight: return 2 * d;
-    case SeriesKind::velocity: return 2 * ((d + 1) / 2);
+    case SeriesKind::displacement:
+      return d;
+    case SeriesKind::transverse:
+      return 2;
+    case SeriesKind::displacement_weight:
+      return 2 * d;
+    case SeriesKind::velocity:
+      return 2 * ((d + 1) / 2);
   }
   return d;
 }
@@ -93,7 +97,8 @@ void fill_series(TrajectoryReader& reader, const Sample& sample, SeriesKind kind
       for (std::size_t i = 0; i < np; ++i)
         for (std::size_t a = 0; a < components; ++a) {
           double* out_series = series.data() + (i * components + a) * T + t0;
-          for (std::size_t t = 0; t + skip < count; ++t) out_series[t] = a < d ? x[(t + skip) * stride + i * d + a] : 0.0;
+          for (std::size_t t = 0; t + skip < count; ++t)
+            out_series[t] = a < d ? x[(t + skip) * stride + i * d + a] : 0.0;
         }
     } else {
       for (std::size_t i = 0; i < np; ++i) {
@@ -154,9 +159,9 @@ struct Plan {
   SeriesKind kind;
   double wave_number;
   std::size_t S, d;
-  std::size_t components;  // per particle (components_of)
-  std::size_t slots;       // sums per species: one, or two (u + Q in slot s, u − Q in slot S + s)
-  bool displacement;       // the MSD engine (S1 − 2A), else the transverse current's product
+  std::size_t components;         // per particle (components_of)
+  std::size_t slots;              // sums per species: one, or two (u + Q in slot s, u − Q in slot S + s)
+  bool displacement;              // the MSD engine (S1 − 2A), else the transverse current's product
   std::optional<double> spacing;  // uniform frame spacing, if any
   bool fft;
   std::size_t threads;
@@ -340,7 +345,8 @@ std::vector<std::vector<double>> reduce_slot(const Plan& plan, const FileWindow&
         for (std::size_t m = 0; m <= Lf; ++m) total[j][m] += p.direct[j * plan.slots + slot][m];
     return total;
   }
-  for (std::size_t th = 1; th < partials.size(); ++th) partials[0].correlators[slot].merge(partials[th].correlators[slot]);
+  for (std::size_t th = 1; th < partials.size(); ++th)
+    partials[0].correlators[slot].merge(partials[th].correlators[slot]);
   const auto A = partials[0].correlators[slot].block_sums();
   if (!plan.displacement) return A;
   std::vector<double> prefix(T + 1, 0.0);
@@ -447,10 +453,14 @@ FileCorrelation correlate_file(Ensemble& ens, std::size_t file, const Plan& plan
 
 const char* product_name(SeriesKind kind) {
   switch (kind) {
-    case SeriesKind::displacement: return "msd";
-    case SeriesKind::transverse: return "transverse";
-    case SeriesKind::displacement_weight: return "zero_field";
-    case SeriesKind::velocity: return "vacf";
+    case SeriesKind::displacement:
+      return "msd";
+    case SeriesKind::transverse:
+      return "transverse";
+    case SeriesKind::displacement_weight:
+      return "zero_field";
+    case SeriesKind::velocity:
+      return "vacf";
   }
   return "msd";
 }
@@ -461,7 +471,7 @@ void put_file(Ensemble& ens, std::size_t file, const Plan& plan, const FileCorre
   Archive& a = ens.products();
   const std::string key = Ensemble::product_key(file, product_name(plan.kind));
   std::vector<std::vector<std::vector<double>>> per_species;  // [block][s][m]
-  std::vector<std::vector<double>> weights;                  // [block][m]
+  std::vector<std::vector<double>> weights;                   // [block][m]
   for (const auto& b : c.blocks) per_species.push_back(b.per_species), weights.push_back(b.weight);
   put_curve_sets(a, key + "/per_species", per_species);
   put_curves(a, key + "/weight", weights);
@@ -469,7 +479,6 @@ void put_file(Ensemble& ens, std::size_t file, const Plan& plan, const FileCorre
   a.numbers[key + "/minimum_image"] = {c.minimum_image ? 1.0 : 0.0};
   a.numbers[key + "/dragged_left_out"] = {c.note.left_out.begin(), c.note.left_out.end()};
   a.numbers[key + "/dragged_kept"] = {c.note.kept.begin(), c.note.kept.end()};
-  mark_done(ens, file, product_name(plan.kind));
 }
 
 FileCorrelation get_file(const Ensemble& ens, std::size_t file, const Plan& plan) {
@@ -499,7 +508,8 @@ FileCorrelation get_file(const Ensemble& ens, std::size_t file, const Plan& plan
   c.warnings = get_lines(a, key + "/warnings", where);
   c.minimum_image = a.number(key + "/minimum_image", where) != 0;
   c.note = DragNote();
-  for (double x : a.number_array(key + "/dragged_left_out", where)) c.note.left_out.push_back(static_cast<std::size_t>(x));
+  for (double x : a.number_array(key + "/dragged_left_out", where))
+    c.note.left_out.push_back(static_cast<std::size_t>(x));
   for (double x : a.number_array(key + "/dragged_kept", where)) c.note.kept.push_back(x != 0);
   if (c.note.left_out.size() != plan.S || c.note.kept.size() != plan.S)
     throw FormatError(where + ": " + key + " has drag notes for another number of species");
@@ -558,8 +568,9 @@ CorrelationSamples correlate_series(Ensemble& ens, SeriesKind kind, double wave_
   DragNote note(plan.S);
   bool minimum_image = false;
   for (std::size_t file = 0; file < ens.size(); ++file) {
-    FileCorrelation c = replaying(ens) ? get_file(ens, file, plan) : correlate_file(ens, file, plan);
-    if (recording(ens)) put_file(ens, file, plan, c);
+    FileCorrelation c = per_file(
+        ens, file, product_name(plan.kind), [&] { return correlate_file(ens, file, plan); },
+        [&](const FileCorrelation& f) { put_file(ens, file, plan, f); }, [&] { return get_file(ens, file, plan); });
     for (auto& block : c.blocks) out.samples.push_back(std::move(block));
     for (const auto& w : c.warnings)
       if (std::find(out.warnings.begin(), out.warnings.end(), w) == out.warnings.end()) out.warnings.push_back(w);

@@ -64,47 +64,52 @@ TemperatureResult compute_temperature(Ensemble& ens) {
   std::vector<std::vector<double>> all_series(S);  // one file: the frames' T_s, for the ratios
   for (std::size_t k = 0; k < ens.size(); ++k) {
     const std::string key = Ensemble::product_key(k, "temperature/means");  // [S + 1]: T_s, then T
-    if (detail::replaying(ens)) {
-      const auto& means = ens.products().number_array(key, ens.product_source(k));
-      if (means.size() != S + 1) throw FormatError(ens.product_source(k) + ": " + key + " is not S + 1 means");
-      for (std::size_t s = 0; s <= S; ++s) file_means[s].push_back(means[s]);
-      continue;
-    }
-    auto& reader = ens.reader(k);
-    const auto& info = reader.info();
-    const auto [a, b] = ens.frames(k);
-    std::vector<std::vector<double>> series(S + 1);
-    FrameBlock block;
-    const std::size_t chunk = reader.preferred_block_frames();
-    if (from_observables) system_temperature_series(ens, k, series);
-    std::optional<SpeciesTemperature> temperature_of;
-    if (!from_observables) {
-      std::vector<std::size_t> dragged;
-      if (info.markers.has_drag)
-        for (auto i : info.markers.drag.tagged) dragged.push_back(static_cast<std::size_t>(i));
-      temperature_of.emplace(info.species, info.mass, S, d, test, dragged, true, unbias);
-    }
-    std::vector<double> T(S);
-    for (std::size_t first = a; !from_observables && first < b; first += chunk) {
-      block = reader.read(first, std::min(chunk, b - first), Field::velocity, std::move(block));
-      for (std::size_t t = 0; t < block.n_frames; ++t) {
-        (*temperature_of)({block.velocity.data() + t * block.frame_stride(), info.n_particles * d}, T);
-        double global = 0;
-        for (std::size_t s = 0; s < S; ++s) {
-          series[s].push_back(T[s]);
-          global += ens.fraction(s) * T[s];
-        }
-        series[S].push_back(global);
-      }
-    }
-    std::vector<double> means(S + 1);
-    for (std::size_t s = 0; s <= S; ++s) {
-      last[s] = time_average(series[s]);
-      file_means[s].push_back(means[s] = last[s].mean.value);
-    }
-    if (detail::recording(ens)) ens.products().numbers[key] = means, detail::mark_done(ens, k, "temperature");
-    if (ens.size() == 1)
-      for (std::size_t s = 0; s < S; ++s) all_series[s] = std::move(series[s]);
+    const std::vector<double> means = detail::per_file(
+        ens, k, "temperature",
+        [&] {
+          auto& reader = ens.reader(k);
+          const auto& info = reader.info();
+          const auto [a, b] = ens.frames(k);
+          std::vector<std::vector<double>> series(S + 1);
+          FrameBlock block;
+          const std::size_t chunk = reader.preferred_block_frames();
+          if (from_observables) system_temperature_series(ens, k, series);
+          std::optional<SpeciesTemperature> temperature_of;
+          if (!from_observables) {
+            std::vector<std::size_t> dragged;
+            if (info.markers.has_drag)
+              for (auto i : info.markers.drag.tagged) dragged.push_back(static_cast<std::size_t>(i));
+            temperature_of.emplace(info.species, info.mass, S, d, test, dragged, true, unbias);
+          }
+          std::vector<double> T(S);
+          for (std::size_t first = a; !from_observables && first < b; first += chunk) {
+            block = reader.read(first, std::min(chunk, b - first), Field::velocity, std::move(block));
+            for (std::size_t t = 0; t < block.n_frames; ++t) {
+              (*temperature_of)({block.velocity.data() + t * block.frame_stride(), info.n_particles * d}, T);
+              double global = 0;
+              for (std::size_t s = 0; s < S; ++s) {
+                series[s].push_back(T[s]);
+                global += ens.fraction(s) * T[s];
+              }
+              series[S].push_back(global);
+            }
+          }
+          std::vector<double> means(S + 1);
+          for (std::size_t s = 0; s <= S; ++s) {
+            last[s] = time_average(series[s]);
+            means[s] = last[s].mean.value;
+          }
+          if (ens.size() == 1)
+            for (std::size_t s = 0; s < S; ++s) all_series[s] = std::move(series[s]);
+          return means;
+        },
+        [&](const std::vector<double>& m) { ens.products().numbers[key] = m; },
+        [&] {
+          const auto& m = ens.products().number_array(key, ens.product_source(k));
+          if (m.size() != S + 1) throw FormatError(ens.product_source(k) + ": " + key + " is not S + 1 means");
+          return m;
+        });
+    for (std::size_t s = 0; s <= S; ++s) file_means[s].push_back(means[s]);
   }
   // The ratios by the delta method on the series z = (T_s − r T_0)/⟨T_0⟩ (frames of one file, or
   // the files' means).
@@ -133,13 +138,13 @@ TemperatureResult compute_temperature(Ensemble& ens) {
     std::snprintf(text, sizeof text, "%.3g", x);
     return std::string(text);
   };
-  result.method = ens.size() > 1
-                      ? "mean over " + std::to_string(ens.size()) + " realizations (files)"
-                      : "time average, error from the integrated autocorrelation time (tau_int = " +
-                            three_digits(last[0].tau_int) + " frames, window " + std::to_string(last[0].window) +
-                            (last[0].resolved ? ")" : "; unresolved: " + last[0].mean.warning + ")");
-  if (from_observables)
-    result.method += "; from /observables/temperature, the simulator's T_s of the whole system";
+  result.method =
+      ens.size() > 1
+          ? "mean over " + std::to_string(ens.size()) + " realizations (files)"
+          : "time average, error from the integrated autocorrelation time (tau_int = " + three_digits(last[0].tau_int) +
+                " frames, window " + std::to_string(last[0].window) +
+                (last[0].resolved ? ")" : "; unresolved: " + last[0].mean.warning + ")");
+  if (from_observables) result.method += "; from /observables/temperature, the simulator's T_s of the whole system";
   return result;
 }
 
