@@ -267,12 +267,14 @@ void drop_nonfinite(AnalysisReport& r) {
 // sees them and μ hardly does, and their share grows with the box (docs/observables.md).
 void explain_by_collective_modes(AnalysisReport& r, const Ensemble& ens) {
   if (!r.collective_modes || r.collective_modes->transverse.empty()) {
-    // Not measured: where the run's collisions conserve momentum locally, say how to look.
-    const auto method = kind_named(ens.info(0).method, method_names);
+    // Not measured: where the run's collisions conserve momentum locally, say how to look (the
+    // method from the run parameters, which a partial keeps: merge says the same).
+    const auto& physics = ens.info(0).physics;
+    const auto method = physics ? kind_named(physics->method, method_names) : std::nullopt;
     if (!method || !traits_of(*method).local_momentum_conservation) return;
     for (auto& c : r.checks)
       if (c.relation == "D/mu = T" && c.verdict != "holds")
-        c.text += "; " + ens.info(0).method +
+        c.text += "; " + physics->method +
                   " conserves momentum locally: collective modes may cause it (add currents to --observables "
                   "to measure them and their share of D)";
     return;

@@ -77,6 +77,13 @@ TEST(CliMerge, PartialsOfTheVelocityAutocorrelationMergeIntoTheirEnsembleAnalysi
                              " --observables vacf,msd");
 }
 
+TEST(CliMerge, PartialsOfTheCurrentSpectraMergeIntoTheirEnsembleAnalysis) {
+  // In cells (collective modes, their sum beside the checks), with more modes than the default.
+  expect_merge_equals_serial("merge_currents",
+                             mixture("dsmc-cells", "\"temperature\", \"msd\", \"zero-field-mobility\"", ""),
+                             " --observables temperature,msd,mobility,currents --modes 6");
+}
+
 TEST(CliMerge, PartialsThatAreNotOneEnsembleAreRefusedByName) {
   const auto dir = test::temp_path("merge_refused");
   std::filesystem::create_directories(dir);
