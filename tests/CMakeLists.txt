@@ -72,6 +72,11 @@ if(GRANFD_SYSTEM_PYTHON)
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/files_that_point_elsewhere.py
                    $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-elsewhere)
   set_tests_properties(files_that_point_elsewhere_are_refused PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
+  # granfd's own layout by its schema_version: 3 written, 2 and 1 read alike, a newer refused.
+  add_test(NAME schema_versions_are_read_by_version
+           COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/schema_versions.py
+                   $<TARGET_FILE:granfd> ${CMAKE_BINARY_DIR}/python-schema)
+  set_tests_properties(schema_versions_are_read_by_version PROPERTIES LABELS cli SKIP_RETURN_CODE 77)
   # Damaged partials (lying counts, NaN times or curves, out-of-range options) refused by merge.
   add_test(NAME damaged_partials_are_refused
            COMMAND ${GRANFD_SYSTEM_PYTHON} -W ignore ${CMAKE_CURRENT_SOURCE_DIR}/python/damaged_partials.py

@@ -6,6 +6,7 @@
 #include <type_traits>
 
 #include "granfd/core/error.hpp"
+#include "granfd/formats/schema.hpp"
 #include "hdf5.hpp"
 #include "readers.hpp"
 
@@ -79,11 +80,13 @@ class H5mdReader final : public TrajectoryReader {
   void detect_unwrapped_positions();
   void read_markers(hid_t file);
   void read_system_temperature(hid_t file);
+  void read_schema_version(hid_t file);
 
   std::string m_where;
   hdf5::Handle m_file;
   hdf5::Handle m_position, m_image, m_velocity, m_weight;
   std::vector<double> m_edges;  // [T][d] when the box varies, else [d]
+  int m_schema = 0;             // /parameters/granfd schema_version (formats/schema.hpp); 0: not stated
   std::size_t m_frames_in_value = 0;
 };
 
@@ -129,6 +132,7 @@ H5mdReader::H5mdReader(const std::filesystem::path& path, const ReaderOptions& o
     m_info.positions = PositionConvention::open;
   else if (m_info.creator != "granfd")
     detect_unwrapped_positions();  // our writer refuses unwrapped positions
+  read_schema_version(f);
   read_markers(f);
   if (hdf5::is_group(f, "/parameters/granfd")) read_granfd_parameters(f);
   if (hdf5::is_group(f, "/parameters/granfd/physics")) read_run_parameters(f);
@@ -279,6 +283,20 @@ void H5mdReader::open_frame_fields(hid_t f, const std::string& base) {
   adopt(weight, Field::malliavin_weight, m_weight);
 }
 
+void H5mdReader::read_schema_version(hid_t f) {
+  if (!hdf5::is_group(f, "/parameters/granfd")) return;
+  auto params = hdf5::open_group(f, "/parameters/granfd", m_where);
+  if (!hdf5::has_attribute(params.id(), "schema_version")) return;
+  const std::string w = m_where + ": /parameters/granfd";
+  const auto v = hdf5::read_int_attribute(params.id(), "schema_version", w);
+  if (v.size() != 1 || v[0] < 1)
+    throw FormatError(w + " schema_version is not one positive integer");
+  if (v[0] > granfd_schema_version)
+    throw FormatError(w + " schema_version " + std::to_string(v[0]) + " is newer than this granfd reads (" +
+                      std::to_string(granfd_schema_version) + "): a newer granfd wrote it");
+  m_schema = static_cast<int>(v[0]);
+}
+
 void H5mdReader::read_granfd_parameters(hid_t f) {
   auto params = hdf5::open_group(f, "/parameters/granfd", m_where);
   const std::string w = m_where + ": /parameters/granfd";
@@ -337,12 +355,26 @@ void H5mdReader::read_run_parameters(hid_t f) {
   RunParameters p;
   p.method = hdf5::read_string_attribute(g.id(), "method", w);
   p.thermostat = hdf5::read_string_attribute(g.id(), "thermostat", w);
-  const auto scalars = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "scalars", w).id(), w + "/scalars");
-  if (scalars.size() != 7)
-    throw FormatError(w + "/scalars has " + std::to_string(scalars.size()) + " values, expected 7");
-  p.dimension = static_cast<int>(scalars[0]);
-  p.number_density = scalars[1], p.packing_fraction = scalars[2], p.xi0_squared = scalars[3], p.zeta = scalars[4];
-  p.bath_temperature = scalars[5], p.bath_gamma = scalars[6];
+  if (m_schema >= 3) {
+    auto one = [&](const char* name) {
+      const auto v = hdf5::read_double_attribute(g.id(), name, w);
+      if (v.size() != 1) throw FormatError(w + " " + name + " is not one number");
+      return v[0];
+    };
+    const auto d = hdf5::read_int_attribute(g.id(), "dimension", w);
+    if (d.size() != 1) throw FormatError(w + " dimension is not one integer");
+    p.dimension = static_cast<int>(d[0]);
+    p.number_density = one("number_density"), p.packing_fraction = one("packing_fraction");
+    p.xi0_squared = one("xi0_squared"), p.zeta = one("zeta");
+    p.bath_temperature = one("bath_temperature"), p.bath_gamma = one("bath_gamma");
+  } else {  // schema 2: seven positional numbers
+    const auto scalars = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "scalars", w).id(), w + "/scalars");
+    if (scalars.size() != 7)
+      throw FormatError(w + "/scalars has " + std::to_string(scalars.size()) + " values, expected 7");
+    p.dimension = static_cast<int>(scalars[0]);
+    p.number_density = scalars[1], p.packing_fraction = scalars[2], p.xi0_squared = scalars[3], p.zeta = scalars[4];
+    p.bath_temperature = scalars[5], p.bath_gamma = scalars[6];
+  }
   p.diameter = hdf5::read_all<double>(hdf5::open_dataset(g.id(), "diameter", w).id(), w + "/diameter");
   const auto coupled = hdf5::read_all<std::int32_t>(hdf5::open_dataset(g.id(), "coupled", w).id(), w + "/coupled");
   p.coupled.assign(coupled.begin(), coupled.end());
@@ -656,9 +688,10 @@ void H5mdReader::read_system_temperature(hid_t file) {
 }
 
 void H5mdReader::read_markers(hid_t file) {
-  // Under /parameters/granfd since 2026-12-16; files written before keep them under /observables.
-  const std::string markers = hdf5::is_group(file, "/parameters/granfd/perturbation") ? "/parameters/granfd/perturbation"
-                                                                                       : "/observables/perturbation";
+  // Under /parameters/granfd from schema 2 on; schema 1 (files that state no version and have
+  // none there) keeps them under /observables (formats/schema.hpp).
+  const bool schema_1 = m_schema == 0 && !hdf5::is_group(file, "/parameters/granfd/perturbation");
+  const std::string markers = schema_1 ? "/observables/perturbation" : "/parameters/granfd/perturbation";
   m_info.markers.location = markers;
   const std::string drag = markers + "/drag";
   if (hdf5::is_group(file, drag)) {

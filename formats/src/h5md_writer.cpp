@@ -8,6 +8,7 @@
 
 #include "granfd/core/digest.hpp"
 #include "granfd/core/error.hpp"
+#include "granfd/formats/schema.hpp"
 #include "granfd/formats/units.hpp"
 #include "granfd/version.hpp"
 #include "hdf5.hpp"
@@ -230,6 +231,7 @@ void write_provenance(H5mdWriter::Impl& w, hid_t f) {
   hdf5::write_string_attribute(params.id(), "method", c.method, w.where);
   hdf5::write_string_attribute(params.id(), "thermostat", c.thermostat, w.where);
   hdf5::write_string_attribute(params.id(), "code_version", code_version, w.where);
+  hdf5::write_int_attribute(params.id(), "schema_version", {granfd_schema_version}, true, w.where);
   hdf5::write_string_attribute(params.id(), "host", host_name(), w.where);
   hdf5::write_strings_attribute(params.id(), "species_names", c.species_names, w.where);
   if (!c.imported_from.empty()) hdf5::write_string_attribute(params.id(), "imported_from", c.imported_from, w.where);
@@ -306,14 +308,14 @@ void write_run_parameters(H5mdWriter::Impl& w, hid_t f) {
     std::vector<double> alpha;
     for (const auto& row : p.alpha) alpha.insert(alpha.end(), row.begin(), row.end());
     std::vector<std::int32_t> coupled(p.coupled.begin(), p.coupled.end());
-    const double scalars[7] = {static_cast<double>(p.dimension),
-                               p.number_density,
-                               p.packing_fraction,
-                               p.xi0_squared,
-                               p.zeta,
-                               p.bath_temperature,
-                               p.bath_gamma};
-    hdf5::write_fixed(g.id(), "scalars", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {7}, scalars, w.where);
+    hdf5::write_int_attribute(g.id(), "dimension", {p.dimension}, true, w.where);
+    for (const auto& [name, value] : {std::pair{"number_density", p.number_density},
+                                      {"packing_fraction", p.packing_fraction},
+                                      {"xi0_squared", p.xi0_squared},
+                                      {"zeta", p.zeta},
+                                      {"bath_temperature", p.bath_temperature},
+                                      {"bath_gamma", p.bath_gamma}})
+      hdf5::write_double_attribute(g.id(), name, value, w.where);
     auto diameter =
         hdf5::write_fixed(g.id(), "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.diameter.data(), w.where);
     hdf5::write_unit(diameter.id(), units::length, w.where);

@@ -437,6 +437,13 @@ void write_int_attribute(hid_t loc, const std::string& name, const std::vector<s
   checked(H5Awrite(attr.id(), H5T_NATIVE_INT32, values.data()), where, "cannot write attribute " + name);
 }
 
+void write_double_attribute(hid_t loc, const std::string& name, double value, const std::string& where) {
+  Handle space = checked(H5Screate(H5S_SCALAR), where, "dataspace");
+  Handle attr = checked(H5Acreate2(loc, name.c_str(), H5T_IEEE_F64LE, space.id(), H5P_DEFAULT, H5P_DEFAULT), where,
+                        "cannot create attribute " + name);
+  checked(H5Awrite(attr.id(), H5T_NATIVE_DOUBLE, &value), where, "cannot write attribute " + name);
+}
+
 std::vector<hsize_t> shape(hid_t dataset) {
   Handle space(H5Dget_space(dataset));
   if (!space.valid()) return {};

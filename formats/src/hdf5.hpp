@@ -86,6 +86,8 @@ void write_strings_attribute(hid_t loc, const std::string& name, const std::vect
                              const std::string& where);
 void write_int_attribute(hid_t loc, const std::string& name, const std::vector<std::int32_t>& values, bool scalar,
                          const std::string& where);
+/// A scalar float64 attribute.
+void write_double_attribute(hid_t loc, const std::string& name, double value, const std::string& where);
 
 /// Dimensions of a dataset; {} for a scalar.
 [[nodiscard]] std::vector<hsize_t> shape(hid_t dataset);

@@ -157,12 +157,13 @@ TEST(H5md, PerturbationMarkersRoundTrip) {
   EXPECT_GT(H5Lexists(f, "/h5md/modules/granfd_perturbation", H5P_DEFAULT), 0);
   H5Fclose(f);
 
-  // Files written before 2026-12-16 hold the markers under /observables: still read, and named
-  // by validate as the older layout.
+  // Schema 1 (files that state no schema_version, before 2026-12-16) holds the markers under
+  // /observables: still read, and named by validate as the older layout.
   reader.reset();
   f = H5Fopen(path.c_str(), H5F_ACC_RDWR, H5P_DEFAULT);
   ASSERT_GE(H5Lmove(f, "/parameters/granfd/perturbation", f, "/observables/perturbation", H5P_DEFAULT, H5P_DEFAULT),
             0);
+  ASSERT_GE(H5Adelete_by_name(f, "/parameters/granfd", "schema_version", H5P_DEFAULT), 0);
   H5Fclose(f);
   const auto old = open_trajectory(path)->info().markers;
   EXPECT_EQ(old.location, "/observables/perturbation");
