@@ -17,6 +17,8 @@ as a Markdown table with their error bars, and a plot of each against the first 
                           S_perp(k_min) (the first transverse current spectrum value)
     --out DIR             where the runs (deleted once analysed unless --keep), scan.md, scan.json
                           and scan.png go
+    --x NAME=x1,x2,…      plot against these values instead of the first varied key's (the box
+                          side L for a series in N at fixed density)
 
 Each point's numbers are the ensemble's, error bars over its realizations. Used by
 docs/fd-ratio-causes.md. Needs Debian's python3 (matplotlib for the plot; the table without it).
@@ -61,6 +63,7 @@ def main():
     p.add_argument("--out", required=True)
     p.add_argument("--jobs", type=int, default=None)
     p.add_argument("--keep", action="store_true", help="keep the trajectories")
+    p.add_argument("--x", default=None, help="NAME=x1,x2,…: the plot's abscissa")
     a = p.parse_args()
     keys, columns = [], []
     for v in a.vary:
@@ -111,13 +114,18 @@ def main():
     except ImportError:
         return
     fig, ax = plt.subplots(figsize=(5, 4))
-    x = [float(pt["values"][keys[0]]) for pt in points]
+    x_name, x = keys[0], [float(pt["values"][keys[0]]) for pt in points]
+    if a.x:
+        x_name, _, values = a.x.partition("=")
+        x = [float(v) for v in values.split(",")]
+        if len(x) != len(points):
+            sys.exit("scan: --x needs one value per point")
     for n in names:
         ys = [pt["numbers"][n] for pt in points]
         ok = [i for i, y in enumerate(ys) if y is not None]
         ax.errorbar([x[i] for i in ok], [ys[i][0] for i in ok], yerr=[ys[i][1] for i in ok], marker="o", capsize=3,
                     label=n)
-    ax.set_xlabel(keys[0])
+    ax.set_xlabel(x_name)
     ax.legend()
     fig.tight_layout()
     fig.savefig(os.path.join(a.out, "scan.png"), dpi=100)

@@ -300,6 +300,9 @@ void explain_by_collective_modes(AnalysisReport& r, const Ensemble& ens) {
       if (temperatures && sp != r.species.end() && c.relation == "D/mu = T" && sp->diffusion && sp->mobility &&
           sp->einstein_ratio) {
         Estimate predicted = mode_sum_excess(in, *sp->diffusion, *sp->temperature, *sp->mobility);
+        if (!std::isfinite(predicted.value))
+          c.text += " (no mode sum: a mode's decay time is unknown, its correlation not down to 1/e within half "
+                    "the run)";
         if (std::isfinite(predicted.value)) {
           c.text += ", whose mode sum predicts T_Einstein/T − 1 = " + format_estimate(predicted) +
                     (predicted.warning.empty() ? "" : " (flagged: " + predicted.warning + ")") + " against the measured " +
