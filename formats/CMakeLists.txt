@@ -5,6 +5,7 @@ add_library(granfd_formats
   src/axis_selection.cpp
   src/h5md_reader.cpp
   src/h5md_writer.cpp
+  src/granfd_schema.cpp
   src/lammps_dump_reader.cpp
   src/array_reader.cpp
   src/extxyz_reader.cpp

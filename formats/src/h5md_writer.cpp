@@ -11,6 +11,7 @@
 #include "granfd/formats/schema.hpp"
 #include "granfd/formats/units.hpp"
 #include "granfd/version.hpp"
+#include "granfd_schema.hpp"
 #include "hdf5.hpp"
 
 namespace granfd {
@@ -51,9 +52,9 @@ struct H5mdWriter::Impl {
   bool failed = false;    // a write failed: the file is abandoned (guarded)
   void abandon() noexcept {
     failed = true;
-    for (auto* h : {&step_ds, &time_ds, &position_ds, &image_ds, &velocity_ds, &weight_ds, &edges_ds, &drag_sign, &drag_step_on, &drag_time_on,
-                    &drag_step_off, &drag_time_off, &kick_step, &kick_time, &kick_amplitude, &kick_mode, &kick_sign,
-                    &complete, &file})
+    for (auto* h : {&step_ds, &time_ds, &position_ds, &image_ds, &velocity_ds, &weight_ds, &edges_ds, &drag_sign,
+                    &drag_step_on, &drag_time_on, &drag_step_off, &drag_time_off, &kick_step, &kick_time,
+                    &kick_amplitude, &kick_mode, &kick_sign, &complete, &file})
       h->release();
     for (auto& o : observables) o.release();
   }
@@ -96,12 +97,12 @@ static void validate_config(const H5mdWriterConfig& c, const std::string& where)
     if (!(m > 0.0) || !std::isfinite(m)) throw InputError(where + ": mass " + number_text(m) + " is not positive");
   if (!c.selection.empty()) {
     if (c.selection.size() != c.n_particles)
-      throw InputError(where + ": the selection has " + std::to_string(c.selection.size()) + " particles for N = " +
-                       std::to_string(c.n_particles));
+      throw InputError(where + ": the selection has " + std::to_string(c.selection.size()) +
+                       " particles for N = " + std::to_string(c.n_particles));
     for (std::size_t k = 0; k < c.selection.size(); ++k)
       if (c.selection[k] >= c.system_particles || (k > 0 && c.selection[k] <= c.selection[k - 1]))
-        throw InputError(where + ": the selection is not increasing within the " +
-                         std::to_string(c.system_particles) + " particles of the system");
+        throw InputError(where + ": the selection is not increasing within the " + std::to_string(c.system_particles) +
+                         " particles of the system");
   }
   if (c.fields.empty()) throw InputError(where + ": no per-frame field to write");
   if (c.deflate < 0 || c.deflate > 9)
@@ -114,7 +115,8 @@ static void validate_config(const H5mdWriterConfig& c, const std::string& where)
 
 namespace {
 
-// /h5md: the version, author, creator (granfd and its version), the units module and the perturbation module when there are markers.
+// /h5md: the version, author, creator (granfd and its version), the units module and the perturbation module when there
+// are markers.
 void write_h5md_header(H5mdWriter::Impl& w, hid_t f) {
   const auto& c = w.config;
   auto h5md = hdf5::create_group(f, "/h5md", w.where);
@@ -133,7 +135,8 @@ void write_h5md_header(H5mdWriter::Impl& w, hid_t f) {
   }
 }
 
-// /particles/all: the box, species, masses and ids, and the per-frame fields (the first owns step/time, the others hard-link them), the box edges sampled with the frames.
+// /particles/all: the box, species, masses and ids, and the per-frame fields (the first owns step/time, the others
+// hard-link them), the box edges sampled with the frames.
 void create_particle_group(H5mdWriter::Impl& w, hid_t f) {
   const auto& c = w.config;
   const auto N = static_cast<hsize_t>(c.n_particles);
@@ -185,12 +188,12 @@ void create_particle_group(H5mdWriter::Impl& w, hid_t f) {
   // also allows. d² doubles a frame.
   if (!c.box_edges.empty()) {
     const std::string base = "/particles/all/box/edges";
-    w.edges_ds = hdf5::create_extensible(f, base + "/value", H5T_IEEE_F64LE, {d, d},
-                                         std::max<std::size_t>(w.block, 64), w.where);
+    w.edges_ds = hdf5::create_extensible(f, base + "/value", H5T_IEEE_F64LE, {d, d}, std::max<std::size_t>(w.block, 64),
+                                         w.where);
     for (const char* link : {"step", "time"})
-      hdf5::checked(H5Lcreate_hard(f, (owner + "/" + link).c_str(), f, (base + "/" + link).c_str(), H5P_DEFAULT,
-                                   H5P_DEFAULT),
-                    w.where, "cannot link " + base + "/" + link);
+      hdf5::checked(
+          H5Lcreate_hard(f, (owner + "/" + link).c_str(), f, (base + "/" + link).c_str(), H5P_DEFAULT, H5P_DEFAULT),
+          w.where, "cannot link " + base + "/" + link);
   }
 }
 
@@ -214,7 +217,8 @@ void create_observables(H5mdWriter::Impl& w, hid_t f) {
   w.obs_value.resize(c.observables.size());
 }
 
-// /parameters/granfd: the scene, seed, realization and run id, method, versions, host; the planned frames and the completion mark.
+// /parameters/granfd: the scene, seed, realization and run id, method, versions, host; the planned frames and the
+// completion mark.
 void write_provenance(H5mdWriter::Impl& w, hid_t f) {
   const auto& c = w.config;
   auto params = hdf5::create_group(f, "/parameters/granfd", w.where);
@@ -245,7 +249,8 @@ void write_provenance(H5mdWriter::Impl& w, hid_t f) {
   w.complete = hdf5::create_extensible(f, "/parameters/granfd/complete", H5T_STD_I8LE, {}, 1, w.where);
 }
 
-// /parameters/granfd/perturbation: the drag's tagged particles, force and segments; the kicks' amplitude, mode and signs.
+// /parameters/granfd/perturbation: the drag's tagged particles, force and segments; the kicks' amplitude, mode and
+// signs.
 void create_perturbation_markers(H5mdWriter::Impl& w, hid_t f) {
   const auto& c = w.config;
   const auto N = static_cast<hsize_t>(c.n_particles);
@@ -296,46 +301,6 @@ void create_perturbation_markers(H5mdWriter::Impl& w, hid_t f) {
   }
 }
 
-// /parameters/granfd/physics (RunParameters), when given.
-void write_run_parameters(H5mdWriter::Impl& w, hid_t f) {
-  const auto& c = w.config;
-  if (c.physics) {
-    const auto& p = *c.physics;
-    auto g = hdf5::create_group(f, "/parameters/granfd/physics", w.where);
-    hdf5::write_string_attribute(g.id(), "method", p.method, w.where);
-    hdf5::write_string_attribute(g.id(), "thermostat", p.thermostat, w.where);
-    const auto S = static_cast<hsize_t>(p.diameter.size());
-    std::vector<double> alpha;
-    for (const auto& row : p.alpha) alpha.insert(alpha.end(), row.begin(), row.end());
-    std::vector<std::int32_t> coupled(p.coupled.begin(), p.coupled.end());
-    hdf5::write_int_attribute(g.id(), "dimension", {p.dimension}, true, w.where);
-    for (const auto& [name, value] : {std::pair{"number_density", p.number_density},
-                                      {"packing_fraction", p.packing_fraction},
-                                      {"xi0_squared", p.xi0_squared},
-                                      {"zeta", p.zeta},
-                                      {"bath_temperature", p.bath_temperature},
-                                      {"bath_gamma", p.bath_gamma}})
-      hdf5::write_double_attribute(g.id(), name, value, w.where);
-    auto diameter =
-        hdf5::write_fixed(g.id(), "diameter", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.diameter.data(), w.where);
-    hdf5::write_unit(diameter.id(), units::length, w.where);
-    if (!p.count.empty()) {
-      const std::vector<std::int64_t> count(p.count.begin(), p.count.end());
-      hdf5::write_fixed(g.id(), "count", H5T_NATIVE_INT64, H5T_STD_I64LE, {S}, count.data(), w.where);
-    }
-    if (!p.mass.empty()) {
-      auto species_mass =
-          hdf5::write_fixed(g.id(), "mass", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S}, p.mass.data(), w.where);
-      hdf5::write_unit(species_mass.id(), units::mass, w.where);
-    }
-    hdf5::write_fixed(g.id(), "coupled", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, coupled.data(), w.where);
-    std::vector<std::int32_t> test_particles(p.test_particles.begin(), p.test_particles.end());
-    test_particles.resize(S, 0);
-    hdf5::write_fixed(g.id(), "test_particles", H5T_NATIVE_INT32, H5T_STD_I32LE, {S}, test_particles.data(), w.where);
-    hdf5::write_fixed(g.id(), "restitution", H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE, {S, S}, alpha.data(), w.where);
-  }
-}
-
 // The block buffers of the per-frame fields (the edges: the same diagonal matrix every frame).
 void allocate_buffers(H5mdWriter::Impl& w) {
   const auto& c = w.config;
@@ -379,7 +344,7 @@ H5mdWriter::H5mdWriter(const std::filesystem::path& path, H5mdWriterConfig confi
   create_observables(w, f);
   write_provenance(w, f);
   create_perturbation_markers(w, f);
-  write_run_parameters(w, f);
+  if (w.config.physics) detail::write_run_parameters(f, *w.config.physics, w.where);
   allocate_buffers(w);
 
   hdf5::checked(H5Fstart_swmr_write(f), w.where, "cannot start single-writer mode");
@@ -492,7 +457,8 @@ void H5mdWriter::Impl::write_block() {
     hdf5::append_rows(velocity_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, velocity_buf.data(), where);
   if (weight_ds.valid()) hdf5::append_rows(weight_ds.id(), rows, inner, H5T_NATIVE_DOUBLE, weight_buf.data(), where);
   if (edges_ds.valid())
-    hdf5::append_rows(edges_ds.id(), rows, {static_cast<hsize_t>(config.dimension), static_cast<hsize_t>(config.dimension)},
+    hdf5::append_rows(edges_ds.id(), rows,
+                      {static_cast<hsize_t>(config.dimension), static_cast<hsize_t>(config.dimension)},
                       H5T_NATIVE_DOUBLE, edges_buf.data(), where);
   hdf5::append_rows(time_ds.id(), rows, {}, H5T_NATIVE_DOUBLE, time_buf.data(), where);
   hdf5::append_rows(step_ds.id(), rows, {}, H5T_NATIVE_INT64, step_buf.data(), where);

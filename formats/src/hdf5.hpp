@@ -108,6 +108,15 @@ void require_stored(hid_t dataset, const std::string& where);
 template <class T>
 [[nodiscard]] std::vector<T> read_all(hid_t dataset, const std::string& where);
 
+/// A whole dataset `name` under `loc` converted to T, the one way to read one: errors name it as
+/// `where` + "/" + name for a name relative to the group `where` names, `where` + ": " + name for
+/// an absolute path (`where` then names the file).
+template <class T>
+[[nodiscard]] std::vector<T> read_dataset(hid_t loc, const std::string& name, const std::string& where) {
+  const Handle dataset = open_dataset(loc, name, where);
+  return read_all<T>(dataset.id(), name.starts_with('/') ? where + ": " + name : where + "/" + name);
+}
+
 template <class T>
 [[nodiscard]] hid_t native_type();
 
