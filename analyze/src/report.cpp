@@ -291,27 +291,27 @@ void explain_by_collective_modes(AnalysisReport& r, const Ensemble& ens) {
     in.momentum_variance += static_cast<double>(sp.count) * sp.mass * sp.temperature->value;
     in.total_mass += static_cast<double>(sp.count) * sp.mass;
   }
-  for (auto& c : r.checks)
-    if (c.relation.starts_with("D/mu =") && c.verdict != "holds") {
-      c.cause = "collective modes";
-      c.text += "; collective modes: S_⊥(k_min) = " + format_estimate(S) +
-                " (the longest transverse momentum modes above equipartition)";
-      const auto sp = std::find_if(r.species.begin(), r.species.end(), [&](const auto& s) { return s.name == c.subject; });
-      if (temperatures && sp != r.species.end() && c.relation == "D/mu = T" && sp->diffusion && sp->mobility &&
-          sp->einstein_ratio) {
-        Estimate predicted = mode_sum_excess(in, *sp->diffusion, *sp->temperature, *sp->mobility);
-        if (!std::isfinite(predicted.value))
-          c.text += " (no mode sum: a mode's decay time is unknown, its correlation not down to 1/e within half "
-                    "the run)";
-        if (std::isfinite(predicted.value)) {
-          c.text += ", whose mode sum predicts T_Einstein/T − 1 = " + format_estimate(predicted) +
-                    (predicted.warning.empty() ? "" : " (flagged: " + predicted.warning + ")") + " against the measured " +
-                    format_estimate(minus_one(*sp->einstein_ratio));
-          c.predicted_excess = std::move(predicted);
-        }
-      }
-      c.text += ": D, hence D/mu, depends on the box size and the fit window";
-    }
+  for (auto& c : r.checks) {
+    if (!c.relation.starts_with("D/mu =")) continue;
+    // The species' mode sum, in the JSON whatever the verdict; in words where the check fails.
+    const auto sp = std::find_if(r.species.begin(), r.species.end(), [&](const auto& s) { return s.name == c.subject; });
+    std::optional<Estimate> predicted;
+    if (temperatures && sp != r.species.end() && c.relation == "D/mu = T" && sp->diffusion && sp->mobility &&
+        sp->einstein_ratio)
+      predicted = mode_sum_excess(in, *sp->diffusion, *sp->temperature, *sp->mobility);
+    if (predicted && std::isfinite(predicted->value)) c.predicted_excess = predicted;
+    if (c.verdict == "holds") continue;
+    c.cause = "collective modes";
+    c.text += "; collective modes: S_⊥(k_min) = " + format_estimate(S) +
+              " (the longest transverse momentum modes above equipartition)";
+    if (predicted && !std::isfinite(predicted->value))
+      c.text += " (no mode sum: a mode's decay time is unknown, its correlation not down to 1/e within half the run)";
+    if (c.predicted_excess)
+      c.text += ", whose mode sum predicts T_Einstein/T − 1 = " + format_estimate(*c.predicted_excess) +
+                (c.predicted_excess->warning.empty() ? "" : " (flagged: " + c.predicted_excess->warning + ")") +
+                " against the measured " + format_estimate(minus_one(*sp->einstein_ratio));
+    c.text += ": D, hence D/mu, depends on the box size and the fit window";
+  }
 }
 
 // What the numbers decide: the FD checks per species, and the global ones.
