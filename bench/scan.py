@@ -13,7 +13,8 @@ as a Markdown table with their error bars, and a plot of each against the first 
     --set KEY=VALUE       fixed overrides for every point (realizations=8, time.production=…)
     --analyze "…"         options of `granfd analyze` (one string)
     --numbers a,b,…       quantity:species (temperature:A, einstein_ratio:B, mobility:global),
-                          predicted_excess:S (the collective modes' sum, needs currents), or
+                          predicted_excess:S (the collective modes' sum, needs currents) beside
+                          einstein_excess:S (the measured T_E/T − 1), or
                           S_perp(k_min) (the first transverse current spectrum value)
     --out DIR             where the runs (deleted once analysed unless --keep), scan.md, scan.json
                           and scan.png go
@@ -39,6 +40,9 @@ def number(doc, name):
         s = doc["series"].get("transverse_current_spectrum")
         return (s["value"][0], s["error"][0]) if s else None
     quantity, _, subject = name.partition(":")
+    if quantity == "einstein_excess":  # T_E/T − 1, beside predicted_excess
+        x = number(doc, "einstein_ratio:" + subject)
+        return None if x is None else (x[0] - 1, x[1])
     if quantity == "predicted_excess":
         for c in doc["checks"]:
             if c["subject"] == subject and c["relation"] == "D/mu = T" and "predicted_excess" in c:
@@ -63,6 +67,7 @@ def main():
     p.add_argument("--out", required=True)
     p.add_argument("--jobs", type=int, default=None)
     p.add_argument("--keep", action="store_true", help="keep the trajectories")
+    p.add_argument("--reuse", action="store_true", help="take a point's earlier analysis.json instead of running it")
     p.add_argument("--x", default=None, help="NAME=x1,x2,…: the plot's abscissa")
     a = p.parse_args()
     keys, columns = [], []
@@ -79,6 +84,12 @@ def main():
         tag = "_".join(f"{k.replace('.', '-')}={v}" for k, v in zip(keys, values))
         run_dir = os.path.join(a.out, tag)
         os.makedirs(run_dir, exist_ok=True)
+        out = os.path.join(run_dir, "analysis.json")
+        if a.reuse and os.path.exists(out):
+            with open(out) as f:
+                doc = json.load(f)
+            points.append({"values": dict(zip(keys, values)), "numbers": {n: number(doc, n) for n in names}})
+            continue
         sets = [f"{k}={v}" for k, v in zip(keys, values)] + a.set
         cmd = [a.granfd, "simulate", a.scene, "-o", os.path.join(run_dir, "run.h5"), "-q", "--overwrite"]
         for s in sets:
@@ -87,7 +98,6 @@ def main():
             cmd += ["--jobs", str(a.jobs)]
         subprocess.run(cmd, check=True, stdout=subprocess.DEVNULL)
         files = sorted(os.path.join(run_dir, f) for f in os.listdir(run_dir) if f.endswith(".h5"))
-        out = os.path.join(run_dir, "analysis.json")
         subprocess.run([a.granfd, "analyze", *files, *a.analyze.split(), "--json", out, "--overwrite"], check=True,
                        stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
         with open(out) as f:
@@ -120,11 +130,16 @@ def main():
         x = [float(v) for v in values.split(",")]
         if len(x) != len(points):
             sys.exit("scan: --x needs one value per point")
+    # One colour per subject (species), one line style per quantity: measured beside predicted.
+    subjects = list(dict.fromkeys(n.partition(":")[2] for n in names))
+    quantities = list(dict.fromkeys(n.partition(":")[0] for n in names))
     for n in names:
+        quantity, _, subject = n.partition(":")
         ys = [pt["numbers"][n] for pt in points]
         ok = [i for i, y in enumerate(ys) if y is not None]
-        ax.errorbar([x[i] for i in ok], [ys[i][0] for i in ok], yerr=[ys[i][1] for i in ok], marker="o", capsize=3,
-                    label=n)
+        ax.errorbar([x[i] for i in ok], [ys[i][0] for i in ok], yerr=[ys[i][1] for i in ok], capsize=3, label=n,
+                    color=f"C{subjects.index(subject) % 10}", ls=["-", "--", ":", "-."][quantities.index(quantity) % 4],
+                    marker="os^v"[quantities.index(quantity) % 4])
     ax.set_xlabel(x_name)
     ax.legend()
     fig.tight_layout()
