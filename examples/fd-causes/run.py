@@ -1,6 +1,6 @@
 #!/usr/bin/env python3
 """The measurements of docs/fd-ratio-causes.md, regenerated: each section's numbers printed as
-the page's tables (about 30 minutes on 2 cores; trajectories in a temporary folder, deleted).
+the page's tables (about 45 minutes on 2 cores; trajectories in a temporary folder, deleted).
 
     python3 examples/fd-causes/run.py [--granfd build/bin/granfd] [--only 1,2,3,4] [--runs 300]
 
@@ -9,11 +9,14 @@ the page's tables (about 30 minutes on 2 cores; trajectories in a temporary fold
 3. Homogeneous DSMC (the quickstart): T_E/T over --runs independent runs, against the same
    estimators on an elastic mixture under a heat bath (exactly 1) and at half the time step.
 4. T_RC/T against the kick amplitude in Fig. 3(a), extrapolated to ξ → 0 in ξ².
+5. The finite-size series (cells and EDMD at ζ = 0, EDMD with friction) with bench/scan.py:
+   tables, and plots into --figures (docs/figures by default).
 """
 import argparse
 import json
 import math
 import os
+import shutil
 import statistics
 import subprocess
 import sys
@@ -160,17 +163,45 @@ def section4(granfd, tmp):
         print(f"{s}: T_RC/T at ξ → 0 (linear in ξ²) = {est({'value': a0, 'error': e0})}")
 
 
+def section5(granfd, tmp, figures):
+    numbers = "einstein_excess:A,predicted_excess:A,einstein_excess:B,predicted_excess:B"
+    series = [
+        ("cells", os.path.join(ROOT, "examples/paper/fig2a/scene.toml"), "125,500,2000", ["realizations=8"],
+         "--observables temperature,msd,mobility,currents --modes 8", "L=50,100,200"),
+        ("edmd", os.path.join(HERE, "edmd-friction.toml"), "250,1000,4000", ["thermostat.zeta=0.0"],
+         "--observables temperature,msd,mobility,currents --modes 8 --max-lag 100", "L=62.7,125.3,250.7"),
+        ("edmd-friction", os.path.join(HERE, "edmd-friction.toml"), "250,1000,4000", [],
+         "--observables temperature,msd,mobility,currents --modes 8 --max-lag 100", "L=62.7,125.3,250.7"),
+    ]
+    for name, scene, counts, sets, analyze, x in series:
+        out = os.path.join(tmp, "scan-" + name)
+        args = [sys.executable, os.path.join(ROOT, "bench/scan.py"), "--granfd", granfd, "--scene", scene,
+                "--vary", "species.0.count=" + counts, "--vary", "species.1.count=" + counts, "--analyze", analyze,
+                "--numbers", numbers, "--x", x, "--out", out]
+        for s in sets:
+            args += ["--set", s]
+        subprocess.run(args, check=True, stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        print(f"### {name}\n")
+        with open(os.path.join(out, "scan.md")) as f:
+            print(f.read().split("\n\n", 1)[1])
+        if os.path.exists(os.path.join(out, "scan.png")):
+            os.makedirs(figures, exist_ok=True)
+            shutil.copy(os.path.join(out, "scan.png"), os.path.join(figures, f"finite-size-{name}.png"))
+
+
 def main():
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--granfd", default=os.path.join(ROOT, "build", "bin", "granfd"))
-    p.add_argument("--only", default="1,2,3,4")
+    p.add_argument("--only", default="1,2,3,4,5")
     p.add_argument("--runs", type=int, default=300)
+    p.add_argument("--figures", default=os.path.join(ROOT, "docs", "figures"))
     a = p.parse_args()
     with tempfile.TemporaryDirectory(prefix="granfd-fd-causes-") as tmp:
         for k in a.only.split(","):
             print(f"\n## section {k}\n", flush=True)
             {"1": lambda: section1(a.granfd, tmp), "2": lambda: section2(a.granfd, tmp),
-             "3": lambda: section3(a.granfd, tmp, a.runs), "4": lambda: section4(a.granfd, tmp)}[k]()
+             "3": lambda: section3(a.granfd, tmp, a.runs), "4": lambda: section4(a.granfd, tmp),
+             "5": lambda: section5(a.granfd, tmp, a.figures)}[k]()
 
 
 if __name__ == "__main__":
