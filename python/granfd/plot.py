@@ -55,53 +55,43 @@ def _missing(what, result):
     raise ValueError(f"{what}: the result has no such curves (it holds: {have}); analyse with those observables")
 
 
-def einstein(result, ax=None, species=None):
-    """χ_s(t) against B_s(t), with the lines χ = B/(2T_s) the Einstein relation predicts."""
+def _fd_pairs(result, ax, species, x_name, y_name, scales, slope, what, labels):
+    """y_s against x_s (each curve scaled by scales(mass)), with the line of slope(T_s) that the FD
+    relation predicts: the construct of both of the paper's FD figures."""
     ax = _axes(ax)
     drawn = False
     for name in _names(result, species):
-        pair = _pair(result, f"msd_{name}", f"chi_{name}")
+        pair = _pair(result, f"{x_name}_{name}", f"{y_name}_{name}")
         if pair is None:
             continue
-        B, chi = pair
+        x, y = pair
+        sx, sy = scales(result.species[name]["mass"])
         c = colour(result, name)
-        ax.errorbar(B["value"], chi["value"], xerr=B["error"], yerr=chi["error"], fmt=".", ms=3, color=c, label=name)
+        ax.errorbar(sx * x["value"], sy * y["value"], xerr=sx * x["error"], yerr=sy * y["error"], fmt=".", ms=3,
+                    color=c, label=name)
         T = _temperature(result, name)
         if T:
-            ax.plot(B["value"], B["value"] / (2 * T), color=c, lw=1)
+            ax.plot(sx * x["value"], sx * x["value"] * slope(T), color=c, lw=1)
         drawn = True
     if not drawn:
-        _missing("einstein (msd and mobility)", result)
-    ax.set_xlabel(r"$B_s(t)$")
-    ax.set_ylabel(r"$\chi_s(t)$")
-    ax.legend(title=r"species; lines: slope $1/(2T_s)$")
+        _missing(what, result)
+    ax.set_xlabel(labels[0])
+    ax.set_ylabel(labels[1])
+    ax.legend(title=labels[2])
     return ax
+
+
+def einstein(result, ax=None, species=None):
+    """χ_s(t) against B_s(t), with the lines χ = B/(2T_s) the Einstein relation predicts."""
+    return _fd_pairs(result, ax, species, "msd", "chi", lambda m: (1.0, 1.0), lambda T: 1 / (2 * T),
+                     "einstein (msd and mobility)", (r"$B_s(t)$", r"$\chi_s(t)$", r"species; lines: slope $1/(2T_s)$"))
 
 
 def response_correlation(result, ax=None, species=None):
     """2 m_s R_s(t) against m_s C_s(t), with the lines of slope 1/T_s that R = C/(2T) predicts."""
-    ax = _axes(ax)
-    drawn = False
-    for name in _names(result, species):
-        pair = _pair(result, f"correlation_{name}", f"response_{name}")
-        if pair is None:
-            continue
-        C, R = pair
-        m = result.species[name]["mass"]
-        c = colour(result, name)
-        ax.errorbar(m * C["value"], 2 * m * R["value"], xerr=m * C["error"], yerr=2 * m * R["error"], fmt=".", ms=3,
-                    color=c, label=name)
-        T = _temperature(result, name)
-        if T:
-            x = m * C["value"]
-            ax.plot(x, x / T, color=c, lw=1)
-        drawn = True
-    if not drawn:
-        _missing("response_correlation (response)", result)
-    ax.set_xlabel(r"$m_s C_s(t)$")
-    ax.set_ylabel(r"$2 m_s R_s(t)$")
-    ax.legend(title=r"species; lines: slope $1/T_s$")
-    return ax
+    return _fd_pairs(result, ax, species, "correlation", "response", lambda m: (m, 2 * m), lambda T: 1 / T,
+                     "response_correlation (response)",
+                     (r"$m_s C_s(t)$", r"$2 m_s R_s(t)$", r"species; lines: slope $1/T_s$"))
 
 
 def fd_ratio(result, ax=None, species=None, relation="einstein"):
