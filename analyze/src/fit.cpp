@@ -1,3 +1,4 @@
+#include <algorithm>
 #include <cmath>
 
 #include "granfd/analyze/observables.hpp"
@@ -60,6 +61,17 @@ Estimate fitted_slope(const CurveSamples& samples, double lag_step, const Linear
   Estimate e = jackknife_curve(samples, [&](const std::vector<double>& curve) {
     return factor * fit_line(lags(curve.size(), lag_step), curve, window.begin, window.end).slope;
   });
+  if (const double Lb = samples.block_span(); Lb > 0 && samples.samples() >= 2 && std::isfinite(e.error)) {
+    const double K = static_cast<double>(samples.samples()), tau = std::min(window.end, 2 * Lb);
+    const double rho = tau / (8 * Lb - 2 * tau);
+    const double inflation = std::sqrt((1 + 2 * rho * (K - 1) / K) / (1 - 2 * rho / K));
+    e.error *= inflation;
+    if (!e.replicates.empty()) {
+      double mean = 0;
+      for (double x : e.replicates) mean += x / K;
+      for (double& x : e.replicates) x = mean + inflation * (x - mean);
+    }
+  }
   add_warning(e, window.warning);
   if (!std::isfinite(e.value)) add_warning(e, "no line could be fitted");
   return e;

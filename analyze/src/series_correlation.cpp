@@ -130,8 +130,8 @@ SpeciesCurves species_curves(const CorrelationSamples& corr, const Ensemble& ens
   // One sample per file of an ensemble, or per origin block of one file: the same samples for
   // every curve of the engine (B_s, χ_s at zero field, C_s), so their fits are jackknifed jointly.
   const std::string source = ens.size() > 1 ? "files" : "origin blocks";
-  for (auto& c : out.species) c.set_source(source);
-  out.global.set_source(source);
+  for (auto& c : out.species) c.set_source(source), c.set_block_span(corr.block_span);
+  out.global.set_source(source), out.global.set_block_span(corr.block_span);
   for (const auto& sample : corr.samples) {
     std::vector<double> g(sample.weight.size(), 0.0);
     for (std::size_t s = 0; s < S; ++s) {
@@ -201,6 +201,7 @@ void plan_lags(Ensemble& ens, Plan& plan, CorrelationSamples& out) {
                         " origin blocks used (at least 8 frames each)");
   const double block_span = shortest_span / static_cast<double>(K);
   out.trusted_lag = one_file ? (K > 1 ? 0.5 * block_span : 0.0) : shortest_span;
+  out.block_span = one_file && K > 1 ? block_span : 0.0;
   const auto lags_of = [&](double tau) { return static_cast<std::size_t>(std::floor(tau / bin + 1e-9)); };
   std::size_t L = 0;
   if (options.max_lag) {

@@ -36,6 +36,8 @@ struct CorrelationSamples {
   /// Lags up to here have error bars from samples that share no frames at that lag (half an
   /// origin block for one file; every lag for an ensemble of files).
   double trusted_lag = 0;
+  /// The time one origin block of one file spans (0 for an ensemble of files: nothing shared).
+  double block_span = 0;
   std::string method;                 ///< how, including which dragged particles the MSD left out
   std::vector<std::string> notes;     ///< the max-lag choice and caps
   std::vector<std::string> warnings;  ///< ambiguous unwrapping, one line each

@@ -272,3 +272,64 @@ TEST(StoppingRule, TheNextBatchAtMostDoublesAndFillsTheCores) {
 }
 
 }  // namespace granfd
+
+namespace granfd {
+
+TEST(Coverage, NeighbouringOriginBlocksCorrelateAsTheOverlapOfTheirWindowsSays) {
+  // The correction fitted_slope makes for the origin blocks of one file rests on this: for a
+  // Brownian path (increments N(0, 1)), the MSD at lag τ from the origins of block k (pairs
+  // reaching into block k + 1) and that of block k + 1 correlate by τ/(8L − 2τ). 4000 paths of 8
+  // blocks of L = 250 origins: 28000 neighbouring pairs, the correlation's error 1/√28000 = 0.006.
+  const std::size_t L = 250, K = 8, paths = 4000;
+  std::mt19937_64 rng(20261224);
+  std::normal_distribution<double> normal;
+  for (const std::size_t tau : {std::size_t{62}, std::size_t{125}}) {
+    std::vector<double> x(K * L + tau + 1);
+    double s1 = 0, s2 = 0, s11 = 0, s22 = 0, s12 = 0, n = 0;
+    for (std::size_t p = 0; p < paths; ++p) {
+      x[0] = 0;
+      for (std::size_t t = 1; t < x.size(); ++t) x[t] = x[t - 1] + normal(rng);
+      std::vector<double> block(K, 0.0);
+      for (std::size_t k = 0; k < K; ++k) {
+        for (std::size_t t = k * L; t < (k + 1) * L; ++t) block[k] += (x[t + tau] - x[t]) * (x[t + tau] - x[t]);
+        block[k] /= static_cast<double>(L);
+      }
+      for (std::size_t k = 0; k + 1 < K; ++k) {
+        s1 += block[k], s2 += block[k + 1], s11 += block[k] * block[k], s22 += block[k + 1] * block[k + 1];
+        s12 += block[k] * block[k + 1], n += 1;
+      }
+    }
+    const double cov = s12 / n - s1 / n * s2 / n;
+    const double rho = cov / std::sqrt((s11 / n - s1 / n * s1 / n) * (s22 / n - s2 / n * s2 / n));
+    const double predicted = static_cast<double>(tau) / (8.0 * L - 2.0 * static_cast<double>(tau));
+    EXPECT_NEAR(rho, predicted, 3 / std::sqrt(n)) << "τ = " << tau;
+    EXPECT_GT(rho, 3 / std::sqrt(n)) << "τ = " << tau;  // not zero: the blocks are not independent
+  }
+}
+
+TEST(Coverage, TheSlopeOfOneFilesOriginBlocksCarriesTheirOverlap) {
+  // The same eight block curves, as origin blocks of one file spanning 250 (lags to 125) and as
+  // independent samples: the error of the slope fitted to 125 differs by the stated factor.
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> normal;
+  CurveSamples blocks, independent;
+  for (int k = 0; k < 8; ++k) {
+    std::vector<double> curve(126), weight(126, 250.0);
+    const double slope = 2.0 + 0.1 * normal(rng);
+    for (std::size_t m = 0; m < curve.size(); ++m) curve[m] = slope * static_cast<double>(m) + 0.01 * normal(rng);
+    blocks.add(curve, weight), independent.add(curve, weight);
+  }
+  blocks.set_source("origin blocks"), independent.set_source("origin blocks");
+  blocks.set_block_span(250.0);
+  LinearFitWindow w;
+  w.begin = 20.0, w.end = 125.0;
+  const Estimate a = fitted_slope(blocks, 1.0, w, 1.0), b = fitted_slope(independent, 1.0, w, 1.0);
+  const double rho = 125.0 / (8 * 250.0 - 250.0), K = 8;
+  EXPECT_DOUBLE_EQ(a.value, b.value);
+  EXPECT_NEAR(a.error / b.error, std::sqrt((1 + 2 * rho * (K - 1) / K) / (1 - 2 * rho / K)), 1e-12);
+  // and its leave-one-out values, which ratios are built from, spread by the same factor
+  ASSERT_EQ(a.replicates.size(), 8U);
+  EXPECT_NEAR(jackknife_error(a.replicates) / jackknife_error(b.replicates), a.error / b.error, 1e-12);
+}
+
+}  // namespace granfd

@@ -144,10 +144,16 @@ class CurveSamples {
   /// samples are jackknifed jointly (Estimate::replicates). Empty: samples no other curve shares.
   void set_source(std::string source) { m_source = std::move(source); }
   [[nodiscard]] const std::string& source() const { return m_source; }
+  /// For the origin blocks of one file: the time one block spans (its origins), so that a fit
+  /// can correct its error for what neighbouring blocks share (fitted_slope); 0 for samples that
+  /// share nothing (files, segments).
+  void set_block_span(double span) { m_block_span = span; }
+  [[nodiscard]] double block_span() const { return m_block_span; }
 
  private:
   std::vector<std::vector<double>> m_values, m_weights;
   std::string m_source;
+  double m_block_span = 0;
 };
 
 }  // namespace granfd

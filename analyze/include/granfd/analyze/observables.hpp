@@ -102,8 +102,16 @@ struct LineFit {
                                                 std::optional<double> begin, std::optional<double> end,
                                                 double trusted_lag, const std::string& what);
 /// factor × the slope over lags in [begin, end] of the samples' weighted mean curve, with its
-/// jackknife error over the samples (which are independent: files, blocks, segments), widened
-/// by the Student-t factor; a warning where there are fewer than 2 samples.
+/// jackknife error over the samples, widened by the Student-t factor; a warning where there are
+/// fewer than 2 samples. Files and segments are independent samples; the K contiguous origin
+/// blocks of one file (samples.block_span() = L_b > 0) are not: a displacement from an origin
+/// late in block k shares its time with block k + 1, and for increments of a diffusive process
+/// neighbouring blocks' estimates at lag τ correlate by ρ = τ/(8L_b − 2τ) (the overlap of two
+/// windows of length τ, squared, integrated over the block edge). The jackknife then misses the
+/// covariance: its variance is multiplied by (1 + 2ρ(K − 1)/K)/(1 − 2ρ/K) with τ = end, and its
+/// leave-one-out values spread by the square root, so that ratios built from them (propagate)
+/// carry it too. Measured: free OU particles (exactly diffusive), D and μ from 8 blocks with lags
+/// to half a block covered 63 % at printed/spread 0.95 before (300 runs, bench/coverage.py).
 [[nodiscard]] Estimate fitted_slope(const CurveSamples& samples, double lag_step, const LinearFitWindow& window,
                                     double factor);
 
