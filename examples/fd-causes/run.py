@@ -8,7 +8,7 @@ the page's tables (about 45 minutes on 2 cores; trajectories in a temporary fold
 2. EDMD with friction: the excess, μ by zero field and by drag (ξ → 0), the mode sum.
 3. Homogeneous DSMC (the quickstart): T_E/T over --runs independent runs, against the same
    estimators on an elastic mixture under a heat bath (exactly 1) and at half the time step.
-4. T_RC/T against the kick amplitude in Fig. 3(a), extrapolated to ξ → 0 in ξ².
+4. T_RC/T against the kick amplitude in Figs. 3(a) and 5, extrapolated to ξ → 0 in ξ².
 5. The finite-size series (cells and EDMD at ζ = 0, EDMD with friction) with bench/scan.py:
    tables, and plots into --figures (docs/figures by default).
 """
@@ -140,10 +140,16 @@ def section3(granfd, tmp, runs):
 
 
 def section4(granfd, tmp):
+    for panel in ("fig3a", "fig5"):
+        print(f"### {panel}\n")
+        amplitude_series(granfd, tmp, panel)
+
+
+def amplitude_series(granfd, tmp, panel):
     amplitudes = ["0.025", "0.05", "0.1"]
     rows = []
     for xi in amplitudes:
-        files = simulate(granfd, os.path.join(ROOT, "examples/paper/fig3a/scene.toml"), os.path.join(tmp, f"k{xi}.h5"),
+        files = simulate(granfd, os.path.join(ROOT, f"examples/paper/{panel}/scene.toml"), os.path.join(tmp, f"k{xi}.h5"),
                          "realizations=64", f"perturbation.kick.amplitude={xi}")
         doc = granfd_json(granfd, ["analyze", *files, "--observables", "temperature,response"])
         rows.append((float(xi), species(doc, "A")["rc_ratio"], species(doc, "B")["rc_ratio"]))
