@@ -8,9 +8,11 @@
 // viscosity are "hotter" than the particles. Averaged over the d axes and their polarisations.
 // A transverse mode decays as e^{−ν k² τ}: the 1/e time τ_k of its autocorrelation (about zero,
 // the current's mean by symmetry; Re and Im j_⊥ of one wave axis pooled) gives the kinematic
-// viscosity ν = 1/(k² τ_k); NaN where the correlation does not fall to 1/e within half the run.
+// viscosity ν = 1/(k² τ_k); where the correlation does not fall to 1/e within half the run, τ_k
+// from an exponential fitted to it there (flagged: extrapolated).
 // Errors: S from the linearised series (|j|² − S·self)/⟨self⟩ of one file (its τ_int), or over
 // files; ν over the d wave axes of one file (flagged: few, and not independent), or over files.
+#include <algorithm>
 #include <cmath>
 #include <complex>
 #include <numbers>
@@ -28,15 +30,22 @@ struct FileSpectra {
   // [polarisation: 0 transverse, 1 longitudinal][n]: S of the file, its error, and for the
   // transverse the viscosity of each wave axis
   std::vector<double> S[2], S_error[2];
-  std::vector<std::vector<double>> viscosity;  // [n][series]
-  std::vector<double> k;                       // [n], the mean over axes of 2πn/L_a
+  std::vector<std::vector<double>> viscosity;     // [n][wave axis]
+  std::vector<std::vector<double>> extrapolated;  // [n][wave axis]: 1 where τ_k came from the fit
+  std::vector<double> k;                          // [n], the mean over axes of 2πn/L_a
 };
 
 // The 1/e time (in frames) of the autocorrelation of a mode's real series, pooled over them: a
 // current at k ≠ 0 has mean zero by symmetry, so the correlation is taken about zero (a sample
 // mean subtracted would bias a correlation time of a tenth of the run low by tens of per cent).
-// NaN when it does not fall to 1/e within half the run.
-double decay_time(const std::vector<const std::vector<double>*>& series) {
+// A mode that outlives half the run has its τ from log ρ(t) = −t/τ fitted over the lags there
+// (least squares through ρ(0) = 1), marked extrapolated; NaN when nothing is left to fit.
+struct DecayTime {
+  double tau = NAN;  // in frames
+  bool extrapolated = false;
+};
+
+DecayTime decay_time(const std::vector<const std::vector<double>*>& series) {
   const std::size_t n = series.front()->size();
   auto correlation = [&](std::size_t lag) {
     double sum = 0;
@@ -45,15 +54,17 @@ double decay_time(const std::vector<const std::vector<double>*>& series) {
     return sum / static_cast<double>(n - lag);
   };
   const double c0 = correlation(0);
-  if (!(c0 > 0)) return std::nan("");
-  double previous = 1.0;
+  if (!(c0 > 0)) return {};
+  double previous = 1.0, st2 = 0, st_log = 0;
   for (std::size_t lag = 1; lag <= n / 2; ++lag) {
     const double rho = correlation(lag) / c0;
     if (rho < 1 / std::numbers::e)
-      return static_cast<double>(lag - 1) + (previous - 1 / std::numbers::e) / (previous - rho);
+      return {static_cast<double>(lag - 1) + (previous - 1 / std::numbers::e) / (previous - rho), false};
+    const auto t = static_cast<double>(lag);
+    st2 += t * t, st_log += t * std::log(rho);
     previous = rho;
   }
-  return std::nan("");
+  return st_log < 0 ? DecayTime{-st2 / st_log, true} : DecayTime{};
 }
 
 FileSpectra file_spectra(Ensemble& ens, std::size_t file) {
@@ -104,6 +115,7 @@ FileSpectra file_spectra(Ensemble& ens, std::size_t file) {
   const double spacing = ens.frame_spacing().value_or(NAN);
   FileSpectra out;
   out.viscosity.resize(modes);
+  out.extrapolated.resize(modes);
   for (std::size_t n = 0; n < modes; ++n) {
     double k = 0;
     for (std::size_t a = 0; a < d; ++a) k += 2 * std::numbers::pi * static_cast<double>(n + 1) / info.box.edges[a];
@@ -125,7 +137,9 @@ FileSpectra file_spectra(Ensemble& ens, std::size_t file) {
           for (std::size_t b = 0; b < d; ++b)
             if (b != a) series.push_back(&re[(a * d + b) * modes + n]), series.push_back(&im[(a * d + b) * modes + n]);
           const double k_a = 2 * std::numbers::pi * static_cast<double>(n + 1) / info.box.edges[a];
-          out.viscosity[n].push_back(1.0 / (k_a * k_a * decay_time(series) * spacing));
+          const DecayTime decay = decay_time(series);
+          out.viscosity[n].push_back(1.0 / (k_a * k_a * decay.tau * spacing));
+          out.extrapolated[n].push_back(decay.extrapolated ? 1.0 : 0.0);
         }
       double sum_a = 0, sum_b = 0;
       for (std::size_t t = 0; t < T; ++t) sum_a += A[t] / count, sum_b += B[t] / count;
@@ -146,6 +160,7 @@ void put(Archive& a, std::size_t file, const FileSpectra& f) {
   for (const auto* v : {&f.S[0], &f.S_error[0], &f.S[1], &f.S_error[1], &f.k})
     a.numbers[key + "spectra"].insert(a.numbers[key + "spectra"].end(), v->begin(), v->end());
   detail::put_curves(a, key + "viscosity", f.viscosity);
+  detail::put_curves(a, key + "viscosity_extrapolated", f.extrapolated);
 }
 
 FileSpectra get(const Archive& a, std::size_t file, const std::string& where) {
@@ -162,6 +177,12 @@ FileSpectra get(const Archive& a, std::size_t file, const std::string& where) {
   f.k.assign(v.begin() + 4 * modes, v.end());
   f.viscosity = detail::get_curves(a, key + "viscosity", where);
   if (f.viscosity.size() != modes) throw FormatError(where + ": " + key + "viscosity is not one list per mode");
+  // Partials written before the fit (2026-12-24) have no marks: nothing was extrapolated there.
+  f.extrapolated = a.has(key + "viscosity_extrapolated/lengths")
+                       ? detail::get_curves(a, key + "viscosity_extrapolated", where)
+                       : std::vector<std::vector<double>>(modes);
+  if (f.extrapolated.size() != modes)
+    throw FormatError(where + ": " + key + "viscosity_extrapolated is not one list per mode");
   return f;
 }
 
@@ -220,6 +241,12 @@ void report_current_spectra(Ensemble& ens, AnalysisReport& r) {
     if (files.size() == 1)
       add_warning(viscosity, "from the " + std::to_string(files[0].viscosity[n].size()) +
                                  " wave axes of one file: few, and not independent; give several realizations");
+    bool extrapolated = false;
+    for (const auto& f : files)
+      for (double x : f.extrapolated[n]) extrapolated = extrapolated || x != 0;
+    if (extrapolated)
+      add_warning(viscosity, "mode " + std::to_string(n + 1) +
+                                 " outlives half the run: its decay time extrapolated from an exponential fit");
     modes_report.viscosity.push_back(viscosity);
   }
   r.curves.push_back(
@@ -232,8 +259,10 @@ void report_current_spectra(Ensemble& ens, AnalysisReport& r) {
                     "transverse currents' 1/e decay times (transverse_viscosity); S_⊥(k_min) = " +
                     format_estimate(modes_report.transverse.front()));
   // A curve carries no flag of its own: a flagged ν says so here.
-  if (!modes_report.viscosity.front().warning.empty())
-    r.notes.push_back("currents: ν(k) " + modes_report.viscosity.front().warning);
+  for (const auto& nu : modes_report.viscosity)
+    if (!nu.warning.empty() &&
+        std::find(r.notes.begin(), r.notes.end(), "currents: ν(k) " + nu.warning) == r.notes.end())
+      r.notes.push_back("currents: ν(k) " + nu.warning);
   r.collective_modes = std::move(modes_report);
 }
 

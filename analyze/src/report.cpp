@@ -144,8 +144,7 @@ AnalysisReport species_rows(const Ensemble& ens) {
   const std::size_t S = ens.n_species();
   for (std::size_t s = 0; s < S; ++s) {
     SpeciesReport sp;
-    sp.name = ens.species_name(s), sp.count = ens.system_count(s), sp.mass = ens.mass(s),
-    sp.fraction = ens.fraction(s);
+    sp.name = ens.species_name(s), sp.count = ens.system_count(s), sp.mass = ens.mass(s), sp.fraction = ens.fraction(s);
     r.species.push_back(sp);
   }
   if (ens.holds_part_of_the_system()) {
@@ -294,7 +293,8 @@ void explain_by_collective_modes(AnalysisReport& r, const Ensemble& ens) {
   for (auto& c : r.checks) {
     if (!c.relation.starts_with("D/mu =")) continue;
     // The species' mode sum, in the JSON whatever the verdict; in words where the check fails.
-    const auto sp = std::find_if(r.species.begin(), r.species.end(), [&](const auto& s) { return s.name == c.subject; });
+    const auto sp =
+        std::find_if(r.species.begin(), r.species.end(), [&](const auto& s) { return s.name == c.subject; });
     std::optional<Estimate> predicted;
     if (temperatures && sp != r.species.end() && c.relation == "D/mu = T" && sp->diffusion && sp->mobility &&
         sp->einstein_ratio)
@@ -304,8 +304,7 @@ void explain_by_collective_modes(AnalysisReport& r, const Ensemble& ens) {
     c.cause = "collective modes";
     c.text += "; collective modes: S_⊥(k_min) = " + format_estimate(S) +
               " (the longest transverse momentum modes above equipartition)";
-    if (predicted && !std::isfinite(predicted->value))
-      c.text += " (no mode sum: a mode's decay time is unknown, its correlation not down to 1/e within half the run)";
+    if (predicted && !std::isfinite(predicted->value)) c.text += " (no mode sum: a mode's decay time is unknown)";
     if (c.predicted_excess)
       c.text += ", whose mode sum predicts T_Einstein/T − 1 = " + format_estimate(*c.predicted_excess) +
                 (c.predicted_excess->warning.empty() ? "" : " (flagged: " + c.predicted_excess->warning + ")") +

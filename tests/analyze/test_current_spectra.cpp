@@ -17,13 +17,14 @@ namespace granfd {
 namespace {
 
 // The Fig. 2(a) mixture (N = 1000, n = 0.1: L = 100) for 2000 time units.
-std::filesystem::path mixture_run(const std::string& method, const std::string& friction, const std::string& name) {
+std::filesystem::path mixture_run(const std::string& method, const std::string& friction, const std::string& name,
+                                  const std::string& production = "2000.0") {
   const std::string text = "method = \"" + method +
                            "\"\ndimension = 2\nseed = 201\nmeasurements = [\"temperature\", \"msd\", "
                            "\"zero-field-mobility\"]\n[box]\nnumber_density = 0.1\n[[species]]\nname = \"A\"\ncount = "
                            "500\nmass = 1.0\n[[species]]\nname = \"B\"\ncount = 500\nmass = 3.0\n[restitution]\nAA = "
                            "0.3\nAB = 0.5\nBB = 0.7\n[thermostat]\nkind = \"white-noise\"\nxi0_squared = 0.01\n" +
-                           friction + "\n[time]\ndt = 0.05\nequilibration = 200.0\nproduction = 2000.0\n[output]\n"
+                           friction + "\n[time]\ndt = 0.05\nequilibration = 200.0\nproduction = " + production + "\n[output]\n"
                            "interval = 1.0\n";
   const auto path = test::temp_path(name + ".h5");
   (void)run_realization(parse_scene(text, name), 0, path);
@@ -87,6 +88,19 @@ TEST(CurrentSpectra, MoreModesExtendTheSpectrumAndKeepTheFirstOnes) {
   }
   // The shear modes' excess falls with k (S_⊥ − 1 ∝ 1/k² where they are driven by the noise).
   EXPECT_LT(twelve.collective_modes->transverse[11].value, twelve.collective_modes->transverse[1].value);
+}
+
+TEST(CurrentSpectra, AModeThatOutlivesHalfTheRunHasItsDecayFittedAndFlagged) {
+  // The longest shear mode of the cells at ζ = 0 decays in about 1/(νk²) ≈ 130 time units: in a
+  // run of 150 its correlation stays above 1/e for half the run. Its ν comes from an exponential
+  // fitted there, finite and positive, and says so; the shorter modes' do not need it.
+  const auto r = analysed(mixture_run("dsmc-cells", "zeta = 0.0", "currents_short", "150.0"));
+  ASSERT_TRUE(r.collective_modes);
+  const Estimate& nu = r.collective_modes->viscosity.front();
+  EXPECT_TRUE(std::isfinite(nu.value) && nu.value > 0) << nu.value;
+  EXPECT_NE(nu.warning.find("mode 1 outlives half the run"), std::string::npos) << nu.warning;
+  EXPECT_EQ(r.collective_modes->viscosity.back().warning.find("outlives"), std::string::npos)
+      << r.collective_modes->viscosity.back().warning;
 }
 
 TEST(CurrentSpectra, FrictionDampsTheShearModes) {
