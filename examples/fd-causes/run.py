@@ -1,6 +1,7 @@
 #!/usr/bin/env python3
 """The measurements of docs/fd-ratio-causes.md, regenerated: each section's numbers printed as
-the page's tables (about 45 minutes on 2 cores; trajectories in a temporary folder, deleted).
+the page's tables (about an hour on 2 cores; trajectories in a temporary folder, deleted; the
+EDMD panels write 16 GB at a time).
 
     python3 examples/fd-causes/run.py [--granfd build/bin/granfd] [--only 1,2,3,4] [--runs 300]
 
@@ -8,7 +9,8 @@ the page's tables (about 45 minutes on 2 cores; trajectories in a temporary fold
 2. EDMD with friction: the excess, μ by zero field and by drag (ξ → 0), the mode sum.
 3. Homogeneous DSMC (the quickstart): T_E/T over --runs independent runs, against the same
    estimators on an elastic mixture under a heat bath (exactly 1) and at half the time step.
-4. T_RC/T against the kick amplitude in Figs. 3(a) and 5, extrapolated to ξ → 0 in ξ².
+4. T_RC/T against the kick amplitude in Figs. 3(a), 5 (DSMC with cells) and 3(c), 3(d) (EDMD),
+   extrapolated to ξ → 0 in ξ².
 5. The finite-size series (cells and EDMD at ζ = 0, EDMD with friction) with bench/scan.py:
    tables, and plots into --figures (docs/figures by default).
 """
@@ -140,13 +142,13 @@ def section3(granfd, tmp, runs):
 
 
 def section4(granfd, tmp):
-    for panel in ("fig3a", "fig5"):
+    for panel, amplitudes in (("fig3a", ["0.025", "0.05", "0.1"]), ("fig5", ["0.025", "0.05", "0.1"]),
+                              ("fig3c", ["0.05", "0.1", "0.2"]), ("fig3d", ["0.05", "0.1", "0.2"])):
         print(f"### {panel}\n")
-        amplitude_series(granfd, tmp, panel)
+        amplitude_series(granfd, tmp, panel, amplitudes)
 
 
-def amplitude_series(granfd, tmp, panel):
-    amplitudes = ["0.025", "0.05", "0.1"]
+def amplitude_series(granfd, tmp, panel, amplitudes):
     rows = []
     for xi in amplitudes:
         files = simulate(granfd, os.path.join(ROOT, f"examples/paper/{panel}/scene.toml"), os.path.join(tmp, f"k{xi}.h5"),
