@@ -17,6 +17,7 @@
 #include <complex>
 #include <numbers>
 
+#include "granfd/analyze/correlator.hpp"
 #include "granfd/analyze/report.hpp"
 #include "granfd/core/error.hpp"
 #include "granfd/core/estimate.hpp"
@@ -35,7 +36,8 @@ struct FileSpectra {
   std::vector<double> k;                          // [n], the mean over axes of 2πn/L_a
 };
 
-// The 1/e time (in frames) of the autocorrelation of a mode's real series, pooled over them: a
+// The 1/e time (in frames) of the autocorrelation of a mode's currents (Re and Im j, by the one
+// FFT correlator, pooled over the currents given): a
 // current at k ≠ 0 has mean zero by symmetry, so the correlation is taken about zero (a sample
 // mean subtracted would bias a correlation time of a tenth of the run low by tens of per cent).
 // A mode that outlives half the run has its τ from log ρ(t) = −t/τ fitted over the lags there
@@ -45,18 +47,16 @@ struct DecayTime {
   bool extrapolated = false;
 };
 
-DecayTime decay_time(const std::vector<const std::vector<double>*>& series) {
-  const std::size_t n = series.front()->size();
-  auto correlation = [&](std::size_t lag) {
-    double sum = 0;
-    for (const auto* s : series)
-      for (std::size_t t = 0; t + lag < n; ++t) sum += (*s)[t] * (*s)[t + lag];
-    return sum / static_cast<double>(n - lag);
-  };
+DecayTime decay_time(const std::vector<std::pair<const std::vector<double>*, const std::vector<double>*>>& currents) {
+  const std::size_t n = currents.front().first->size();
+  FftCorrelator correlator(n, FftCorrelator::Kind::complex, 1, n / 2);
+  for (const auto& [re, im] : currents) correlator.add(*re, *im);
+  const std::vector<double> sums = correlator.sums();  // Σ_t Re z*(t) z(t + m), m = 0 … n/2
+  auto correlation = [&](std::size_t lag) { return sums[lag] / static_cast<double>(n - lag); };
   const double c0 = correlation(0);
   if (!(c0 > 0)) return {};
   double previous = 1.0, st2 = 0, st_log = 0;
-  for (std::size_t lag = 1; lag <= n / 2; ++lag) {
+  for (std::size_t lag = 1; lag < sums.size(); ++lag) {
     const double rho = correlation(lag) / c0;
     if (rho < 1 / std::numbers::e)
       return {static_cast<double>(lag - 1) + (previous - 1 / std::numbers::e) / (previous - rho), false};
@@ -133,11 +133,11 @@ FileSpectra file_spectra(Ensemble& ens, std::size_t file) {
         }
       if (pol == 0)
         for (std::size_t a = 0; a < d; ++a) {
-          std::vector<const std::vector<double>*> series;
+          std::vector<std::pair<const std::vector<double>*, const std::vector<double>*>> currents;
           for (std::size_t b = 0; b < d; ++b)
-            if (b != a) series.push_back(&re[(a * d + b) * modes + n]), series.push_back(&im[(a * d + b) * modes + n]);
+            if (b != a) currents.emplace_back(&re[(a * d + b) * modes + n], &im[(a * d + b) * modes + n]);
           const double k_a = 2 * std::numbers::pi * static_cast<double>(n + 1) / info.box.edges[a];
-          const DecayTime decay = decay_time(series);
+          const DecayTime decay = decay_time(currents);
           out.viscosity[n].push_back(1.0 / (k_a * k_a * decay.tau * spacing));
           out.extrapolated[n].push_back(decay.extrapolated ? 1.0 : 0.0);
         }

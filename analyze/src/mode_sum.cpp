@@ -25,24 +25,21 @@ Estimate mode_sum_excess(const ModeSumInput& in, const Estimate& D, const Estima
   const std::size_t n_max = in.transverse.size();
   if (n_max == 0 || in.viscosity.size() != n_max || in.dimension < 2 || !(in.box > 0) || !(in.total_mass > 0))
     return Estimate(std::nan(""), std::nan(""));
-  // The lattice vectors 0 < |n| ≤ n_max once, with how many share each |n|².
-  std::vector<std::pair<double, double>> shells;  // (|n|, count)
+  // The lattice vectors 0 < |n| ≤ n_max counted once, by their |n|² (an integer).
   const int r = static_cast<int>(n_max), d = in.dimension;
+  std::vector<double> vectors_of(static_cast<std::size_t>(r * r) + 1, 0.0);  // [|n|²]
   std::vector<int> n(static_cast<std::size_t>(d), -r);
   for (;;) {
     int n2 = 0;
     for (int c : n) n2 += c * c;
-    if (n2 > 0 && n2 <= r * r) {
-      const double length = std::sqrt(static_cast<double>(n2));
-      bool found = false;
-      for (auto& [l, count] : shells)
-        if (std::abs(l - length) < 1e-12) count += 1, found = true;
-      if (!found) shells.emplace_back(length, 1.0);
-    }
+    if (n2 > 0 && n2 <= r * r) vectors_of[static_cast<std::size_t>(n2)] += 1;
     std::size_t a = 0;
     while (a < n.size() && ++n[a] > r) n[a++] = -r;
     if (a == n.size()) break;
   }
+  std::vector<std::pair<double, double>> shells;  // (|n|, how many vectors)
+  for (std::size_t n2 = 1; n2 < vectors_of.size(); ++n2)
+    if (vectors_of[n2] > 0) shells.emplace_back(std::sqrt(static_cast<double>(n2)), vectors_of[n2]);
   // x = [S_⊥(1…n_max), ν(1…n_max), D, T, μ]
   std::vector<Estimate> x(in.transverse);
   x.insert(x.end(), in.viscosity.begin(), in.viscosity.end());
